@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Install what the tests need and run them all. Used by the README and by CI (.ci/run).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+set +e
+python -m pytest "$@"
+status=$?
+set -e
+if [[ $status -eq 5 ]]; then
+  echo "error: no tests were collected" >&2
+  exit 1
+fi
+exit $status

@@ -1,0 +1,7 @@
+"""``python -m chacra``."""
+
+import sys
+
+from chacra.cli.main import main
+
+sys.exit(main())

@@ -1,0 +1,261 @@
+"""Check "What a valid mechanism does" (spec) and measure the margins.
+
+A valid mechanism, with its ground fixed and the motor turned one full
+revolution from pose A, has one degree of freedom, never locks, never passes
+a singular configuration or jumps branch, puts every component in pose B
+(within tolerance) at one motor angle, and is back in pose A after the turn.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from chacra.kinematics import Kinematics, joint_gaps, motor_angles
+from chacra.kinematics.newton import smallest_singular_value, solve_configuration
+from chacra.kinematics.trace import DyadMargin, Trace
+from chacra.model import Character, Finding, Mechanism
+from chacra.geometry import Transform
+from chacra.tolerances import JOINT_GAP, POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
+
+__all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
+
+_SINGULAR_SAMPLES = 72  # motor angles at which the Jacobian's smallest singular value is measured
+_FRAME_TOLERANCE = 1e-6  # mm / degrees: a component's pose A must match the character's this closely
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    """What ``chacra verify`` found.
+
+    Attributes
+    ----------
+    ok : bool
+        The mechanism is valid.
+    problems : tuple of str
+        One sentence per reason it is not.
+    degrees_of_freedom : int
+    pose_b_motor_deg : float or None
+        Motor angle (from pose A) where the components come closest to pose B.
+    pose_b_error_mm : float or None
+        Largest outline-vertex distance from pose B there.
+    tolerance_mm : float
+    return_error_mm : float or None
+        Largest outline-vertex distance from pose A after the full turn.
+    findings : tuple of Finding
+        Lock, singular configurations and branch jumps.
+    smallest_singular_value : float or None
+        Smallest singular value of the constraint Jacobian (motor included) along the motion.
+    smallest_singular_value_motor_deg : float or None
+    margins : tuple of DyadMargin
+        Smallest transmission angle of every dyad over the cycle.
+    solver : str
+    """
+
+    ok: bool
+    problems: tuple[str, ...]
+    degrees_of_freedom: int
+    pose_b_motor_deg: float | None
+    pose_b_error_mm: float | None
+    tolerance_mm: float
+    return_error_mm: float | None
+    findings: tuple[Finding, ...] = ()
+    smallest_singular_value: float | None = None
+    smallest_singular_value_motor_deg: float | None = None
+    margins: tuple[DyadMargin, ...] = field(default=())
+    solver: str = ""
+
+    @property
+    def pose_b_reached(self) -> bool:
+        return self.pose_b_error_mm is not None and self.pose_b_error_mm <= self.tolerance_mm
+
+    @property
+    def smallest_transmission(self) -> DyadMargin | None:
+        return min(self.margins, key=lambda m: m.smallest_angle_deg, default=None)
+
+    def describe(self, name: str = "mechanism") -> str:
+        """The report as a few lines of text."""
+        lines = [f"{name}: {'valid' if self.ok else 'not valid'}"]
+        lines += [f"  problem: {problem}" for problem in self.problems]
+        lines.append(f"  degrees of freedom: {self.degrees_of_freedom}")
+        if self.pose_b_error_mm is not None:
+            verdict = "reached" if self.pose_b_reached else "not reached"
+            lines.append(f"  pose B: {verdict}, closest at motor angle {self.pose_b_motor_deg:.2f} degrees, "
+                         f"error {self.pose_b_error_mm:.4f} mm (tolerance {self.tolerance_mm:.2f} mm)")
+        if self.return_error_mm is not None:
+            back = "yes" if self.return_error_mm <= self.tolerance_mm else "no"
+            lines.append(f"  back in pose A after a full turn: {back} (error {self.return_error_mm:.4f} mm)")
+        kinds = {kind: [f for f in self.findings if f.kind == kind] for kind in ("lock", "singular", "branch")}
+        for kind, label in (("lock", "lock"), ("singular", "singular configurations"), ("branch", "branch jumps")):
+            found = "; ".join(f"{f.motor_deg:.2f} degrees" + (f" ({', '.join(f.bodies)})" if f.bodies else "")
+                              for f in kinds[kind]) or "none"
+            lines.append(f"  {label}: {found}")
+        if self.smallest_singular_value is not None:
+            lines.append(f"  smallest singular value of the constraint Jacobian: {self.smallest_singular_value:.3g} "
+                         f"at motor angle {self.smallest_singular_value_motor_deg:.2f} degrees")
+        weakest = self.smallest_transmission
+        if weakest is not None:
+            lines.append(f"  smallest transmission angle: {weakest.smallest_angle_deg:.1f} degrees "
+                         f"({' + '.join(weakest.bodies)} at {weakest.joint}, motor angle {weakest.motor_deg:.1f} degrees)")
+        return "\n".join(lines)
+
+
+def pose_b_tolerance(extent_mm: float) -> float:
+    """The spec's pose B tolerance for a character whose largest extent is ``extent_mm``."""
+    return max(POSE_B_ABSOLUTE, POSE_B_RELATIVE * extent_mm)
+
+
+class _Targets:
+    """Outline vertices of the components, in their body frames and at their target poses."""
+
+    def __init__(self, mechanism: Mechanism, kinematics: Kinematics, character: Character | None) -> None:
+        index = {body_id: i for i, body_id in enumerate(kinematics.compiled.body_ids)}
+        self.bodies, self.local, self.pose_a, self.pose_b = [], [], [], []
+        for body in mechanism.components:
+            if body.outline is None:
+                continue
+            target_b = character.transform(body.id, "b") if character is not None else body.pose_b
+            if target_b is None:
+                continue
+            self.bodies.append(index[body.id])
+            self.local.append(body.outline)
+            self.pose_a.append(body.pose_a.apply(body.outline))
+            self.pose_b.append(target_b.apply(body.outline))
+        extent_points = np.vstack(self.pose_a) if self.pose_a else np.zeros((1, 2))
+        self.extent = float(np.max(extent_points.max(axis=0) - extent_points.min(axis=0)))
+
+    def error(self, angles: np.ndarray, positions: np.ndarray, goal: list[np.ndarray]) -> np.ndarray:
+        """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,)."""
+        worst = np.zeros(angles.shape[0])
+        for body, local, target in zip(self.bodies, self.local, goal):
+            rotation = np.exp(1j * angles[:, body])[:, None]
+            placed = positions[:, body, 0][:, None] + 1j * positions[:, body, 1][:, None] + rotation * (
+                local[:, 0] + 1j * local[:, 1])[None, :]
+            distance = np.abs(placed - (target[:, 0] + 1j * target[:, 1])[None, :]).max(axis=1)
+            worst = np.maximum(worst, distance)
+        return worst
+
+
+def _character_problems(mechanism: Mechanism, character: Character) -> list[str]:
+    problems = []
+    bodies = {body.id: body for body in mechanism.bodies}
+    for component in character.components:
+        body = bodies.get(component.id)
+        if body is None:
+            problems.append(f"component {component.id!r} of the character is not in the mechanism")
+            continue
+        if body.role != "component":
+            problems.append(f"body {component.id!r} should have role 'component', not {body.role!r}")
+        if not body.pose_a.is_close(character.transform(component.id, "a"), _FRAME_TOLERANCE):
+            problems.append(f"component {component.id!r} is not at the character's pose a in pose A")
+        if body.outline is None or body.outline.shape != component.outline.shape or not np.allclose(
+                body.outline, component.outline, atol=_FRAME_TOLERANCE):
+            problems.append(f"component {component.id!r} does not keep the character's outline")
+    if mechanism.ground != character.root:
+        problems.append(f"the ground is {mechanism.ground!r} but the character's root is {character.root!r}")
+    return problems
+
+
+def _refine_pose_b(kinematics: Kinematics, trace: Trace, targets: _Targets, errors: np.ndarray):
+    """Minimise the pose B error over the motor angle around the best step."""
+    best = int(np.argmin(errors))
+    step = float(trace.motor_rad[1] - trace.motor_rad[0]) if len(trace.motor_rad) > 1 else 0.0
+    if step == 0.0:
+        return best, float(errors[best]), float(trace.motor_rad[best])
+    low, high = trace.motor_rad[best] - step, trace.motor_rad[best] + step
+
+    if kinematics.plan.complete:
+        solver = kinematics.closed_form
+
+        def error_at(motor: float) -> float:
+            evaluation = solver.evaluate(np.array([motor]))
+            angles = solver.angles(evaluation.rotation, np.array([motor]))
+            positions = np.stack([evaluation.translation.real.T, evaluation.translation.imag.T], axis=-1)
+            return float(targets.error(angles, positions, targets.pose_b)[0])
+    else:
+        system = kinematics.system
+        start = system.state_from_poses(trace.angles[best], trace.positions[best])
+
+        def error_at(motor: float) -> float:
+            state, converged = solve_configuration(system, start, motor)
+            if not converged:
+                return math.inf
+            angles, positions = system.poses_from_state(state)
+            return float(targets.error(angles[None], positions[None], targets.pose_b)[0])
+
+    result = minimize_scalar(error_at, bounds=(low, high), method="bounded", options={"xatol": 1e-9})
+    if result.fun < errors[best]:
+        return best, float(result.fun), float(result.x)
+    return best, float(errors[best]), float(trace.motor_rad[best])
+
+
+def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float]:
+    """Smallest singular value of the full constraint Jacobian along the motion, and where."""
+    count = len(trace.motor_rad)
+    samples = set(np.linspace(0, count - 1, min(count, _SINGULAR_SAMPLES)).round().astype(int).tolist())
+    for margin in trace.margins:  # also where each dyad is weakest
+        samples.add(int(np.argmin(np.abs(trace.motor_rad - math.radians(margin.motor_deg)))))
+    system = kinematics.system
+    smallest, where = math.inf, 0.0
+    for step in sorted(samples):
+        state = system.state_from_poses(trace.angles[step], trace.positions[step])
+        value = smallest_singular_value(system.jacobian(state))
+        if value < smallest:
+            smallest, where = value, math.degrees(trace.motor_rad[step])
+    return smallest, where
+
+
+def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:
+    """Check a mechanism against the spec's validity rules.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    character : Character, optional
+        When given, pose B is the character's pose b and the components must
+        keep its outlines and pose a; otherwise pose B is the mechanism's own ``pose_b``.
+    steps : int
+        Motor steps per revolution.
+    """
+    problems: list[str] = []
+    if character is not None:
+        problems += _character_problems(mechanism, character)
+    gaps = joint_gaps(mechanism, "a")
+    open_joints = [(j, g) for j, g in gaps.items() if g > JOINT_GAP]
+    if open_joints:
+        listed = ", ".join(f"{j} ({g:.3g} mm apart)" for j, g in open_joints[:5])
+        problems.append(f"joints do not meet in pose A: {listed}")
+    kinematics = Kinematics(mechanism)
+    targets = _Targets(mechanism, kinematics, character)
+    tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
+    dof = kinematics.degrees_of_freedom()
+    if dof != 1:
+        problems.append(f"the mechanism has {dof} degrees of freedom, not 1")
+        return VerifyReport(False, tuple(problems), dof, None, None, tolerance, None)
+    trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)))
+    findings = trace.findings
+    for finding in findings:
+        problems.append(f"the mechanism {finding.describe()}")
+    pose_b_motor = pose_b_error = return_error = None
+    if len(trace.motor_rad) and targets.bodies:
+        errors = targets.error(trace.angles, trace.positions, targets.pose_b)
+        _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, errors)
+        pose_b_motor = math.degrees(motor)
+        if pose_b_error > tolerance:
+            problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
+                            f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
+    if trace.locked is None and targets.bodies:
+        back = targets.error(trace.angles[-1:], trace.positions[-1:], targets.pose_a)
+        return_error = float(back[0])
+        if return_error > tolerance:
+            problems.append(f"the character is not back in pose A after a full turn ({return_error:.2f} mm off)")
+    sigma = where = None
+    if len(trace.motor_rad):
+        sigma, where = _singular_values(kinematics, trace)
+        if sigma < SINGULAR_VALUE and not any(f.kind == "singular" for f in findings):
+            problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
+    return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
+                        findings, sigma, where, trace.margins, trace.solver)

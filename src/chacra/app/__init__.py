@@ -1,0 +1,8 @@
+"""Application services: the jobs behind the command line and the web designer.
+
+These read and write files; everything below them is pure.
+"""
+
+from chacra.app.jobs import SimulationOutputs, simulate_to_files, verify_files
+
+__all__ = ["SimulationOutputs", "simulate_to_files", "verify_files"]

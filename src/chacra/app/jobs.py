@@ -1,0 +1,62 @@
+"""Jobs that read files, run the engine and write results atomically."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from chacra.analysis import VerifyReport, verify
+from chacra.errors import FormatError
+from chacra.formats.files import load_character, load_mechanism, write_atomic
+from chacra.kinematics import simulate
+from chacra.model import Mechanism, Motion
+from chacra.render import animated_svg, gif_bytes, mp4_bytes
+
+__all__ = ["SimulationOutputs", "simulate_to_files", "verify_files", "write_motion_outputs"]
+
+
+@dataclass(frozen=True)
+class SimulationOutputs:
+    """The files a simulation wrote (``mp4`` is None where no ffmpeg is available)."""
+
+    motion: Path
+    svg: Path
+    gif: Path
+    mp4: Path | None
+
+
+def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Path) -> SimulationOutputs:
+    """Write ``PREFIX.motion.json``, ``PREFIX.svg``, ``PREFIX.gif`` and, when possible, ``PREFIX.mp4``."""
+    prefix = Path(prefix)
+    prefix.parent.mkdir(parents=True, exist_ok=True)
+    paths = {suffix: prefix.with_name(prefix.name + suffix) for suffix in (".motion.json", ".svg", ".gif", ".mp4")}
+    write_atomic(paths[".motion.json"], motion.to_json())
+    write_atomic(paths[".svg"], animated_svg(mechanism, motion))
+    write_atomic(paths[".gif"], gif_bytes(mechanism, motion))
+    video = mp4_bytes(mechanism, motion)
+    if video is not None:
+        write_atomic(paths[".mp4"], video)
+    return SimulationOutputs(paths[".motion.json"], paths[".svg"], paths[".gif"],
+                             paths[".mp4"] if video is not None else None)
+
+
+def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int = 360) -> SimulationOutputs:
+    """Simulate the mechanism file for one motor revolution and write its motion and animations."""
+    mechanism = load_mechanism(mechanism_path)
+    motion = simulate(mechanism, steps=steps)
+    return write_motion_outputs(mechanism, motion, prefix)
+
+
+def verify_files(mechanism_path: str | Path, character_path: str | Path | None = None,
+                 steps: int = 360) -> VerifyReport:
+    """Verify a mechanism file, against a character file when one is given."""
+    mechanism = load_mechanism(mechanism_path)
+    character = load_character(character_path) if character_path is not None else None
+    if character is not None and character.name != mechanism.character:
+        pass  # names are informative only; the components are compared one by one
+    return verify(mechanism, character, steps=steps)
+
+
+def require_extension(path: str | Path, *endings: str) -> None:
+    if not str(path).endswith(endings):
+        raise FormatError(str(path), "", f"expected a file ending in {' or '.join(endings)}")

@@ -1,0 +1,1 @@
+"""The ``chacra`` command line."""

@@ -1,0 +1,132 @@
+"""``chacra``: the command line. Thin: it parses arguments, calls the app layer and maps errors to exit codes.
+
+Exit codes: 0 success, 1 a valid input that fails (an invalid mechanism, an
+infeasible design), 2 invalid input or usage. User errors print one line and
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from chacra.errors import ChacraError, FormatError
+
+__all__ = ["main", "build_parser"]
+
+EXIT_OK, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit 2, as for every invalid input
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_INVALID, f"error: {message}\n")
+
+
+def _positive(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError("must be a whole number of at least 1")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="chacra", description="Design moving planar characters driven by one motor.")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    commands.required = True
+
+    simulate = commands.add_parser("simulate", help="simulate one motor revolution and write its animation")
+    simulate.add_argument("mechanism", help="a .mechanism.json file")
+    simulate.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+    simulate.add_argument("-o", "--output", required=True,
+                          help="output prefix: writes OUT.motion.json, OUT.svg, OUT.gif and OUT.mp4")
+
+    verify = commands.add_parser("verify", help="check that a mechanism is valid and report its margins")
+    verify.add_argument("mechanism", help="a .mechanism.json file")
+    verify.add_argument("--character", help="the .chacra.json file it was built for")
+    verify.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+
+    schema = commands.add_parser("schema", help="print the JSON Schema of a file format")
+    schema.add_argument("kind", choices=["character", "mechanism", "motion"])
+
+    check = commands.add_parser("validate", help="check that a file follows the chacra formats")
+    check.add_argument("file")
+
+    demo = commands.add_parser("demo", help="run the main job on a built-in example")
+    demo.add_argument("-o", "--output", default="chacra-demo", help="output folder (default chacra-demo)")
+    return parser
+
+
+def _simulate(arguments) -> int:
+    from chacra.app import simulate_to_files
+
+    outputs = simulate_to_files(arguments.mechanism, arguments.output, steps=arguments.steps)
+    written = [outputs.motion, outputs.svg, outputs.gif] + ([outputs.mp4] if outputs.mp4 else [])
+    print("wrote " + ", ".join(str(p) for p in written))
+    if outputs.mp4 is None:
+        print("note: no ffmpeg available, so no .mp4 was written")
+    return EXIT_OK
+
+
+def _verify(arguments) -> int:
+    from chacra.app import verify_files
+
+    report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps)
+    print(report.describe(Path(arguments.mechanism).name))
+    return EXIT_OK if report.ok else EXIT_FAILED
+
+
+def _schema(arguments) -> int:
+    import json
+
+    from chacra.formats import schema
+
+    print(json.dumps(schema(arguments.kind), indent=1))
+    return EXIT_OK
+
+
+def _validate(arguments) -> int:
+    from chacra.formats import load
+
+    document = load(arguments.file)
+    print(f"{arguments.file}: a valid {type(document).__name__.lower()} file")
+    return EXIT_OK
+
+
+def _demo(arguments) -> int:
+    from chacra.app.demo import run_demo
+
+    for line in run_demo(Path(arguments.output)):
+        print(line)
+    return EXIT_OK
+
+
+_COMMANDS = {"simulate": _simulate, "verify": _verify, "schema": _schema, "validate": _validate, "demo": _demo}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit code."""
+    arguments = build_parser().parse_args(argv)
+    try:
+        return _COMMANDS[arguments.command](arguments)
+    except FormatError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return EXIT_INVALID
+    except ChacraError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        print("error: interrupted", file=sys.stderr)
+        return 130
+    except OSError as error:
+        if os.environ.get("CHACRA_DEBUG"):
+            raise
+        name = f"{error.filename}: " if error.filename else ""
+        print(f"error: {name}{error.strerror or error}", file=sys.stderr)
+        return EXIT_FAILED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,37 @@
+"""The chacra file formats: parse, check, write and describe them.
+
+Character (``*.chacra.json``), mechanism (``*.mechanism.json``) and motion
+(``*.motion.json``) documents, version 1, as specified in ``formats.md``.
+Every refusal is a :class:`chacra.errors.FormatError`.
+"""
+
+from chacra.formats.files import (
+    load,
+    load_character,
+    load_mechanism,
+    load_motion,
+    read_bytes,
+    write_atomic,
+)
+from chacra.formats.reading import parse_character, parse_document, parse_mechanism, parse_motion
+from chacra.formats.schemas import schema, shipped_schema, write_schema_files
+from chacra.formats.writing import character_to_json, mechanism_to_json, motion_to_json
+
+__all__ = [
+    "parse_character",
+    "parse_mechanism",
+    "parse_motion",
+    "parse_document",
+    "character_to_json",
+    "mechanism_to_json",
+    "motion_to_json",
+    "schema",
+    "shipped_schema",
+    "write_schema_files",
+    "read_bytes",
+    "load",
+    "load_character",
+    "load_mechanism",
+    "load_motion",
+    "write_atomic",
+]

@@ -1,0 +1,208 @@
+"""Files: read chacra documents from disk, write them atomically.
+
+This is the only module of :mod:`chacra.formats` that touches the file system.
+Reading problems (no such file, a directory, no permission, too large) become
+:class:`chacra.errors.FormatError` with an empty JSON path, so that the command
+line prints one line and no traceback.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import secrets
+import stat
+from pathlib import Path
+
+from chacra.errors import FormatError
+from chacra.formats.reading import parse_character, parse_document, parse_mechanism, parse_motion
+from chacra.model import Character, Mechanism, Motion
+from chacra.tolerances import MAX_FILE_BYTES
+
+__all__ = ["read_bytes", "load", "load_character", "load_mechanism", "load_motion", "write_atomic"]
+
+#: The size limit as people read it, e.g. ``"20 MB"``.
+_LIMIT_TEXT = f"{MAX_FILE_BYTES // (1024 * 1024)} MB"
+
+
+def read_bytes(path: str | os.PathLike) -> bytes:
+    """Read a whole file, refusing one larger than ``MAX_FILE_BYTES``.
+
+    The size is checked before reading, so a huge file is refused at once.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    bytes
+
+    Raises
+    ------
+    FormatError
+        With source ``str(path)`` and an empty JSON path: ``"no such file"``,
+        ``"is a directory, not a file"``, ``"permission denied"``,
+        ``"file is larger than 20 MB"`` or ``"cannot read the file (...)"``.
+    """
+    source = str(path)
+    try:
+        with open(path, "rb") as stream:
+            if os.fstat(stream.fileno()).st_size > MAX_FILE_BYTES:
+                raise FormatError(source, "", f"file is larger than {_LIMIT_TEXT}")
+            data = stream.read(MAX_FILE_BYTES + 1)
+    except FileNotFoundError:
+        raise FormatError(source, "", "no such file") from None
+    except IsADirectoryError:
+        raise FormatError(source, "", "is a directory, not a file") from None
+    except PermissionError:
+        raise FormatError(source, "", "permission denied") from None
+    except OSError as error:
+        reason = (error.strerror or str(error)).lower()
+        raise FormatError(source, "", f"cannot read the file ({reason})") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise FormatError(source, "", f"file is larger than {_LIMIT_TEXT}")
+    return data
+
+
+def load(path: str | os.PathLike) -> Character | Mechanism:
+    """Read a character or a mechanism file, whichever its ``format`` names.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Character or Mechanism
+
+    Raises
+    ------
+    FormatError
+        When the file cannot be read or is not a valid document.
+    """
+    return parse_document(read_bytes(path), str(path))
+
+
+def load_character(path: str | os.PathLike) -> Character:
+    """Read a character file (``*.chacra.json``).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Character
+
+    Raises
+    ------
+    FormatError
+        When the file cannot be read or is not a valid character.
+    """
+    return parse_character(read_bytes(path), str(path))
+
+
+def load_mechanism(path: str | os.PathLike) -> Mechanism:
+    """Read a mechanism file (``*.mechanism.json``).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Mechanism
+
+    Raises
+    ------
+    FormatError
+        When the file cannot be read or is not a valid mechanism.
+    """
+    return parse_mechanism(read_bytes(path), str(path))
+
+
+def load_motion(path: str | os.PathLike) -> Motion:
+    """Read a motion file (``*.motion.json``).
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Motion
+
+    Raises
+    ------
+    FormatError
+        When the file cannot be read or is not a valid motion.
+    """
+    return parse_motion(read_bytes(path), str(path))
+
+
+def write_atomic(path: str | os.PathLike, data: bytes) -> None:
+    """Replace the file at ``path`` by ``data`` so that it is never half-written.
+
+    The data goes to a new temporary file in the same directory, is flushed and
+    synced to disk, then renamed over ``path`` with :func:`os.replace`. On any
+    error the temporary file is removed and ``path`` is left as it was. A new
+    file gets the permissions that the umask allows; a replaced file keeps its
+    permissions.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The target file; its directory must exist.
+    data : bytes
+        The complete new content.
+
+    Raises
+    ------
+    OSError
+        When the directory is missing or not writable, or the disk is full.
+    """
+    target = Path(path)
+    temporary, descriptor = _create_temporary(target)
+    try:
+        with os.fdopen(descriptor, "wb") as stream:
+            stream.write(data)
+            stream.flush()
+            os.fsync(stream.fileno())
+        _copy_mode(target, temporary)
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+    _sync_directory(target.parent)
+
+
+def _create_temporary(target: Path) -> tuple[Path, int]:
+    """Create a new, empty, hidden file beside ``target``; return its path and descriptor."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    while True:
+        temporary = target.with_name(f".{target.name}.{secrets.token_hex(6)}.tmp")
+        try:
+            return temporary, os.open(temporary, flags, 0o666)
+        except FileExistsError:
+            continue
+
+
+def _copy_mode(target: Path, temporary: Path) -> None:
+    """Give ``temporary`` the permissions of ``target`` when it already exists."""
+    try:
+        mode = stat.S_IMODE(os.stat(target).st_mode)
+    except FileNotFoundError:
+        return
+    os.chmod(temporary, mode)
+
+
+def _sync_directory(directory: Path) -> None:
+    """Make the rename durable where the system allows syncing a directory."""
+    with contextlib.suppress(OSError, AttributeError):
+        descriptor = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+        try:
+            os.fsync(descriptor)
+        finally:
+            os.close(descriptor)

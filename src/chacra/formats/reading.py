@@ -1,0 +1,608 @@
+"""Read chacra documents: JSON text in, checked model objects out.
+
+Every refusal raises :class:`chacra.errors.FormatError` with the source name,
+the JSON path of the offending value (``components[2].outline``,
+``poses.b.boom.translation``, ``""`` for the whole document) and a short
+reason. Only the first problem found is reported.
+
+Checks run in this order: JSON syntax, top-level object, ``format`` and
+``version``, non-finite numbers anywhere, keys and types (the pydantic models
+of :mod:`chacra.formats.documents`), then the checks that need the whole
+document: ids, polygons, references, the character's tree and root pose,
+the motor, the motion's row counts.
+
+Defaults
+--------
+A component missing from a pose is at the identity; the model keeps only the
+transforms that the file lists. A connection without ``parent_region`` or
+``child_region`` keeps ``None``: the region is then computed by the
+synthesis (see the format specification).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from chacra.errors import FormatError
+from chacra.formats.documents import (
+    CHARACTER_FORMAT,
+    MECHANISM_FORMAT,
+    MOTION_FORMAT,
+    VERSION,
+    BodyDocument,
+    CharacterDocument,
+    ComponentDocument,
+    ConnectionDocument,
+    JointDocument,
+    MechanismDocument,
+    MotionDocument,
+    TransformDocument,
+    describe_value,
+)
+from chacra.geometry import Transform, polygon_problem
+from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
+from chacra.tolerances import ROOT_POSE_TOLERANCE
+
+__all__ = ["parse_character", "parse_mechanism", "parse_motion", "parse_document"]
+
+#: Longest rendering of an offending value inside a message.
+_SHOWN_LENGTH = 40
+
+
+# ----------------------------------------------------------------- public API
+
+
+def parse_character(data: bytes | str, source: str = "<input>") -> Character:
+    """Parse and check a character document.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The JSON text (bytes are decoded as UTF-8).
+    source : str
+        Name of the document in messages, usually the file name.
+
+    Returns
+    -------
+    Character
+
+    Raises
+    ------
+    FormatError
+        When the document is not a valid character, version 1.
+    """
+    return _character_from_object(_decode(data, source), source)
+
+
+def parse_mechanism(data: bytes | str, source: str = "<input>") -> Mechanism:
+    """Parse and check a mechanism document.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The JSON text (bytes are decoded as UTF-8).
+    source : str
+        Name of the document in messages, usually the file name.
+
+    Returns
+    -------
+    Mechanism
+
+    Raises
+    ------
+    FormatError
+        When the document is not a valid mechanism, version 1.
+    """
+    return _mechanism_from_object(_decode(data, source), source)
+
+
+def parse_motion(data: bytes | str, source: str = "<input>") -> Motion:
+    """Parse and check a motion document.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The JSON text (bytes are decoded as UTF-8).
+    source : str
+        Name of the document in messages, usually the file name.
+
+    Returns
+    -------
+    Motion
+
+    Raises
+    ------
+    FormatError
+        When the document is not a valid motion, version 1.
+    """
+    return _motion_from_object(_decode(data, source), source)
+
+
+def parse_document(data: bytes | str, source: str = "<input>") -> Character | Mechanism:
+    """Parse a character or a mechanism, whichever its ``format`` key names.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The JSON text (bytes are decoded as UTF-8).
+    source : str
+        Name of the document in messages, usually the file name.
+
+    Returns
+    -------
+    Character or Mechanism
+
+    Raises
+    ------
+    FormatError
+        When the format is neither ``chacra-character`` nor
+        ``chacra-mechanism``, or the document is not valid.
+    """
+    document = _decode(data, source)
+    readers = {CHARACTER_FORMAT: _character_from_object, MECHANISM_FORMAT: _mechanism_from_object}
+    if "format" not in document:
+        raise FormatError(source, "", "missing key 'format'")
+    reader = readers.get(document["format"]) if isinstance(document["format"], str) else None
+    if reader is None:
+        expected = " or ".join(f"'{name}'" for name in readers)
+        raise FormatError(source, "format", f"expected {expected}, got {_show(document['format'])}")
+    return reader(document, source)
+
+
+# ------------------------------------------------------------ JSON and shape
+
+
+def _decode(data: bytes | str, source: str) -> dict[str, Any]:
+    """Decode JSON text into a dict, refusing what is not a JSON object."""
+    text = _text(data, source)
+    if not text.strip():
+        raise FormatError(source, "", "the document is empty, expected a JSON object")
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as error:
+        message = error.msg[:1].lower() + error.msg[1:]
+        raise FormatError(
+            source, "", f"not valid JSON: {message} at line {error.lineno}, column {error.colno}"
+        ) from None
+    except RecursionError:
+        raise FormatError(source, "", "not valid JSON: nested too deeply") from None
+    except ValueError as error:
+        raise FormatError(source, "", f"not valid JSON: {error}") from None
+    if not isinstance(document, dict):
+        raise FormatError(source, "", f"expected a JSON object, got {describe_value(document)}")
+    return document
+
+
+def _text(data: bytes | str, source: str) -> str:
+    """Return ``data`` as text, decoding bytes as UTF-8 (an initial BOM is dropped)."""
+    if isinstance(data, str):
+        return data.removeprefix("\ufeff")
+    try:
+        return bytes(data).decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise FormatError(source, "", f"not UTF-8 text (invalid byte at position {error.start})") from None
+
+
+def _check_header(document: dict[str, Any], expected_format: str, source: str) -> None:
+    """Refuse a document whose ``format`` or ``version`` is not the expected one."""
+    for key in ("format", "version"):
+        if key not in document:
+            raise FormatError(source, "", f"missing key '{key}'")
+    if document["format"] != expected_format:
+        raise FormatError(source, "format", f"expected '{expected_format}', got {_show(document['format'])}")
+    version = document["version"]
+    if isinstance(version, bool) or not isinstance(version, int) or version != VERSION:
+        raise FormatError(source, "version", f"only version {VERSION} is supported, got {_show(version)}")
+
+
+def _check_finite(document: Any, source: str) -> None:
+    """Refuse NaN, infinities and integers too large for a float, anywhere in the document."""
+    pending: list[tuple[str, Any]] = [("", document)]
+    while pending:
+        path, value = pending.pop()
+        if isinstance(value, float) and not np.isfinite(value):
+            raise FormatError(source, path, "NaN and infinite numbers are not allowed")
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > sys.float_info.max:
+            raise FormatError(source, path, "number is too large")
+        if isinstance(value, dict):
+            pending.extend((_join(path, key), item) for key, item in reversed(value.items()))
+        elif isinstance(value, list):
+            pending.extend((_join(path, index), item) for index, item in reversed(list(enumerate(value))))
+
+
+def _validated(document: dict[str, Any], model: type[BaseModel], expected_format: str, source: str):
+    """Check the header, the numbers and the shape; return the validated model."""
+    _check_header(document, expected_format, source)
+    _check_finite(document, source)
+    try:
+        return model.model_validate(document)
+    except ValidationError as error:
+        path, reason = _translate(error.errors()[0])
+        raise FormatError(source, path, reason) from None
+
+
+def _join(path: str, key: str | int) -> str:
+    """Append a key (``.key``) or an index (``[3]``) to a JSON path."""
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else str(key)
+
+
+def _path(location: Iterable[str | int]) -> str:
+    """Render a pydantic error location as a JSON path."""
+    path = ""
+    for key in location:
+        path = _join(path, key)
+    return path
+
+
+def _show(value: Any) -> str:
+    """Render an offending value for a message: strings quoted, long values cut."""
+    shown = f"'{value}'" if isinstance(value, str) else json.dumps(value, ensure_ascii=False)
+    return shown if len(shown) <= _SHOWN_LENGTH else shown[: _SHOWN_LENGTH - 3] + "..."
+
+
+def _got(value: Any) -> str:
+    """Describe a value that has the wrong type: its kind, or the number itself."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return _show(value)
+    return describe_value(value)
+
+
+_EXPECTED = {
+    "float_type": "a number",
+    "int_type": "a whole number",
+    "int_from_float": "a whole number",
+    "string_type": "a string",
+    "list_type": "a list",
+    "tuple_type": "a list",
+    "dict_type": "an object",
+    "model_type": "an object",
+    "model_attributes_type": "an object",
+}
+
+
+def _translate(error: dict[str, Any]) -> tuple[str, str]:
+    """Turn one pydantic error into a JSON path and a short reason."""
+    location, kind, value = tuple(error["loc"]), error["type"], error.get("input")
+    if kind == "missing":
+        return _path(location[:-1]), f"missing key '{location[-1]}'"
+    if kind.startswith("chacra_"):
+        return _path(location), error["msg"]
+    if kind in _EXPECTED:
+        return _path(location), f"expected {_EXPECTED[kind]}, got {_got(value)}"
+    return _path(location), _constraint_reason(error, location, kind, value)
+
+
+def _constraint_reason(error: dict[str, Any], location: tuple, kind: str, value: Any) -> str:
+    """Reason for a value of the right type that breaks a constraint."""
+    context = error.get("ctx") or {}
+    if kind == "finite_number":
+        return "NaN and infinite numbers are not allowed"
+    if kind == "literal_error" and location and location[-1] == "units":
+        return f"only 'mm' is supported, got {_show(value)}"
+    if kind == "literal_error":
+        return f"expected {context.get('expected')}, got {_show(value)}"
+    if kind == "string_too_short":
+        return "an id must not be empty"
+    if kind == "greater_than":
+        return f"must be greater than {context.get('gt')}, got {_show(value)}"
+    message = str(error.get("msg", "invalid value"))
+    return message[:1].lower() + message[1:]
+
+
+# ------------------------------------------------------------- common checks
+
+
+def _check_ids(ids: list[str], list_path: str, source: str) -> dict[str, int]:
+    """Refuse a repeated id; return each id's index."""
+    indices: dict[str, int] = {}
+    for index, identifier in enumerate(ids):
+        if identifier in indices:
+            raise FormatError(
+                source,
+                f"{list_path}[{index}].id",
+                f"duplicate id '{identifier}' (also used by {list_path}[{indices[identifier]}])",
+            )
+        indices[identifier] = index
+    return indices
+
+
+def _check_known(identifier: str, known: Iterable[str], path: str, kind: str, source: str) -> None:
+    """Refuse a reference to an id that the document does not define."""
+    if identifier not in known:
+        raise FormatError(source, path, f"unknown {kind} '{identifier}'")
+
+
+def _check_polygon(points: list | None, path: str, source: str) -> None:
+    """Refuse a polygon that is not simple (a missing optional polygon passes)."""
+    if points is None:
+        return
+    problem = polygon_problem(np.asarray(points, dtype=float).reshape(-1, 2))
+    if problem is not None:
+        raise FormatError(source, path, problem)
+
+
+def _transform(document: TransformDocument | None) -> Transform | None:
+    """Model transform of a transform document (None stays None)."""
+    if document is None:
+        return None
+    translation = (float(document.translation[0]), float(document.translation[1]))
+    return Transform(float(document.rotation_deg), translation)
+
+
+def _array(points: list | tuple | None) -> np.ndarray | None:
+    """Float array of a point (shape (2,)) or a polygon (shape (n, 2)); None stays None."""
+    if points is None:
+        return None
+    return np.array(points, dtype=float)
+
+
+# ------------------------------------------------------------------ character
+
+
+def _character_from_object(document: dict[str, Any], source: str) -> Character:
+    """Validate and check a decoded character document; build the model."""
+    character = _validated(document, CharacterDocument, CHARACTER_FORMAT, source)
+    _check_character(character, source)
+    return _character(character)
+
+
+def _check_character(document: CharacterDocument, source: str) -> None:
+    """Every whole-document check of a character."""
+    ids = _check_ids([component.id for component in document.components], "components", source)
+    for index, component in enumerate(document.components):
+        _check_polygon(component.outline, f"components[{index}].outline", source)
+    _check_known(document.root, ids, "root", "component", source)
+    parents = _check_connections(document, ids, source)
+    _check_tree(document, ids, parents, source)
+    _check_poses(document, ids, source)
+    _check_root_pose(document, source)
+
+
+def _check_connections(document: CharacterDocument, ids: dict[str, int], source: str) -> dict[str, int]:
+    """Check each connection alone; return the index of each child's connection."""
+    parents: dict[str, int] = {}
+    for index, connection in enumerate(document.connections):
+        path = f"connections[{index}]"
+        _check_known(connection.parent, ids, f"{path}.parent", "component", source)
+        _check_known(connection.child, ids, f"{path}.child", "component", source)
+        _check_link(document, connection, path, parents, source)
+        _check_polygon(connection.parent_region, f"{path}.parent_region", source)
+        _check_polygon(connection.child_region, f"{path}.child_region", source)
+        parents[connection.child] = index
+    return parents
+
+
+def _check_link(
+    document: CharacterDocument, connection: ConnectionDocument, path: str, parents: dict[str, int], source: str
+) -> None:
+    """Refuse a connection to itself, to the root as child, or to a child that has a parent."""
+    if connection.parent == connection.child:
+        raise FormatError(source, path, f"connection from '{connection.parent}' to itself")
+    if connection.child == document.root:
+        raise FormatError(
+            source, f"{path}.child", f"the root '{document.root}' cannot be a child: it is fixed to the world"
+        )
+    if connection.child in parents:
+        first = parents[connection.child]
+        raise FormatError(
+            source,
+            f"{path}.child",
+            f"second parent for '{connection.child}': '{connection.parent}' here and "
+            f"'{document.connections[first].parent}' in connections[{first}]",
+        )
+
+
+def _check_tree(document: CharacterDocument, ids: dict[str, int], parents: dict[str, int], source: str) -> None:
+    """Refuse components that the root does not reach: an orphan or a cycle."""
+    reached = _reachable(document, document.root)
+    for component in document.components:
+        if component.id not in reached:
+            _refuse_unreached(document, component.id, ids, parents, source)
+
+
+def _reachable(document: CharacterDocument, root: str) -> set[str]:
+    """Ids of the components reached from ``root`` through the connections."""
+    children: dict[str, list[str]] = {}
+    for connection in document.connections:
+        children.setdefault(connection.parent, []).append(connection.child)
+    reached, pending = {root}, [root]
+    while pending:
+        for child in children.get(pending.pop(), []):
+            if child not in reached:
+                reached.add(child)
+                pending.append(child)
+    return reached
+
+
+def _refuse_unreached(
+    document: CharacterDocument, start: str, ids: dict[str, int], parents: dict[str, int], source: str
+) -> None:
+    """Walk up the parents of an unreached component and name the fault: a cycle or an orphan."""
+    chain, node = [start], start
+    while node in parents:
+        node = document.connections[parents[node]].parent
+        if node in chain:
+            cycle = list(reversed(chain[chain.index(node):]))
+            parts = " -> ".join(cycle + [cycle[0]])
+            raise FormatError(
+                source,
+                f"connections[{parents[cycle[0]]}]",
+                f"the connections form a cycle ({parts}) that the root '{document.root}' does not reach",
+            )
+        chain.append(node)
+    raise FormatError(
+        source,
+        f"components[{ids[node]}]",
+        f"component '{node}' is not connected to the root '{document.root}' (no connection has it as child)",
+    )
+
+
+def _check_poses(document: CharacterDocument, ids: dict[str, int], source: str) -> None:
+    """Refuse a pose that moves a component that does not exist."""
+    for pose in ("a", "b"):
+        for identifier in getattr(document.poses, pose):
+            _check_known(identifier, ids, f"poses.{pose}.{identifier}", "component", source)
+
+
+def _check_root_pose(document: CharacterDocument, source: str) -> None:
+    """Refuse a root that is not at the same place in both poses."""
+    root, poses = document.root, document.poses
+    in_a = _transform(poses.a.get(root)) or Transform()
+    in_b = _transform(poses.b.get(root)) or Transform()
+    if not in_a.is_close(in_b, ROOT_POSE_TOLERANCE):
+        path = f"poses.b.{root}" if root in poses.b else f"poses.a.{root}"
+        raise FormatError(
+            source, path, f"the root '{root}' must not move: its pose a and pose b differ"
+        )
+
+
+def _character(document: CharacterDocument) -> Character:
+    """Model of a checked character document."""
+    return Character(
+        name=document.name,
+        root=document.root,
+        components=tuple(_component(component) for component in document.components),
+        connections=tuple(_connection(connection) for connection in document.connections),
+        pose_a={key: _transform(value) for key, value in document.poses.a.items()},
+        pose_b={key: _transform(value) for key, value in document.poses.b.items()},
+    )
+
+
+def _component(document: ComponentDocument) -> Component:
+    """Model of a component document."""
+    return Component(
+        id=document.id,
+        outline=_array(document.outline),
+        name=document.name,
+        color=document.color,
+        layer=document.layer,
+    )
+
+
+def _connection(document: ConnectionDocument) -> Connection:
+    """Model of a connection document."""
+    return Connection(
+        parent=document.parent,
+        child=document.child,
+        parent_region=_array(document.parent_region),
+        child_region=_array(document.child_region),
+    )
+
+
+# ------------------------------------------------------------------ mechanism
+
+
+def _mechanism_from_object(document: dict[str, Any], source: str) -> Mechanism:
+    """Validate and check a decoded mechanism document; build the model."""
+    mechanism = _validated(document, MechanismDocument, MECHANISM_FORMAT, source)
+    _check_mechanism(mechanism, source)
+    return _mechanism(mechanism)
+
+
+def _check_mechanism(document: MechanismDocument, source: str) -> None:
+    """Every whole-document check of a mechanism."""
+    bodies = _check_ids([body.id for body in document.bodies], "bodies", source)
+    for index, body in enumerate(document.bodies):
+        _check_polygon(body.outline, f"bodies[{index}].outline", source)
+    _check_known(document.ground, bodies, "ground", "body", source)
+    joints = _check_ids([joint.id for joint in document.joints], "joints", source)
+    for index, joint in enumerate(document.joints):
+        _check_joint(joint, f"joints[{index}]", bodies, source)
+    for index, gear in enumerate(document.gears):
+        _check_known(gear.joint_a, joints, f"gears[{index}].joint_a", "joint", source)
+        _check_known(gear.joint_b, joints, f"gears[{index}].joint_b", "joint", source)
+        if gear.ratio == 0:
+            raise FormatError(source, f"gears[{index}].ratio", "a gear ratio must not be 0")
+    _check_motor(document, joints, source)
+
+
+def _check_joint(joint: JointDocument, path: str, bodies: dict[str, int], source: str) -> None:
+    """Refuse a joint to an unknown body or from a body to itself."""
+    _check_known(joint.body_a, bodies, f"{path}.body_a", "body", source)
+    _check_known(joint.body_b, bodies, f"{path}.body_b", "body", source)
+    if joint.body_a == joint.body_b:
+        raise FormatError(source, path, f"joint '{joint.id}' joins body '{joint.body_a}' to itself")
+
+
+def _check_motor(document: MechanismDocument, joints: dict[str, int], source: str) -> None:
+    """Refuse a motor on an unknown joint or on a joint that does not hold the ground."""
+    _check_known(document.motor.joint, joints, "motor.joint", "joint", source)
+    joint = document.joints[joints[document.motor.joint]]
+    if document.ground not in (joint.body_a, joint.body_b):
+        raise FormatError(
+            source,
+            "motor.joint",
+            f"the motor joint '{joint.id}' must hold the ground '{document.ground}' "
+            f"(it joins '{joint.body_a}' and '{joint.body_b}')",
+        )
+
+
+def _mechanism(document: MechanismDocument) -> Mechanism:
+    """Model of a checked mechanism document."""
+    return Mechanism(
+        character=document.character,
+        ground=document.ground,
+        bodies=tuple(_body(body) for body in document.bodies),
+        joints=tuple(_joint(joint) for joint in document.joints),
+        gears=tuple(GearPair(gear.joint_a, gear.joint_b, float(gear.ratio)) for gear in document.gears),
+        motor=document.motor.joint,
+    )
+
+
+def _body(document: BodyDocument) -> Body:
+    """Model of a body document."""
+    return Body(
+        id=document.id,
+        role=document.role,
+        pose_a=_transform(document.pose_a),
+        pose_b=_transform(document.pose_b),
+        outline=_array(document.outline),
+        layer=document.layer,
+        name=document.name,
+        color=document.color,
+    )
+
+
+def _joint(document: JointDocument) -> Joint:
+    """Model of a joint document."""
+    return Joint(
+        id=document.id,
+        body_a=document.body_a,
+        point_a=_array(document.point_a),
+        body_b=document.body_b,
+        point_b=_array(document.point_b),
+    )
+
+
+# --------------------------------------------------------------------- motion
+
+
+def _motion_from_object(document: dict[str, Any], source: str) -> Motion:
+    """Validate and check a decoded motion document; build the model."""
+    motion = _validated(document, MotionDocument, MOTION_FORMAT, source)
+    _check_motion(motion, source)
+    return Motion(
+        mechanism=motion.mechanism,
+        motor_deg=np.array(motion.motor_deg, dtype=float),
+        poses={key: np.array(rows, dtype=float).reshape(-1, 3) for key, rows in motion.poses.items()},
+    )
+
+
+def _check_motion(document: MotionDocument, source: str) -> None:
+    """Refuse a motion whose lists do not have one entry per step."""
+    steps = document.steps
+    if len(document.motor_deg) != steps:
+        raise FormatError(
+            source, "motor_deg", f"expected {steps} values (one per step), got {len(document.motor_deg)}"
+        )
+    for body, rows in document.poses.items():
+        if len(rows) != steps:
+            raise FormatError(source, f"poses.{body}", f"expected {steps} rows (one per step), got {len(rows)}")

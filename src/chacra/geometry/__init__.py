@@ -1,0 +1,20 @@
+"""Plane geometry: rigid transforms and polygons. Pure, no I/O."""
+
+from chacra.geometry.circles import circle_intersection
+from chacra.geometry.polygons import (
+    polygon_area,
+    polygon_centroid,
+    polygon_problem,
+    regular_samples,
+)
+from chacra.geometry.transforms import Transform, rotation_matrix
+
+__all__ = [
+    "circle_intersection",
+    "Transform",
+    "rotation_matrix",
+    "polygon_area",
+    "polygon_centroid",
+    "polygon_problem",
+    "regular_samples",
+]

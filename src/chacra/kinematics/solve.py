@@ -1,0 +1,154 @@
+"""Choose the solver, count degrees of freedom, and simulate a revolution."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from chacra.errors import DegreesOfFreedomError, LockError
+from chacra.kinematics.closed_form import ClosedFormSolver
+from chacra.kinematics.compiled import CompiledMechanism, compile_mechanism
+from chacra.kinematics.constraints import ConstraintSystem
+from chacra.kinematics.newton import trace_newton
+from chacra.kinematics.plan import Plan, make_plan
+from chacra.kinematics.trace import Trace
+from chacra.model import Mechanism, Motion
+from chacra.tolerances import RANK_RELATIVE
+
+__all__ = [
+    "Kinematics",
+    "degrees_of_freedom",
+    "joint_gaps",
+    "motor_angles",
+    "simulate",
+    "trace",
+]
+
+
+class Kinematics:
+    """A mechanism prepared for solving: compiled arrays, closed-form plan, constraint system."""
+
+    def __init__(self, mechanism: Mechanism) -> None:
+        self.mechanism = mechanism
+        self.compiled: CompiledMechanism = compile_mechanism(mechanism)
+        self.plan: Plan = make_plan(self.compiled)
+        self.system = ConstraintSystem(self.compiled)
+        self._closed_form: ClosedFormSolver | None = None
+
+    @property
+    def closed_form(self) -> ClosedFormSolver:
+        """The vectorized closed-form solver (the plan must be complete)."""
+        if self._closed_form is None:
+            self._closed_form = ClosedFormSolver(self.compiled, self.plan)
+        return self._closed_form
+
+    def trace(self, motor_rad: np.ndarray, solver: str = "auto") -> Trace:
+        """Poses along the motor angles (S,) in radians from pose A.
+
+        ``solver`` is ``"auto"`` (closed form when the plan covers the
+        mechanism, else Newton), ``"closed-form"`` or ``"newton"``.
+        """
+        motor_rad = np.asarray(motor_rad, dtype=float)
+        if solver == "closed-form" or (solver == "auto" and self.plan.complete):
+            return self.closed_form.trace(motor_rad)
+        start = self.system.state_from_poses(self.compiled.angle_a, self.compiled.position_a)
+        return trace_newton(self.system, start, motor_rad)
+
+    def degrees_of_freedom(self) -> int:
+        """Degrees of freedom with the ground fixed and the motor free (1 for a valid mechanism)."""
+        if self.plan.complete:
+            return 1
+        system = ConstraintSystem(self.compiled, include_motor=False)
+        if system.n_variables == 0:
+            return 0
+        start = system.state_from_poses(self.compiled.angle_a, self.compiled.position_a)
+        jacobian = system.jacobian(start).toarray()
+        if jacobian.shape[0] == 0:
+            return system.n_variables
+        values = np.linalg.svd(jacobian, compute_uv=False)
+        rank = int(np.sum(values > RANK_RELATIVE * max(values[0], 1.0)))
+        return system.n_variables - rank
+
+    def free_bodies(self) -> tuple[str, ...]:
+        """Bodies that move with the motor held still (where the extra freedom is)."""
+        start = self.system.state_from_poses(self.compiled.angle_a, self.compiled.position_a)
+        jacobian = self.system.jacobian(start).toarray()
+        _, values, right = np.linalg.svd(jacobian)
+        rank = int(np.sum(values > RANK_RELATIVE * max(values[0] if len(values) else 1.0, 1.0)))
+        null = right[rank:]
+        if not len(null):
+            return ()
+        motion = np.abs(null).reshape(len(null), -1, 3).max(axis=(0, 2))
+        ids = [self.compiled.body_ids[b] for b in self.system.free_bodies]
+        return tuple(i for i, m in zip(ids, motion) if m > 1e-6)
+
+    def require_one_degree_of_freedom(self) -> None:
+        dof = self.degrees_of_freedom()
+        if dof != 1:
+            raise DegreesOfFreedomError(dof, self.free_bodies() if dof > 1 else ())
+
+
+def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:
+    """Motor angles in degrees: ``steps`` equal steps of one revolution from 0 (and 360 too when ``full_turn``)."""
+    count = steps + 1 if full_turn else steps
+    return np.arange(count) * (360.0 / steps)
+
+
+def joint_gaps(mechanism: Mechanism, pose: str = "a") -> dict[str, float]:
+    """How far apart each joint's two points are in a stored pose (mm)."""
+    gaps = {}
+    for joint in mechanism.joints:
+        body_a, body_b = mechanism.body(joint.body_a), mechanism.body(joint.body_b)
+        transform_a = body_a.pose_a if pose == "a" else body_a.pose_b
+        transform_b = body_b.pose_a if pose == "a" else body_b.pose_b
+        if transform_a is None or transform_b is None:
+            continue
+        gap = transform_a.apply(joint.point_a) - transform_b.apply(joint.point_b)
+        gaps[joint.id] = float(math.hypot(gap[0], gap[1]))
+    return gaps
+
+
+def trace(mechanism: Mechanism, motor_deg, solver: str = "auto") -> Trace:
+    """Trace ``mechanism`` through the motor angles in degrees (S,)."""
+    return Kinematics(mechanism).trace(np.radians(np.asarray(motor_deg, dtype=float)), solver)
+
+
+def degrees_of_freedom(mechanism: Mechanism) -> int:
+    return Kinematics(mechanism).degrees_of_freedom()
+
+
+def motion_from_trace(kinematics: Kinematics, trace_result: Trace) -> Motion:
+    compiled = kinematics.compiled
+    poses = {}
+    degrees = np.degrees(trace_result.angles)
+    for b, body_id in enumerate(compiled.body_ids):
+        poses[body_id] = np.column_stack([degrees[:, b], trace_result.positions[:, b, :]])
+    return Motion(compiled.name, np.degrees(trace_result.motor_rad), poses, trace_result.findings)
+
+
+def simulate(mechanism: Mechanism, steps: int = 360, solver: str = "auto") -> Motion:
+    """One full motor revolution from pose A in ``steps`` equal steps.
+
+    Returns
+    -------
+    Motion
+        Poses of every body; singular configurations and branch jumps met
+        are listed in ``findings``.
+
+    Raises
+    ------
+    DegreesOfFreedomError
+        When the motor does not determine the mechanism.
+    LockError
+        When the mechanism cannot complete the revolution.
+    """
+    if steps < 1:
+        raise ValueError("steps must be at least 1")
+    kinematics = Kinematics(mechanism)
+    kinematics.require_one_degree_of_freedom()
+    result = kinematics.trace(np.radians(motor_angles(steps)), solver)
+    lock = result.locked
+    if lock is not None:
+        raise LockError(lock.motor_deg, lock.bodies)
+    return motion_from_trace(kinematics, result)
