@@ -12,10 +12,11 @@ True
 """
 
 from chacra.analysis import VerifyReport, verify
-from chacra.errors import ChacraError, DegreesOfFreedomError, FormatError, KinematicsError, LockError
+from chacra.errors import ChacraError, DegreesOfFreedomError, DesignError, FormatError, KinematicsError, LockError
 from chacra.formats import load
 from chacra.kinematics import simulate
 from chacra.model import Character, Mechanism, Motion
+from chacra.synthesis import design
 
 __version__ = "0.1.0"
 
@@ -23,6 +24,7 @@ __all__ = [
     "load",
     "simulate",
     "verify",
+    "design",
     "Character",
     "Mechanism",
     "Motion",
@@ -31,5 +33,6 @@ __all__ = [
     "FormatError",
     "KinematicsError",
     "LockError",
+    "DesignError",
     "DegreesOfFreedomError",
 ]

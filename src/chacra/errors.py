@@ -13,6 +13,7 @@ __all__ = [
     "KinematicsError",
     "LockError",
     "DegreesOfFreedomError",
+    "DesignError",
 ]
 
 
@@ -85,3 +86,28 @@ class DegreesOfFreedomError(KinematicsError):
                     f"the motor does not determine every body{extra}")
         return (f"the mechanism has {self.dof} degrees of freedom, not 1: "
                 "its constraints leave the motor no room to turn")
+
+
+class DesignError(ChacraError):
+    """A connection of the character that chacra cannot build.
+
+    Parameters
+    ----------
+    parent, child : str
+        The connection's parts.
+    reason : str
+        Why, e.g. ``"no connector reaches pose b: the parts move 430 mm apart"``.
+    hint : str
+        What the person could change, e.g. ``"enlarge the regions or bring pose b closer"``.
+    """
+
+    def __init__(self, parent: str, child: str, reason: str, hint: str = "") -> None:
+        self.parent = parent
+        self.child = child
+        self.reason = reason
+        self.hint = hint
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        hint = f"; {self.hint}" if self.hint else ""
+        return f"connection {self.parent} -> {self.child}: {self.reason}{hint}"

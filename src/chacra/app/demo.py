@@ -1,25 +1,28 @@
-"""``chacra demo``: the main job on a built-in example."""
+"""``chacra demo``: the main job on a built-in example: design the Excavator, verify it, write it and its animation."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from chacra.analysis import verify
 from chacra.app.jobs import write_motion_outputs
-from chacra.examples import jansen_leg
+from chacra.examples import example
 from chacra.kinematics import simulate
+from chacra.synthesis import design_with_report
 
 __all__ = ["run_demo"]
 
 
 def run_demo(folder: Path) -> list[str]:
-    """Simulate and verify a built-in mechanism; write its files into ``folder``. Returns report lines."""
+    """Design, verify and animate the Excavator into ``folder``; returns the lines to print."""
     folder.mkdir(parents=True, exist_ok=True)
-    mechanism = jansen_leg()
-    mechanism.save(folder / "jansen-leg.mechanism.json")
-    report = verify(mechanism)
-    motion = simulate(mechanism)
-    outputs = write_motion_outputs(mechanism, motion, folder / "jansen-leg")
-    lines = [report.describe("jansen-leg"), f"wrote {folder / 'jansen-leg.mechanism.json'}"]
+    character = example("excavator")
+    character_path = folder / "excavator.chacra.json"
+    mechanism_path = folder / "excavator.mechanism.json"
+    character.save(character_path)
+    mechanism, report = design_with_report(character)
+    mechanism.save(mechanism_path)
+    outputs = write_motion_outputs(mechanism, simulate(mechanism), folder / "excavator")
+    lines = ["designed the Excavator:", report.describe(), report.verification.describe("excavator"),
+             f"wrote {character_path}", f"wrote {mechanism_path}"]
     lines += [f"wrote {path}" for path in (outputs.motion, outputs.svg, outputs.gif, outputs.mp4) if path]
     return lines

@@ -11,8 +11,9 @@ from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
 from chacra.render import animated_svg, gif_bytes, mp4_bytes
+from chacra.synthesis import DesignOptions, DesignReport, design_with_report
 
-__all__ = ["SimulationOutputs", "simulate_to_files", "verify_files", "write_motion_outputs"]
+__all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_files", "write_motion_outputs"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +56,16 @@ def verify_files(mechanism_path: str | Path, character_path: str | Path | None =
     if character is not None and character.name != mechanism.character:
         pass  # names are informative only; the components are compared one by one
     return verify(mechanism, character, steps=steps)
+
+
+def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
+                   min_transmission: float = 25.0) -> DesignReport:
+    """Design the character file's mechanism and write it; nothing is written when the design fails."""
+    character = load_character(character_path)
+    options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission)
+    mechanism, report = design_with_report(character, options)
+    mechanism.save(mechanism_path)
+    return report
 
 
 def require_extension(path: str | Path, *endings: str) -> None:

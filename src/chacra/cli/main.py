@@ -48,6 +48,19 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--character", help="the .chacra.json file it was built for")
     verify.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
 
+    design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
+    design.add_argument("character", help="a .chacra.json file")
+    design.add_argument("-o", "--output", required=True, help="the .mechanism.json file to write")
+    design.add_argument("--alpha", type=float, default=35.0,
+                        help="safety angle of the propagators in degrees (default 35; 20 to 50 work well)")
+    design.add_argument("--seed", type=int, default=0, help="sampling seed (default 0): same seed, same mechanism")
+    design.add_argument("--min-transmission", type=float, default=25.0,
+                        help="smallest transmission angle allowed anywhere in the cycle, degrees (default 25)")
+
+    examples = commands.add_parser("examples", help="list the built-in characters, or write one")
+    examples.add_argument("name", nargs="?", help="the example to write")
+    examples.add_argument("-o", "--output", help="where to write it (default NAME.chacra.json)")
+
     schema = commands.add_parser("schema", help="print the JSON Schema of a file format")
     schema.add_argument("kind", choices=["character", "mechanism", "motion"])
 
@@ -78,6 +91,37 @@ def _verify(arguments) -> int:
     return EXIT_OK if report.ok else EXIT_FAILED
 
 
+def _design(arguments) -> int:
+    from chacra.app import design_to_file
+
+    if not 0 < arguments.alpha < 90:
+        raise FormatError("--alpha", "", f"must be between 0 and 90 degrees, got {arguments.alpha:g}")
+    if not 0 <= arguments.min_transmission < 90:
+        raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
+    report = design_to_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
+                            min_transmission=arguments.min_transmission)
+    print(report.describe())
+    print(f"wrote {arguments.output}")
+    return EXIT_OK
+
+
+def _examples(arguments) -> int:
+    from chacra.examples import example, example_names
+
+    names = example_names()
+    if arguments.name is None:
+        for name in names:
+            character = example(name)
+            print(f"{name:14s} {character.name}: {len(character.components)} parts")
+        return EXIT_OK
+    if arguments.name not in names:
+        raise FormatError(arguments.name, "", f"no such example; choose one of {', '.join(names)}")
+    output = arguments.output or f"{arguments.name}.chacra.json"
+    example(arguments.name).save(output)
+    print(f"wrote {output}")
+    return EXIT_OK
+
+
 def _schema(arguments) -> int:
     import json
 
@@ -103,7 +147,7 @@ def _demo(arguments) -> int:
     return EXIT_OK
 
 
-_COMMANDS = {"simulate": _simulate, "verify": _verify, "schema": _schema, "validate": _validate, "demo": _demo}
+_COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examples": _examples, "schema": _schema, "validate": _validate, "demo": _demo}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -128,7 +128,7 @@ class ClosedFormSolver:
         evaluation = self.evaluate(motor_rad)
         findings = []
         solved = len(motor_rad)
-        if len(self.dyads) and evaluation.heights.min() < -_LOCK_SLACK:
+        if len(self.dyads) and not evaluation.heights.min() >= -_LOCK_SLACK:  # NaN counts as a lock
             solved, lock = self._lock(motor_rad, evaluation.heights)
             findings.append(lock)
         sines, motor_rad = evaluation.sines[:, :solved], motor_rad[:solved]
@@ -147,18 +147,18 @@ class ClosedFormSolver:
         return self.compiled.body_ids[unit.first], self.compiled.body_ids[unit.second]
 
     def _lock(self, motor_rad: np.ndarray, heights: np.ndarray) -> tuple[int, Finding]:
-        blocked = np.any(heights < -_LOCK_SLACK, axis=0)
+        blocked = np.any(~(heights >= -_LOCK_SLACK), axis=0)
         step = int(np.argmax(blocked))
         if step == 0:
-            return 0, Finding("lock", math.degrees(motor_rad[0]), self._names(int(np.argmin(heights[:, 0]))))
+            return 0, Finding("lock", math.degrees(motor_rad[0]), self._names(int(np.argmax(~(heights[:, 0] >= -_LOCK_SLACK)))))
         low, high = float(motor_rad[step - 1]), float(motor_rad[step])
         while math.degrees(abs(high - low)) > LOCK_ANGLE_DEG:
             middle = 0.5 * (low + high)
-            if self.evaluate(np.array([middle])).heights.min() < -_LOCK_SLACK:
+            if not self.evaluate(np.array([middle])).heights.min() >= -_LOCK_SLACK:
                 high = middle
             else:
                 low = middle
-        dyad = int(np.argmin(self.evaluate(np.array([high])).heights[:, 0]))
+        dyad = int(np.argmax(~(self.evaluate(np.array([high])).heights[:, 0] >= -_LOCK_SLACK)))
         return step, Finding("lock", math.degrees(low), self._names(dyad))
 
     def _margins(self, sines: np.ndarray, motor_rad: np.ndarray) -> tuple[DyadMargin, ...]:

@@ -1,0 +1,129 @@
+"""Turn a :class:`~chacra.synthesis.design.Structure` into a mechanism, body by body and pin by pin."""
+
+from __future__ import annotations
+
+import cmath
+
+import numpy as np
+
+from chacra.model import Character, Mechanism, MechanismBuilder
+from chacra.synthesis.connectors import relative_frames
+from chacra.synthesis.design import Placement, Structure
+from chacra.synthesis.frames import apply, compose, frame_of
+
+__all__ = ["assemble", "body_ids"]
+
+
+def body_ids(parent: str, child: str) -> dict[str, str]:
+    """Ids of the bodies chacra adds for one connection (and for the child's rocker)."""
+    stem = f"{parent}/{child}"
+    return {"crank": f"{stem}:crank", "trimmer": f"{stem}:trimmer", "bar1": f"{stem}:connector-1",
+            "bar2": f"{stem}:connector-2", "rocker": f"{child}:rocker", "propagator": f"{child}:propagator"}
+
+
+class _World:
+    """World positions, in pose a and pose b, of points given in a component's sketch frame."""
+
+    def __init__(self, character: Character) -> None:
+        self.frames = {pose: {c.id: frame_of(character.transform(c.id, pose)) for c in character.components}
+                       for pose in ("a", "b")}
+
+    def point(self, component: str, pose: str, point: complex) -> np.ndarray:
+        value = apply(self.frames[pose][component], point)
+        return np.array([value.real, value.imag])
+
+
+def _add_components(builder: MechanismBuilder, character: Character) -> None:
+    for component in character.components:
+        builder.add_body(component.id, "component", character.transform(component.id, "a"),
+                         character.transform(component.id, "b"), outline=component.outline,
+                         name=component.name, color=component.color)
+
+
+class _Assembler:
+    def __init__(self, character: Character, structure: Structure) -> None:
+        self.character = character
+        self.structure = structure
+        self.world = _World(character)
+        self.builder = MechanismBuilder(character.name, ground=character.root)
+        self.arm_body: dict[str, str] = {}  # child id -> the body carrying the arm that drives it
+
+    def pair(self, component: str, point_a: complex, point_b: complex):
+        return self.world.point(component, "a", point_a), self.world.point(component, "b", point_b)
+
+    def bar(self, body_id: str, role: str, start, end) -> None:
+        self.builder.add_bar(body_id, role, start[0], end[0], start[1], end[1])
+
+    def connection(self, placement: Placement) -> None:
+        connection, connector = placement.connection, placement.connector
+        parent, child = connection.parent, connection.child
+        ids = body_ids(parent, child)
+        frame_a, frame_b = relative_frames(self.character, connection)
+        index = self.structure.pose_b_index
+        if placement.arm_offset is None:  # the crank on the root
+            arm_b = placement.arm_direction_a * cmath.exp(1j * self.structure.motor_b)
+            pivot = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
+            end = self.pair(parent, placement.driver_pivot + placement.arm_length * placement.arm_direction_a,
+                            placement.driver_pivot + placement.arm_length * arm_b)
+            self.bar(ids["crank"], "crank", pivot, end)
+            self.builder.motor(self.builder.pin(parent, ids["crank"], pivot[0]))
+            driver = ids["crank"]
+        else:  # an arm on the parent's rocker
+            rocker = self.structure.rockers[parent]
+            turn = cmath.exp(1j * placement.arm_offset)
+            end = self.pair(parent, placement.driver_pivot + placement.arm_length * rocker.direction[0] * turn,
+                            placement.driver_pivot + placement.arm_length * rocker.direction[index] * turn)
+            driver = body_ids("", parent)["rocker"]
+        attach = self.pair(parent, apply(frame_a, placement.attach), apply(frame_b, placement.attach))
+        self.bar(ids["trimmer"], "trimmer", end, attach)
+        self.builder.pin(driver, ids["trimmer"], end[0])
+        if connector.kind == "pin":
+            self.builder.pin(parent, child, self.world.point(parent, "a", connector.pivot))
+            self.builder.pin(ids["trimmer"], child, attach[0])
+            return
+        for bar, pivot, tip in (("bar1", connector.pivot, connector.tip),
+                                ("bar2", connector.second_pivot, connector.second_tip)):
+            start = self.pair(parent, pivot, pivot)
+            finish = self.pair(parent, apply(frame_a, tip), apply(frame_b, tip))
+            self.bar(ids[bar], "connector", start, finish)
+            self.builder.pin(parent, ids[bar], start[0])
+            self.builder.pin(ids[bar], child, finish[0])
+        self.builder.pin(ids["trimmer"], ids["bar1"], attach[0])
+
+    def rocker(self, component: str) -> None:
+        rocker = self.structure.rockers[component]
+        placement = self.structure.placements[component]
+        parent = placement.connection.parent
+        ids = body_ids(parent, component)
+        frame_a, frame_b = relative_frames(self.character, placement.connection)
+        pivot = self.pair(parent, apply(frame_a, placement.attach), apply(frame_b, placement.attach))
+        joint = self.pair(parent, rocker.propagator.joint_a, rocker.propagator.joint_b)
+        anchor = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
+        self.bar(ids["rocker"], "rocker", pivot, joint)
+        self.bar(ids["propagator"], "propagator", anchor, joint)
+        self.builder.pin(component, ids["rocker"], pivot[0])
+        self.builder.pin(parent, ids["propagator"], anchor[0])
+        self.builder.pin(ids["rocker"], ids["propagator"], joint[0])
+
+    def run(self) -> Mechanism:
+        _add_components(self.builder, self.character)
+        order = self.breadth_first()
+        for child in order:
+            self.connection(self.structure.placements[child])
+            if child in self.structure.rockers:
+                self.rocker(child)
+        return self.builder.build()
+
+    def breadth_first(self) -> list[str]:
+        order, frontier = [], [self.character.root]
+        while frontier:
+            component = frontier.pop(0)
+            for connection in self.character.children(component):
+                order.append(connection.child)
+                frontier.append(connection.child)
+        return order
+
+
+def assemble(character: Character, structure: Structure) -> Mechanism:
+    """Build the mechanism: components keep their ids, outlines and poses; added bodies are named by role."""
+    return _Assembler(character, structure).run()

@@ -1,0 +1,370 @@
+"""Automatic structure design (§4, §5): from a twice-posed character to a mechanism.
+
+For every connection, parent to child, chacra picks a connector (pin or two
+bars), then a trimmer whose bar L pulls the connector's rotor (the child
+about its pin, or the connector's first bar) between the poses, driven
+either by the motor's crank on the root or by an arm K fixed to the
+parent's rocker. A part with children carries such a rocker: a propagator
+(M, N) that turns it from the motion between the part and its own parent,
+alpha away from collinearity. Every candidate is simulated over the whole
+motor turn (vectorized over candidates and motor samples) and the one with
+the largest margins is kept; the result is verified before it is returned.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from chacra.errors import DesignError
+from chacra.geometry import polygon_centroid, regular_samples
+from chacra.model import Character, Connection, Mechanism
+from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
+from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
+from chacra.synthesis.frames import Frame, apply, to_complex
+from chacra.synthesis.propagators import Propagator, propagator
+from chacra.synthesis.regions import connection_regions
+from chacra.synthesis.trimmers import crank_directions, rocker_arm_length, trimmer_lengths
+
+__all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
+
+_MIN_ARM = 1.0  # mm: a crank or arm shorter than this cannot be built
+_GOOD_ARM = 8.0  # mm: arms at least this long are easy to cut and pin
+_ATTACH_SAMPLES = 40
+_PIVOT_SAMPLES = 30
+_ARM_ANGLES = 36
+_TWO_BAR_CANDIDATES = 3
+
+
+@dataclass(frozen=True)
+class DesignOptions:
+    """Options of :func:`chacra.design`.
+
+    Attributes
+    ----------
+    alpha_deg : float
+        Safety angle of the propagators (the paper found 20 to 50 degrees good).
+    seed : int
+        Seed of the sampling: the same input and seed give the same mechanism.
+    min_transmission_deg : float
+        No passively driven dyad of an accepted design has a smaller transmission angle.
+    samples : int
+        Motor samples per turn used while searching (the result is verified at 360).
+    breadth : int
+        How many candidates per connection are kept for backtracking.
+    """
+
+    alpha_deg: float = 35.0
+    seed: int = 0
+    min_transmission_deg: float = 25.0
+    samples: int = 120
+    breadth: int = 3
+
+
+@dataclass(frozen=True, eq=False)
+class Placement:
+    """How one child is connected to and driven from its parent (points in the parent's frame unless noted).
+
+    Attributes
+    ----------
+    connection : Connection
+    connector : Connector
+    attach : complex
+        Where bar L (and the child's own rocker) attach, in the child's frame.
+    driver_pivot : complex
+        Pivot of the driving arm on the parent: the crank's axle or the parent's rocker pivot.
+    arm_length : float
+        Crank or arm K (mm).
+    arm_direction_a : complex
+        Unit direction of the arm in pose a (parent frame).
+    arm_offset : float or None
+        For an arm on a rocker, its angle from the rocker's bar M (radians); None for the crank.
+    coupler_length : float
+        Bar L (mm).
+    frames : tuple of complex arrays, shape (S+1,)
+        The child's frame in the parent's frame at every motor sample.
+    margin_deg : float
+        Smallest transmission angle of the rotor dyad over the turn.
+    progress : ndarray, shape (S+1,)
+        How far the child has moved from pose a (0) to pose b (1) at every motor sample.
+    score : float
+    """
+
+    connection: Connection
+    connector: Connector
+    attach: complex
+    driver_pivot: complex
+    arm_length: float
+    arm_direction_a: complex
+    arm_offset: float | None
+    coupler_length: float
+    frames: Frame
+    margin_deg: float
+    progress: np.ndarray
+    score: float
+
+
+@dataclass(frozen=True, eq=False)
+class Rocker:
+    """The propagator that turns a part's rocker, with the rocker's bar M direction in the part's frame."""
+
+    component: str
+    propagator: Propagator
+    direction: np.ndarray  # (S+1,) complex, unit, in the component's frame
+    margin_deg: float
+
+
+@dataclass(frozen=True, eq=False)
+class Structure:
+    """Every decision of a design: the motor samples, a placement per connection, a rocker per inner part."""
+
+    motor: np.ndarray  # (S+1,) motor samples, radians; sample S/2 is pose b
+    pose_b_index: int
+    placements: dict[str, Placement] = field(default_factory=dict)  # by child id
+    rockers: dict[str, Rocker] = field(default_factory=dict)  # by component id
+
+    @property
+    def motor_b(self) -> float:
+        return float(self.motor[self.pose_b_index])
+
+
+def _half_turn_samples(motor_b: np.ndarray, samples: int) -> np.ndarray:
+    """Motor samples (N, samples+1): 0 to motor_b, then on to a full turn; sample samples/2 is pose b."""
+    half = samples // 2
+    forward = np.linspace(0.0, 1.0, half + 1)[None, :] * motor_b[:, None]
+    backward = motor_b[:, None] + np.linspace(0.0, 1.0, half + 1)[None, 1:] * (2 * math.pi - motor_b[:, None])
+    return np.concatenate([forward, backward], axis=1)
+
+
+def _attach_points(character: Character, connector: Connector) -> np.ndarray:
+    """Candidate attachment points on the child (child frame): anywhere on it for a pin, bar 1's tip otherwise."""
+    if connector.kind != "pin":
+        return np.array([connector.tip])
+    outline = character.component(connector.child).outline
+    points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
+    return points[np.abs(points - connector.tip) > _MIN_ARM]
+
+
+def _score(margin_deg, arm, coupler, extent, exact) -> np.ndarray:
+    """Larger transmission margins and longer arms (stronger moment arms) score higher; so do exact pins."""
+    size = np.minimum(arm / _GOOD_ARM, 1.0)
+    too_long = np.maximum(coupler / (2.0 * extent) - 1.0, 0.0)
+    return np.minimum(margin_deg, 50.0) / 50.0 + size - too_long + (0.25 if exact else 0.0)
+
+
+class _Designer:
+    def __init__(self, character: Character, options: DesignOptions) -> None:
+        self.character = character
+        self.options = options
+        self.rng = np.random.default_rng(options.seed)
+        self.extent = character.largest_extent()
+        self.alpha = math.radians(options.alpha_deg)
+        self.failures: dict[str, DesignError] = {}
+        self.connectors: dict[str, list[Connector]] = {}
+
+    # -- connectors ------------------------------------------------------
+    def connectors_for(self, connection: Connection) -> list[Connector]:
+        if connection.child not in self.connectors:
+            regions = connection_regions(self.character, connection)
+            found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
+                                          min_transmission_deg=self.options.min_transmission_deg)
+            pins = [c for c in found if c.kind == "pin"]
+            self.connectors[connection.child] = pins + [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES]
+            if not found:
+                self.fail(connection, *self.no_connector_reason(connection, regions, pole))
+        return self.connectors[connection.child]
+
+    def no_connector_reason(self, connection, regions, pole) -> tuple[str, str]:
+        frame_a, frame_b = relative_frames(self.character, connection)
+        centre = polygon_centroid(np.asarray(regions.child.convex_hull.exterior.coords)) if not regions.child.is_empty \
+            else np.zeros(2)
+        moved = abs(apply(frame_b, complex(*centre)) - apply(frame_a, complex(*centre)))
+        if pole is None:
+            detail = f"the child slides {moved:.0f} mm without turning, and no two parallel bars fit in the regions"
+        else:
+            detail = (f"the child turns about ({pole.real:.1f}, {pole.imag:.1f}), outside the regions, and no two "
+                      f"bars between the regions carry it there (it moves {moved:.0f} mm)")
+        return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
+
+    def fail(self, connection: Connection, reason: str, hint: str) -> None:
+        self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
+
+    # -- trimmers driven by the crank -----------------------------------
+    def crank_placements(self, connection: Connection) -> list[tuple[Placement, np.ndarray]]:
+        root = self.character.component(connection.parent)
+        pivots = to_complex(regular_samples(root.outline, 3 * _PIVOT_SAMPLES))
+        centre = complex(*polygon_centroid(root.outline))
+        pivots = pivots[np.argsort(np.abs(pivots - centre))[:_PIVOT_SAMPLES]]
+        frame_a, frame_b = relative_frames(self.character, connection)
+        results = []
+        for connector in self.connectors_for(connection):
+            attach = _attach_points(self.character, connector)
+            o = np.repeat(pivots, len(attach))
+            points = np.tile(attach, len(pivots))
+            results += self.evaluate_crank(connection, connector, o, points, frame_a, frame_b)
+        results.sort(key=lambda r: -r[0].score)
+        if not results:
+            self.fail(connection, "no trimmer makes the motion monotonic between the poses with enough margin",
+                      "turn the child less between the poses, or move pose b")
+        return results[: self.options.breadth]
+
+    def evaluate_crank(self, connection, connector, o, points, frame_a, frame_b):
+        x_a, x_b = apply(frame_a, points), apply(frame_b, points)
+        crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
+        direction_a, direction_b = crank_directions(o, x_a, x_b)
+        motor_b = np.mod(np.angle(direction_b / direction_a), 2 * math.pi)
+        keep = (crank >= _MIN_ARM) & (motor_b > 1e-3)
+        if not keep.any():
+            return []
+        o, points, x_a, x_b, crank, coupler, direction_a, motor_b = (
+            v[keep] for v in (o, points, x_a, x_b, crank, coupler, direction_a, motor_b))
+        motor = _half_turn_samples(motor_b, self.options.samples)
+        arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * motor)
+        pivot = np.full(len(o), connector.pivot)
+        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, self.options.samples // 2)
+        ok = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        scores = _score(motion.margin_deg, crank, coupler, self.extent, connector.kind == "pin")
+        progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
+        results = []
+        for k in np.nonzero(ok)[0]:
+            frames = connector_frames(connector, frame_a, motion.sweep[k])
+            placement = Placement(connection, connector, complex(points[k]), complex(o[k]), float(crank[k]),
+                                  complex(direction_a[k]), None, float(coupler[k]), frames,
+                                  float(motion.margin_deg[k]), progress[k], float(scores[k]))
+            results.append((placement, motor[k]))
+        return results
+
+    # -- rockers and the trimmers they drive -------------------------------
+    def rocker(self, placement: Placement, side: float, pose_b_index: int) -> Rocker | None:
+        rotation, translation = placement.frames
+        p = translation + rotation * placement.attach  # the child's attach point, parent frame
+        r = placement.driver_pivot
+        found = propagator(r, complex(p[0]), complex(p[pose_b_index]), self.alpha, side)
+        if found is None:
+            return None
+        branch = side_of(p[0], r, found.joint_a)
+        q, height_squared, sine = circle_meet(p, found.length_m, r, found.length_n, branch)
+        margin = float(np.degrees(np.arcsin(np.clip(sine.min(), 0.0, 1.0))))
+        if height_squared.min() <= 0 or abs(q[pose_b_index] - found.joint_b) > 1e-6 * (1 + abs(found.joint_b)):
+            return None
+        if margin < self.options.min_transmission_deg:
+            return None
+        direction = (q - p) / (found.length_m * rotation)
+        return Rocker(placement.connection.child, found, direction, margin)
+
+    def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
+        frame_a, frame_b = relative_frames(self.character, connection)
+        offsets = np.arange(_ARM_ANGLES) * (2 * math.pi / _ARM_ANGLES)
+        o = parent.attach  # the rocker's pivot, in the parent's (here: the rocker's part's) frame
+        results = []
+        for connector in self.connectors_for(connection):
+            attach = _attach_points(self.character, connector)
+            gamma = np.repeat(offsets, len(attach))
+            points = np.tile(attach, len(offsets))
+            results += self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a, frame_b,
+                                          pose_b_index, parent.progress)
+        results.sort(key=lambda p: -p.score)
+        if not results:
+            self.fail(connection, "no trimmer driven by the parent's rocker keeps the motion monotonic "
+                                  "with enough margin", "turn the child less between the poses, or lower --alpha")
+        return results[: self.options.breadth]
+
+    def evaluate_arms(self, connection, connector, o, gamma, points, rocker, frame_a, frame_b, pose_b_index,
+                      parent_progress):
+        x_a, x_b = apply(frame_a, points), apply(frame_b, points)
+        turn = np.exp(1j * gamma)
+        direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
+        arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
+        flip = arm < 0
+        gamma = np.where(flip, gamma + math.pi, gamma)
+        turn = np.where(flip, -turn, turn)
+        arm = np.abs(arm)
+        coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
+        keep = np.isfinite(arm) & (arm >= _MIN_ARM) & (arm <= 2 * self.extent) & (coupler > _MIN_ARM)
+        if not keep.any():
+            return []
+        gamma, turn, points, x_a, x_b, arm, coupler = (v[keep] for v in (gamma, turn, points, x_a, x_b, arm, coupler))
+        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        pivot = np.full(len(points), connector.pivot)
+        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index)
+        ok = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        progress = motion.sweep / motion.sweep[:, pose_b_index: pose_b_index + 1]
+        # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
+        lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
+        scores = _score(motion.margin_deg, arm, coupler, self.extent, connector.kind == "pin") - 4.0 * lag
+        results = []
+        for k in np.nonzero(ok)[0]:
+            frames = connector_frames(connector, frame_a, motion.sweep[k])
+            results.append(Placement(connection, connector, complex(points[k]), complex(o), float(arm[k]),
+                                     complex(rocker.direction[0] * turn[k]), float(gamma[k]), float(coupler[k]),
+                                     frames, float(motion.margin_deg[k]), progress[k], float(scores[k])))
+        return results
+
+    # -- the search over the tree ---------------------------------------------
+    def subtree(self, component: str, placement: Placement, structure: Structure) -> bool:
+        """Place every connection below ``component`` (reached through ``placement``); True on success."""
+        children = self.character.children(component)
+        if not children:
+            return True
+        for side in (1.0, -1.0):
+            rocker = self.rocker(placement, side, structure.pose_b_index)
+            if rocker is None:
+                continue
+            chosen: dict[str, Placement] = {}
+            for connection in children:
+                for candidate in self.arm_placements(connection, placement, rocker, structure.pose_b_index):
+                    trial = Structure(structure.motor, structure.pose_b_index, dict(structure.placements),
+                                      dict(structure.rockers))
+                    if self.subtree(connection.child, candidate, trial):
+                        chosen[connection.child] = candidate
+                        structure.placements.update(trial.placements)
+                        structure.rockers.update(trial.rockers)
+                        break
+                else:
+                    break
+            if len(chosen) == len(children):
+                structure.placements.update(chosen)
+                structure.rockers[component] = rocker
+                return True
+        if not any(c.child in self.failures for c in children):
+            first = children[0]
+            self.fail(self.character.parent_connection(component) or first,
+                      "no propagator carries the motion on to its children with the safety angle",
+                      "turn the parts less between the poses, or lower --alpha")
+        return False
+
+    def run(self) -> Structure:
+        root = self.character.root
+        children = self.character.children(root)
+        if len(children) != 1:
+            raise DesignError(root, ", ".join(c.child for c in children) or "nothing",
+                              f"the root drives {len(children)} parts directly; this version drives one chain "
+                              "from the root", "join the other parts to the first child of the root")
+        connection = children[0]
+        for placement, motor in self.crank_placements(connection):
+            structure = Structure(motor, self.options.samples // 2)
+            if self.subtree(connection.child, placement, structure):
+                structure.placements[connection.child] = placement
+                return structure
+        raise self.first_failure()
+
+    def first_failure(self) -> DesignError:
+        order = [c.child for c in self.character.connections]
+        for child in order:
+            if child in self.failures:
+                return self.failures[child]
+        connection = self.character.connections[0]
+        return DesignError(connection.parent, connection.child, "no mechanism found", "move pose b")
+
+
+def synthesize(character: Character, options: DesignOptions | None = None) -> Structure:
+    """Decide every building block of the character's mechanism.
+
+    Raises
+    ------
+    DesignError
+        Naming the first connection that cannot be built, why, and what to change.
+    """
+    return _Designer(character, options or DesignOptions()).run()
