@@ -16,7 +16,7 @@ from chacra.errors import ChacraError, DegreesOfFreedomError, DesignError, Forma
 from chacra.formats import load
 from chacra.kinematics import simulate
 from chacra.model import Character, Mechanism, Motion
-from chacra.synthesis import design
+from chacra.synthesis import design, feasibility
 
 __version__ = "0.1.0"
 
@@ -25,6 +25,7 @@ __all__ = [
     "simulate",
     "verify",
     "design",
+    "feasibility",
     "Character",
     "Mechanism",
     "Motion",

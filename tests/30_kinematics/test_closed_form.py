@@ -312,3 +312,23 @@ def test_driven_gear_turns_ratio_times_the_motor(traces, name, ratio):
         assert np.allclose(driven - driven[0], ratio * trace.motor_rad, atol=1e-9)
         # the driven axle stays put
         assert np.allclose(trace.positions[:, ids.index("driven")], [60.0, 0.0], atol=1e-9)
+
+
+# ------------------------------------------------------------ a lock between two steps
+
+
+@pytest.mark.xfail(strict=True, reason="the closed-form solver looks for a negative dyad height only at the sampled "
+                                      "steps: four_bar(20, 40, 29.9999, 50, input_deg=0.5) cannot pass motor "
+                                      "179.29..179.71 degrees (the crank tip is farther than coupler + rocker from "
+                                      "the rocker pivot) but both neighbouring steps close, so no lock is reported")
+def test_lock_narrower_than_a_step_is_reported():
+    crank, coupler, rocker, frame, start = 20.0, 40.0, 29.9999, 50.0, 0.5
+    kinematics = Kinematics(four_bar(crank, coupler, rocker, frame, input_deg=start))
+    trace = kinematics.trace(FULL_TURN, "closed-form")
+    assert trace.locked is not None
+    assert trace.locked.motor_deg == pytest.approx(lock_motor_deg(crank, coupler, rocker, frame, start), abs=1e-4)
+
+
+def test_lock_narrower_than_a_step_closed_form_angle():
+    """The expected lock angle of the test above, for the record: 179.29 degrees."""
+    assert lock_motor_deg(20.0, 40.0, 29.9999, 50.0, 0.5) == pytest.approx(179.2857, abs=1e-3)

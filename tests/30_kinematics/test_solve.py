@@ -89,7 +89,7 @@ TWO_GEARS_JSON = """
   "format": "chacra-mechanism", "version": 1, "units": "mm", "character": "two gears", "ground": "plate",
   "bodies": [
     {"id": "plate", "role": "component", "outline": [[-30, -30], [80, -30], [80, 30], [-30, 30]],
-     "pose_a": {"rotation_deg": 0, "translation": [0, 0]}},
+     "pose_a": {"rotation_deg": 0, "translation": [0, 0]}, "pose_b": {"rotation_deg": 0, "translation": [0, 0]}},
     {"id": "pinion", "role": "gear", "outline": [[-18, -18], [18, -18], [18, 18], [-18, 18]],
      "pose_a": {"rotation_deg": 0, "translation": [0, 0]}},
     {"id": "wheel", "role": "gear", "outline": [[-30, -30], [30, -30], [30, 30], [-30, 30]],
@@ -109,7 +109,7 @@ DANGLING_JSON = """
   "format": "chacra-mechanism", "version": 1, "units": "mm", "character": "dangling", "ground": "frame",
   "bodies": [
     {"id": "frame", "role": "component", "outline": [[-10, -10], [10, -10], [10, 10], [-10, 10]],
-     "pose_a": {"rotation_deg": 0, "translation": [0, 0]}},
+     "pose_a": {"rotation_deg": 0, "translation": [0, 0]}, "pose_b": {"rotation_deg": 0, "translation": [0, 0]}},
     {"id": "crank", "role": "crank", "pose_a": {"rotation_deg": 0, "translation": [0, 0]}},
     {"id": "flail", "role": "bar", "pose_a": {"rotation_deg": 45, "translation": [20, 0]}}
   ],

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from chacra.analysis import VerifyReport, verify
+from chacra.analysis import DynamicsReport, VerifyReport, verify, verify_dynamics
 from chacra.errors import FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
@@ -13,7 +13,8 @@ from chacra.model import Mechanism, Motion
 from chacra.render import animated_svg, gif_bytes, mp4_bytes
 from chacra.synthesis import DesignOptions, DesignReport, design_with_report
 
-__all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_files", "write_motion_outputs"]
+__all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
+           "write_motion_outputs"]
 
 
 @dataclass(frozen=True)
@@ -53,9 +54,14 @@ def verify_files(mechanism_path: str | Path, character_path: str | Path | None =
     """Verify a mechanism file, against a character file when one is given."""
     mechanism = load_mechanism(mechanism_path)
     character = load_character(character_path) if character_path is not None else None
-    if character is not None and character.name != mechanism.character:
-        pass  # names are informative only; the components are compared one by one
     return verify(mechanism, character, steps=steps)
+
+
+def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path | None = None) -> DynamicsReport:
+    """Drive the mechanism file in MuJoCo (see :func:`chacra.analysis.verify_dynamics`)."""
+    mechanism = load_mechanism(mechanism_path)
+    character = load_character(character_path) if character_path is not None else None
+    return verify_dynamics(mechanism, character)
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,

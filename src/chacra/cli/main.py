@@ -47,6 +47,8 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("mechanism", help="a .mechanism.json file")
     verify.add_argument("--character", help="the .chacra.json file it was built for")
     verify.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+    verify.add_argument("--dynamics", action="store_true",
+                        help="also drive it in a physics engine (MuJoCo) and check it still reaches pose B")
 
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
@@ -88,7 +90,14 @@ def _verify(arguments) -> int:
 
     report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps)
     print(report.describe(Path(arguments.mechanism).name))
-    return EXIT_OK if report.ok else EXIT_FAILED
+    ok = report.ok
+    if arguments.dynamics and ok:
+        from chacra.app import verify_dynamics_files
+
+        dynamics = verify_dynamics_files(arguments.mechanism, arguments.character)
+        print(dynamics.describe())
+        ok = dynamics.ok
+    return EXIT_OK if ok else EXIT_FAILED
 
 
 def _design(arguments) -> int:

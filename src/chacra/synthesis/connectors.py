@@ -17,6 +17,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import shapely
@@ -110,14 +111,20 @@ def _pin(connection: Connection, regions: ConnectionRegions, frame_a: Frame, fra
     return None, pole
 
 
+@lru_cache(maxsize=256)
+def _region_samples(child_wkb: bytes, parent_wkb: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """Regular samples of both regions (complex), cached: while a person drags, the regions stay put."""
+    child, parent = shapely.from_wkb(child_wkb), shapely.from_wkb(parent_wkb)
+    return to_complex(_samples(child, _REGION_SAMPLES)), to_complex(_samples(parent, 4 * _REGION_SAMPLES))
+
+
 def _bars(regions: ConnectionRegions, frame_a: Frame, frame_b: Frame):
     """Exact bars: child points with a parent pivot on their bisector, inside the parent region.
 
     Returns arrays (n,) of pivots (parent frame), tips (child frame), tip positions in poses a and b
     (parent frame).
     """
-    child_points = to_complex(_samples(regions.child, _REGION_SAMPLES))
-    parent_points = to_complex(_samples(regions.parent, 4 * _REGION_SAMPLES))
+    child_points, parent_points = _region_samples(shapely.to_wkb(regions.child), shapely.to_wkb(regions.parent))
     at_a, at_b = apply(frame_a, child_points), apply(frame_b, child_points)
     middle = 0.5 * (at_a + at_b)
     chord = at_b - at_a
@@ -213,12 +220,19 @@ def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, fram
         found.append(Connector(kind, connection.parent, connection.child, complex(pivots[first[k]]),
                                complex(tips[first[k]]), float(sweep[k]), complex(pivots[second[k]]),
                                complex(tips[second[k]]), float(branch[k]), float(margin[k])))
-    found.sort(key=lambda c: -c.margin_deg)
+    found.sort(key=_two_bar_rank)
     return found
 
 
+def _two_bar_rank(connector: Connector) -> float:
+    """Lower is better: good transmission, and a first bar that turns little (a trimmer can drive it)."""
+    sweep_deg = math.degrees(abs(connector.sweep))
+    return -min(connector.margin_deg, 60.0) + max(sweep_deg - 40.0, 0.0)
+
+
 def find_connectors(character: Character, connection: Connection, *, rng: np.random.Generator | None = None,
-                    pairs: int = 400, min_transmission_deg: float = 20.0, regions: ConnectionRegions | None = None):
+                    pairs: int = 400, min_transmission_deg: float = 20.0, regions: ConnectionRegions | None = None,
+                    two_bars: bool = True):
     """Candidate connectors for one connection, best first, with what was found about the motion.
 
     Returns
@@ -233,7 +247,8 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
     frame_a, frame_b = relative_frames(character, connection)
     pin, pole = _pin(connection, regions, frame_a, frame_b)
     found = [pin] if pin is not None else []
-    found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg)
+    if two_bars or pin is None:
+        found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg)
     return found, pole
 
 

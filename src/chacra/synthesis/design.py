@@ -33,7 +33,7 @@ __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 _MIN_ARM = 1.0  # mm: a crank or arm shorter than this cannot be built
 _GOOD_ARM = 8.0  # mm: arms at least this long are easy to cut and pin
 _ATTACH_SAMPLES = 40
-_PIVOT_SAMPLES = 30
+_PIVOT_SAMPLES = 60
 _ARM_ANGLES = 36
 _TWO_BAR_CANDIDATES = 3
 
@@ -130,6 +130,20 @@ class Structure:
         return float(self.motor[self.pose_b_index])
 
 
+def no_connector_reason(character: Character, connection: Connection, regions, pole) -> tuple[str, str]:
+    """Why no connector reaches pose b, and what to change."""
+    frame_a, frame_b = relative_frames(character, connection)
+    hull = regions.child.convex_hull
+    centre = complex(hull.centroid.x, hull.centroid.y) if not hull.is_empty else 0j
+    moved = abs(apply(frame_b, centre) - apply(frame_a, centre))
+    if pole is None:
+        detail = f"the child slides {moved:.0f} mm without turning, and no two parallel bars fit in the regions"
+    else:
+        detail = (f"the child turns about ({pole.real:.1f}, {pole.imag:.1f}), outside the regions, and no two "
+                  f"bars between the regions carry it there (the parts move {moved:.0f} mm apart)")
+    return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
+
+
 def _half_turn_samples(motor_b: np.ndarray, samples: int) -> np.ndarray:
     """Motor samples (N, samples+1): 0 to motor_b, then on to a full turn; sample samples/2 is pose b."""
     half = samples // 2
@@ -173,20 +187,8 @@ class _Designer:
             pins = [c for c in found if c.kind == "pin"]
             self.connectors[connection.child] = pins + [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES]
             if not found:
-                self.fail(connection, *self.no_connector_reason(connection, regions, pole))
+                self.fail(connection, *no_connector_reason(self.character, connection, regions, pole))
         return self.connectors[connection.child]
-
-    def no_connector_reason(self, connection, regions, pole) -> tuple[str, str]:
-        frame_a, frame_b = relative_frames(self.character, connection)
-        centre = polygon_centroid(np.asarray(regions.child.convex_hull.exterior.coords)) if not regions.child.is_empty \
-            else np.zeros(2)
-        moved = abs(apply(frame_b, complex(*centre)) - apply(frame_a, complex(*centre)))
-        if pole is None:
-            detail = f"the child slides {moved:.0f} mm without turning, and no two parallel bars fit in the regions"
-        else:
-            detail = (f"the child turns about ({pole.real:.1f}, {pole.imag:.1f}), outside the regions, and no two "
-                      f"bars between the regions carry it there (it moves {moved:.0f} mm)")
-        return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
 
     def fail(self, connection: Connection, reason: str, hint: str) -> None:
         self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
@@ -194,9 +196,7 @@ class _Designer:
     # -- trimmers driven by the crank -----------------------------------
     def crank_placements(self, connection: Connection) -> list[tuple[Placement, np.ndarray]]:
         root = self.character.component(connection.parent)
-        pivots = to_complex(regular_samples(root.outline, 3 * _PIVOT_SAMPLES))
-        centre = complex(*polygon_centroid(root.outline))
-        pivots = pivots[np.argsort(np.abs(pivots - centre))[:_PIVOT_SAMPLES]]
+        pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
         frame_a, frame_b = relative_frames(self.character, connection)
         results = []
         for connector in self.connectors_for(connection):

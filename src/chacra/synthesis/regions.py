@@ -46,7 +46,31 @@ def _to_sketch(character: Character, component_id: str, geometry: BaseGeometry) 
 
 
 def connection_regions(character: Character, connection: Connection) -> ConnectionRegions:
-    """The regions of a connection, the file's or the documented default."""
+    """The regions of a connection, the file's or the documented default (cached on the geometry)."""
+    key = (_geometry_key(character, connection.parent), _geometry_key(character, connection.child),
+           _array_key(connection.parent_region), _array_key(connection.child_region))
+    cached = _CACHE.get(key)
+    if cached is None:
+        cached = _compute_regions(character, connection)
+        if len(_CACHE) > 512:
+            _CACHE.clear()
+        _CACHE[key] = cached
+    return cached
+
+
+_CACHE: dict[tuple, ConnectionRegions] = {}
+
+
+def _array_key(array) -> bytes | None:
+    return None if array is None else np.ascontiguousarray(array, dtype=float).tobytes()
+
+
+def _geometry_key(character: Character, component_id: str) -> tuple:
+    """What the default region depends on: the outline and pose a (not pose b)."""
+    return _array_key(character.component(component_id).outline), character.transform(component_id, "a")
+
+
+def _compute_regions(character: Character, connection: Connection) -> ConnectionRegions:
     if connection.parent_region is not None and connection.child_region is not None:
         return ConnectionRegions(Polygon(connection.parent_region).buffer(0),
                                  Polygon(connection.child_region).buffer(0), False)
