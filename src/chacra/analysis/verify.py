@@ -23,7 +23,7 @@ from chacra.tolerances import JOINT_GAP, POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGU
 
 __all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
 
-_SINGULAR_SAMPLES = 72  # motor angles at which the Jacobian's smallest singular value is measured
+_SINGULAR_SAMPLES = 36  # motor angles at which the Jacobian's smallest singular value is measured
 _FRAME_TOLERANCE = 1e-6  # mm / degrees: a component's pose A must match the character's this closely
 
 

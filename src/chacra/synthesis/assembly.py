@@ -74,7 +74,7 @@ class _Assembler:
             end = self.pair(parent, placement.driver_pivot + placement.arm_length * rocker.direction[0] * turn,
                             placement.driver_pivot + placement.arm_length * rocker.direction[index] * turn)
             driver = body_ids("", parent)["rocker"]
-        attach = self.pair(parent, apply(frame_a, placement.attach), apply(frame_b, placement.attach))
+        attach = self.pair(parent, placement.attach_a, placement.attach_b)
         self.bar(ids["trimmer"], "trimmer", end, attach)
         self.builder.pin(driver, ids["trimmer"], end[0])
         if connector.kind == "pin":
@@ -96,7 +96,7 @@ class _Assembler:
         parent = placement.connection.parent
         ids = body_ids(parent, component)
         frame_a, frame_b = relative_frames(self.character, placement.connection)
-        pivot = self.pair(parent, apply(frame_a, placement.attach), apply(frame_b, placement.attach))
+        pivot = self.pair(parent, apply(frame_a, placement.rocker_pivot), apply(frame_b, placement.rocker_pivot))
         joint = self.pair(parent, rocker.propagator.joint_a, rocker.propagator.joint_b)
         anchor = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
         self.bar(ids["rocker"], "rocker", pivot, joint)

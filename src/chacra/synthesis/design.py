@@ -71,8 +71,11 @@ class Placement:
     ----------
     connection : Connection
     connector : Connector
-    attach : complex
-        Where bar L (and the child's own rocker) attach, in the child's frame.
+    attach_a, attach_b : complex
+        Where bar L attaches to the rotor (the child, or the connector's first bar), in poses a and b.
+    rocker_pivot : complex
+        Where the child's own rocker turns, in the child's frame (for a pin, the same point as L's;
+        for two bars, the first bar's tip).
     driver_pivot : complex
         Pivot of the driving arm on the parent: the crank's axle or the parent's rocker pivot.
     arm_length : float
@@ -94,7 +97,9 @@ class Placement:
 
     connection: Connection
     connector: Connector
-    attach: complex
+    attach_a: complex
+    attach_b: complex
+    rocker_pivot: complex
     driver_pivot: complex
     arm_length: float
     arm_direction_a: complex
@@ -152,13 +157,60 @@ def _half_turn_samples(motor_b: np.ndarray, samples: int) -> np.ndarray:
     return np.concatenate([forward, backward], axis=1)
 
 
-def _attach_points(character: Character, connector: Connector) -> np.ndarray:
-    """Candidate attachment points on the child (child frame): anywhere on it for a pin, bar 1's tip otherwise."""
-    if connector.kind != "pin":
-        return np.array([connector.tip])
-    outline = character.component(connector.child).outline
-    points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
-    return points[np.abs(points - connector.tip) > _MIN_ARM]
+_LEVERS = (1.0, 0.6, 1.4, 1.8)  # where L may hold a connector's first bar, as fractions of its length
+
+
+def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame):
+    """Candidate points for bar L, in the parent frame in poses a and b, and the child's rocker pivot.
+
+    Anywhere on the child for a pin; for two bars, along the first bar (at its tip or as a lever).
+
+    Returns
+    -------
+    attach_a, attach_b : complex arrays (n,)
+    rocker_pivots : complex array (n,), child frame
+    """
+    if connector.kind == "pin":
+        outline = character.component(connector.child).outline
+        points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
+        points = points[np.abs(points - connector.tip) > _MIN_ARM]
+        return apply(frame_a, points), apply(frame_b, points), points
+    tip_a = apply(frame_a, connector.tip)
+    levers = connector.pivot + np.array(_LEVERS) * (tip_a - connector.pivot)
+    levers = levers[np.abs(levers - connector.pivot) > _MIN_ARM]
+    turned = connector.pivot + np.exp(1j * connector.sweep) * (levers - connector.pivot)
+    return levers, turned, np.full(len(levers), connector.tip)
+
+
+_SIMULATED = 400  # candidates per connector that are simulated over the whole turn
+
+
+def _largest(values: np.ndarray, count: int) -> np.ndarray:
+    """Mask of the ``count`` largest finite values."""
+    mask = np.isfinite(values)
+    if mask.sum() > count:
+        threshold = np.partition(values[mask], -count)[-count]
+        mask &= values >= threshold
+    return mask
+
+
+def _top(ok: np.ndarray, scores: np.ndarray, count: int) -> np.ndarray:
+    """Indices of the best ``count`` scores among ``ok``, best first."""
+    candidates = np.nonzero(ok)[0]
+    return candidates[np.argsort(-scores[candidates], kind="stable")[:count]]
+
+
+def _sine(first, second) -> np.ndarray:
+    """|sin| of the angle between complex vectors."""
+    return np.abs((np.conj(first) * second).imag) / np.maximum(np.abs(first) * np.abs(second), 1e-300)
+
+
+def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, configurations: int = 20):
+    """Whether ``|x - o|`` changes monotonically as the rotor turns from pose a to pose b (the paper's test)."""
+    turns = np.exp(1j * connector.sweep * np.linspace(0.0, 1.0, configurations))
+    distance = np.abs(connector.pivot + turns[None, :] * (x_a - connector.pivot)[:, None] - o[:, None])
+    steps = np.diff(distance, axis=1)
+    return (steps > 0).all(axis=1) | (steps < 0).all(axis=1)
 
 
 def _score(margin_deg, arm, coupler, extent, exact) -> np.ndarray:
@@ -179,16 +231,19 @@ class _Designer:
         self.connectors: dict[str, list[Connector]] = {}
 
     # -- connectors ------------------------------------------------------
-    def connectors_for(self, connection: Connection) -> list[Connector]:
-        if connection.child not in self.connectors:
+    def connectors_for(self, connection: Connection, stage: int) -> list[Connector]:
+        """Stage 0: the exact pin (when the pole is in both regions); stage 1: two-bar couplings."""
+        key = (connection.child, stage)
+        if key not in self.connectors:
             regions = connection_regions(self.character, connection)
             found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
-                                          min_transmission_deg=self.options.min_transmission_deg)
-            pins = [c for c in found if c.kind == "pin"]
-            self.connectors[connection.child] = pins + [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES]
-            if not found:
+                                          min_transmission_deg=self.options.min_transmission_deg,
+                                          two_bars=stage == 1)
+            self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
+                                    else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
+            if stage == 1 and not self.connectors[(connection.child, 0)] and not self.connectors[key]:
                 self.fail(connection, *no_connector_reason(self.character, connection, regions, pole))
-        return self.connectors[connection.child]
+        return self.connectors[key]
 
     def fail(self, connection: Connection, reason: str, hint: str) -> None:
         self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
@@ -199,23 +254,27 @@ class _Designer:
         pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
         frame_a, frame_b = relative_frames(self.character, connection)
         results = []
-        for connector in self.connectors_for(connection):
-            attach = _attach_points(self.character, connector)
-            o = np.repeat(pivots, len(attach))
-            points = np.tile(attach, len(pivots))
-            results += self.evaluate_crank(connection, connector, o, points, frame_a, frame_b)
+        for stage in (0, 1):
+            for connector in self.connectors_for(connection, stage):
+                attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
+                o = np.repeat(pivots, len(attach_a))
+                tile = (np.tile(attach_a, len(pivots)), np.tile(attach_b, len(pivots)),
+                        np.tile(rocker_pivots, len(pivots)))
+                results += self.evaluate_crank(connection, connector, o, *tile, frame_a)
+            if results:
+                break
         results.sort(key=lambda r: -r[0].score)
         if not results:
             self.fail(connection, "no trimmer makes the motion monotonic between the poses with enough margin",
                       "turn the child less between the poses, or move pose b")
         return results[: self.options.breadth]
 
-    def evaluate_crank(self, connection, connector, o, points, frame_a, frame_b):
-        x_a, x_b = apply(frame_a, points), apply(frame_b, points)
+    def evaluate_crank(self, connection, connector, o, x_a, x_b, points, frame_a):
         crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
         direction_a, direction_b = crank_directions(o, x_a, x_b)
         motor_b = np.mod(np.angle(direction_b / direction_a), 2 * math.pi)
-        keep = (crank >= _MIN_ARM) & (motor_b > 1e-3)
+        keep = (crank >= _MIN_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
+        keep &= _largest(np.where(keep, crank, -np.inf), _SIMULATED)
         if not keep.any():
             return []
         o, points, x_a, x_b, crank, coupler, direction_a, motor_b = (
@@ -228,9 +287,10 @@ class _Designer:
         scores = _score(motion.margin_deg, crank, coupler, self.extent, connector.kind == "pin")
         progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
         results = []
-        for k in np.nonzero(ok)[0]:
+        for k in _top(ok, scores, self.options.breadth):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
-            placement = Placement(connection, connector, complex(points[k]), complex(o[k]), float(crank[k]),
+            placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]), complex(points[k]),
+                                  complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
                                   float(motion.margin_deg[k]), progress[k], float(scores[k]))
             results.append((placement, motor[k]))
@@ -239,7 +299,7 @@ class _Designer:
     # -- rockers and the trimmers they drive -------------------------------
     def rocker(self, placement: Placement, side: float, pose_b_index: int) -> Rocker | None:
         rotation, translation = placement.frames
-        p = translation + rotation * placement.attach  # the child's attach point, parent frame
+        p = translation + rotation * placement.rocker_pivot  # the child's rocker pivot, parent frame
         r = placement.driver_pivot
         found = propagator(r, complex(p[0]), complex(p[pose_b_index]), self.alpha, side)
         if found is None:
@@ -257,23 +317,26 @@ class _Designer:
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
         frame_a, frame_b = relative_frames(self.character, connection)
         offsets = np.arange(_ARM_ANGLES) * (2 * math.pi / _ARM_ANGLES)
-        o = parent.attach  # the rocker's pivot, in the parent's (here: the rocker's part's) frame
+        o = parent.rocker_pivot  # in the frame of the part that carries the rocker
         results = []
-        for connector in self.connectors_for(connection):
-            attach = _attach_points(self.character, connector)
-            gamma = np.repeat(offsets, len(attach))
-            points = np.tile(attach, len(offsets))
-            results += self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a, frame_b,
-                                          pose_b_index, parent.progress)
+        for stage in (0, 1):
+            for connector in self.connectors_for(connection, stage):
+                attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
+                gamma = np.repeat(offsets, len(attach_a))
+                tile = (np.tile(attach_a, len(offsets)), np.tile(attach_b, len(offsets)),
+                        np.tile(rocker_pivots, len(offsets)))
+                results += self.evaluate_arms(connection, connector, o, gamma, *tile, rocker, frame_a,
+                                              pose_b_index, parent.progress)
+            if results:
+                break
         results.sort(key=lambda p: -p.score)
         if not results:
             self.fail(connection, "no trimmer driven by the parent's rocker keeps the motion monotonic "
                                   "with enough margin", "turn the child less between the poses, or lower --alpha")
         return results[: self.options.breadth]
 
-    def evaluate_arms(self, connection, connector, o, gamma, points, rocker, frame_a, frame_b, pose_b_index,
+    def evaluate_arms(self, connection, connector, o, gamma, x_a, x_b, points, rocker, frame_a, pose_b_index,
                       parent_progress):
-        x_a, x_b = apply(frame_a, points), apply(frame_b, points)
         turn = np.exp(1j * gamma)
         direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
         arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
@@ -283,6 +346,9 @@ class _Designer:
         arm = np.abs(arm)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
         keep = np.isfinite(arm) & (arm >= _MIN_ARM) & (arm <= 2 * self.extent) & (coupler > _MIN_ARM)
+        end_a, end_b = o + arm * direction_a * np.where(flip, -1, 1), o + arm * direction_b * np.where(flip, -1, 1)
+        at_poses = np.minimum(_sine(x_a - end_a, x_a - connector.pivot), _sine(x_b - end_b, x_b - connector.pivot))
+        keep &= _largest(np.where(keep, at_poses, -np.inf), _SIMULATED)
         if not keep.any():
             return []
         gamma, turn, points, x_a, x_b, arm, coupler = (v[keep] for v in (gamma, turn, points, x_a, x_b, arm, coupler))
@@ -295,9 +361,10 @@ class _Designer:
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
         scores = _score(motion.margin_deg, arm, coupler, self.extent, connector.kind == "pin") - 4.0 * lag
         results = []
-        for k in np.nonzero(ok)[0]:
+        for k in _top(ok, scores, self.options.breadth):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
-            results.append(Placement(connection, connector, complex(points[k]), complex(o), float(arm[k]),
+            results.append(Placement(connection, connector, complex(x_a[k]), complex(x_b[k]), complex(points[k]),
+                                     complex(o), float(arm[k]),
                                      complex(rocker.direction[0] * turn[k]), float(gamma[k]), float(coupler[k]),
                                      frames, float(motion.margin_deg[k]), progress[k], float(scores[k])))
         return results

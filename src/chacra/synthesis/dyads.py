@@ -36,6 +36,17 @@ def side_of(first_centre, second_centre, point):
     return np.where((np.conj(second_centre - first_centre) * (point - first_centre)).imag >= 0, 1.0, -1.0)
 
 
+def _unwrapped(angles: np.ndarray) -> np.ndarray:
+    """Angles (N, S) made continuous along axis 1 (cheaper than numpy.unwrap)."""
+    steps = np.diff(angles, axis=1)
+    steps -= (2 * np.pi) * np.round(steps / (2 * np.pi))
+    result = np.empty_like(angles)
+    result[:, 0] = angles[:, 0]
+    np.cumsum(steps, axis=1, out=result[:, 1:])
+    result[:, 1:] += angles[:, :1]
+    return result
+
+
 @dataclass(frozen=True, eq=False)
 class RotorMotion:
     """Result for N candidates over S motor samples.
@@ -78,7 +89,7 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
     arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
     starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
-    sweep = np.unwrap(np.angle((x - pivot) / (x_a - pivot)), axis=1)
+    sweep = _unwrapped(np.angle((x - pivot) / (x_a - pivot)))
     total = sweep[:, pose_b_index]
     direction = np.sign(total)[:, None]
     forward = np.diff(sweep[:, : pose_b_index + 1], axis=1) * direction
