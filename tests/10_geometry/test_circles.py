@@ -52,19 +52,25 @@ def test_none_when_they_do_not_meet(centre_b, radius_b):
     assert circle_intersection([0, 0], 5.0, centre_b, radius_b) is None
 
 
+def test_nearly_concentric_circles():
+    assert circle_intersection([0.0, 0.0], 1.0, [0.0, 1e-100], 2.0) is None
+
+
 def test_returns_a_fresh_array():
     point = circle_intersection((0, 0), 5, (8, 0), 5)
     assert isinstance(point, np.ndarray) and point.shape == (2,) and point.dtype == float
 
 
 @PROPERTY
-@given(coordinates, coordinates, coordinates, coordinates, radii, radii, st.sampled_from([1.0, -1.0]))
-def test_both_distances_hold_and_branch_side(ax, ay, bx, by, radius_a, radius_b, branch):
-    a, b = np.array([ax, ay]), np.array([bx, by])
-    distance = float(np.hypot(*(b - a)))
+@given(coordinates, coordinates, st.floats(-math.pi, math.pi), radii, radii, st.floats(0.01, 0.99),
+       st.sampled_from([1.0, -1.0]))
+def test_both_distances_hold_and_branch_side(ax, ay, heading, radius_a, radius_b, fraction, branch):
+    # build circles that meet: the centre distance lies strictly between |ra - rb| and ra + rb
+    low, high = abs(radius_a - radius_b), radius_a + radius_b
+    distance = low + fraction * (high - low)
     assume(distance > 1e-3)
-    slack = 1e-6 * (radius_a + radius_b + distance)
-    assume(abs(radius_a - radius_b) + slack < distance < radius_a + radius_b - slack)
+    a = np.array([ax, ay])
+    b = a + distance * np.array([math.cos(heading), math.sin(heading)])
     point = circle_intersection(a, radius_a, b, radius_b, branch)
     assert point is not None
     scale = 1e-9 * (1.0 + radius_a + radius_b + distance) * max(1.0, (radius_a + radius_b) / distance)

@@ -41,13 +41,54 @@ def folder(tmp_path, shared_examples):
     return tmp_path
 
 
-@pytest.fixture(scope="module")
-def simulated(tmp_path_factory, shared_examples):
-    """``chacra simulate two-links.mechanism.json -o out`` (360 steps), run once for the module."""
-    folder = tmp_path_factory.mktemp("simulate")
-    shutil.copyfile(shared_examples / MECHANISM, folder / MECHANISM)
-    result = run(folder, "simulate", MECHANISM, "-o", "out")
-    return folder, result
+class Background:
+    """A command started when the module starts, so that it runs while the other tests do."""
+
+    def __init__(self, folder, *arguments):
+        self.folder = folder
+        environment = dict(os.environ, MPLBACKEND="Agg")
+        environment.pop("CHACRA_DEBUG", None)
+        self.process = subprocess.Popen([sys.executable, "-m", "chacra", *map(str, arguments)], cwd=folder,
+                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment)
+        self._result = None
+
+    def result(self):
+        if self._result is None:
+            stdout, stderr = self.process.communicate(timeout=180)
+            self._result = subprocess.CompletedProcess(self.process.args, self.process.returncode, stdout, stderr)
+        return self._result
+
+
+@pytest.fixture(scope="module", autouse=True)
+def background(tmp_path_factory, shared_examples):
+    """``chacra simulate two-links.mechanism.json -o out`` (360 steps) and ``chacra demo -o demo-out``."""
+    simulate_folder = tmp_path_factory.mktemp("simulate")
+    shutil.copyfile(shared_examples / MECHANISM, simulate_folder / MECHANISM)
+    demo_folder = tmp_path_factory.mktemp("demo")
+    jobs = {"simulate": Background(simulate_folder, "simulate", MECHANISM, "-o", "out"),
+            "demo": Background(demo_folder, "demo", "-o", "demo-out")}
+    yield jobs
+    for job in jobs.values():
+        if job.process.poll() is None:
+            job.process.kill()
+        job.process.communicate()
+
+
+@pytest.fixture
+def simulated(background):
+    job = background["simulate"]
+    return job.folder, job.result()
+
+
+def cli(arguments, capsys):
+    """Run ``main`` in process; returns (exit code, stdout, stderr)."""
+    capsys.readouterr()
+    try:
+        code = main([str(a) for a in arguments])
+    except SystemExit as stop:  # argparse
+        code = stop.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
 
 
 def write_mechanism(folder, name, mechanism):
@@ -87,13 +128,14 @@ def test_verify_invalid_mechanism_exits_1(folder):
     assert "Traceback" not in result.stderr
 
 
-def test_verify_wrong_pose_b_exits_1(folder):
+def test_verify_wrong_pose_b_exits_1(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
     document = json.loads((folder / MECHANISM).read_text())
     next(b for b in document["bodies"] if b["id"] == "C2")["pose_b"]["rotation_deg"] = 10.0
     (folder / "wrong.mechanism.json").write_text(json.dumps(document))
-    result = run(folder, "verify", "wrong.mechanism.json")
-    assert result.returncode == 1
-    assert "pose B is not reached" in result.stdout
+    code, out, err = cli(["verify", "wrong.mechanism.json"], capsys)
+    assert code == 1 and err == ""
+    assert "pose B is not reached" in out
 
 
 # ------------------------------------------------------------ invalid files
@@ -145,7 +187,7 @@ REASONS = {"not-json": "not valid JSON", "missing-key": "missing key 'ground'", 
            "character-not-mechanism": "expected 'chacra-mechanism'"}
 
 
-@pytest.mark.parametrize("case", list(INVALID))
+@pytest.mark.parametrize("case", ["not-json", "missing-key", "unknown-body", "too-large", "missing-file"])
 def test_verify_invalid_file_exits_2(folder, case):
     name = INVALID[case](folder)
     result = run(folder, "verify", name)
@@ -155,9 +197,8 @@ def test_verify_invalid_file_exits_2(folder, case):
     assert result.stdout == ""
 
 
-@pytest.mark.parametrize("case", ["not-json", "unknown-body", "too-large", "missing-file"])
-def test_simulate_invalid_file_exits_2_and_writes_nothing(folder, case):
-    name = INVALID[case](folder)
+def test_simulate_invalid_file_exits_2_and_writes_nothing(folder):
+    name = unknown_body(folder)
     before = files_in(folder)
     result = run(folder, "simulate", name, "-o", "out", "--steps", "12")
     assert result.returncode == 2
@@ -165,17 +206,33 @@ def test_simulate_invalid_file_exits_2_and_writes_nothing(folder, case):
     assert files_in(folder) == before
 
 
-@pytest.mark.parametrize("case", ["not-json", "missing-key", "missing-file"])
-def test_validate_invalid_file_exits_2(folder, case):
+class Captured:
+    def __init__(self, code, out, err):
+        self.returncode, self.stdout, self.stderr = code, out, err
+
+
+IN_PROCESS_CASES = [(command, case) for command in ("verify", "simulate", "validate") for case in INVALID
+                    if not (command == "validate" and case == "character-not-mechanism")]
+
+
+@pytest.mark.parametrize("command, case", IN_PROCESS_CASES)
+def test_invalid_files_in_process(folder, capsys, monkeypatch, command, case):
+    monkeypatch.chdir(folder)
     name = INVALID[case](folder)
-    result = run(folder, "validate", name)
+    before = files_in(folder)
+    arguments = [command, name] + (["-o", "out", "--steps", "6"] if command == "simulate" else [])
+    result = Captured(*cli(arguments, capsys))
     assert result.returncode == 2
     assert_one_error_line(result, name)
+    assert REASONS[case] in result.stderr
+    assert result.stdout == ""
+    assert files_in(folder) == before
 
 
-def test_verify_invalid_character_exits_2(folder):
+def test_verify_invalid_character_exits_2(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
     (folder / "bad.chacra.json").write_text("[1, 2")
-    result = run(folder, "verify", MECHANISM, "--character", "bad.chacra.json")
+    result = Captured(*cli(["verify", MECHANISM, "--character", "bad.chacra.json"], capsys))
     assert result.returncode == 2
     assert_one_error_line(result, "bad.chacra.json")
 
@@ -183,10 +240,14 @@ def test_verify_invalid_character_exits_2(folder):
 # ------------------------------------------------------------ usage errors
 
 
-@pytest.mark.parametrize("arguments", [
+USAGE_ERRORS = [
     [], ["frobnicate"], ["verify"], ["simulate", MECHANISM], ["simulate", MECHANISM, "-o", "x", "--steps", "0"],
-    ["simulate", MECHANISM, "-o", "x", "--steps", "abc"], ["schema", "bogus"], ["verify", MECHANISM, "--bogus"],
-])
+    ["simulate", MECHANISM, "-o", "x", "--steps", "abc"], ["simulate", MECHANISM, "-o", "x", "--steps", "-3"],
+    ["schema", "bogus"], ["schema"], ["verify", MECHANISM, "--bogus"], ["validate"],
+]
+
+
+@pytest.mark.parametrize("arguments", [[], ["simulate", MECHANISM, "-o", "x", "--steps", "0"]])
 def test_usage_errors_exit_2(folder, arguments):
     result = run(folder, *arguments)
     assert result.returncode == 2
@@ -195,11 +256,21 @@ def test_usage_errors_exit_2(folder, arguments):
     assert not (folder / "x.motion.json").exists()
 
 
-def test_help_exits_0(folder):
-    result = run(folder, "--help")
-    assert result.returncode == 0
+@pytest.mark.parametrize("arguments", USAGE_ERRORS)
+def test_usage_errors_in_process(folder, capsys, monkeypatch, arguments):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(arguments, capsys)
+    assert code == 2
+    assert err.splitlines()[-1].startswith("error: ")
+    assert err.splitlines()[0].startswith("usage: chacra")
+    assert not (folder / "x.motion.json").exists()
+
+
+def test_help_exits_0(capsys):
+    code, out, _ = cli(["--help"], capsys)
+    assert code == 0
     for command in ("simulate", "verify", "schema", "validate", "demo"):
-        assert command in result.stdout
+        assert command in out
 
 
 # ------------------------------------------------------------ simulate
@@ -246,10 +317,12 @@ def test_simulate_steps(folder):
     assert np.allclose(motion.motor_deg, np.arange(36) * 10.0)
 
 
-def test_simulate_output_in_a_new_folder(folder):
-    result = run(folder, "simulate", MECHANISM, "--steps", "8", "-o", "sub/dir/anim")
-    assert result.returncode == 0, result.stderr
+def test_simulate_output_in_a_new_folder(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["simulate", MECHANISM, "--steps", "8", "-o", "sub/dir/anim"], capsys)
+    assert code == 0, err
     assert (folder / "sub" / "dir" / "anim.motion.json").exists()
+    assert out.startswith("wrote ")
 
 
 def test_simulate_locking_mechanism_exits_1_and_writes_nothing(folder):
@@ -261,11 +334,12 @@ def test_simulate_locking_mechanism_exits_1_and_writes_nothing(folder):
     assert files_in(folder) == before
 
 
-def test_simulate_undetermined_mechanism_exits_1(folder):
+def test_simulate_undetermined_mechanism_exits_1(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
     document = json.loads((folder / MECHANISM).read_text())
     document["joints"] = [j for j in document["joints"] if j["id"] != "j9"]  # C2 now swings freely
     (folder / "loose.mechanism.json").write_text(json.dumps(document))
-    result = run(folder, "simulate", "loose.mechanism.json", "-o", "loose")
+    result = Captured(*cli(["simulate", "loose.mechanism.json", "-o", "loose"], capsys))
     assert result.returncode == 1
     assert_one_error_line(result, "degrees of freedom")
     assert not (folder / "loose.motion.json").exists()
@@ -274,30 +348,46 @@ def test_simulate_undetermined_mechanism_exits_1(folder):
 # ------------------------------------------------------------ schema, validate, demo
 
 
-@pytest.mark.parametrize("kind", ["character", "mechanism", "motion"])
+@pytest.mark.parametrize("kind", ["character", "mechanism"])
 def test_schema(folder, kind):
     result = run(folder, "schema", kind)
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout) == schema(kind)
 
 
-@pytest.mark.parametrize("name, kind", [(MECHANISM, "mechanism"), (CHARACTER, "character")])
-def test_validate_valid_files(folder, name, kind):
-    result = run(folder, "validate", name)
+@pytest.mark.parametrize("kind", ["character", "mechanism", "motion"])
+def test_schema_in_process(capsys, kind):
+    code, out, _ = cli(["schema", kind], capsys)
+    assert code == 0
+    assert json.loads(out) == schema(kind)
+
+
+def test_validate_valid_file(folder):
+    result = run(folder, "validate", MECHANISM)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == f"{name}: a valid {kind} file"
+    assert result.stdout.strip() == f"{MECHANISM}: a valid mechanism file"
+
+
+@pytest.mark.parametrize("name, kind", [(MECHANISM, "mechanism"), (CHARACTER, "character")])
+def test_validate_valid_files_in_process(folder, capsys, monkeypatch, name, kind):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["validate", name], capsys)
+    assert code == 0, err
+    assert out.strip() == f"{name}: a valid {kind} file"
 
 
 @pytest.mark.xfail(strict=True, reason="cli/main.py _validate uses formats.load, which reads only characters and "
                                       "mechanisms: a motion file that chacra wrote itself is refused with exit 2")
-def test_validate_a_motion_file(simulated):
-    folder, _ = simulated
-    result = run(folder, "validate", "out.motion.json")
-    assert result.returncode == 0, result.stderr
+def test_validate_a_motion_file(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    assert cli(["simulate", MECHANISM, "--steps", "6", "-o", "small"], capsys)[0] == 0
+    code, out, err = cli(["validate", "small.motion.json"], capsys)
+    assert code == 0, err
 
 
-def test_demo(tmp_path):
-    result = run(tmp_path, "demo", "-o", "demo-out")
+def test_demo(background):
+    job = background["demo"]
+    tmp_path, result = job.folder, job.result()
     assert result.returncode == 0, result.stderr
     assert "Traceback" not in result.stderr
     written = files_in(tmp_path / "demo-out")
@@ -381,3 +471,50 @@ def test_failure_on_a_new_file_creates_nothing(folder, capsys, monkeypatch):
     assert main(["simulate", MECHANISM, "--steps", "12", "-o", "fresh"]) == 1
     capsys.readouterr()
     assert files_in(folder) == sorted([MECHANISM, CHARACTER])
+
+
+# ------------------------------------------------------------ valid files that crash (bugs in src)
+
+
+def change_point_file(folder):
+    return write_mechanism(folder, "change.mechanism.json", four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.0)).name
+
+
+def geared_coupler_file(folder):
+    from chacra.geometry import circle_intersection
+    from chacra.model import MechanismBuilder
+
+    builder = MechanismBuilder("geared-coupler", ground="frame")
+    tip, pivot = np.array([20.0, 0.0]), np.array([50.0, 0.0])
+    elbow = circle_intersection(tip, 50.0, pivot, 40.0, 1.0)
+    middle = 0.5 * (tip + elbow)
+    builder.add_body("frame", "component", Transform(), Transform(), outline=[[-10, -10], [60, -10], [60, 10], [-10, 10]])
+    builder.add_bar("crank", "crank", [0.0, 0.0], tip)
+    builder.add_bar("coupler", "coupler", tip, elbow)
+    builder.add_bar("rocker", "rocker", pivot, elbow)
+    builder.add_body("gear", "gear", Transform(0.0, tuple(middle)))
+    motor = builder.pin("frame", "crank", [0.0, 0.0], "motor")
+    builder.motor(motor)
+    builder.pin("crank", "coupler", tip)
+    builder.pin("coupler", "rocker", elbow)
+    builder.pin("frame", "rocker", pivot)
+    builder.gear(motor, builder.pin("coupler", "gear", middle, "gear-axle"), 2.0)
+    return write_mechanism(folder, "geared.mechanism.json", builder.build()).name
+
+
+@pytest.mark.xfail(strict=True, raises=np.linalg.LinAlgError,
+                   reason="verify of a change-point four-bar sampled at its collinear step: NaN closed-form poses, "
+                          "numpy 'SVD did not converge' escapes main() as a traceback")
+def test_verify_change_point_gives_a_report(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["verify", change_point_file(folder)], capsys)
+    assert code == 1 and "singular" in out
+
+
+@pytest.mark.xfail(strict=True, raises=KeyError,
+                   reason="simulate of a valid mechanism with a gear carried by a coupler: KeyError in "
+                          "plan.linear_angle escapes main() as a traceback")
+def test_simulate_gear_on_a_coupler(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["simulate", geared_coupler_file(folder), "--steps", "12", "-o", "geared"], capsys)
+    assert code == 0, err

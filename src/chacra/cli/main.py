@@ -12,6 +12,8 @@ import os
 import sys
 from pathlib import Path
 
+from chacra.cli import export as export_command
+from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 
 __all__ = ["main", "build_parser"]
@@ -71,6 +73,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = commands.add_parser("demo", help="run the main job on a built-in example")
     demo.add_argument("-o", "--output", default="chacra-demo", help="output folder (default chacra-demo)")
+
+    # commands that live in their own modules: each adds its parser and runs its arguments
+    for module in _MODULE_COMMANDS.values():
+        module.add_parser(commands)
     return parser
 
 
@@ -156,6 +162,8 @@ def _demo(arguments) -> int:
     return EXIT_OK
 
 
+_MODULE_COMMANDS = {"export": export_command, "serve": serve_command}
+
 _COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examples": _examples, "schema": _schema, "validate": _validate, "demo": _demo}
 
 
@@ -163,6 +171,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     arguments = build_parser().parse_args(argv)
     try:
+        if arguments.command in _MODULE_COMMANDS:
+            return _MODULE_COMMANDS[arguments.command].run(arguments)
         return _COMMANDS[arguments.command](arguments)
     except FormatError as error:
         print(f"error: {error}", file=sys.stderr)

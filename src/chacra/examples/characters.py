@@ -116,3 +116,36 @@ def example_names() -> list[str]:
 def example(name: str) -> Character:
     """A built-in character by name (see :func:`example_names`)."""
     return EXAMPLES[name]()
+
+
+def ballerina() -> Character:
+    """The paper's Ballerina: a torso with two arms and two legs, each limb two parts."""
+    torso = [[-30, -60], [30, -60], [40, 0], [28, 70], [-28, 70], [-40, 0]]
+    parts = [
+        ("upper-arm-left", [[-30, 56], [-95, 72], [-98, 60], [-30, 44]], "torso", (-30, 50), 25.0),
+        ("forearm-left", [[-88, 62], [-150, 80], [-152, 70], [-88, 56]], "upper-arm-left", (-92, 64), 25.0),
+        ("upper-arm-right", [[30, 44], [98, 60], [95, 72], [30, 56]], "torso", (30, 50), -25.0),
+        ("forearm-right", [[88, 56], [152, 70], [150, 80], [88, 62]], "upper-arm-right", (92, 64), -25.0),
+        ("thigh-left", [[-22, -50], [-10, -50], [-20, -140], [-34, -138]], "torso", (-16, -56), -12.0),
+        ("shin-left", [[-32, -128], [-20, -130], [-28, -215], [-40, -213]], "thigh-left", (-26, -134), 15.0),
+        ("thigh-right", [[10, -50], [22, -50], [34, -138], [20, -140]], "torso", (16, -56), 14.0),
+        ("shin-right", [[20, -130], [32, -128], [44, -212], [32, -215]], "thigh-right", (26, -134), -15.0),
+    ]
+    colors = {"torso": "#e58fb1", "upper-arm-left": "#f2b5cb", "upper-arm-right": "#f2b5cb",
+              "forearm-left": "#f7cbdb", "forearm-right": "#f7cbdb"}
+    return _posed("Ballerina", ("torso", torso), parts, colors, region=10.0)
+
+
+def flapping_bird() -> Character:
+    """A bird with two wings and a nodding head, all driven from its body."""
+    body = [[-70, -25], [40, -30], [80, 0], [40, 30], [-70, 25], [-100, 0]]
+    parts = [
+        ("wing-near", [[-30, 10], [10, 10], [-10, 110], [-60, 95]], "body", (-10, 18), 30.0),
+        ("wing-far", [[-40, -10], [0, -10], [-20, -100], [-70, -85]], "body", (-20, -18), -30.0),
+        ("head", [[55, -12], [100, -20], [125, 0], [100, 22], [55, 12]], "body", (62, 0), 18.0),
+    ]
+    colors = {"body": "#5b8fd6", "wing-near": "#8fb6ea", "wing-far": "#7aa3dc", "head": "#f0b53c"}
+    return _posed("Flapping bird", ("body", body), parts, colors)
+
+
+EXAMPLES.update({"ballerina": ballerina, "flapping-bird": flapping_bird})

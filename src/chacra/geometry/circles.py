@@ -25,7 +25,9 @@ def circle_intersection(centre_a, radius_a: float, centre_b, radius_b: float, br
     centre_a, centre_b = np.asarray(centre_a, dtype=float), np.asarray(centre_b, dtype=float)
     span = centre_b - centre_a
     distance_squared = float(span @ span)
-    if distance_squared == 0.0:
+    distance = math.sqrt(distance_squared)
+    # compare distances before dividing by d^2, which overflows for nearly concentric circles
+    if distance == 0.0 or distance > radius_a + radius_b or distance < abs(radius_a - radius_b):
         return None
     along = 0.5 + (radius_a ** 2 - radius_b ** 2) / (2.0 * distance_squared)
     height_squared = radius_a ** 2 / distance_squared - along ** 2

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import cmath
+import math
 
 import numpy as np
 
+from chacra.geometry import Transform, spur_gear_outline
 from chacra.model import Character, Mechanism, MechanismBuilder
 from chacra.synthesis.connectors import relative_frames
 from chacra.synthesis.design import Placement, Structure
@@ -46,7 +48,7 @@ class _Assembler:
         self.structure = structure
         self.world = _World(character)
         self.builder = MechanismBuilder(character.name, ground=character.root)
-        self.arm_body: dict[str, str] = {}  # child id -> the body carrying the arm that drives it
+        self.gear_of: dict[str, str] = {}  # child of the root -> the gear that carries its crank
 
     def pair(self, component: str, point_a: complex, point_b: complex):
         return self.world.point(component, "a", point_a), self.world.point(component, "b", point_b)
@@ -60,14 +62,17 @@ class _Assembler:
         ids = body_ids(parent, child)
         frame_a, frame_b = relative_frames(self.character, connection)
         index = self.structure.pose_b_index
-        if placement.arm_offset is None:  # the crank on the root
-            arm_b = placement.arm_direction_a * cmath.exp(1j * self.structure.motor_b)
+        if placement.arm_offset is None:  # a crank on the root
+            arm_b = placement.arm_direction_a * cmath.exp(1j * placement.arm_turn * self.structure.motor_b)
             pivot = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
             end = self.pair(parent, placement.driver_pivot + placement.arm_length * placement.arm_direction_a,
                             placement.driver_pivot + placement.arm_length * arm_b)
-            self.bar(ids["crank"], "crank", pivot, end)
-            self.builder.motor(self.builder.pin(parent, ids["crank"], pivot[0]))
-            driver = ids["crank"]
+            if child in self.gear_of:  # the crank is a gear of the train
+                driver = self.gear_of[child]
+            else:
+                self.bar(ids["crank"], "crank", pivot, end)
+                self.builder.motor(self.builder.pin(parent, ids["crank"], pivot[0]))
+                driver = ids["crank"]
         else:  # an arm on the parent's rocker
             rocker = self.structure.rockers[parent]
             turn = cmath.exp(1j * placement.arm_offset)
@@ -105,8 +110,34 @@ class _Assembler:
         self.builder.pin(parent, ids["propagator"], anchor[0])
         self.builder.pin(ids["rocker"], ids["propagator"], joint[0])
 
+    def gears(self) -> None:
+        """The gear train: a body per gear, pinned to the root at its centre, and a gear pair per mesh."""
+        train = self.structure.gear_train
+        root = self.character.root
+        root_frame = self.world.frames["a"][root]
+        rates = [1.0] + [0.0] * (len(train.gears) - 1)
+        for driver, driven in train.meshes:
+            rates[driven] = rates[driver] * train.ratio((driver, driven))
+        joints = []
+        for k, gear in enumerate(train.gears):
+            body_id = f"{root}:gear-{k + 1}"
+            centre = self.world.point(root, "a", gear.centre)
+            turn_a = math.degrees(gear.rotation + cmath.phase(root_frame[0]))
+            turn_b = turn_a + math.degrees(rates[k] * self.structure.motor_b)
+            self.builder.add_body(body_id, "gear", Transform(turn_a, (float(centre[0]), float(centre[1]))),
+                                  Transform(turn_b, (float(centre[0]), float(centre[1]))),
+                                  outline=spur_gear_outline(gear.teeth, gear.module))
+            joints.append(self.builder.pin(root, body_id, centre))
+            if gear.limb is not None:
+                self.gear_of[gear.limb] = body_id
+        self.builder.motor(joints[0])
+        for mesh in train.meshes:
+            self.builder.gear(joints[mesh[0]], joints[mesh[1]], train.ratio(mesh))
+
     def run(self) -> Mechanism:
         _add_components(self.builder, self.character)
+        if self.structure.gear_train is not None:
+            self.gears()
         order = self.breadth_first()
         for child in order:
             self.connection(self.structure.placements[child])

@@ -19,11 +19,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from chacra.errors import DesignError
-from chacra.geometry import polygon_centroid, regular_samples
+import shapely
+
+from chacra.geometry import regular_samples
 from chacra.model import Character, Connection, Mechanism
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
 from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, to_complex
+from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import connection_regions
 from chacra.synthesis.trimmers import crank_directions, rocker_arm_length, trimmer_lengths
@@ -54,6 +57,11 @@ class DesignOptions:
         Motor samples per turn used while searching (the result is verified at 360).
     breadth : int
         How many candidates per connection are kept for backtracking.
+    out_of_phase : tuple of str
+        Children of the root whose limb runs half a turn out of phase (reaching
+        pose b when the others are back in pose a).
+    gears : GearSpec
+        Module and crank-gear teeth of the gear train of a root with several children.
     """
 
     alpha_deg: float = 35.0
@@ -61,6 +69,8 @@ class DesignOptions:
     min_transmission_deg: float = 25.0
     samples: int = 120
     breadth: int = 3
+    out_of_phase: tuple[str, ...] = ()
+    gears: GearSpec = field(default_factory=GearSpec)
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,6 +94,8 @@ class Placement:
         Unit direction of the arm in pose a (parent frame).
     arm_offset : float or None
         For an arm on a rocker, its angle from the rocker's bar M (radians); None for the crank.
+    arm_turn : float
+        For a crank, +1 when it turns with the motor, -1 against it (through gears).
     coupler_length : float
         Bar L (mm).
     frames : tuple of complex arrays, shape (S+1,)
@@ -109,6 +121,7 @@ class Placement:
     margin_deg: float
     progress: np.ndarray
     score: float
+    arm_turn: float = 1.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -129,6 +142,10 @@ class Structure:
     pose_b_index: int
     placements: dict[str, Placement] = field(default_factory=dict)  # by child id
     rockers: dict[str, Rocker] = field(default_factory=dict)  # by component id
+    gear_train: GearTrain | None = None
+
+    def copy(self) -> Structure:
+        return Structure(self.motor, self.pose_b_index, dict(self.placements), dict(self.rockers), self.gear_train)
 
     @property
     def motor_b(self) -> float:
@@ -200,6 +217,17 @@ def _top(ok: np.ndarray, scores: np.ndarray, count: int) -> np.ndarray:
     return candidates[np.argsort(-scores[candidates], kind="stable")[:count]]
 
 
+def _spread_top(ok: np.ndarray, scores: np.ndarray, pivots: np.ndarray, count: int, spacing: float = 6.0):
+    """Like :func:`_top`, but the pivots kept are at least ``spacing`` mm apart (alternatives worth trying)."""
+    chosen = []
+    for k in _top(ok, scores, len(scores)):
+        if all(abs(pivots[k] - pivots[j]) >= spacing for j in chosen):
+            chosen.append(k)
+            if len(chosen) == count:
+                break
+    return np.array(chosen, dtype=int)
+
+
 def _sine(first, second) -> np.ndarray:
     """|sin| of the angle between complex vectors."""
     return np.abs((np.conj(first) * second).imag) / np.maximum(np.abs(first) * np.abs(second), 1e-300)
@@ -213,11 +241,45 @@ def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, co
     return (steps > 0).all(axis=1) | (steps < 0).all(axis=1)
 
 
-def _score(margin_deg, arm, coupler, extent, exact) -> np.ndarray:
-    """Larger transmission margins and longer arms (stronger moment arms) score higher; so do exact pins."""
+def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarray, motor_b: float,
+                   motor_pivot: complex, clearance: float):
+    """Crank pivots on the root from which a crank reaches pose b at motor angle ``motor_b``.
+
+    A crank stretched toward ``x`` in one pose and folded away in the other turns by
+    ``pi + arg((x_b - o) / (x_a - o))``; the pivots ``o`` with a given angle lie on a
+    circular arc through ``x_a`` and ``x_b``: ``o = (x_b - w x_a) / (1 - w)`` for
+    ``w = r exp(i phi)``, ``r > 0``. Both senses of rotation are tried.
+
+    Returns
+    -------
+    pivots : complex array (n,), attach index (n,), turn (n,)
+    """
+    ratios = np.concatenate([np.geomspace(0.3, 0.88, 8), np.geomspace(1.14, 3.3, 8)])
+    found = []
+    for turn in (1.0, -1.0):
+        counter_clockwise = motor_b if turn > 0 else 2 * math.pi - motor_b
+        phi = (counter_clockwise - math.pi + math.pi) % (2 * math.pi) - math.pi
+        w = ratios * np.exp(1j * phi)
+        pivots = (attach_b[:, None] - w[None, :] * attach_a[:, None]) / (1 - w[None, :])
+        which = np.repeat(np.arange(len(attach_a)), len(ratios))
+        found.append((pivots.reshape(-1), which, np.full(pivots.size, turn)))
+    pivots = np.concatenate([f[0] for f in found])
+    which = np.concatenate([f[1] for f in found])
+    turn = np.concatenate([f[2] for f in found])
+    inside = shapely.contains_xy(shapely.Polygon(outline), pivots.real, pivots.imag)
+    inside &= np.abs(pivots - motor_pivot) >= clearance
+    return pivots[inside], which[inside], turn[inside]
+
+
+def _score(margin_deg, arm, coupler, extent, exact, compact: float = 0.0) -> np.ndarray:
+    """Larger transmission margins and longer arms (stronger moment arms) score higher; so do exact pins.
+
+    ``compact`` > 0 also prefers short bars L: a geared limb whose crank sits near the joint it
+    drives leaves room on the root for the gear train.
+    """
     size = np.minimum(arm / _GOOD_ARM, 1.0)
-    too_long = np.maximum(coupler / (2.0 * extent) - 1.0, 0.0)
-    return np.minimum(margin_deg, 50.0) / 50.0 + size - too_long + (0.25 if exact else 0.0)
+    length = compact * coupler / extent + np.maximum(coupler / (2.0 * extent) - 1.0, 0.0)
+    return np.minimum(margin_deg, 50.0) / 50.0 + size - length + (0.25 if exact else 0.0)
 
 
 class _Designer:
@@ -228,6 +290,9 @@ class _Designer:
         self.extent = character.largest_extent()
         self.alpha = math.radians(options.alpha_deg)
         self.failures: dict[str, DesignError] = {}
+        # a root with several children must leave room for the gear train between their cranks
+        self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
+        self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
         self.connectors: dict[str, list[Connector]] = {}
 
     # -- connectors ------------------------------------------------------
@@ -249,51 +314,67 @@ class _Designer:
         self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
 
     # -- trimmers driven by the crank -----------------------------------
-    def crank_placements(self, connection: Connection) -> list[tuple[Placement, np.ndarray]]:
+    def crank_placements(self, connection: Connection, motor: np.ndarray | None = None,
+                         motor_b: float | None = None, motor_pivot: complex | None = None, limit: int | None = None):
+        """Crank-driven trimmers for a child of the root, best first, each with its motor samples.
+
+        With ``motor_b`` given (a second limb, geared to the first), only cranks that reach pose b
+        at that motor angle are tried, turning either way, away from the motor's gear.
+        """
         root = self.character.component(connection.parent)
-        pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
         frame_a, frame_b = relative_frames(self.character, connection)
         results = []
         for stage in (0, 1):
             for connector in self.connectors_for(connection, stage):
                 attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
-                o = np.repeat(pivots, len(attach_a))
-                tile = (np.tile(attach_a, len(pivots)), np.tile(attach_b, len(pivots)),
-                        np.tile(rocker_pivots, len(pivots)))
-                results += self.evaluate_crank(connection, connector, o, *tile, frame_a)
+                if motor_b is None:
+                    pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
+                    picks = (np.repeat(pivots, len(attach_a)), np.tile(np.arange(len(attach_a)), len(pivots)),
+                             np.ones(len(pivots) * len(attach_a)))
+                else:
+                    picks = _geared_pivots(root.outline, attach_a, attach_b, motor_b, motor_pivot,
+                                           2 * GearSpec(1.0, 18).crank_radius + 4.0)
+                o, which, turn = picks
+                results += self.evaluate_crank(connection, connector, o, attach_a[which], attach_b[which],
+                                               rocker_pivots[which], frame_a, turn, motor,
+                                               limit or self.options.breadth)
             if results:
                 break
         results.sort(key=lambda r: -r[0].score)
         if not results:
             self.fail(connection, "no trimmer makes the motion monotonic between the poses with enough margin",
                       "turn the child less between the poses, or move pose b")
-        return results[: self.options.breadth]
+        return results[: limit or self.options.breadth]
 
-    def evaluate_crank(self, connection, connector, o, x_a, x_b, points, frame_a):
+    def evaluate_crank(self, connection, connector, o, x_a, x_b, points, frame_a, turn, motor=None, limit=3):
         crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
         direction_a, direction_b = crank_directions(o, x_a, x_b)
-        motor_b = np.mod(np.angle(direction_b / direction_a), 2 * math.pi)
+        motor_b = np.mod(turn * np.angle(direction_b / direction_a), 2 * math.pi)
         keep = (crank >= _MIN_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
         keep &= _largest(np.where(keep, crank, -np.inf), _SIMULATED)
         if not keep.any():
             return []
-        o, points, x_a, x_b, crank, coupler, direction_a, motor_b = (
-            v[keep] for v in (o, points, x_a, x_b, crank, coupler, direction_a, motor_b))
-        motor = _half_turn_samples(motor_b, self.options.samples)
-        arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * motor)
+        o, points, x_a, x_b, crank, coupler, direction_a, motor_b, turn = (
+            v[keep] for v in (o, points, x_a, x_b, crank, coupler, direction_a, motor_b, turn))
+        if motor is None:
+            motor = _half_turn_samples(motor_b, self.options.samples)
+        else:
+            motor = np.broadcast_to(motor, (len(o), len(motor)))
+        arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * turn[:, None] * motor)
         pivot = np.full(len(o), connector.pivot)
         motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, self.options.samples // 2)
         ok = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
-        scores = _score(motion.margin_deg, crank, coupler, self.extent, connector.kind == "pin")
+        scores = _score(motion.margin_deg, crank, coupler, self.extent, connector.kind == "pin",
+                        compact=self.compact)
         progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
         results = []
-        for k in _top(ok, scores, self.options.breadth):
+        for k in _spread_top(ok, scores, o, limit):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
             placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]), complex(points[k]),
                                   complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
-                                  float(motion.margin_deg[k]), progress[k], float(scores[k]))
-            results.append((placement, motor[k]))
+                                  float(motion.margin_deg[k]), progress[k], float(scores[k]), float(turn[k]))
+            results.append((placement, np.array(motor[k])))
         return results
 
     # -- rockers and the trimmers they drive -------------------------------
@@ -309,7 +390,11 @@ class _Designer:
         margin = float(np.degrees(np.arcsin(np.clip(sine.min(), 0.0, 1.0))))
         if height_squared.min() <= 0 or abs(q[pose_b_index] - found.joint_b) > 1e-6 * (1 + abs(found.joint_b)):
             return None
-        if margin < self.options.min_transmission_deg:
+        # the propagator meets its safety angle exactly at the poses: a user who asks for a
+        # smaller alpha than the minimum transmission angle accepts that margin for it
+        if margin < min(self.options.min_transmission_deg, self.options.alpha_deg) - 1e-6:
+            child = placement.connection.child
+            self.thin_rockers[child] = max(margin, self.thin_rockers.get(child, 0.0))
             return None
         direction = (q - p) / (found.length_m * rotation)
         return Rocker(placement.connection.child, found, direction, margin)
@@ -382,8 +467,7 @@ class _Designer:
             chosen: dict[str, Placement] = {}
             for connection in children:
                 for candidate in self.arm_placements(connection, placement, rocker, structure.pose_b_index):
-                    trial = Structure(structure.motor, structure.pose_b_index, dict(structure.placements),
-                                      dict(structure.rockers))
+                    trial = structure.copy()
                     if self.subtree(connection.child, candidate, trial):
                         chosen[connection.child] = candidate
                         structure.placements.update(trial.placements)
@@ -396,26 +480,70 @@ class _Designer:
                 structure.rockers[component] = rocker
                 return True
         if not any(c.child in self.failures for c in children):
-            first = children[0]
-            self.fail(self.character.parent_connection(component) or first,
-                      "no propagator carries the motion on to its children with the safety angle",
-                      "turn the parts less between the poses, or lower --alpha")
+            connection = self.character.parent_connection(component) or children[0]
+            thin = self.thin_rockers.get(component)
+            if thin is not None:
+                self.fail(connection, f"the best propagator to its children keeps a transmission angle of only "
+                                      f"{thin:.0f} degrees, below the minimum of "
+                                      f"{self.options.min_transmission_deg:g}",
+                          f"raise --alpha (now {self.options.alpha_deg:g}) or lower --min-transmission")
+            else:
+                self.fail(connection, "no propagator carries the motion on to its children with the safety angle",
+                          "turn the parts less between the poses, or lower --alpha")
         return False
 
     def run(self) -> Structure:
         root = self.character.root
         children = self.character.children(root)
-        if len(children) != 1:
-            raise DesignError(root, ", ".join(c.child for c in children) or "nothing",
-                              f"the root drives {len(children)} parts directly; this version drives one chain "
-                              "from the root", "join the other parts to the first child of the root")
-        connection = children[0]
-        for placement, motor in self.crank_placements(connection):
+        if not children:
+            raise DesignError(root, "nothing", "the root has no connected parts to move",
+                              "connect a part to the root")
+        first, others = children[0], children[1:]
+        for placement, motor in self.crank_placements(first):
             structure = Structure(motor, self.options.samples // 2)
-            if self.subtree(connection.child, placement, structure):
-                structure.placements[connection.child] = placement
+            if not self.subtree(first.child, placement, structure):
+                continue
+            structure.placements[first.child] = placement
+            if not others:
                 return structure
+            geared = self.geared_limbs(others, placement, structure)
+            if geared is not None:
+                return geared
         raise self.first_failure()
+
+    def geared_limbs(self, others: list[Connection], motor_placement: Placement, structure: Structure):
+        """Place the root's other children on geared cranks; None when they or their gears do not fit.
+
+        Each limb's candidates are tried best first, and one is kept only when a gear train from
+        the motor still reaches every crank so far without two gears clashing.
+        """
+        motor_b, limbs, train = structure.motor_b, [], None
+        for connection in others:
+            target = float(np.mod(motor_b + (math.pi if connection.child in self.options.out_of_phase else 0.0),
+                                  2 * math.pi))
+            for candidate, _ in self.crank_placements(connection, structure.motor, target,
+                                                      motor_placement.driver_pivot, limit=24):
+                limb = (connection.child, candidate.driver_pivot, candidate.arm_turn)
+                train = self.gear_train(motor_placement, limbs + [limb])
+                if train is None:
+                    continue
+                trial = structure.copy()
+                if self.subtree(connection.child, candidate, trial):
+                    trial.placements[connection.child] = candidate
+                    structure, limbs = trial, limbs + [limb]
+                    break
+            else:
+                self.fail(connection, "no crank for this limb can be geared to the motor without two gears "
+                                      "clashing", "move the limbs' joints apart on the root")
+                return None
+        return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
+
+    def gear_train(self, motor_placement: Placement, limbs) -> GearTrain | None:
+        for spec in (self.options.gears, GearSpec(1.25, 20), GearSpec(1.0, 18)):
+            train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec)
+            if train is not None:
+                return train
+        return None
 
     def first_failure(self) -> DesignError:
         order = [c.child for c in self.character.connections]
