@@ -65,10 +65,11 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0) -> DesignReport:
+                   min_transmission: float = 25.0, out_of_phase=()) -> DesignReport:
     """Design the character file's mechanism and write it; nothing is written when the design fails."""
     character = load_character(character_path)
-    options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission)
+    options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
+                            out_of_phase=tuple(out_of_phase))
     mechanism, report = design_with_report(character, options)
     mechanism.save(mechanism_path)
     return report

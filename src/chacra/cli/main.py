@@ -60,6 +60,9 @@ def build_parser() -> argparse.ArgumentParser:
     design.add_argument("--seed", type=int, default=0, help="sampling seed (default 0): same seed, same mechanism")
     design.add_argument("--min-transmission", type=float, default=25.0,
                         help="smallest transmission angle allowed anywhere in the cycle, degrees (default 25)")
+    design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
+                        help="a part joined to the root whose limb runs half a turn out of phase: it starts in "
+                             "pose b and is in pose a when the others reach pose b (repeat for several)")
 
     examples = commands.add_parser("examples", help="list the built-in characters, or write one")
     examples.add_argument("name", nargs="?", help="the example to write")
@@ -114,7 +117,7 @@ def _design(arguments) -> int:
     if not 0 <= arguments.min_transmission < 90:
         raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
     report = design_to_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
-                            min_transmission=arguments.min_transmission)
+                            min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase)
     print(report.describe())
     print(f"wrote {arguments.output}")
     return EXIT_OK

@@ -105,6 +105,20 @@ class Character:
         points = np.vstack([self.outline_in_pose(c.id, "a") for c in self.components])
         return float(np.max(points.max(axis=0) - points.min(axis=0)))
 
+    def descendants(self, component_id: str) -> list[str]:
+        """``component_id`` and every part below it in the connection tree, parents first."""
+        found = [component_id]
+        for part in found:
+            found += [c.child for c in self.children(part)]
+        return found
+
+    def with_poses_swapped(self, component_ids) -> Character:
+        """The character with pose a and pose b exchanged for the listed components."""
+        swapped = set(component_ids)
+        pose_a = {c.id: self.transform(c.id, "b" if c.id in swapped else "a") for c in self.components}
+        pose_b = {c.id: self.transform(c.id, "a" if c.id in swapped else "b") for c in self.components}
+        return Character(self.name, self.root, self.components, self.connections, pose_a, pose_b)
+
     def with_pose_b(self, pose_b: dict[str, Transform]) -> Character:
         return Character(self.name, self.root, self.components, self.connections, dict(self.pose_a), dict(pose_b))
 

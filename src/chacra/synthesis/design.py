@@ -58,8 +58,9 @@ class DesignOptions:
     breadth : int
         How many candidates per connection are kept for backtracking.
     out_of_phase : tuple of str
-        Children of the root whose limb runs half a turn out of phase (reaching
-        pose b when the others are back in pose a).
+        Children of the root whose limb runs half a turn out of phase: it starts in
+        its pose b and reaches pose a when the others reach pose b (applied by
+        :func:`chacra.synthesis.report.design_with_report`).
     gears : GearSpec
         Module and crank-gear teeth of the gear train of a root with several children.
     """
@@ -519,9 +520,7 @@ class _Designer:
         """
         motor_b, limbs, train = structure.motor_b, [], None
         for connection in others:
-            target = float(np.mod(motor_b + (math.pi if connection.child in self.options.out_of_phase else 0.0),
-                                  2 * math.pi))
-            for candidate, _ in self.crank_placements(connection, structure.motor, target,
+            for candidate, _ in self.crank_placements(connection, structure.motor, motor_b,
                                                       motor_placement.driver_pivot, limit=24):
                 limb = (connection.child, candidate.driver_pivot, candidate.arm_turn)
                 train = self.gear_train(motor_placement, limbs + [limb])
@@ -539,8 +538,15 @@ class _Designer:
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
     def gear_train(self, motor_placement: Placement, limbs) -> GearTrain | None:
+        outline = shapely.Polygon(self.character.component(self.character.root).outline)
+        shapely.prepare(outline)
+
+        def on_root(centre: complex) -> bool:
+            return bool(shapely.contains_xy(outline, centre.real, centre.imag))
+
         for spec in (self.options.gears, GearSpec(1.25, 20), GearSpec(1.0, 18)):
-            train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec)
+            train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec,
+                                    on_root=on_root)
             if train is not None:
                 return train
         return None

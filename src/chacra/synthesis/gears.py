@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import cmath
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -124,7 +125,8 @@ def _extend(gears: list[Gear], meshes: list[tuple[int, int]], source: int, chain
 
 
 def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[str, complex, float]],
-                    spec: GearSpec = GearSpec(), motor_rotation: float = 0.0) -> GearTrain | None:
+                    spec: GearSpec = GearSpec(), motor_rotation: float = 0.0,
+                    on_root: Callable[[complex], bool] | None = None) -> GearTrain | None:
     """Gears from the motor crank to every other limb's crank.
 
     Each new crank gear is reached from the nearest gear already laid out (the
@@ -136,6 +138,8 @@ def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[st
         The motor's axle (root frame); its gear carries ``motor_limb``'s crank.
     limbs : list of (child id, crank centre, turn)
         ``turn`` is +1 when that crank must turn like the motor, -1 against it.
+    on_root : callable, optional
+        True for a centre (root frame) where the root can carry an axle; idlers elsewhere are refused.
 
     Returns
     -------
@@ -148,7 +152,7 @@ def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[st
         for source, side in ((k, side) for k in sources for side in (1.0, -1.0)):
             reverse = gears[source].turn != turn  # each mesh reverses: two meshes (one idler) keep the sense
             chain = _chain(gears[source].centre, gears[source].radius, centre, reverse, spec, side)
-            if chain is None:
+            if chain is None or (on_root is not None and not all(on_root(c) for c, _ in chain)):
                 continue
             trial_gears, trial_meshes = _extend(gears, meshes, source, chain, child, centre, spec)
             if trial_gears[-1].turn == turn and _clear(trial_gears, set(trial_meshes), spec.module):

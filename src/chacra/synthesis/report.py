@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from chacra.analysis import VerifyReport, verify
-from chacra.errors import DesignError
+from chacra.errors import DesignError, FormatError
 from chacra.model import Character, Mechanism
 from chacra.synthesis.assembly import assemble, body_ids
 from chacra.synthesis.design import DesignOptions, Structure, synthesize
@@ -77,6 +77,30 @@ def _connection_reports(character: Character, structure: Structure,
     return tuple(reports)
 
 
+def out_of_phase_character(character: Character, limbs) -> Character:
+    """The character whose listed limbs (children of the root, with all their parts) start in pose b.
+
+    A limb half a turn out of phase is in its pose b when the others are in pose a,
+    and back in pose a when they reach pose b: it is the same design problem with
+    that limb's two poses exchanged.
+
+    Raises
+    ------
+    FormatError
+        When a name is not a part joined to the root.
+    """
+    if not limbs:
+        return character
+    roots_children = [c.child for c in character.children(character.root)]
+    swapped = []
+    for limb in limbs:
+        if limb not in roots_children:
+            raise FormatError("out-of-phase", limb, "not a part joined to the root; choose one of "
+                              + ", ".join(roots_children))
+        swapped += character.descendants(limb)
+    return character.with_poses_swapped(swapped)
+
+
 def design_with_report(character: Character, options: DesignOptions | None = None) -> tuple[Mechanism, DesignReport]:
     """Build and verify the character's mechanism.
 
@@ -86,6 +110,7 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
         When a connection cannot be built, or the built mechanism does not verify.
     """
     options = options or DesignOptions()
+    character = out_of_phase_character(character, options.out_of_phase)
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
     report = verify(mechanism, character)
@@ -99,7 +124,7 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
 
 
 def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
-           **options) -> Mechanism:
+           out_of_phase: tuple[str, ...] | list[str] = (), **options) -> Mechanism:
     """The mechanism that moves ``character`` between its poses on one motor.
 
     Parameters
@@ -111,6 +136,10 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
         Sampling seed: the same input and seed give the same mechanism.
     min_transmission : float
         Smallest transmission angle (degrees) any driven dyad may have over the cycle.
+    out_of_phase : sequence of str
+        Children of the root whose limbs run half a turn out of phase: they start in
+        pose b and are in pose a when the others reach pose b.
     """
-    settings = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission, **options)
+    settings = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
+                             out_of_phase=tuple(out_of_phase), **options)
     return design_with_report(character, settings)[0]
