@@ -11,12 +11,19 @@ poses, simulates it and writes the files to cut it.
 True
 """
 
-from chacra.analysis import VerifyReport, verify
+from chacra.analysis import VerifyReport
+from chacra.analysis import verify as _verify
 from chacra.errors import ChacraError, DegreesOfFreedomError, DesignError, FormatError, KinematicsError, LockError
 from chacra.formats import load
-from chacra.kinematics import simulate
+from chacra.kinematics import simulate as _simulate
 from chacra.model import Character, Mechanism, Motion
 from chacra.synthesis import design, feasibility
+
+from chacra.threads import single_threaded
+
+# small matrices: one BLAS thread is fastest, and far faster on a busy machine (see chacra.threads)
+verify = single_threaded(_verify)
+simulate = single_threaded(_simulate)
 
 __version__ = "0.1.0"
 

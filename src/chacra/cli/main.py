@@ -150,9 +150,10 @@ def _schema(arguments) -> int:
 
 
 def _validate(arguments) -> int:
-    from chacra.formats import load
+    # every format chacra writes is checked here, the motion files of ``chacra simulate`` too
+    from chacra.formats import load_any
 
-    document = load(arguments.file)
+    document = load_any(arguments.file)
     print(f"{arguments.file}: a valid {type(document).__name__.lower()} file")
     return EXIT_OK
 
@@ -173,6 +174,9 @@ _COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examp
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     arguments = build_parser().parse_args(argv)
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1, user_api="blas")  # this process is ours: small matrices, one thread (chacra.threads)
     try:
         if arguments.command in _MODULE_COMMANDS:
             return _MODULE_COMMANDS[arguments.command].run(arguments)

@@ -74,7 +74,7 @@ def dragon_neck() -> Character:
         if name == "head":
             outline = [start - 8 * axis - width * normal, end - 0.4 * width * normal + 10 * axis,
                        end + 1.6 * width * normal, start - 8 * axis + width * normal]
-        parts.append((name, [list(p) for p in outline], previous, tuple(start), 14.0 if i % 2 == 0 else -12.0))
+        parts.append((name, [list(p) for p in outline], previous, tuple(start), 22.0 if i % 2 == 0 else -20.0))
         previous, start = name, end
         direction -= math.radians(22)
     colors = {"body": "#5aa469", "head": "#d35d47"}
@@ -88,8 +88,8 @@ def fish_tail() -> Character:
     tail2 = [[-50, -14], [-95, -10], [-95, 10], [-50, 14]]
     fin = [[-90, -8], [-150, -45], [-130, 0], [-150, 45], [-90, 8]]
     return _posed("Fish tail", ("body", body), [
-        ("tail1", tail1, "body", (0, 0), 15.0),
-        ("tail2", tail2, "tail1", (-52, 0), 18.0),
+        ("tail1", tail1, "body", (0, 0), 20.0),
+        ("tail2", tail2, "tail1", (-52, 0), 24.0),
         ("fin", fin, "tail2", (-92, 0), 20.0),
     ], {"body": "#4f9dd9", "tail1": "#3f86c4", "tail2": "#2f6fae", "fin": "#e07b39"})
 
@@ -123,13 +123,13 @@ def ballerina() -> Character:
     torso = [[-30, -60], [30, -60], [40, 0], [28, 70], [-28, 70], [-40, 0]]
     parts = [
         ("upper-arm-left", [[-30, 56], [-95, 72], [-98, 60], [-30, 44]], "torso", (-30, 50), 25.0),
-        ("forearm-left", [[-88, 62], [-150, 80], [-152, 70], [-88, 56]], "upper-arm-left", (-92, 64), 25.0),
+        ("forearm-left", [[-88, 62], [-150, 80], [-152, 70], [-88, 56]], "upper-arm-left", (-92, 64), 35.0),
         ("upper-arm-right", [[30, 44], [98, 60], [95, 72], [30, 56]], "torso", (30, 50), -25.0),
-        ("forearm-right", [[88, 56], [152, 70], [150, 80], [88, 62]], "upper-arm-right", (92, 64), -25.0),
-        ("thigh-left", [[-22, -50], [-10, -50], [-20, -140], [-34, -138]], "torso", (-16, -56), -12.0),
-        ("shin-left", [[-32, -128], [-20, -130], [-28, -215], [-40, -213]], "thigh-left", (-26, -134), 15.0),
-        ("thigh-right", [[10, -50], [22, -50], [34, -138], [20, -140]], "torso", (16, -56), 14.0),
-        ("shin-right", [[20, -130], [32, -128], [44, -212], [32, -215]], "thigh-right", (26, -134), -15.0),
+        ("forearm-right", [[88, 56], [152, 70], [150, 80], [88, 62]], "upper-arm-right", (92, 64), -35.0),
+        ("thigh-left", [[-22, -50], [-10, -50], [-20, -140], [-34, -138]], "torso", (-16, -56), -20.0),
+        ("shin-left", [[-32, -128], [-20, -130], [-28, -215], [-40, -213]], "thigh-left", (-26, -134), 24.0),
+        ("thigh-right", [[10, -50], [22, -50], [34, -138], [20, -140]], "torso", (16, -56), 20.0),
+        ("shin-right", [[20, -130], [32, -128], [44, -212], [32, -215]], "thigh-right", (26, -134), -24.0),
     ]
     colors = {"torso": "#e58fb1", "upper-arm-left": "#f2b5cb", "upper-arm-right": "#f2b5cb",
               "forearm-left": "#f7cbdb", "forearm-right": "#f7cbdb"}
@@ -142,7 +142,7 @@ def flapping_bird() -> Character:
     parts = [
         ("wing-near", [[-30, 10], [10, 10], [-10, 110], [-60, 95]], "body", (-10, 18), 30.0),
         ("wing-far", [[-40, -10], [0, -10], [-20, -100], [-70, -85]], "body", (-20, -18), -30.0),
-        ("head", [[55, -12], [100, -20], [125, 0], [100, 22], [55, 12]], "body", (62, 0), 18.0),
+        ("head", [[55, -12], [100, -20], [125, 0], [100, 22], [55, 12]], "body", (62, 0), 28.0),
     ]
     colors = {"body": "#5b8fd6", "wing-near": "#8fb6ea", "wing-far": "#7aa3dc", "head": "#f0b53c"}
     return _posed("Flapping bird", ("body", body), parts, colors)

@@ -34,6 +34,7 @@ from chacra.synthesis.trimmers import crank_directions, rocker_arm_length, trimm
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
 _MIN_ARM = 1.0  # mm: a crank or arm shorter than this cannot be built
+BUILDABLE_ARM_MM = 6.0  # mm: shorter, the two pin holes of a bar (3.2 mm) leave little wall between them
 _GOOD_ARM = 8.0  # mm: arms at least this long are easy to cut and pin
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
@@ -278,7 +279,7 @@ def _score(margin_deg, arm, coupler, extent, exact, compact: float = 0.0) -> np.
     ``compact`` > 0 also prefers short bars L: a geared limb whose crank sits near the joint it
     drives leaves room on the root for the gear train.
     """
-    size = np.minimum(arm / _GOOD_ARM, 1.0)
+    size = np.minimum(arm / _GOOD_ARM, 1.0) - 1.5 * (arm < BUILDABLE_ARM_MM)
     length = compact * coupler / extent + np.maximum(coupler / (2.0 * extent) - 1.0, 0.0)
     return np.minimum(margin_deg, 50.0) / 50.0 + size - length + (0.25 if exact else 0.0)
 

@@ -9,7 +9,8 @@ from chacra.analysis import VerifyReport, verify
 from chacra.errors import DesignError, FormatError
 from chacra.model import Character, Mechanism
 from chacra.synthesis.assembly import assemble, body_ids
-from chacra.synthesis.design import DesignOptions, Structure, synthesize
+from chacra.threads import single_threaded
+from chacra.synthesis.design import BUILDABLE_ARM_MM, DesignOptions, Structure, synthesize
 
 __all__ = ["ConnectionReport", "DesignReport", "design", "design_with_report"]
 
@@ -29,6 +30,8 @@ class ConnectionReport:
         The propagator's moment arm ``s sin(alpha)`` on the child, when it has children.
     smallest_transmission_deg : float
         Smallest transmission angle over the cycle of the dyads built for this connection.
+    warnings : tuple of str
+        What will be hard to build, as sentences (empty when nothing is).
     """
 
     parent: str
@@ -37,6 +40,7 @@ class ConnectionReport:
     trimmer_mm: tuple[float, float]
     moment_arm_mm: float | None
     smallest_transmission_deg: float
+    warnings: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -54,10 +58,21 @@ class DesignReport:
             lines.append(f"  {c.parent} -> {c.child}: {c.connector}, trimmer {c.trimmer_mm[0]:.1f} + "
                          f"{c.trimmer_mm[1]:.1f} mm{arm}, smallest transmission angle "
                          f"{c.smallest_transmission_deg:.1f} degrees")
+            lines += [f"    warning: {warning}" for warning in c.warnings]
         sigma = self.verification.smallest_singular_value
         if sigma is not None:
             lines.append(f"  smallest singular value of the constraint Jacobian: {sigma:.3g}")
         return "\n".join(lines)
+
+
+def _warnings(placement) -> tuple[str, ...]:
+    """Sentences on what will be hard to cut and pin: arms too short for two pin holes."""
+    found = []
+    for name, length in (("the driving arm K", placement.arm_length), ("bar L", placement.coupler_length)):
+        if length < BUILDABLE_ARM_MM:
+            found.append(f"{name} is {length:.1f} mm long, less than the {BUILDABLE_ARM_MM:g} mm two 3 mm pins "
+                         "need; turn the part more between the poses, or draw the character larger")
+    return tuple(found)
 
 
 def _connection_reports(character: Character, structure: Structure,
@@ -73,7 +88,7 @@ def _connection_reports(character: Character, structure: Structure,
         reports.append(ConnectionReport(parent, child, placement.connector.kind,
                                         (placement.arm_length, placement.coupler_length),
                                         rocker.propagator.moment_arm if rocker else None,
-                                        min(margins, default=placement.margin_deg)))
+                                        min(margins, default=placement.margin_deg), _warnings(placement)))
     return tuple(reports)
 
 
@@ -101,6 +116,7 @@ def out_of_phase_character(character: Character, limbs) -> Character:
     return character.with_poses_swapped(swapped)
 
 
+@single_threaded
 def design_with_report(character: Character, options: DesignOptions | None = None) -> tuple[Mechanism, DesignReport]:
     """Build and verify the character's mechanism.
 
