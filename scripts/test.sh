@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+bash scripts/install-chromium.sh  # Debian's Chromium for the designer's browser tests (tests/90_browser)
 set +e
 python -m pytest "$@"
 status=$?

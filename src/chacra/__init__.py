@@ -17,13 +17,29 @@ from chacra.errors import ChacraError, DegreesOfFreedomError, DesignError, Forma
 from chacra.formats import load
 from chacra.kinematics import simulate as _simulate
 from chacra.model import Character, Mechanism, Motion
-from chacra.synthesis import design, feasibility
+from chacra.synthesis import feasibility
 
 from chacra.threads import single_threaded
 
 # small matrices: one BLAS thread is fastest, and far faster on a busy machine (see chacra.threads)
 verify = single_threaded(_verify)
 simulate = single_threaded(_simulate)
+
+
+@single_threaded
+def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+           fabricate: bool = True, **options) -> Mechanism:
+    """The mechanism that moves ``character`` between its poses on one motor, layered and ready to cut.
+
+    See :func:`chacra.app.design.design` (imported on first use, so that
+    ``import chacra`` stays light). Raises :class:`DesignError` when a
+    connection cannot be built.
+    """
+    from chacra.app.design import design as design_ready_to_cut
+
+    return design_ready_to_cut(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
+                               fabricate=fabricate, **options)
+
 
 __version__ = "0.1.0"
 

@@ -9,14 +9,19 @@ from chacra.examples import example
 from chacra.kinematics import simulate
 from chacra.synthesis import design_with_report
 
-__all__ = ["run_demo"]
+__all__ = ["run_demo", "demo_character_path"]
+
+
+def demo_character_path(folder: Path) -> Path:
+    """The character file that the demo writes into ``folder`` (and the designer then opens)."""
+    return Path(folder) / "excavator.chacra.json"
 
 
 def run_demo(folder: Path) -> list[str]:
     """Design, verify and animate the Excavator into ``folder``; returns the lines to print."""
     folder.mkdir(parents=True, exist_ok=True)
     character = example("excavator")
-    character_path = folder / "excavator.chacra.json"
+    character_path = demo_character_path(folder)
     mechanism_path = folder / "excavator.mechanism.json"
     character.save(character_path)
     mechanism, report = design_with_report(character)

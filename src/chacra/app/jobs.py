@@ -65,12 +65,21 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=()) -> DesignReport:
-    """Design the character file's mechanism and write it; nothing is written when the design fails."""
+                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True) -> DesignReport:
+    """Design the character file's mechanism and write it; nothing is written when the design fails.
+
+    With ``fabricate`` (the default) the file is ready to cut: every body has
+    its ``layer`` and every added body the outline of its physical part
+    (:func:`chacra.fabrication.fabricate`).
+    """
+    from chacra.fabrication import fabricate as fabricate_mechanism
+
     character = load_character(character_path)
     options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
                             out_of_phase=tuple(out_of_phase))
     mechanism, report = design_with_report(character, options)
+    if fabricate:
+        mechanism = fabricate_mechanism(mechanism)
     mechanism.save(mechanism_path)
     return report
 

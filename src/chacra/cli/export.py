@@ -3,14 +3,108 @@
 from __future__ import annotations
 
 import argparse
+import math
+import re
+import sys
 
-__all__ = ["add_parser", "run"]
+from chacra.errors import FormatError
+
+__all__ = ["add_parser", "run", "settings_from_arguments"]
+
+_DEFAULTS = {"sheet": "600x400", "thickness": 4.0, "kerf": 0.15, "pin": 3.0, "hole": 3.2}
+
+#: Which option sets each fabrication setting (for error messages).
+_OPTIONS = {"sheet_width": "--sheet", "sheet_height": "--sheet", "thickness": "--thickness", "kerf": "--kerf",
+            "pin": "--pin", "hole": "--hole", "press_fit_hole": "--press-fit", "colours": "--colours"}
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Add the ``export`` sub-command to the command line's sub-parsers."""
+    export = commands.add_parser(
+        "export", help="write the cut sheets (SVG, DXF), the assembly guide (PDF) and the parts (STL)",
+        description="Lay the mechanism's parts on laser-cut sheets and write, into OUTDIR: NAME-sheet-K.svg and "
+                    "NAME-sheet-K.dxf per sheet, NAME-assembly.pdf, stl/NAME-part-NN-BODY.stl per part, and "
+                    "NAME.mechanism.json with the layers and physical outlines.")
+    export.add_argument("mechanism", help="a .mechanism.json file")
+    export.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="the folder to write into")
+    export.add_argument("--sheet", default=_DEFAULTS["sheet"], metavar="WxH",
+                        help="sheet size in mm, width x height (default 600x400)")
+    export.add_argument("--thickness", type=float, default=_DEFAULTS["thickness"], metavar="MM",
+                        help="material thickness in mm (default 4)")
+    export.add_argument("--kerf", type=float, default=_DEFAULTS["kerf"], metavar="MM",
+                        help="laser kerf in mm: outlines grow and holes shrink by half of it (default 0.15)")
+    export.add_argument("--no-kerf", action="store_true", help="cut at the nominal sizes (no kerf compensation)")
+    export.add_argument("--pin", type=float, default=_DEFAULTS["pin"], metavar="MM",
+                        help="pin diameter in mm (default 3)")
+    holes = export.add_mutually_exclusive_group()
+    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
+    holes.add_argument("--clearance", type=float, metavar="MM",
+                       help="hole diameter minus pin diameter in mm (default 0.2)")
+    export.add_argument("--press-fit", action="store_true",
+                        help="one part on each pin holds it tight (a 0.1 mm smaller hole); the others turn on it")
+    export.add_argument("--colours", "--colors", dest="colours", choices=["default", "boxes"], default="default",
+                        help="stroke colours: default (red cut, blue engrave) or boxes (as boxes.py)")
+    export.add_argument("--strict", action="store_true",
+                        help="fail, writing nothing, when a part cannot be made as drawn (holes too close, ...)")
+
+
+def _sheet(text: str) -> tuple[float, float]:
+    found = re.fullmatch(r"\s*([0-9]*\.?[0-9]+)\s*[xX*]\s*([0-9]*\.?[0-9]+)\s*", text)
+    if not found:
+        raise FormatError("--sheet", "", f"expected WIDTHxHEIGHT in mm, e.g. 600x400, got {text!r}")
+    width, height = float(found.group(1)), float(found.group(2))
+    if width <= 0 or height <= 0:
+        raise FormatError("--sheet", "", f"both sides must be more than 0 mm, got {text!r}")
+    return width, height
+
+
+def _length(option: str, value: float, *, positive: bool = True) -> float:
+    if not math.isfinite(value) or value < 0 or (positive and value == 0):
+        bound = "more than 0" if positive else "at least 0"
+        raise FormatError(option, "", f"must be {bound} mm, got {value:g}")
+    return value
+
+
+def settings_from_arguments(arguments: argparse.Namespace):
+    """The :class:`~chacra.fabrication.FabricationSettings` the options ask for.
+
+    Raises
+    ------
+    FormatError
+        Naming the option at fault.
+    """
+    from chacra.fabrication import FabricationSettings
+
+    width, height = _sheet(arguments.sheet)
+    thickness = _length("--thickness", arguments.thickness)
+    kerf = _length("--kerf", arguments.kerf, positive=False)
+    pin = _length("--pin", arguments.pin)
+    if arguments.clearance is not None:
+        hole = pin + _length("--clearance", arguments.clearance)
+    elif arguments.hole is not None:
+        hole = _length("--hole", arguments.hole)
+    else:
+        hole = pin + 0.2
+    if hole <= pin:
+        raise FormatError("--hole", "", f"must be larger than the pin ({pin:g} mm) for the parts to turn, "
+                                        f"got {hole:g}")
+    try:
+        return FabricationSettings(sheet_width=width, sheet_height=height, thickness=thickness, kerf=kerf,
+                                   compensate_kerf=not arguments.no_kerf, pin=pin, hole=hole,
+                                   press_fit=arguments.press_fit, colours=arguments.colours)
+    except ValueError as error:
+        field, _, reason = str(error).partition(": ")
+        raise FormatError(_OPTIONS.get(field, f"--{field.replace('_', '-')}"), "", reason) from None
 
 
 def run(arguments: argparse.Namespace) -> int:
     """Run ``chacra export``; returns the exit code."""
-    raise NotImplementedError
+    from chacra.app.export import export_to_directory
+
+    settings = settings_from_arguments(arguments)
+    report = export_to_directory(arguments.mechanism, arguments.output, settings, strict=arguments.strict)
+    for problem in report.problems:
+        if problem.severity == "error":
+            print(f"warning: {problem.describe()}", file=sys.stderr)
+    print(report.describe())
+    return 0

@@ -63,6 +63,8 @@ def build_parser() -> argparse.ArgumentParser:
     design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
                         help="a part joined to the root whose limb runs half a turn out of phase: it starts in "
                              "pose b and is in pose a when the others reach pose b (repeat for several)")
+    design.add_argument("--no-fabricate", action="store_true",
+                        help="write the bare mechanism: no layers and no physical outlines for the added parts")
 
     examples = commands.add_parser("examples", help="list the built-in characters, or write one")
     examples.add_argument("name", nargs="?", help="the example to write")
@@ -76,6 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = commands.add_parser("demo", help="run the main job on a built-in example")
     demo.add_argument("-o", "--output", default="chacra-demo", help="output folder (default chacra-demo)")
+    demo.add_argument("--no-serve", action="store_true",
+                      help="stop after writing the files (do not start the designer; for scripts and CI)")
+    demo.add_argument("--no-browser", action="store_true", help="start the designer without opening the browser")
 
     # commands that live in their own modules: each adds its parser and runs its arguments
     for module in _MODULE_COMMANDS.values():
@@ -117,7 +122,8 @@ def _design(arguments) -> int:
     if not 0 <= arguments.min_transmission < 90:
         raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
     report = design_to_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
-                            min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase)
+                            min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase,
+                            fabricate=not arguments.no_fabricate)
     print(report.describe())
     print(f"wrote {arguments.output}")
     return EXIT_OK
@@ -159,11 +165,16 @@ def _validate(arguments) -> int:
 
 
 def _demo(arguments) -> int:
-    from chacra.app.demo import run_demo
+    from chacra.app.demo import demo_character_path, run_demo
 
-    for line in run_demo(Path(arguments.output)):
+    folder = Path(arguments.output)
+    for line in run_demo(folder):
         print(line)
-    return EXIT_OK
+    if arguments.no_serve:
+        return EXIT_OK
+    # the main job ends in the designer, on the character it just built, saving into the demo folder
+    print(f"starting the designer on {demo_character_path(folder)}", flush=True)
+    return serve_command.serve(demo_character_path(folder), projects=folder, open_browser=not arguments.no_browser)
 
 
 _MODULE_COMMANDS = {"export": export_command, "serve": serve_command}

@@ -1,0 +1,361 @@
+"""Layers: which plane every part sits in, so that nothing collides during the motion (§6).
+
+The paper offsets the bars of every connection by a fixed amount; here the
+layers come from the motion itself. Two parts *conflict* when they come
+closer than ``motion_clearance`` at any checked step; meshing gears must share
+a layer; and a pin passes through every layer between its back and front
+parts, so a part that ever passes over the pin must not sit in one of those.
+The layers are found by a greedy colouring that may also open a new layer
+between two others (which keeps every earlier decision valid), run in several
+fixed orders (never a time budget: the same mechanism always gets the same
+layers); the fewest layers win, then the shortest pins. The ground is layer 0, at the back, where the motor is mounted.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from chacra.fabrication.collisions import MotionShapes, sweep
+from chacra.fabrication.errors import FabricationError
+from chacra.fabrication.pins import PinGroup, layers_crossed
+from chacra.fabrication.settings import FabricationSettings
+from chacra.model import Mechanism
+
+__all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "layering_problems", "largest_clique",
+           "meshing_groups"]
+
+_ORDERS = 12  # greedy orders tried at most: a count, not a time, so that the result is reproducible
+
+
+@dataclass(frozen=True, eq=False)
+class Constraints:
+    """What the layers must respect.
+
+    Attributes
+    ----------
+    bodies : tuple of str
+    ground : str
+    conflicts : dict of (str, str) to int
+        Pairs that may not share a layer, with the first step where they come too close.
+    same : tuple of tuple of str
+        Bodies that must share a layer (meshing gears).
+    seats : dict of str to tuple of str
+        For every pin, the bodies it goes through.
+    obstacles : dict of str to set of str
+        For every pin, the other bodies that pass over it at some step.
+    reach : int
+        How many layers beyond its front and back parts a pin's ends reach into.
+    """
+
+    bodies: tuple[str, ...]
+    ground: str
+    conflicts: dict[tuple[str, str], int]
+    same: tuple[tuple[str, ...], ...]
+    seats: dict[str, tuple[str, ...]]
+    obstacles: dict[str, set[str]]
+    reach: int = 0
+
+
+@dataclass(frozen=True)
+class Layering:
+    """Every body's layer and how the search went.
+
+    Attributes
+    ----------
+    layers : dict of str to int
+        0 is the back (the ground's layer).
+    count : int
+        Number of layers used.
+    lower_bound : int
+        No assignment can use fewer layers: the largest group of parts that all conflict with each other.
+    pin_span : int
+        Sum over the pins of the layers between their back and front parts.
+    orders : int
+        Greedy orders tried.
+    seconds : float
+        Time the search took.
+    problems : tuple of str
+        What the layers could not avoid (a part that passes over a pin it
+        cannot clear); empty for sound layers.
+    """
+
+    layers: dict[str, int]
+    count: int
+    lower_bound: int
+    pin_span: int
+    orders: int = 1
+    seconds: float = 0.0
+    problems: tuple[str, ...] = field(default=())
+
+
+def meshing_groups(mechanism: Mechanism) -> tuple[tuple[str, ...], ...]:
+    """Bodies joined by meshing gear pairs, which must sit in one layer (groups of two or more)."""
+    parent = {body.id: body.id for body in mechanism.bodies}
+
+    def find(body):
+        while parent[body] != body:
+            parent[body] = parent[parent[body]]
+            body = parent[body]
+        return body
+
+    for pair in mechanism.gears:
+        first, second = mechanism.joint(pair.joint_a).body_b, mechanism.joint(pair.joint_b).body_b
+        parent[find(first)] = find(second)
+    groups: dict[str, list[str]] = {}
+    for body in mechanism.bodies:
+        groups.setdefault(find(body.id), []).append(body.id)
+    return tuple(tuple(group) for group in groups.values() if len(group) > 1)
+
+
+def pin_paths(mechanism: Mechanism, groups: tuple[PinGroup, ...], rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """World position of every pin at every row, shape (S, 2), keyed by pin id."""
+    paths = {}
+    for group in groups:
+        seat = group.seats[0]
+        paths[group.id] = sweep(np.asarray(seat.point, dtype=float).reshape(1, 2), rows[seat.body])[:, 0, :]
+    return paths
+
+
+def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes: MotionShapes,
+                      settings: FabricationSettings) -> Constraints:
+    """The conflicts, shared layers and pin obstacles of a mechanism over its checked motion."""
+    same = meshing_groups(mechanism)
+    together = {body: group for group in same for body in group}
+    conflicts = {pair: step for pair, step in shapes.close_pairs().items()
+                 if not (pair[0] in together and pair[1] in together.get(pair[0], ()))}
+    radius = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
+    near = shapes.near_paths(pin_paths(mechanism, groups, shapes.rows), radius)
+    seats = {group.id: group.bodies for group in groups}
+    obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
+    crossed = layers_crossed(0, 0, settings)
+    return Constraints(tuple(body.id for body in mechanism.bodies), mechanism.ground, conflicts, same, seats,
+                       obstacles, reach=-crossed.start)
+
+
+class _Search:
+    """Greedy placement of super-nodes (bodies that share a layer) into ordered layers."""
+
+    def __init__(self, constraints: Constraints) -> None:
+        self.constraints = constraints
+        node_of = {body: body for body in constraints.bodies}
+        for group in constraints.same:
+            for body in group:
+                node_of[body] = group[0]
+        self.node_of = node_of
+        self.members: dict[str, list[str]] = {}
+        for body in constraints.bodies:
+            self.members.setdefault(node_of[body], []).append(body)
+        self.nodes = list(self.members)
+        self.neighbours: dict[str, set[str]] = {node: set() for node in self.nodes}
+        for (a, b) in constraints.conflicts:
+            na, nb = node_of[a], node_of[b]
+            if na == nb:
+                raise FabricationError(f"parts {a} and {b}", "must share a layer (their gears mesh) but collide")
+            self.neighbours[na].add(nb)
+            self.neighbours[nb].add(na)
+        self.pin_seats = {pin: sorted({node_of[b] for b in bodies}) for pin, bodies in constraints.seats.items()}
+        self.pin_obstacles = {pin: sorted({node_of[b] for b in constraints.obstacles.get(pin, ())}
+                                          - set(self.pin_seats[pin])) for pin in self.pin_seats}
+        self.pins_of: dict[str, set[str]] = {node: set() for node in self.nodes}
+        for pin in self.pin_seats:
+            for node in self.pin_seats[pin] + self.pin_obstacles[pin]:
+                self.pins_of[node].add(pin)
+        self.ground = node_of[constraints.ground]
+
+    # -- one greedy run --------------------------------------------------------------------------------------------
+
+    def _evaluate(self, layer_of: dict[str, int], node: str, layer: int, insert: bool) -> tuple[int, int]:
+        """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
+
+        A pin is blocked when a part other than its own sits in a layer it passes through.
+        """
+        reach = self.constraints.reach
+        blocked = span = 0
+        for pin in self.pins_of[node]:
+            low = high = None
+            taken = []
+            for seat in self.pin_seats[pin]:
+                if seat == node:
+                    value = layer
+                else:
+                    value = layer_of.get(seat)
+                    if value is None:
+                        continue
+                    if insert and value >= layer:
+                        value += 1
+                taken.append(value)
+                low = value if low is None or value < low else low
+                high = value if high is None or value > high else high
+            if low is None:
+                continue
+            span += high - low
+            for obstacle in self.pin_obstacles[pin]:
+                if obstacle == node:
+                    value = layer
+                else:
+                    value = layer_of.get(obstacle)
+                    if value is None:
+                        continue
+                    if insert and value >= layer:
+                        value += 1
+                if low - reach <= value <= high + reach and value not in taken:
+                    blocked += 1
+                    break
+        return blocked, span
+
+    def run(self, order: list[str]) -> tuple[dict[str, int], int, int, int]:
+        """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
+
+        A node goes where it blocks the fewest pins, then into an existing
+        layer rather than a new one, then where the pins stay shortest.
+        """
+        layer_of = {self.ground: 0}
+        classes: list[set[str]] = [{self.ground}]
+        blocked_total = 0
+        for node in order:
+            if node == self.ground:
+                continue
+            best = None
+            for layer in range(1, len(classes) + 1):
+                for insert in (False, True):
+                    if not insert and layer == len(classes):
+                        continue
+                    if not insert and classes[layer] & self.neighbours[node]:
+                        continue
+                    blocked, span = self._evaluate(layer_of, node, layer, insert)
+                    cost = (blocked, insert, span, layer)
+                    if best is None or cost < best[0]:
+                        best = (cost, layer, insert)
+            cost, layer, insert = best
+            blocked_total += cost[0]
+            if insert:
+                for other in layer_of:
+                    if layer_of[other] >= layer:
+                        layer_of[other] += 1
+                classes.insert(layer, set())
+            classes[layer].add(node)
+            layer_of[node] = layer
+        span = 0
+        for pin, seats in self.pin_seats.items():
+            values = [layer_of[s] for s in seats]
+            span += max(values) - min(values)
+        return layer_of, len(classes), span, blocked_total
+
+    # -- orders ----------------------------------------------------------------------------------------------------
+
+    def orders(self, rng: np.random.Generator):
+        """Breadth first from the ground along the pins (short pins), then by most conflicts, then shuffled."""
+        adjacency: dict[str, set[str]] = {node: set() for node in self.nodes}
+        for seats in self.pin_seats.values():
+            for a in seats:
+                adjacency[a].update(s for s in seats if s != a)
+        degree = {node: len(self.neighbours[node]) for node in self.nodes}
+
+        def breadth_first(key):
+            seen, order, frontier = {self.ground}, [self.ground], [self.ground]
+            while frontier:
+                following = []
+                for node in frontier:
+                    for other in sorted(adjacency[node] - seen, key=key):
+                        seen.add(other)
+                        order.append(other)
+                        following.append(other)
+                frontier = following
+            order += sorted(set(self.nodes) - seen, key=key)
+            return order
+
+        yield breadth_first(lambda n: (-degree[n], n))
+        yield [self.ground] + sorted(set(self.nodes) - {self.ground}, key=lambda n: (-degree[n], n))
+        while True:
+            noise = {node: rng.random() for node in self.nodes}
+            yield breadth_first(lambda n: (-degree[n] + 3 * noise[n], n))
+            yield [self.ground] + sorted(set(self.nodes) - {self.ground}, key=lambda n: -degree[n] - 4 * noise[n])
+
+
+def largest_clique(nodes: list[str], neighbours: dict[str, set[str]]) -> int:
+    """Size of the largest set of nodes that are all neighbours of each other (Bron-Kerbosch with pivots)."""
+    best = 0
+
+    def expand(clique: int, candidates: set[str], excluded: set[str]) -> None:
+        nonlocal best
+        if not candidates and not excluded:
+            best = max(best, clique)
+            return
+        if clique + len(candidates) <= best:
+            return
+        pivot = max(candidates | excluded, key=lambda n: len(neighbours[n] & candidates))
+        for node in list(candidates - neighbours[pivot]):
+            expand(clique + 1, candidates & neighbours[node], excluded & neighbours[node])
+            candidates = candidates - {node}
+            excluded = excluded | {node}
+
+    expand(0, set(nodes), set())
+    return best
+
+
+def assign_layers(constraints: Constraints, seed: int = 0, orders: int = _ORDERS) -> Layering:
+    """The fewest layers (then the shortest pins) found that meet the constraints.
+
+    Parameters
+    ----------
+    constraints : Constraints
+    seed : int
+        Seed of the shuffled orders: the same constraints and seed give the same layers.
+    orders : int
+        How many greedy orders to try at most (fewer when one meets the lower bound).
+
+    Returns
+    -------
+    Layering
+
+    Raises
+    ------
+    FabricationError
+        When meshing gears collide with each other.
+    """
+    started = time.perf_counter()
+    search = _Search(constraints)
+    rng = np.random.default_rng(seed)
+    lower = max(largest_clique(search.nodes, search.neighbours), 1)
+    best, tried = None, 0
+    for order in search.orders(rng):
+        layer_of, count, span, blocked = search.run(order)
+        tried += 1
+        if best is None or (blocked, count, span) < best[0]:
+            best = ((blocked, count, span), layer_of)
+        if tried >= orders or (best[0][:2] == (0, lower) and tried >= 4):
+            break
+    (blocked, count, span), layer_of = best
+    layers = {body: layer_of[search.node_of[body]] for body in constraints.bodies}
+    return Layering(layers, count, lower, span, tried, time.perf_counter() - started,
+                    tuple(layering_problems(layers, constraints)))
+
+
+def layering_problems(layers: dict[str, int], constraints: Constraints) -> list[str]:
+    """What is wrong with given layers: shared layers of conflicting parts, parts over a pin, split gears.
+
+    Returns
+    -------
+    list of str
+        Empty when the layers are sound.
+    """
+    found = []
+    missing = [body for body in constraints.bodies if layers.get(body) is None]
+    if missing:
+        return [f"{', '.join(missing[:3])}{' ...' if len(missing) > 3 else ''} have no layer"]
+    for (a, b), step in constraints.conflicts.items():
+        if layers[a] == layers[b]:
+            found.append(f"{a} and {b} share layer {layers[a]} and collide at step {step}")
+    for group in constraints.same:
+        if len({layers[body] for body in group}) > 1:
+            found.append(f"meshing gears {', '.join(group)} are not in one layer")
+    for pin, seats in constraints.seats.items():
+        values = [layers[b] for b in seats]
+        low, high = min(values) - constraints.reach, max(values) + constraints.reach
+        for body in constraints.obstacles.get(pin, ()):
+            if low <= layers[body] <= high and layers[body] not in values:
+                found.append(f"{body} in layer {layers[body]} passes over {pin}")
+    return found

@@ -1,0 +1,239 @@
+"""Physical parts: the outline to cut for every body and a hole for every pin through it.
+
+Components keep the outline the person sketched. Bars become rounded slots
+through their two pins; a body pinned at three or more points (a rocker and
+its arms, a connector bar that a trimmer drives) becomes one plate: slots from
+its hub to every pin, joined and rounded. Gears keep their teeth. Every hole
+gets ``min_wall`` of material around it: where a sketched outline is too thin
+there, it is widened by a round boss (and a bridge to the outline when the pin
+lies outside it); a gear is never widened (its teeth must mesh), nor are two
+holes too close together pulled apart: those are reported as problems.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry.polygon import orient
+from shapely.ops import nearest_points
+
+from chacra.fabrication.pins import PinGroup
+from chacra.fabrication.problems import Problem
+from chacra.fabrication.settings import FabricationSettings
+from chacra.model import Body, Mechanism
+
+__all__ = ["Hole", "Part", "physical_parts", "generated_outline", "driven_body", "ring", "polygon_of"]
+
+_WALL_SLACK = 1e-3  # mm^2: a boss that sticks out of the outline by less than this needs no widening
+
+
+@dataclass(frozen=True, eq=False)
+class Hole:
+    """A hole of a part, in the body's frame.
+
+    Attributes
+    ----------
+    centre : ndarray, shape (2,)
+    diameter : float
+        Nominal diameter (before kerf compensation).
+    pin : str
+        Id of the pin (or ``"motor shaft"``) through it.
+    kind : str
+        ``"running"`` (the part turns on the pin), ``"held"`` (a press fit
+        that holds the pin) or ``"shaft"`` (a D-shaped hole that the motor's
+        shaft turns).
+    """
+
+    centre: np.ndarray
+    diameter: float
+    pin: str
+    kind: str = "running"
+
+
+@dataclass(frozen=True, eq=False)
+class Part:
+    """The physical part of one body.
+
+    Attributes
+    ----------
+    body : str
+    role : str
+    outline : ndarray, shape (n, 2)
+        Counter-clockwise outline in the body's frame, nominal size.
+    holes : tuple of Hole
+    widened : tuple of str
+        Pins whose holes needed a boss added to the outline.
+    """
+
+    body: str
+    role: str
+    outline: np.ndarray
+    holes: tuple[Hole, ...]
+    widened: tuple[str, ...] = ()
+
+    @property
+    def polygon(self) -> Polygon:
+        """The part's material: its outline less its holes (holes as circles), in the body's frame."""
+        holes = [ring(hole.centre, hole.diameter / 2, 16) for hole in self.holes]
+        return Polygon(self.outline, holes=[h for h in holes])
+
+    @property
+    def area(self) -> float:
+        return float(Polygon(self.outline).area)
+
+
+def ring(centre, radius: float, segments: int) -> np.ndarray:
+    """A regular polygon of ``4 * segments`` vertices around a circle, shape (4 segments, 2)."""
+    angles = np.linspace(0.0, 2 * np.pi, 4 * segments, endpoint=False)
+    return np.asarray(centre, dtype=float) + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+
+
+def polygon_of(geometry) -> np.ndarray:
+    """The counter-clockwise exterior of a polygon, closing vertex dropped, shape (n, 2).
+
+    A geometry of several pieces (or with holes) gives the exterior of its largest piece.
+    """
+    if geometry.geom_type == "MultiPolygon":
+        geometry = max(geometry.geoms, key=lambda piece: piece.area)
+    geometry = orient(Polygon(geometry.exterior), 1.0)
+    return np.asarray(geometry.exterior.coords, dtype=float)[:-1]
+
+
+def _hub(points: np.ndarray) -> int:
+    at_origin = np.flatnonzero(np.hypot(points[:, 0], points[:, 1]) < 1e-6)
+    if len(at_origin):
+        return int(at_origin[0])
+    distances = np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1)).sum(axis=1)
+    return int(np.argmin(distances))
+
+
+def generated_outline(points: np.ndarray, settings: FabricationSettings) -> np.ndarray:
+    """The part of a bar or a plate through its pins ``points`` (shape (k, 2), body frame).
+
+    One pin: a disc. Two: a rounded slot ``slot_width`` wide. More: one plate,
+    slots from the hub (the pin at the body's origin, else the most central)
+    to every other pin, joined and rounded with the slot's radius.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+    """
+    radius = settings.slot_width / 2
+    quarter = settings.arc_segments(radius)
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) == 0:
+        points = np.zeros((1, 2))
+    hub = points[_hub(points)]
+    spokes = [Point(hub).buffer(radius, quad_segs=quarter)]
+    for point in points:
+        if np.hypot(*(point - hub)) > 1e-9:
+            spokes.append(LineString([hub, point]).buffer(radius, quad_segs=quarter))
+    shape = shapely.union_all(spokes)
+    if len(spokes) > 2:  # round the corners where the arms meet
+        shape = shape.buffer(radius, quad_segs=quarter).buffer(-radius, quad_segs=quarter)
+        shape = shapely.union(shape, shapely.union_all(spokes))
+    return polygon_of(shape)
+
+
+def driven_body(mechanism: Mechanism) -> str:
+    """The body that the motor's shaft turns: the motor joint's body that is not the ground."""
+    joint = mechanism.joint(mechanism.motor)
+    return joint.body_b if joint.body_a == mechanism.ground else joint.body_a
+
+
+def _hole_diameter(group: PinGroup, body: str, driven: str, settings: FabricationSettings) -> tuple[float, str]:
+    """A D-shaped hole where the motor's shaft turns the part; a running hole elsewhere (on the shaft too)."""
+    if group.motor:
+        if body == driven:
+            return settings.motor_shaft, "shaft"
+        return settings.motor_shaft + (settings.hole - settings.pin), "running"
+    return settings.hole, "running"
+
+
+def _widen(outline: Polygon, centre: np.ndarray, radius: float, quarter: int):
+    """The outline with a boss of ``radius`` at ``centre``, bridged to the outline when apart.
+
+    The boss's polygon circumscribes its circle, so that the wall is never thinner than asked.
+    """
+    radius /= np.cos(np.pi / (4 * quarter))
+    boss = Point(centre).buffer(radius, quad_segs=quarter)
+    pieces = [outline, boss]
+    if not outline.intersects(boss):
+        near, _ = nearest_points(outline, Point(centre))
+        direction = np.asarray(centre) - np.array([near.x, near.y])
+        direction /= max(np.hypot(*direction), 1e-12)
+        start = np.array([near.x, near.y]) - direction * min(radius, 1.0)  # reach into the outline
+        pieces.append(LineString([start, centre]).buffer(radius, quad_segs=quarter))
+    return shapely.union_all(pieces)
+
+
+def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mechanism,
+          settings: FabricationSettings, problems: list[Problem]) -> Part:
+    holes = []
+    for group, point in seats:
+        diameter, kind = _hole_diameter(group, body.id, driven_body(mechanism), settings)
+        holes.append(Hole(np.asarray(point, dtype=float), diameter, group.id, kind))
+    points = np.array([hole.centre for hole in holes]).reshape(-1, 2)
+    if body.outline is not None and len(body.outline) >= 3:
+        outline = orient(Polygon(np.asarray(body.outline, dtype=float)), 1.0)
+    else:
+        outline = Polygon(generated_outline(points, settings))
+    quarter = settings.arc_segments(settings.boss_radius)
+    widened = []
+    subject = f"part {body.id}"
+    for hole in holes:
+        needed = Point(hole.centre).buffer(hole.diameter / 2 + settings.min_wall, quad_segs=quarter)
+        if needed.difference(outline).area <= _WALL_SLACK:
+            continue
+        wall = outline.exterior.distance(Point(hole.centre)) - hole.diameter / 2
+        if body.role == "gear":
+            problems.append(Problem(subject, f"the hole of {hole.pin} leaves {max(wall, 0.0):.1f} mm of wall to the "
+                                             f"teeth, less than the {settings.min_wall:g} mm asked",
+                                    "move the crank pin toward the gear's centre or use a larger gear"))
+            continue
+        outline = _widen(outline, hole.centre, hole.diameter / 2 + settings.min_wall, quarter)
+        widened.append(hole.pin)
+    if widened:
+        problems.append(Problem(subject, f"widened around {', '.join(widened)} to keep {settings.min_wall:g} mm of "
+                                         "wall around the holes", severity="note"))
+    for i in range(len(holes)):
+        for j in range(i + 1, len(holes)):
+            first, second = holes[i], holes[j]
+            distance = float(np.hypot(*(first.centre - second.centre)))
+            need = (first.diameter + second.diameter) / 2 + settings.min_wall
+            if distance < need - 1e-9:
+                problems.append(Problem(
+                    subject, f"the holes of {first.pin} and {second.pin} are {distance:.1f} mm apart, closer than "
+                             f"the {need:.1f} mm that {first.diameter:g} and {second.diameter:g} mm holes with "
+                             f"{settings.min_wall:g} mm of wall between them need",
+                    "the mechanism needs a longer arm there, or thinner pins (--pin, --hole)"))
+    return Part(body.id, body.role, polygon_of(outline), tuple(holes), tuple(widened))
+
+
+def physical_parts(mechanism: Mechanism, groups: tuple[PinGroup, ...],
+                   settings: FabricationSettings) -> tuple[tuple[Part, ...], tuple[Problem, ...]]:
+    """The physical part of every body, in the mechanism's order, and the problems met.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    groups : tuple of PinGroup
+        The mechanism's pins (:func:`chacra.fabrication.pins.pin_groups`).
+    settings : FabricationSettings
+
+    Returns
+    -------
+    parts : tuple of Part
+    problems : tuple of Problem
+        Holes too close together, gears too thin around a pin (errors), and widened parts (notes).
+    """
+    seats: dict[str, list[tuple[PinGroup, np.ndarray]]] = {body.id: [] for body in mechanism.bodies}
+    for group in groups:
+        for seat in group.seats:
+            seats[seat.body].append((group, seat.point))
+    problems: list[Problem] = []
+    parts = tuple(_part(body, seats[body.id], mechanism, settings, problems) for body in mechanism.bodies)
+    return parts, tuple(problems)

@@ -1,0 +1,272 @@
+"""Pins: which parts share each pin, its length through the stack, and the spacers on it.
+
+A physical pin goes through every part whose joint points meet at one place:
+joints that share a body at the same point of that body are one pin (the
+child's rocker turning on the same point where bar L drives the child, for
+instance). The motor's joint is the motor's shaft.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from chacra.fabrication.settings import FabricationSettings
+from chacra.model import Mechanism
+
+__all__ = ["Seat", "PinGroup", "Spacer", "StackEntry", "Pin", "pin_groups", "plan_pins", "layers_crossed"]
+
+_SAME_POINT = 1e-3  # mm: two joint points of one body closer than this are one hole
+
+
+@dataclass(frozen=True, eq=False)
+class Seat:
+    """A part on a pin: the body and the pin's point in the body's frame, shape (2,)."""
+
+    body: str
+    point: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class PinGroup:
+    """The parts that one physical pin goes through, before layers are known.
+
+    Attributes
+    ----------
+    id : str
+        ``"pin 1"``, ``"pin 2"``, ... in the order of the mechanism's joints; the motor's is ``"motor shaft"``.
+    joints : tuple of str
+        The mechanism's joints that this pin realizes.
+    seats : tuple of Seat
+    motor : bool
+        Whether this is the motor's shaft.
+    """
+
+    id: str
+    joints: tuple[str, ...]
+    seats: tuple[Seat, ...]
+    motor: bool = False
+
+    @property
+    def bodies(self) -> tuple[str, ...]:
+        return tuple(seat.body for seat in self.seats)
+
+
+@dataclass(frozen=True)
+class Spacer:
+    """A spacer filling empty layers on a pin.
+
+    Attributes
+    ----------
+    layers : tuple of int
+        The empty layers it fills, back to front.
+    length : float
+        From the front face of the part behind it to the back face of the part in front (mm).
+    rings : int
+        Laser-cut rings of the material's thickness that make it up (with a washer between each).
+    """
+
+    layers: tuple[int, ...]
+    length: float
+    rings: int
+
+
+@dataclass(frozen=True)
+class StackEntry:
+    """One layer of a pin's stack: a part (``body``), or a spacer (``body`` is None)."""
+
+    layer: int
+    body: str | None
+    holds_pin: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class Pin:
+    """A pin with its length and its stack of parts, from back to front.
+
+    Attributes
+    ----------
+    id : str
+    joints : tuple of str
+    motor : bool
+    diameter : float
+        The pin's (or the motor shaft's) diameter.
+    length : float
+        For a pin: from ``pin_overhang`` behind the back part to ``pin_overhang`` in front of the front part.
+        For the motor shaft: the length that must stand out of the back of the ground part.
+    stack : tuple of StackEntry
+        Every layer from the back part to the front part.
+    spacers : tuple of Spacer
+    holder : str or None
+        The part that holds the pin tight (press fit), or for the motor the part the shaft turns.
+    position : ndarray, shape (2,)
+        Where the pin is in pose A (world).
+    washers : int
+        Washers of ``layer_gap`` thickness between neighbouring parts and rings on the pin.
+    """
+
+    id: str
+    joints: tuple[str, ...]
+    motor: bool
+    diameter: float
+    length: float
+    stack: tuple[StackEntry, ...]
+    spacers: tuple[Spacer, ...]
+    holder: str | None
+    position: np.ndarray
+    washers: int
+
+    @property
+    def back(self) -> int:
+        return self.stack[0].layer
+
+    @property
+    def front(self) -> int:
+        return self.stack[-1].layer
+
+    @property
+    def bodies(self) -> tuple[str, ...]:
+        return tuple(entry.body for entry in self.stack if entry.body is not None)
+
+    def describe_stack(self) -> str:
+        """``"L0 cab (holds the pin) | L1 spacer | L2 cab/boom:crank"``."""
+        words = []
+        for entry in self.stack:
+            name = entry.body if entry.body is not None else "spacer"
+            held = " (holds it)" if entry.holds_pin else ""
+            words.append(f"L{entry.layer} {name}{held}")
+        return " | ".join(words)
+
+
+class _Keys:
+    """Union-find over the holes (body, point index)."""
+
+    def __init__(self) -> None:
+        self.points: dict[str, list[np.ndarray]] = {}
+        self.parent: dict[tuple[str, int], tuple[str, int]] = {}
+
+    def key(self, body: str, point) -> tuple[str, int]:
+        point = np.asarray(point, dtype=float).reshape(2)
+        known = self.points.setdefault(body, [])
+        for index, other in enumerate(known):
+            if np.hypot(*(other - point)) < _SAME_POINT:
+                return body, index
+        known.append(point)
+        key = (body, len(known) - 1)
+        self.parent[key] = key
+        return key
+
+    def find(self, key):
+        while self.parent[key] != key:
+            self.parent[key] = self.parent[self.parent[key]]
+            key = self.parent[key]
+        return key
+
+    def join(self, first, second) -> None:
+        self.parent[self.find(first)] = self.find(second)
+
+
+def pin_groups(mechanism: Mechanism) -> tuple[PinGroup, ...]:
+    """The physical pins of a mechanism: joints meeting at one point of a body share one pin.
+
+    Returns
+    -------
+    tuple of PinGroup
+        The motor's shaft first (id ``"motor shaft"``), then ``"pin 1"``, ``"pin 2"``, ... by first joint.
+    """
+    keys = _Keys()
+    joint_keys = []
+    for joint in mechanism.joints:
+        first, second = keys.key(joint.body_a, joint.point_a), keys.key(joint.body_b, joint.point_b)
+        keys.join(first, second)
+        joint_keys.append((joint.id, first, second))
+    groups: dict[tuple[str, int], tuple[list[str], list[tuple[str, int]]]] = {}
+    for joint_id, first, second in joint_keys:
+        joints, members = groups.setdefault(keys.find(first), ([], []))
+        joints.append(joint_id)
+        for key in (first, second):
+            if key not in members:
+                members.append(key)
+    result, number = [], 0
+    motor_group = None
+    for joints, members in groups.values():
+        seats = tuple(Seat(body, keys.points[body][index]) for body, index in members)
+        if mechanism.motor in joints:
+            motor_group = PinGroup("motor shaft", tuple(joints), seats, motor=True)
+            continue
+        number += 1
+        result.append(PinGroup(f"pin {number}", tuple(joints), seats))
+    return ((motor_group,) if motor_group is not None else ()) + tuple(result)
+
+
+def layers_crossed(back: int, front: int, settings: FabricationSettings) -> range:
+    """The layers whose plane a pin from layer ``back`` to layer ``front`` passes through.
+
+    Those between the two, and the neighbours beyond when the pin's overhang
+    reaches past the gap between layers.
+    """
+    reach = 0
+    while (reach + 1) * settings.pitch < settings.thickness + settings.pin_overhang:
+        reach += 1
+    return range(back - reach, front + reach + 1)
+
+
+def _holder(group: PinGroup, layers: dict[str, int], ground: str) -> str:
+    bodies = group.bodies
+    if ground in bodies:
+        return ground
+    return min(bodies, key=lambda body: (layers[body], body))
+
+
+def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[str, int],
+              settings: FabricationSettings) -> tuple[Pin, ...]:
+    """Lengths, stacks and spacers of every pin, from the layers of its parts.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    groups : tuple of PinGroup
+        From :func:`pin_groups`.
+    layers : dict of str to int
+        Every body's layer.
+    settings : FabricationSettings
+
+    Returns
+    -------
+    tuple of Pin
+    """
+    pins = []
+    for group in groups:
+        by_layer = {layers[seat.body]: seat.body for seat in group.seats}
+        back, front = min(by_layer), max(by_layer)
+        driven = None
+        if group.motor:
+            joint = mechanism.joint(mechanism.motor)
+            driven = joint.body_b if joint.body_a == mechanism.ground else joint.body_a
+        holder = driven if group.motor else (_holder(group, layers, mechanism.ground) if settings.press_fit else None)
+        stack, spacers, run = [], [], []
+        for layer in range(back, front + 1):
+            body = by_layer.get(layer)
+            stack.append(StackEntry(layer, body, body is not None and body == holder and not group.motor))
+            if body is None:
+                run.append(layer)
+                continue
+            if run:
+                spacers.append(Spacer(tuple(run), len(run) * settings.thickness + (len(run) + 1) * settings.layer_gap,
+                                      len(run)))
+                run = []
+        depth = (front - back) * settings.pitch + settings.thickness
+        if group.motor:
+            length = depth + settings.pin_overhang
+            diameter = settings.motor_shaft
+        else:
+            length = depth + 2 * settings.pin_overhang
+            diameter = settings.pin
+        seat = group.seats[0]
+        body = mechanism.body(seat.body)
+        position = body.pose_a.apply(seat.point)
+        washers = (len(stack) - 1) if settings.layer_gap > 0 else 0
+        pins.append(Pin(group.id, group.joints, group.motor, diameter, round(length, 3), tuple(stack),
+                        tuple(spacers), holder, position, washers))
+    return tuple(pins)

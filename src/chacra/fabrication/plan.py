@@ -1,0 +1,207 @@
+"""From a mechanism to everything needed to make it: parts, layers, pins, spacers and problems."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows
+from chacra.fabrication.layers import Constraints, Layering, assign_layers, largest_clique, layer_constraints, \
+    layering_problems
+from chacra.fabrication.parts import Hole, Part, physical_parts, ring
+from chacra.fabrication.pins import Pin, PinGroup, pin_groups, plan_pins
+from chacra.fabrication.problems import Problem
+from chacra.fabrication.settings import FabricationSettings
+from chacra.kinematics import simulate
+from chacra.model import Mechanism, Motion
+
+__all__ = ["FabricationPlan", "plan_fabrication", "fabricate"]
+
+
+@dataclass(frozen=True, eq=False)
+class FabricationPlan:
+    """Everything the cut sheets, the parts and the assembly guide are made from.
+
+    Attributes
+    ----------
+    mechanism : Mechanism
+        The mechanism with every body's ``layer``, and the physical outline
+        of every added body (components keep their sketched outline).
+    settings : FabricationSettings
+    parts : tuple of Part
+        One per body, numbered from 1 in this order (by layer, back to front).
+    spacers : tuple of Part
+        Spacer rings to cut (role ``"spacer"``), when ``settings.cut_spacers``.
+    pins : tuple of Pin
+    layering : Layering
+    constraints : Constraints
+    problems : tuple of Problem
+    motion : Motion
+        The motion the layers were checked against (``settings.check_steps`` steps).
+    timings : dict of str to float
+        Seconds taken by each stage.
+    """
+
+    mechanism: Mechanism
+    settings: FabricationSettings
+    parts: tuple[Part, ...]
+    spacers: tuple[Part, ...]
+    pins: tuple[Pin, ...]
+    layering: Layering
+    constraints: Constraints
+    problems: tuple[Problem, ...]
+    motion: Motion
+    timings: dict[str, float]
+
+    @property
+    def layers(self) -> dict[str, int]:
+        return self.layering.layers
+
+    @property
+    def errors(self) -> tuple[Problem, ...]:
+        return tuple(p for p in self.problems if p.severity == "error")
+
+    def number(self, body: str) -> int:
+        """The part number (from 1) of a body."""
+        for index, part in enumerate(self.parts):
+            if part.body == body:
+                return index + 1
+        raise KeyError(body)
+
+    def part(self, body: str) -> Part:
+        return self.parts[self.number(body) - 1]
+
+
+def _existing_layers(mechanism: Mechanism) -> dict[str, int] | None:
+    layers = {body.id: body.layer for body in mechanism.bodies}
+    if any(value is None for value in layers.values()):
+        return None
+    return layers
+
+
+def _with_hole_kinds(part: Part, pins: dict[str, Pin], settings: FabricationSettings) -> Part:
+    """The part with a press-fit hole where it holds a pin."""
+    holes = []
+    for hole in part.holes:
+        pin = pins[hole.pin]
+        if hole.kind == "running" and not pin.motor and pin.holder == part.body:
+            holes.append(Hole(hole.centre, settings.held_hole, hole.pin, "held"))
+        else:
+            holes.append(hole)
+    return replace(part, holes=tuple(holes))
+
+
+def _spacer_parts(pins: tuple[Pin, ...], settings: FabricationSettings) -> tuple[Part, ...]:
+    rings = []
+    outline = ring((0.0, 0.0), settings.spacer_diameter / 2, settings.arc_segments(settings.spacer_diameter / 2))
+    for pin in pins:
+        for spacer in pin.spacers:
+            for layer in spacer.layers:
+                hole = Hole(np.zeros(2), settings.motor_shaft + settings.hole - settings.pin if pin.motor
+                            else settings.hole, pin.id)
+                rings.append(Part(f"spacer {pin.id} L{layer}", "spacer", outline, (hole,)))
+    return tuple(rings)
+
+
+def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
+                     motion: Motion | None = None, keep_layers: bool = True, seed: int = 0) -> FabricationPlan:
+    """Parts, layers, pins and spacers of a mechanism.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    settings : FabricationSettings, optional
+    motion : Motion, optional
+        A motion of ``mechanism`` to check the layers against; simulated at
+        ``settings.check_steps`` steps when not given.
+    keep_layers : bool
+        Keep the layers the mechanism already has when they are sound for
+        these settings (else, or when False, layers are assigned anew).
+    seed : int
+        Seed of the layer search.
+
+    Returns
+    -------
+    FabricationPlan
+
+    Raises
+    ------
+    chacra.KinematicsError
+        When the mechanism cannot be moved through its cycle.
+    FabricationError
+        When no layers can be found (meshing gears that collide).
+    """
+    settings = settings or FabricationSettings()
+    timings: dict[str, float] = {}
+    started = time.perf_counter()
+    groups: tuple[PinGroup, ...] = pin_groups(mechanism)
+    parts, problems = physical_parts(mechanism, groups, settings)
+    timings["parts"] = time.perf_counter() - started
+
+    mark = time.perf_counter()
+    if motion is None:
+        motion = simulate(mechanism, steps=settings.check_steps)
+    timings["simulate"] = time.perf_counter() - mark
+
+    mark = time.perf_counter()
+    rows = pose_rows(mechanism, motion)
+    outlines = {part.body: collision_outline(part.outline, part.role) for part in parts}
+    reach = settings.spacer_diameter / 2 + settings.motion_clearance
+    gears = frozenset(part.body for part in parts if part.role == "gear")
+    shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=reach, round_bodies=gears)
+    constraints = layer_constraints(mechanism, groups, shapes, settings)
+    timings["collisions"] = time.perf_counter() - mark
+
+    mark = time.perf_counter()
+    notes = []
+    existing = _existing_layers(mechanism) if keep_layers else None
+    layering = None
+    if existing is not None:
+        found = layering_problems(existing, constraints)
+        if not found:
+            count = len(set(existing.values()))
+            search_nodes = list(constraints.bodies)
+            neighbours = {b: set() for b in search_nodes}
+            for a, b in constraints.conflicts:
+                neighbours[a].add(b)
+                neighbours[b].add(a)
+            span = sum(max(existing[b] for b in seats) - min(existing[b] for b in seats)
+                       for seats in constraints.seats.values())
+            layering = Layering(dict(existing), count, largest_clique(search_nodes, neighbours), span, 0,
+                                time.perf_counter() - mark)
+        else:
+            notes.append(Problem("layers", f"the mechanism's layers do not fit these settings ({found[0]}); "
+                                           "assigned new ones", severity="note"))
+    if layering is None:
+        layering = assign_layers(constraints, seed=seed)
+        notes += [Problem("layers", found, "the mechanism needs longer arms there so that its pins stand apart")
+                  for found in layering.problems]
+    timings["layers"] = time.perf_counter() - mark
+
+    layers = layering.layers
+    pins = plan_pins(mechanism, groups, layers, settings)
+    by_id = {pin.id: pin for pin in pins}
+    parts = tuple(_with_hole_kinds(part, by_id, settings) for part in parts)
+    position = {body.id: index for index, body in enumerate(mechanism.bodies)}
+    parts = tuple(sorted(parts, key=lambda p: (layers[p.body], position[p.body])))
+    spacers = _spacer_parts(pins, settings) if settings.cut_spacers else ()
+
+    by_body = {part.body: part for part in parts}
+    bodies = []
+    for body in mechanism.bodies:
+        outline = body.outline if body.role == "component" else by_body[body.id].outline
+        bodies.append(replace(body, outline=np.asarray(outline, dtype=float), layer=int(layers[body.id])))
+    layered = replace(mechanism, bodies=tuple(bodies))
+    timings["total"] = time.perf_counter() - started
+    return FabricationPlan(layered, settings, parts, spacers, pins, layering, constraints,
+                           tuple(problems) + tuple(notes), motion, timings)
+
+
+def fabricate(mechanism: Mechanism, settings: FabricationSettings | None = None, **options) -> Mechanism:
+    """The mechanism with a layer for every body and the physical outline of every added body.
+
+    See :func:`plan_fabrication` for the options.
+    """
+    return plan_fabrication(mechanism, settings, **options).mechanism

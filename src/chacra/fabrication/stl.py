@@ -1,0 +1,57 @@
+"""Parts for 3D printing: each part extruded to the material's thickness, as a binary STL (mm).
+
+The solid is built with manifold3d, so it is always closed and manifold;
+holes are polygons fine enough for ``arc_tolerance``.
+"""
+
+from __future__ import annotations
+
+import struct
+
+import manifold3d
+import numpy as np
+
+from chacra.fabrication.parts import Part, ring
+from chacra.fabrication.settings import FabricationSettings
+from chacra.fabrication.sheets import cut_hole
+
+__all__ = ["part_solid", "part_stl", "stl_bytes"]
+
+
+def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, np.ndarray]:
+    """The extruded part at its nominal size (no kerf): vertices (n, 3) and triangles (m, 3) of int."""
+    contours = [np.asarray(part.outline, dtype=float)]
+    nominal = settings.with_options(kerf=0.0, compensate_kerf=False) if settings.kerf_offset else settings
+    for hole in part.holes:
+        cut = cut_hole(hole, nominal)
+        if cut.points is None:
+            points = ring(cut.centre, cut.radius, settings.arc_segments(cut.radius) * 2)
+        else:
+            points = cut.points
+        contours.append(points[::-1])  # clockwise: a hole
+    section = manifold3d.CrossSection([c.tolist() for c in contours], manifold3d.FillRule.EvenOdd)
+    solid = manifold3d.Manifold.extrude(section, settings.thickness)
+    mesh = solid.to_mesh()
+    vertices = np.asarray(mesh.vert_properties, dtype=float)[:, :3]
+    triangles = np.asarray(mesh.tri_verts, dtype=np.int64)
+    return vertices, triangles
+
+
+def stl_bytes(vertices: np.ndarray, triangles: np.ndarray, name: str = "chacra part") -> bytes:
+    """A binary STL of a triangle mesh: vertices (n, 3), triangles (m, 3), counter-clockwise seen from outside."""
+    corners = vertices[triangles]  # (m, 3, 3)
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    lengths = np.linalg.norm(normals, axis=1, keepdims=True)
+    normals = np.divide(normals, lengths, out=np.zeros_like(normals), where=lengths > 0)
+    record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+    data = np.zeros(len(triangles), dtype=record)
+    data["normal"] = normals
+    data["corners"] = corners
+    header = name.encode("ascii", "replace")[:80].ljust(80, b" ")
+    return header + struct.pack("<I", len(triangles)) + data.tobytes()
+
+
+def part_stl(part: Part, settings: FabricationSettings) -> bytes:
+    """The part as a binary STL, extruded to ``settings.thickness`` (mm)."""
+    vertices, triangles = part_solid(part, settings)
+    return stl_bytes(vertices, triangles, f"chacra {part.body}")

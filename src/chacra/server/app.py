@@ -1,0 +1,108 @@
+"""The designer's web application: the page, its API and its live WebSocket."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from starlette.applications import Starlette
+from starlette.concurrency import run_in_threadpool
+from starlette.middleware import Middleware
+from starlette.requests import Request
+from starlette.responses import FileResponse, Response
+from starlette.routing import Mount, Route
+from starlette.staticfiles import StaticFiles
+
+import chacra
+from chacra.app.designer import MAX_PARTS, MAX_VERTICES, example_view
+from chacra.server import building, documents, project_routes, websocket
+from chacra.server.limits import MAX_JSON_BYTES, MAX_UPLOAD_BYTES, MAX_WS_MESSAGE_BYTES
+from chacra.server.projects import ProjectStore
+from chacra.server.responses import NotFound, api, json_response
+from chacra.server.security import LOOPBACK_HOSTS, LocalOnly
+
+__all__ = ["create_app", "Initial", "STATIC"]
+
+#: The page's files, shipped inside the package (no build step).
+STATIC = Path(chacra.__file__).resolve().parent / "static"
+
+
+@dataclass(frozen=True)
+class Initial:
+    """What a new tab opens.
+
+    Attributes
+    ----------
+    example : str
+        A built-in example (when nothing else is given).
+    project : str or None
+        A project of the projects folder, read afresh for every new tab.
+    view : dict or None
+        A document read once at start-up (a file outside the projects folder).
+    """
+
+    example: str = "excavator"
+    project: str | None = None
+    view: dict[str, Any] | None = field(default=None)
+
+
+def _session(store: ProjectStore, initial: Initial) -> dict[str, Any]:
+    opened: dict[str, Any] | None = None
+    if initial.project is not None:
+        try:
+            opened = project_routes.project_view(store, initial.project)
+        except NotFound:
+            opened = None
+    if opened is None and initial.view is not None:
+        opened = dict(initial.view, project=None)
+    if opened is None:
+        opened = dict(example_view(initial.example), project=None)
+    return {"initial": opened, "projects_folder": str(store.folder), "version": chacra.__version__,
+            "limits": {"json_bytes": MAX_JSON_BYTES, "upload_bytes": MAX_UPLOAD_BYTES,
+                       "ws_message_bytes": MAX_WS_MESSAGE_BYTES, "parts": MAX_PARTS, "vertices": MAX_VERTICES}}
+
+
+def create_app(projects: str | os.PathLike = "chacra-projects", *, initial: Initial | None = None,
+               hosts: Iterable[str] | None = LOOPBACK_HOSTS) -> Starlette:
+    """The designer application.
+
+    Parameters
+    ----------
+    projects : path
+        The projects folder: the only place the server reads and writes files
+        (created on the first save).
+    initial : Initial
+        What a new tab opens (default: the Excavator example).
+    hosts : iterable of str or None
+        Host names to answer to (default: the loopback names); None for any.
+    """
+    store = ProjectStore(projects)
+    initial = initial or Initial()
+
+    @api
+    async def session(request: Request) -> Response:
+        return json_response(await run_in_threadpool(_session, store, initial))
+
+    async def index(request: Request) -> Response:
+        return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-cache"})
+
+    async def not_found(request: Request) -> Response:
+        return json_response({"error": f"no such address: {request.url.path}", "kind": "not-found"}, 404)
+
+    routes = [
+        Route("/", index, methods=["GET"]),
+        Route("/api/session", session, methods=["GET"]),
+        *documents.routes,
+        *building.routes,
+        *project_routes.routes,
+        *websocket.routes,
+        Mount("/static", app=StaticFiles(directory=STATIC), name="static"),
+        Route("/api/{rest:path}", not_found, methods=["GET", "POST", "PUT", "DELETE"]),
+    ]
+    app = Starlette(routes=routes, middleware=[Middleware(LocalOnly, hosts=hosts)])
+    app.state.projects = store
+    app.state.initial = initial
+    return app

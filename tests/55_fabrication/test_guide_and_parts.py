@@ -1,0 +1,66 @@
+"""The assembly guide (read back with pypdf) and the printable parts (binary STL)."""
+
+import io
+import struct
+
+import numpy as np
+import pypdf
+import pytest
+from shapely.geometry import Polygon
+
+
+def _text(data: bytes) -> str:
+    reader = pypdf.PdfReader(io.BytesIO(data))
+    return "\n".join(page.extract_text() for page in reader.pages), len(reader.pages)
+
+
+def test_the_guide_opens_and_lists_every_pin(exports):
+    for name, export in exports.items():
+        text, pages = _text(export.files[f"{name}-assembly.pdf"])
+        assert pages >= 5, name
+        for heading in ("Bill of materials", "Pins", "Spacers and washers", "Motor", "pose A", "pose B"):
+            assert heading in text, (name, heading)
+        for pin in export.plan.pins:
+            assert f"{pin.id} ({'motor shaft' if pin.motor else f'pin {pin.diameter:g} x {pin.length:.1f} mm'})" \
+                   in text, (name, pin.id)
+            for entry in pin.stack:
+                if entry.body is not None:
+                    assert f"layer {entry.layer:>2}: part {export.plan.number(entry.body)} {entry.body}" in text
+        for part in export.plan.parts:
+            assert part.body in text
+
+
+def test_the_guide_is_reproducible(designed, plans):
+    from chacra.fabrication.outputs import export_files
+
+    first = export_files(designed["nodding-bird"], plan=plans["nodding-bird"])
+    second = export_files(designed["nodding-bird"], plan=plans["nodding-bird"])
+    assert first.files == second.files
+
+
+def _read_stl(data: bytes) -> np.ndarray:
+    count = struct.unpack("<I", data[80:84])[0]
+    assert len(data) == 84 + 50 * count
+    record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+    return np.frombuffer(data[84:], dtype=record)["corners"].astype(float)
+
+
+def test_stl_parts_are_closed_solids_of_the_material(exports, settings):
+    export = exports["excavator"]
+    for number, part in enumerate(export.plan.parts, start=1):
+        name = next(n for n in export.names(".stl") if f"-part-{number:02d}-" in n)
+        triangles = _read_stl(export.files[name])
+        # closed: every edge is used by exactly two triangles, once each way
+        keys = np.round(triangles, 4)
+        edges = {}
+        for tri in keys:
+            for a, b in ((0, 1), (1, 2), (2, 0)):
+                edge = (tuple(tri[a]), tuple(tri[b]))
+                edges[edge] = edges.get(edge, 0) + 1
+        assert all(edges.get((b, a), 0) == count for (a, b), count in edges.items())
+        z = triangles[..., 2]
+        assert z.min() == pytest.approx(0) and z.max() == pytest.approx(settings.thickness)
+        # volume (divergence theorem) = area less holes x thickness
+        volume = np.einsum("ij,ij->i", triangles[:, 0], np.cross(triangles[:, 1], triangles[:, 2])).sum() / 6
+        area = Polygon(part.outline).area - sum(np.pi * (h.diameter / 2) ** 2 for h in part.holes)
+        assert volume == pytest.approx(area * settings.thickness, rel=0.01)

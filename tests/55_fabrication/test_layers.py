@@ -1,0 +1,122 @@
+"""The layers, checked independently: re-simulate the layered mechanism and test every pair with shapely."""
+
+import time
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import shapely
+
+import chacra
+from chacra.fabrication import FabricationSettings, plan_fabrication
+from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows, sweep
+from chacra.fabrication.layers import assign_layers, layer_constraints, meshing_groups
+from chacra.fabrication.parts import physical_parts
+from chacra.fabrication.pins import pin_groups
+from chacra.formats.reading import parse_mechanism
+
+_STEPS = 360  # twice as fine as the layers were worked out at
+
+
+@pytest.fixture(scope="module")
+def resimulated(plans):
+    """name -> (mechanism read back from its file, its motion at 360 steps, physical parts by body)."""
+    result = {}
+    for name, plan in plans.items():
+        mechanism = parse_mechanism(plan.mechanism.to_json(), f"{name}.mechanism.json")
+        motion = chacra.simulate(mechanism, steps=_STEPS)
+        result[name] = (mechanism, motion, {part.body: part for part in plan.parts})
+    return result
+
+
+def _placed(outline, rows):
+    return shapely.polygons(sweep(np.asarray(outline, dtype=float), rows))
+
+
+def test_no_two_parts_of_a_layer_ever_overlap(resimulated):
+    for name, (mechanism, motion, parts) in resimulated.items():
+        rows = pose_rows(mechanism, motion)
+        meshing = {frozenset((a, b)) for group in meshing_groups(mechanism) for a in group for b in group if a != b}
+        bodies = [body.id for body in mechanism.bodies]
+        placed = {body: _placed(parts[body].outline, rows[body]) for body in bodies}
+        layer = {body.id: body.layer for body in mechanism.bodies}
+        for i, first in enumerate(bodies):
+            for second in bodies[i + 1:]:
+                if layer[first] != layer[second]:
+                    continue
+                if frozenset((first, second)) in meshing:  # teeth in mesh may touch, never overlap
+                    area = shapely.area(shapely.intersection(placed[first], placed[second]))
+                    assert area.max() < 0.5, (name, first, second, area.max())
+                    continue
+                touching = shapely.intersects(placed[first], placed[second])
+                assert not touching.any(), (name, first, second, int(np.argmax(touching)))
+
+
+def test_layers_read_back_from_the_file(resimulated, plans):
+    for name, (mechanism, _, _) in resimulated.items():
+        assert {b.id: b.layer for b in mechanism.bodies} == plans[name].layers
+        assert mechanism.body(mechanism.ground).layer == 0
+
+
+def test_meshing_gears_share_a_layer(plans):
+    for name, plan in plans.items():
+        for group in meshing_groups(plan.mechanism):
+            assert len({plan.layers[body] for body in group}) == 1, name
+
+
+def test_every_part_over_a_pin_is_reported(resimulated, plans):
+    """A part in a layer that a pin passes through must never come over the pin, or the plan says so."""
+    for name, (mechanism, motion, parts) in resimulated.items():
+        plan = plans[name]
+        reported = " ".join(p.describe() for p in plan.problems if p.subject == "layers")
+        rows = pose_rows(mechanism, motion)
+        for pin in plan.pins:
+            seat = pin.bodies[0]
+            joint_point = next(s.point for g in pin_groups(mechanism) if g.id == pin.id for s in g.seats
+                               if s.body == seat)
+            path = shapely.points(sweep(np.asarray(joint_point).reshape(1, 2), rows[seat])[:, 0, :])
+            for body in mechanism.bodies:
+                if body.id in pin.bodies or not pin.back < body.layer < pin.front:
+                    continue
+                distance = shapely.distance(_placed(collision_outline(parts[body.id].outline, body.role),
+                                                    rows[body.id]), path)
+                if distance.min() < pin.diameter / 2:
+                    assert f"{body.id} in layer {body.layer} passes over {pin.id}" in reported, (name, pin.id)
+
+
+def test_as_few_layers_as_the_search_can_prove_or_close(plans):
+    for name, plan in plans.items():
+        layering = plan.layering
+        assert layering.lower_bound <= layering.count <= layering.lower_bound + 3, name
+        assert sorted(set(plan.layers.values())) == list(range(layering.count)), name
+
+
+def test_layering_the_ballerina_is_fast(designed):
+    """Layering the Ballerina's 37 bodies (collisions over the cycle and the search) takes at most ~100 ms."""
+    mechanism = designed["ballerina"]
+    settings = FabricationSettings()
+    groups = pin_groups(mechanism)
+    parts, _ = physical_parts(mechanism, groups, settings)
+    motion = chacra.simulate(mechanism, steps=settings.check_steps)
+    rows = pose_rows(mechanism, motion)
+    outlines = {part.body: collision_outline(part.outline, part.role) for part in parts}
+    gears = frozenset(part.body for part in parts if part.role == "gear")
+    times = []
+    for _ in range(3):
+        started = time.perf_counter()
+        shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=10.0,
+                                    round_bodies=gears)
+        layering = assign_layers(layer_constraints(mechanism, groups, shapes, settings))
+        times.append(time.perf_counter() - started)
+    print(f"ballerina: {len(mechanism.bodies)} bodies, {layering.count} layers in {min(times) * 1000:.0f} ms")
+    assert min(times) < 0.15  # measured about 75 ms; the margin is for a busy machine
+
+
+def test_sound_layers_of_a_file_are_kept_and_unsound_ones_replaced(designed):
+    mechanism = designed["nodding-bird"]
+    kept = plan_fabrication(mechanism)
+    assert kept.layers == {b.id: b.layer for b in mechanism.bodies}
+    flat = replace(mechanism, bodies=tuple(replace(b, layer=0) for b in mechanism.bodies))
+    redone = plan_fabrication(flat)
+    assert redone.layers == kept.layers
+    assert any(p.subject == "layers" and "assigned new ones" in p.reason for p in redone.problems)

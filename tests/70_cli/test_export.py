@@ -1,0 +1,149 @@
+"""``chacra export``: the outputs it writes, and its errors (one line, the right exit code, no traceback)."""
+
+import io
+from dataclasses import replace
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ElementTree
+
+import ezdxf
+import pytest
+
+import chacra
+from chacra.cli.main import main
+from chacra.examples import example
+from chacra.geometry import Transform
+from chacra.model import MechanismBuilder
+
+
+@pytest.fixture(scope="module")
+def bird(tmp_path_factory):
+    """The nodding bird designed (layered) into a mechanism file."""
+    folder = tmp_path_factory.mktemp("bird")
+    path = folder / "bird.mechanism.json"
+    chacra.design(example("nodding-bird")).save(path)
+    return path
+
+
+def run(*arguments, cwd=None):
+    environment = dict(os.environ, MPLBACKEND="Agg")
+    environment.pop("CHACRA_DEBUG", None)
+    return subprocess.run([sys.executable, "-m", "chacra", "export", *map(str, arguments)], capture_output=True,
+                          text=True, timeout=300, env=environment, cwd=cwd)
+
+
+def one_error_line(result) -> str:
+    assert "Traceback" not in result.stderr + result.stdout
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("error: ")
+    return lines[0]
+
+
+def test_export_writes_sheets_guide_parts_and_the_layered_mechanism(bird, tmp_path):
+    result = run(bird, "-o", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr
+    out = tmp_path / "out"
+    names = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    assert "nodding-bird-sheet-1.svg" in names and "nodding-bird-sheet-1.dxf" in names
+    assert "nodding-bird-assembly.pdf" in names and "nodding-bird.mechanism.json" in names
+    assert sum(n.startswith("stl/") for n in names) >= 8
+    assert result.stdout.strip().endswith(f"into {out}")
+    assert chacra.load(out / "nodding-bird.mechanism.json").body("body").layer == 0
+
+
+def test_export_options_reach_the_files(bird, tmp_path):
+    code = main(["export", str(bird), "-o", str(tmp_path), "--sheet", "500x300", "--thickness", "3", "--kerf", "0.2",
+                 "--pin", "2", "--clearance", "0.3", "--colours", "boxes", "--press-fit"])
+    assert code == 0
+    root = ElementTree.fromstring((tmp_path / "nodding-bird-sheet-1.svg").read_bytes())
+    assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("500mm", "300mm", "0 0 500 300")
+    ns = "{http://www.w3.org/2000/svg}"
+    assert root.find(f"{ns}g[@id='engrave']").get("stroke") == "#00ff00"
+    radii = {round(float(c.get("r")), 3) for c in root.iter(f"{ns}circle")}
+    assert round((2.3 - 0.2) / 2, 3) in radii  # running holes: pin + clearance, less the kerf
+    assert round((1.9 - 0.2) / 2, 3) in radii  # the press fit of the part that holds each pin
+    document = ezdxf.read(io.StringIO((tmp_path / "nodding-bird-sheet-1.dxf").read_text()))
+    assert document.header["$INSUNITS"] == 4
+
+
+def test_no_kerf(bird, tmp_path):
+    assert main(["export", str(bird), "-o", str(tmp_path), "--no-kerf", "--hole", "3.4"]) == 0
+    root = ElementTree.fromstring((tmp_path / "nodding-bird-sheet-1.svg").read_bytes())
+    radii = {float(c.get("r")) for c in root.iter("{http://www.w3.org/2000/svg}circle")}
+    assert 1.7 in radii
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--sheet", "600by400"], "error: --sheet: expected WIDTHxHEIGHT in mm, e.g. 600x400, got '600by400'"),
+    (["--sheet", "0x400"], "error: --sheet: both sides must be more than 0 mm, got '0x400'"),
+    (["--thickness", "0"], "error: --thickness: must be more than 0 mm, got 0"),
+    (["--kerf", "-1"], "error: --kerf: must be at least 0 mm, got -1"),
+    (["--pin", "3", "--hole", "2.5"], "error: --hole: must be larger than the pin (3 mm) for the parts to turn, got 2.5"),
+    (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
+    (["--kerf", "4"], "error: --kerf: must be less than the hole (3.2 mm), got 4"),
+])
+def test_invalid_options_exit_2_naming_the_option(bird, tmp_path, options, message, capsys):
+    code = main(["export", str(bird), "-o", str(tmp_path / "out"), *options])
+    assert code == 2
+    assert capsys.readouterr().err.strip() == message
+    assert not (tmp_path / "out").exists()
+
+
+def test_usage_errors_exit_2(bird, tmp_path, capsys):
+    with pytest.raises(SystemExit) as caught:
+        main(["export", str(bird), "-o", str(tmp_path), "--colours", "neon"])
+    assert caught.value.code == 2 and "invalid choice: 'neon'" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as caught:
+        main(["export", str(bird), "-o", str(tmp_path), "--hole", "3.3", "--clearance", "0.3"])
+    assert caught.value.code == 2 and "not allowed with argument" in capsys.readouterr().err
+
+
+def test_a_missing_or_wrong_file_exits_2(tmp_path, capsys):
+    assert main(["export", str(tmp_path / "none.mechanism.json"), "-o", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err.strip() == f"error: {tmp_path / 'none.mechanism.json'}: no such file"
+    character = tmp_path / "bird.chacra.json"
+    example("nodding-bird").save(character)
+    assert main(["export", str(character), "-o", str(tmp_path / "out")]) == 2
+    assert capsys.readouterr().err.strip().startswith(f"error: {character}:")
+
+
+def test_a_part_larger_than_the_sheet_exits_1(bird, tmp_path):
+    result = run(bird, "-o", tmp_path / "out", "--sheet", "120x60")
+    assert result.returncode == 1
+    line = one_error_line(result)
+    assert line.startswith("error: part body: is ")
+    assert line.endswith("does not fit on a 120 x 60 mm sheet with 5 mm margins; use a larger --sheet")
+    assert not (tmp_path / "out").exists()
+
+
+def _short_crank():
+    """A crank whose two holes are 2.5 mm apart: it cannot be made with 3.2 mm holes."""
+    builder = MechanismBuilder("short-crank", ground="plate")
+    builder.add_body("plate", "component", Transform(), outline=[[0, 0], [100, 0], [100, 40], [0, 40]])
+    builder.add_bar("crank", "crank", [20, 20], [22.5, 20])
+    builder.motor(builder.pin("plate", "crank", [20, 20]))
+    builder.add_bar("rod", "trimmer", [22.5, 20], [80, 30])
+    builder.add_bar("lever", "rocker", [80, 10], [80, 30])
+    builder.pin("crank", "rod", [22.5, 20])
+    builder.pin("rod", "lever", [80, 30])
+    builder.pin("plate", "lever", [80, 10])
+    mechanism = builder.build()
+    return replace(mechanism, bodies=tuple(replace(b, pose_b=b.pose_a) for b in mechanism.bodies))
+
+
+def test_strict_refuses_parts_that_cannot_be_made(tmp_path, capsys):
+    path = tmp_path / "short.mechanism.json"
+    _short_crank().save(path)
+    assert main(["export", str(path), "-o", str(tmp_path / "strict"), "--strict"]) == 1
+    assert capsys.readouterr().err.strip() == (
+        "error: part crank: the holes of motor shaft and pin 1 are 2.5 mm apart, closer than the 5.1 mm that 3 and "
+        "3.2 mm holes with 2 mm of wall between them need; the mechanism needs a longer arm there, or thinner pins "
+        "(--pin, --hole)")
+    assert not (tmp_path / "strict").exists()
+    assert main(["export", str(path), "-o", str(tmp_path / "lenient")]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("warning: part crank: the holes of motor shaft and pin 1 are 2.5 mm apart")
+    assert (tmp_path / "lenient" / "short-crank-sheet-1.svg").exists()
