@@ -277,3 +277,38 @@ def test_bar_tip_path_keeps_lengths_and_reports_when_it_cannot_close():
     # bar 1 turned to point away from the second pivot: the coupler and rocker cannot reach
     _, _, height_squared, _ = bar_tip_path(pivot, tip_a, second_pivot, second_tip_a, np.array([math.pi]), branch)
     assert height_squared[0] < 0
+
+
+# ------------------------------------------------------------------ no fold-over
+
+
+@pytest.mark.parametrize("name", ["translation", "diagonal-translation", "far-rotation-above",
+                                  "far-rotation-below", "far-rotation-ahead", "sketched-far-rotation"])
+def test_two_bar_couplings_keep_their_kind_all_the_way(two_bar_results, name):
+    """The paper rules out couplings that fold over from parallel to cross (or back) between the poses."""
+    character, connection, found, _ = two_bar_results[name]
+    frame_a, _ = relative_frames(character, connection)
+
+    def side(a, b, c):
+        return (np.conj(b - a) * (c - a)).imag
+
+    for connector in found:
+        tip_a, second_tip_a = apply(frame_a, connector.tip), apply(frame_a, connector.second_tip)
+        tip, second_tip, _, _ = bar_tip_path(connector.pivot, tip_a, connector.second_pivot, second_tip_a,
+                                             np.linspace(0.0, connector.sweep, 97), connector.branch)
+        p1, p2 = connector.pivot, connector.second_pivot
+        crossing = (side(p1, tip, p2) * side(p1, tip, second_tip) < 0) & (
+            side(p2, second_tip, p1) * side(p2, second_tip, tip) < 0)
+        assert (crossing == (connector.kind == "cross")).all()
+
+
+def test_the_fold_over_rule():
+    from chacra.synthesis.connectors import _folds  # the rule itself, on bars drawn by hand
+
+    pivot, second_pivot = np.array([[0j]]), np.array([[10 + 0j]])
+    # bar 1 from 0 and bar 2 from 10: upright (parallel), then bar 1 leaning over past bar 2 (crossed)
+    tip = np.array([[10j, 4 + 9j, 14 + 6j]])
+    second_tip = np.array([[10 + 10j, 10 + 10j, 9 + 10j]])
+    assert _folds(pivot, tip, second_pivot, second_tip).tolist() == [True]
+    assert _folds(pivot, tip[:, :2], second_pivot, second_tip[:, :2]).tolist() == [False]
+    assert _folds(pivot, tip[:, 2:], second_pivot, second_tip[:, 2:]).tolist() == [False]

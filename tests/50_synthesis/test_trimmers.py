@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from chacra.synthesis.trimmers import crank_directions, rocker_arm_length, trimmer_lengths
+from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
 
 coordinate = st.floats(-150.0, 150.0, allow_nan=False, allow_infinity=False)
 point = st.builds(complex, coordinate, coordinate)
@@ -104,3 +104,109 @@ def test_rocker_arm_length_vectorized():
     k = rocker_arm_length(o, e_a, e_b, x_a, x_b)
     assert k.shape == (50,)
     np.testing.assert_allclose(np.abs(o + k * e_a - x_a), np.abs(o + k * e_b - x_b), rtol=1e-9, atol=1e-9)
+
+
+# ------------------------------------------------------------------ crank on the attachment point
+
+
+def test_crank_directions_when_x_sits_on_the_axle_in_one_pose():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "invalid value encountered in divide"
+        # x on the axle in pose a: stretched toward x_b in pose b, folded opposite it in pose a
+        direction_a, direction_b = crank_directions(0j, 0j, 5 + 0j)
+        assert complex(direction_b) == pytest.approx(1 + 0j, abs=1e-12)
+        assert complex(direction_a) == pytest.approx(-1 + 0j, abs=1e-12)
+        # and the trimmer closes in both poses: L = K = 2.5
+        crank, coupler = trimmer_lengths(0.0, 5.0)
+        assert abs(abs(0j - (crank * direction_a)) - coupler) < 1e-12
+        assert abs(abs(5 - (crank * direction_b)) - coupler) < 1e-12
+        # x on the axle in pose b, and in both poses (vectorized)
+        direction_a, direction_b = crank_directions(np.array([1j, 2 + 0j]), np.array([1j + 4j, 2 + 0j]),
+                                                    np.array([1j, 2 + 0j]))
+        np.testing.assert_allclose(direction_a, [1j, 1.0], atol=1e-12)
+        np.testing.assert_allclose(direction_b, [-1j, -1.0], atol=1e-12)
+
+
+# ------------------------------------------------------------------ the offset gamma of K from M
+
+
+def test_arm_offsets_known_answer():
+    """o = 0, M along 1 then turned 60 degrees; x from 10 to 14 exp(150 i).
+
+    gamma_a = arg(10 / 1) = 0 and gamma_b = arg(14 exp(150 i) / exp(60 i)) = 90 degrees: K lies along
+    x - o in pose a at gamma = 0 (or 180) and in pose b at 90 (or 270). K keeps its side of x - o in both
+    poses on (90, 180) and on (270, 360); K = (|v_a|^2 - |v_b|^2) / (2 (|v_a| cos(g) - |v_b| cos(g - 90)))
+    is positive on the first: at its middle, 135 degrees, K = -96 / (2 (-5 sqrt 2 - 7 sqrt 2)) = 2 sqrt 2
+    and L = |2 sqrt 2 exp(135 i) - 10| = |-12 + 2i| = sqrt 148.
+    """
+    offsets = arm_offsets(0j, 1 + 0j, cmath.exp(1j * math.radians(60.0)), 10 + 0j,
+                          14 * cmath.exp(1j * math.radians(150.0)))
+    assert math.degrees(float(offsets.low)) == pytest.approx(90.0, abs=1e-9)
+    assert math.degrees(float(offsets.high)) == pytest.approx(180.0, abs=1e-9)
+    assert math.degrees(float(offsets.gamma)) == pytest.approx(135.0, abs=1e-9)
+    assert float(offsets.arm) == pytest.approx(2 * math.sqrt(2.0), abs=1e-12)
+    assert float(offsets.coupler) == pytest.approx(math.sqrt(148.0), abs=1e-12)
+    assert bool(offsets.finite)
+    # L is the same in both poses to 1e-9
+    arm_a = offsets.arm * cmath.exp(1j * offsets.gamma)
+    arm_b = offsets.arm * cmath.exp(1j * (offsets.gamma + math.radians(60.0)))
+    assert abs(abs(arm_a - 10) - abs(arm_b - 14 * cmath.exp(1j * math.radians(150.0)))) < 1e-9
+
+
+def test_arm_offsets_say_when_k_passes_through_infinity():
+    # M turns 60 degrees while x - o turns 90: K would have to be infinite inside the interval
+    offsets = arm_offsets(0j, 1 + 0j, cmath.exp(1j * math.radians(60.0)), 10 + 0j, 14j)
+    assert math.degrees(float(offsets.high - offsets.low)) == pytest.approx(150.0, abs=1e-9)
+    assert not bool(offsets.finite)
+
+
+def rocker_drive(gamma: float, o=0j, pivot=30 + 25j, x_a=30 + 0j, turn_deg=30.0, rocker_deg=60.0, samples=60):
+    """A rocker (M turning ``rocker_deg`` about ``o``) driving a rotor about ``pivot`` through K at ``gamma``.
+
+    Returns whether the rotor moves monotonically to its pose b and back, and the sine of the K-L angle
+    over the motion (signed: it changes sign where K and L become collinear).
+    """
+    from chacra.synthesis.dyads import drive_rotor
+
+    x_b = pivot + cmath.exp(1j * math.radians(turn_deg)) * (x_a - pivot)
+    beta = math.radians(rocker_deg)
+    k = float(rocker_arm_length(o, cmath.exp(1j * gamma), cmath.exp(1j * (beta + gamma)), x_a, x_b))
+    t = np.concatenate([np.linspace(0, 1, samples // 2 + 1), np.linspace(1, 0, samples // 2 + 1)[1:]])
+    end = o + k * np.exp(1j * (beta * t + gamma))
+    coupler = abs(end[0] - x_a)
+    motion = drive_rotor(np.array([pivot]), np.array([x_a]), np.array([x_b]), end[None, :], np.array([coupler]),
+                         samples // 2)
+    x = pivot + np.exp(1j * motion.sweep[0]) * (x_a - pivot)
+    sine = (np.conj(end - o) * (x - end)).imag / (np.abs(end - o) * np.abs(x - end))
+    return bool(motion.valid[0]), sine, x_b
+
+
+def test_arm_offset_in_the_middle_never_lets_k_and_l_become_collinear():
+    """|x - o| grows monotonically as the rotor turns 30 degrees; M turns 60 degrees."""
+    o, pivot, x_a = 0j, 30 + 25j, 30 + 0j
+    _, _, x_b = rocker_drive(0.0)
+    offsets = arm_offsets(o, 1 + 0j, cmath.exp(1j * math.radians(60.0)), x_a, x_b)
+    assert bool(offsets.finite)
+    # known bounds: K against x_a - o in pose a (gamma_a + 180 = 180), along x_b - o in pose b
+    # (gamma_b = arg(x_b) - 60 = -55.5 degrees)
+    gamma_b = math.degrees(cmath.phase(x_b)) - 60.0
+    assert gamma_b == pytest.approx(-55.49391402, abs=1e-6)
+    bounds = sorted(math.degrees(float(v)) % 360.0 for v in (offsets.low, offsets.high))
+    assert bounds == pytest.approx([180.0, gamma_b + 360.0], abs=1e-9)
+    assert math.degrees(float(offsets.gamma)) % 360.0 == pytest.approx(0.5 * (180.0 + gamma_b + 360.0), abs=1e-9)
+    middle_ok, middle_sine, _ = rocker_drive(float(offsets.gamma))
+    assert middle_ok
+    assert np.abs(middle_sine).min() > 0.5  # far from collinear all the way
+    assert (np.sign(middle_sine) == np.sign(middle_sine[0])).all()
+    # just inside either bound it still works, with K and L nearly collinear at one pose
+    for gamma in (float(offsets.low) + 0.02, float(offsets.high) - 0.02):
+        ok, sine, _ = rocker_drive(gamma)
+        assert ok
+        assert 0 < np.abs(sine).min() < np.abs(middle_sine).min()
+    # just outside, K and L pass through collinearity inside the motion: the rotor turns back early
+    for gamma in (float(offsets.low) - 0.1, float(offsets.high) + 0.1):
+        ok, sine, _ = rocker_drive(gamma)
+        assert not ok
+        assert (np.sign(sine) != np.sign(sine[0])).any()

@@ -11,7 +11,7 @@ from chacra.geometry import Transform, spur_gear_outline
 from chacra.model import Character, Mechanism, MechanismBuilder
 from chacra.synthesis.connectors import relative_frames
 from chacra.synthesis.design import Placement, Structure
-from chacra.synthesis.frames import apply, compose, frame_of
+from chacra.synthesis.frames import apply, compose, frame_of, transform_of
 
 __all__ = ["assemble", "body_ids"]
 
@@ -24,21 +24,36 @@ def body_ids(parent: str, child: str) -> dict[str, str]:
 
 
 class _World:
-    """World positions, in pose a and pose b, of points given in a component's sketch frame."""
+    """World positions, in pose A and pose B, of points given in a component's sketch frame.
 
-    def __init__(self, character: Character) -> None:
-        self.frames = {pose: {c.id: frame_of(character.transform(c.id, pose)) for c in character.components}
-                       for pose in ("a", "b")}
+    Pose A is the character's pose a; pose B is where the mechanism takes the
+    components (the character's pose b when every connector is exact, within
+    the tolerance of verify when some are approximate).
+    """
+
+    def __init__(self, character: Character, structure: Structure) -> None:
+        self.frames = {"a": {c.id: frame_of(character.transform(c.id, "a")) for c in character.components},
+                       "b": {character.root: frame_of(character.transform(character.root, "b"))}}
+        self.relative_b: dict[str, tuple] = {}  # child id -> its reached frame in its parent's frame
+        frontier = [character.root]
+        while frontier:  # parents before children
+            parent = frontier.pop(0)
+            for connection in character.children(parent):
+                rotation, translation = structure.placements[connection.child].frames
+                reached = (complex(rotation[structure.pose_b_index]), complex(translation[structure.pose_b_index]))
+                self.relative_b[connection.child] = reached
+                self.frames["b"][connection.child] = compose(self.frames["b"][parent], reached)
+                frontier.append(connection.child)
 
     def point(self, component: str, pose: str, point: complex) -> np.ndarray:
         value = apply(self.frames[pose][component], point)
         return np.array([value.real, value.imag])
 
 
-def _add_components(builder: MechanismBuilder, character: Character) -> None:
+def _add_components(builder: MechanismBuilder, character: Character, world: _World) -> None:
     for component in character.components:
         builder.add_body(component.id, "component", character.transform(component.id, "a"),
-                         character.transform(component.id, "b"), outline=component.outline,
+                         transform_of(world.frames["b"][component.id]), outline=component.outline,
                          name=component.name, color=component.color)
 
 
@@ -46,7 +61,7 @@ class _Assembler:
     def __init__(self, character: Character, structure: Structure) -> None:
         self.character = character
         self.structure = structure
-        self.world = _World(character)
+        self.world = _World(character, structure)
         self.builder = MechanismBuilder(character.name, ground=character.root)
         self.gear_of: dict[str, str] = {}  # child of the root -> the gear that carries its crank
 
@@ -60,7 +75,8 @@ class _Assembler:
         connection, connector = placement.connection, placement.connector
         parent, child = connection.parent, connection.child
         ids = body_ids(parent, child)
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, _ = relative_frames(self.character, connection)
+        frame_b = self.world.relative_b[child]  # where the connector takes the child: pose b, or near it
         index = self.structure.pose_b_index
         if placement.arm_offset is None:  # a crank on the root
             arm_b = placement.arm_direction_a * cmath.exp(1j * placement.arm_turn * self.structure.motor_b)
@@ -100,7 +116,8 @@ class _Assembler:
         placement = self.structure.placements[component]
         parent = placement.connection.parent
         ids = body_ids(parent, component)
-        frame_a, frame_b = relative_frames(self.character, placement.connection)
+        frame_a, _ = relative_frames(self.character, placement.connection)
+        frame_b = self.world.relative_b[component]
         pivot = self.pair(parent, apply(frame_a, placement.rocker_pivot), apply(frame_b, placement.rocker_pivot))
         joint = self.pair(parent, rocker.propagator.joint_a, rocker.propagator.joint_b)
         anchor = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
@@ -135,7 +152,7 @@ class _Assembler:
             self.builder.gear(joints[mesh[0]], joints[mesh[1]], train.ratio(mesh))
 
     def run(self) -> Mechanism:
-        _add_components(self.builder, self.character)
+        _add_components(self.builder, self.character, self.world)
         if self.structure.gear_train is not None:
             self.gears()
         order = self.breadth_first()

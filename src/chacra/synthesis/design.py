@@ -29,7 +29,7 @@ from chacra.synthesis.frames import Frame, apply, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import connection_regions
-from chacra.synthesis.trimmers import crank_directions, rocker_arm_length, trimmer_lengths
+from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
@@ -38,7 +38,8 @@ BUILDABLE_ARM_MM = 6.0  # mm: shorter, the two pin holes of a bar (3.2 mm) leave
 _GOOD_ARM = 8.0  # mm: arms at least this long are easy to cut and pin
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
-_ARM_ANGLES = 36
+_ARM_ANGLES = 36  # offsets tried all around when no interval of offsets works whole
+_ARM_FRACTIONS = (0.5, 0.25, 0.75)  # where in the interval of offsets (low to high) arm K is tried
 _TWO_BAR_CANDIDATES = 3
 
 
@@ -351,7 +352,7 @@ class _Designer:
     def evaluate_crank(self, connection, connector, o, x_a, x_b, points, frame_a, turn, motor=None, limit=3):
         crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
         direction_a, direction_b = crank_directions(o, x_a, x_b)
-        motor_b = np.mod(turn * np.angle(direction_b / direction_a), 2 * math.pi)
+        motor_b = np.mod(turn * np.angle(direction_b * np.conj(direction_a)), 2 * math.pi)  # unit vectors
         keep = (crank >= _MIN_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
         keep &= _largest(np.where(keep, crank, -np.inf), _SIMULATED)
         if not keep.any():
@@ -409,11 +410,21 @@ class _Designer:
         for stage in (0, 1):
             for connector in self.connectors_for(connection, stage):
                 attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
-                gamma = np.repeat(offsets, len(attach_a))
-                tile = (np.tile(attach_a, len(offsets)), np.tile(attach_b, len(offsets)),
-                        np.tile(rocker_pivots, len(offsets)))
-                results += self.evaluate_arms(connection, connector, o, gamma, *tile, rocker, frame_a,
-                                              pose_b_index, parent.progress)
+                # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
+                # the middle, and a quarter either side of it gives the search two alternatives
+                bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], attach_a, attach_b)
+                gamma = (bounds.low + np.array(_ARM_FRACTIONS)[:, None] * (bounds.high - bounds.low)).ravel()
+                usable = np.tile(bounds.finite, len(_ARM_FRACTIONS))  # else K passes through infinity
+                tile = tuple(np.tile(v, len(_ARM_FRACTIONS))[usable] for v in (attach_a, attach_b, rocker_pivots))
+                found = self.evaluate_arms(connection, connector, o, gamma[usable], *tile, rocker, frame_a,
+                                           pose_b_index, parent.progress)
+                if max((p.arm_length for p in found), default=0.0) < BUILDABLE_ARM_MM:
+                    # no interval gives a buildable arm K: also try offsets all around
+                    tile = (np.tile(attach_a, len(offsets)), np.tile(attach_b, len(offsets)),
+                            np.tile(rocker_pivots, len(offsets)))
+                    found += self.evaluate_arms(connection, connector, o, np.repeat(offsets, len(attach_a)), *tile,
+                                                rocker, frame_a, pose_b_index, parent.progress)
+                results += found
             if results:
                 break
         results.sort(key=lambda p: -p.score)

@@ -19,10 +19,12 @@ Frame = tuple  # (rotation: complex or ndarray, translation: complex or ndarray)
 
 
 def frame_of(transform: Transform) -> Frame:
+    """The frame ``(exp(i rotation), translation)`` of a :class:`~chacra.geometry.Transform`."""
     return cmath.exp(1j * math.radians(transform.rotation_deg)), complex(*transform.translation)
 
 
 def transform_of(frame: Frame) -> Transform:
+    """The :class:`~chacra.geometry.Transform` of a frame (one frame, not an array of them)."""
     rotation, translation = frame
     return Transform(math.degrees(cmath.phase(rotation)), (translation.real, translation.imag))
 
@@ -33,11 +35,13 @@ def compose(outer: Frame, inner: Frame) -> Frame:
 
 
 def invert(frame: Frame) -> Frame:
+    """The inverse frame: ``invert(f)`` undoes ``f`` (arrays of frames invert element by element)."""
     rotation = np.conj(frame[0])
     return rotation, -rotation * frame[1]
 
 
 def apply(frame: Frame, points):
+    """``t + z x`` for complex points ``x`` of any shape (broadcast with arrays of frames)."""
     return frame[1] + frame[0] * points
 
 

@@ -9,13 +9,26 @@ K is stretched out along ``x - o`` in the far pose and folded back in the
 near pose. Driven by a rocker that only swings between two known
 directions ``e_a``, ``e_b``, K's length follows from L being equal in both
 poses: ``|o + K e_a - x_a| = |o + K e_b - x_b|``, linear in K.
+
+Such an arm is fixed to the rocker's bar M at an offset angle ``gamma``
+(§5, Fig. 9): ``e = m exp(i gamma)`` with ``m`` M's direction. K and L are
+collinear exactly when ``|x - o|`` equals ``K + L`` or ``|K - L|``; with the
+distance monotonic between the poses that can only happen at a pose, where
+K lies along ``x - o``: at ``gamma_a = arg((x_a - o) / m_a)`` or
+``gamma_b = arg((x_b - o) / m_b)`` (or half a turn from them). Between
+those bounds, on the side where K keeps the same side of ``x - o`` in both
+poses, K and L never become collinear; the paper takes the middle
+``(gamma_min + gamma_max) / 2``, as far as possible from either.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
-__all__ = ["trimmer_lengths", "crank_directions", "rocker_arm_length"]
+__all__ = ["trimmer_lengths", "crank_directions", "rocker_arm_length", "ArmOffsets", "arm_offsets"]
 
 
 def trimmer_lengths(distance_a, distance_b):
@@ -28,12 +41,20 @@ def crank_directions(o, x_a, x_b):
     """Unit directions of the crank in pose a and pose b (complex arrays broadcast).
 
     Stretched toward ``x`` in the pose where ``x`` is farther from ``o``,
-    folded away from it in the other.
+    folded away from it in the other. Where ``x`` sits on the crank's axle in
+    one pose (``L = K`` there), every direction closes the trimmer in that
+    pose: the crank is then folded opposite its direction in the other pose,
+    half a motor turn away (and along +1 and -1 when ``x`` is on the axle in both).
     """
     toward_a, toward_b = x_a - o, x_b - o
-    far_is_a = np.abs(toward_a) > np.abs(toward_b)
-    direction_a = np.where(far_is_a, 1.0, -1.0) * toward_a / np.abs(toward_a)
-    direction_b = np.where(far_is_a, -1.0, 1.0) * toward_b / np.abs(toward_b)
+    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
+    far_is_a = distance_a > distance_b
+    with np.errstate(divide="ignore", invalid="ignore"):  # x on the axle: replaced below
+        direction_a = np.where(far_is_a, 1.0, -1.0) * toward_a / distance_a
+        direction_b = np.where(far_is_a, -1.0, 1.0) * toward_b / distance_b
+    on_axle_a, on_axle_b = distance_a == 0, distance_b == 0
+    direction_a = np.where(on_axle_a, np.where(on_axle_b, 1.0, -direction_b), direction_a)
+    direction_b = np.where(on_axle_b, -direction_a, direction_b)
     return direction_a, direction_b
 
 
@@ -49,3 +70,94 @@ def rocker_arm_length(o, direction_a, direction_b, x_a, x_b):
     denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(np.abs(denominator) > 1e-12, numerator / denominator, np.nan)
+
+
+@dataclass(frozen=True, eq=False)
+class ArmOffsets:
+    """The offsets of arm K from the rocker's bar M that keep K and L from ever being collinear.
+
+    All arrays have the broadcast shape of the inputs of :func:`arm_offsets`.
+
+    Attributes
+    ----------
+    low, high : ndarray
+        The bounds ``gamma_min < gamma_max`` (radians, ``high - low < pi``): at ``low`` K lies along
+        ``x - o`` (or against it) in one pose, at ``high`` in the other.
+    gamma : ndarray
+        The middle, ``(low + high) / 2``, wrapped to ``[-pi, pi)``.
+    arm : ndarray
+        Length of K at ``gamma`` (mm; positive).
+    coupler : ndarray
+        Length of L at ``gamma`` (mm), equal in both poses.
+    finite : ndarray of bool
+        Whether K keeps a finite length on the whole interval. Where the
+        rocker turns the arm almost as ``x - o`` turns, K's length passes
+        through infinity inside the interval and only part of it can be built.
+    """
+
+    low: np.ndarray
+    high: np.ndarray
+    gamma: np.ndarray
+    arm: np.ndarray
+    coupler: np.ndarray
+    finite: np.ndarray
+
+
+def _wrap(angle):
+    return np.mod(np.asarray(angle, dtype=float) + math.pi, 2 * math.pi) - math.pi
+
+
+def arm_offsets(o, rocker_a, rocker_b, x_a, x_b) -> ArmOffsets:
+    """The interval of offsets ``gamma`` of K from M for which K and L are never collinear, and its middle.
+
+    Parameters
+    ----------
+    o : complex array
+        Where K turns with the rocker (the rocker's pivot on the part that carries it).
+    rocker_a, rocker_b : complex arrays
+        Unit directions of the rocker's bar M in pose a and pose b.
+    x_a, x_b : complex arrays
+        Where L holds the driven rotor in pose a and pose b.
+
+    All points are in the frame of the part that carries the rocker; arrays
+    broadcast. The distance ``|x - o|`` is assumed monotonic between the poses
+    (the trimmer's premise, checked when the attachment is chosen).
+
+    Returns
+    -------
+    ArmOffsets
+        K in pose a points along ``rocker_a * exp(1j * gamma)``.
+
+    Notes
+    -----
+    With ``u = gamma - gamma_a`` and ``delta = gamma_b - gamma_a`` (wrapped to
+    ``[-pi, pi)``), K is on the same side of ``x - o`` in both poses when
+    ``sin(u) sin(u - delta) > 0``: on ``(gamma_a + max(delta, 0), gamma_a + pi + min(delta, 0))``
+    and half a turn from it, an interval of ``pi - |delta|``. Half a turn
+    flips the sign of the K given by :func:`rocker_arm_length`, so exactly one
+    of the two holds a K of positive length at its middle: that one is returned.
+    """
+    o, rocker_a, rocker_b, x_a, x_b = np.broadcast_arrays(*(np.asarray(v, dtype=complex)
+                                                             for v in (o, rocker_a, rocker_b, x_a, x_b)))
+    toward_a, toward_b = x_a - o, x_b - o
+    gamma_a, gamma_b = np.angle(toward_a / rocker_a), np.angle(toward_b / rocker_b)
+    delta = _wrap(gamma_b - gamma_a)
+    low = gamma_a + np.maximum(delta, 0.0)
+    high = gamma_a + np.pi + np.minimum(delta, 0.0)
+    middle = 0.5 * (low + high)
+
+    def arm_at(gamma):
+        turn = np.exp(1j * gamma)
+        return rocker_arm_length(o, rocker_a * turn, rocker_b * turn, x_a, x_b)
+
+    # K < 0 in the middle: the arm that works there points the other way, on the opposite interval
+    flip = arm_at(middle) < 0
+    low, high, middle = (np.where(flip, v + np.pi, v) for v in (low, high, middle))
+    arm = arm_at(middle)
+    # K's length is (|v_a|^2 - |v_b|^2) / (2 f(gamma)) with f sinusoidal: it stays finite over the
+    # interval (shorter than half a turn) exactly when f keeps its sign at both ends
+    denominator = 2.0 * (np.abs(toward_a) * np.cos(np.stack([low, high]) - gamma_a)
+                         - np.abs(toward_b) * np.cos(np.stack([low, high]) - gamma_b))
+    finite = np.isfinite(arm) & (np.sign(denominator[0]) == np.sign(denominator[1])) & (np.abs(delta) < np.pi)
+    coupler = np.abs(o + arm * rocker_a * np.exp(1j * middle) - x_a)
+    return ArmOffsets(low, high, _wrap(middle), arm, coupler, finite)

@@ -1,0 +1,166 @@
+"""Benchmark: time to design and to verify the built-in examples and serial chains.
+
+Run ``python benchmarks/design.py`` (``--help`` for options). For every case it
+times :func:`chacra.design` (the public call: it synthesizes, assembles and
+verifies the mechanism itself, then lays it out ready to cut), then
+:func:`chacra.verify` of the result against the character. To show where the
+time goes it also times :func:`chacra.synthesis.design` (synthesis, assembly
+and verification, without the fabrication layout) and
+:func:`chacra.synthesis.synthesize` alone (the search). Each figure is the
+median of a few repeats after one warm-up run (its time is printed as
+"first"); a case whose single run is slow gets fewer repeats so that the
+whole benchmark stays within a few minutes.
+
+Targets (issues 3 and 4), printed next to the figures:
+
+- Dragon neck: design + verify at most 150 ms;
+- Ballerina: design + verify at most 300 ms;
+- 30-part chain: design + verify at most 1 s;
+- growth no faster than linear: the 100-part chain's time per part at most
+  the 30-part chain's, i.e. ``t(100) / t(30) <= 100 / 30``.
+
+This is a script, not a test: timings depend on the machine and its load
+(the load average is printed with the figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+from dataclasses import dataclass
+
+import chacra
+from chacra.examples import chain_character, example, example_names
+from chacra.synthesis import design as synthesis_design
+from chacra.synthesis import synthesize
+
+__all__ = ["Timing", "time_case", "main"]
+
+#: Design + verify targets in milliseconds.
+TARGETS_MS = {"dragon-neck": 150.0, "ballerina": 300.0, "chain-30": 1000.0}
+CHAIN_SIZES = (6, 30, 100)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Median times of one case, milliseconds.
+
+    Attributes
+    ----------
+    name : str
+    parts : int
+        Components of the character (the root included).
+    design_ms, verify_ms : float
+        Medians of :func:`chacra.design` and of :func:`chacra.verify` of its result.
+    unfabricated_ms, synthesize_ms : float
+        Medians of :func:`chacra.synthesis.design` (no fabrication layout) and of the search alone.
+    first_ms : float
+        The untimed warm-up run of design + verify (caches empty, code cold).
+    repeats : int
+    ok : bool
+        Whether the designed mechanism verifies against the character.
+    """
+
+    name: str
+    parts: int
+    design_ms: float
+    verify_ms: float
+    unfabricated_ms: float
+    synthesize_ms: float
+    first_ms: float
+    repeats: int
+    ok: bool
+
+    @property
+    def total_ms(self) -> float:
+        return self.design_ms + self.verify_ms
+
+
+def _milliseconds(function) -> tuple[float, object]:
+    start = time.perf_counter()
+    result = function()
+    return (time.perf_counter() - start) * 1e3, result
+
+
+def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
+    """Time one character: a warm-up run, then up to ``repeats`` runs or ``budget_s`` seconds of them."""
+    design_first, mechanism = _milliseconds(lambda: chacra.design(character))
+    verify_first, report = _milliseconds(lambda: chacra.verify(mechanism, character))
+    first = design_first + verify_first
+    # a slow case gets fewer repeats (at least one): the budget bounds the whole case
+    count = max(1, min(repeats, int(budget_s * 1e3 // max(first, 1e-3))))
+    designs, verifies, unfabricated, searches = [], [], [], []
+    for _ in range(count):
+        elapsed, mechanism = _milliseconds(lambda: chacra.design(character))
+        designs.append(elapsed)
+        elapsed, report = _milliseconds(lambda: chacra.verify(mechanism, character))
+        verifies.append(elapsed)
+        unfabricated.append(_milliseconds(lambda: synthesis_design(character))[0])
+        searches.append(_milliseconds(lambda: synthesize(character))[0])
+    return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
+                  statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok))
+
+
+def _verdict(value: float, target: float) -> str:
+    return f"{'PASS' if value <= target else 'FAIL'} (target <= {target:g})"
+
+
+def _print_table(timings: list[Timing]) -> None:
+    header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'d+v/part':>10}{'no fab':>9}"
+              f"{'search':>9}{'first':>9}{'runs':>6}  {'ok':<4}target (design + verify)")
+    print(header)
+    print("-" * len(header))
+    for t in timings:
+        target = TARGETS_MS.get(t.name)
+        note = _verdict(t.total_ms, target) if target is not None else ""
+        print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}"
+              f"{t.total_ms / t.parts:>10.2f}{t.unfabricated_ms:>9.1f}{t.synthesize_ms:>9.1f}{t.first_ms:>9.1f}"
+              f"{t.repeats:>6}  {'yes' if t.ok else 'NO':<4}{note}")
+
+
+def _print_growth(chains: dict[int, Timing]) -> None:
+    if 30 not in chains or 100 not in chains:
+        return
+    small, large = chains[30], chains[100]
+    limit = 100 / 30
+    print()
+    print("growth (chains of 30 and 100 parts):")
+    for label, value in (("design + verify", lambda t: t.total_ms), ("design", lambda t: t.design_ms),
+                         ("verify", lambda t: t.verify_ms), ("no fabrication", lambda t: t.unfabricated_ms),
+                         ("search alone", lambda t: t.synthesize_ms)):
+        ratio = value(large) / value(small)
+        print(f"  {label:<16} per part {value(small) / 30:8.2f} -> {value(large) / 100:8.2f} ms;  "
+              f"t(100)/t(30) = {ratio:6.2f} vs 100/30 = {limit:.2f}  "
+              f"{'PASS' if ratio <= limit else 'FAIL'} (no faster than linear)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5, help="timed runs per case (default 5)")
+    parser.add_argument("--budget", type=float, default=20.0,
+                        help="seconds of timed runs per case at most; slow cases get fewer repeats (default 20)")
+    parser.add_argument("--chains", type=int, nargs="*", default=list(CHAIN_SIZES),
+                        help="chain sizes (default 6 30 100)")
+    parser.add_argument("--examples", nargs="*", default=None, help="example names (default: all)")
+    arguments = parser.parse_args(argv)
+
+    names = example_names() if arguments.examples is None else arguments.examples
+    timings = [time_case(name, example(name), arguments.repeats, arguments.budget) for name in names]
+    chains = {n: time_case(f"chain-{n}", chain_character(n), arguments.repeats, arguments.budget)
+              for n in arguments.chains}
+    load = os.getloadavg()
+    print("chacra design + verify (median of the timed runs, after one warm-up run)")
+    print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
+    print("milliseconds; design = chacra.design (search, assembly, its own verification, fabrication layout); "
+          "verify = chacra.verify of the result;")
+    print("no fab = chacra.synthesis.design (the same without the fabrication layout); search = synthesize alone")
+    print()
+    _print_table(timings + list(chains.values()))
+    _print_growth(chains)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,160 @@
+"""The text of every error of synthesis: which connection, why, and what the person could change.
+
+Each message is checked in full, so that a change of wording is a decision
+and not an accident. Messages that no character found so far reaches (they
+guard the search) are checked by making the step that leads to them fail.
+"""
+
+import dataclasses
+import sys
+
+import numpy as np
+import pytest
+
+import chacra
+from chacra.errors import DesignError
+from chacra.examples import example
+from chacra.geometry import Transform
+from chacra.model import Character, Component, Connection
+from chacra.synthesis import DesignOptions, synthesize
+
+
+def rect(x0, y0, x1, y1):
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
+
+
+def design_error(character, **options) -> DesignError:
+    with pytest.raises(DesignError) as raised:
+        chacra.design(character, **options)
+    error = raised.value
+    # one line, naming the connection, the reason and the hint
+    assert str(error) == f"connection {error.parent} -> {error.child}: {error.reason}; {error.hint}"
+    assert "\n" not in str(error)
+    return error
+
+
+def three_parts(turn_a: float, turn_b: float, turn_about) -> Character:
+    """A plate, a link pinned to it at (40, 0) and a second link pinned to the first at (110, 0)."""
+    square = lambda x: rect(x - 14, -14, x + 14, 14)  # noqa: E731
+    components = (Component("base", rect(-40, -30, 40, 30)), Component("a", rect(30, -8, 110, 8)),
+                  Component("b", rect(100, -8, 180, 8)))
+    connections = (Connection("base", "a", square(40), square(40)), Connection("a", "b", square(110), square(110)))
+    pose_a_b = turn_about((40.0, 0.0), turn_a)
+    return Character("three", "base", components, connections, {},
+                     {"a": pose_a_b, "b": pose_a_b.compose(turn_about((110.0, 0.0), turn_b))})
+
+
+# ------------------------------------------------------------------ no connector
+
+
+def test_no_connector_for_a_slide(make_two_parts):
+    error = design_error(make_two_parts(Transform(0.0, (400.0, 0.0)), half=5.0))
+    assert (error.parent, error.child) == ("base", "arm")
+    assert error.reason == ("no connector reaches pose b: the child slides 400 mm without turning, and no two "
+                            "parallel bars fit in the regions")
+    assert error.hint == "enlarge the regions or bring pose b closer"
+
+
+def test_no_connector_for_a_turn_about_a_point_outside_the_regions(make_two_parts):
+    error = design_error(make_two_parts(Transform(30.0, (400.0, 50.0)), half=5.0))
+    assert str(error) == (
+        "connection base -> arm: no connector reaches pose b: the child turns about (106.7, 771.4), outside the "
+        "regions, and no two bars between the regions carry it there (the parts move 399 mm apart); enlarge the "
+        "regions or bring pose b closer")
+
+
+def test_no_connector_with_the_default_regions(make_two_parts):
+    error = design_error(make_two_parts(Transform(0.0, (0.0, 400.0)), explicit=False))
+    assert str(error) == (
+        "connection base -> arm: no connector reaches pose b: the child slides 400 mm without turning, and no two "
+        "parallel bars fit in the regions; enlarge the regions or bring pose b closer")
+
+
+# ------------------------------------------------------------------ no trimmer
+
+
+def test_no_crank_trimmer_for_a_half_turn(make_two_parts, turn_about):
+    # a pin at the pole, but turning 179 degrees: no crank drives it monotonically with 25 degrees to spare
+    error = design_error(make_two_parts(turn_about((100.0, 0.0), 179.0)))
+    assert str(error) == (
+        "connection base -> arm: no trimmer makes the motion monotonic between the poses with enough margin; "
+        "turn the child less between the poses, or move pose b")
+
+
+def test_no_crank_trimmer_with_a_demanding_minimum_transmission():
+    error = design_error(example("fish-tail"), min_transmission=75.0)
+    assert str(error) == (
+        "connection body -> tail1: no trimmer makes the motion monotonic between the poses with enough margin; "
+        "turn the child less between the poses, or move pose b")
+
+
+def test_no_trimmer_on_the_parents_rocker(turn_about):
+    error = design_error(three_parts(120.0, 60.0, turn_about))
+    assert str(error) == (
+        "connection a -> b: no trimmer driven by the parent's rocker keeps the motion monotonic with enough "
+        "margin; turn the child less between the poses, or lower --alpha")
+
+
+# ------------------------------------------------------------------ no propagator
+
+
+def test_a_thin_propagator_names_its_margin_and_both_options():
+    error = design_error(example("fish-tail"), min_transmission=60.0)
+    assert str(error) == (
+        "connection body -> tail1: the best propagator to its children keeps a transmission angle of only 33 "
+        "degrees, below the minimum of 60; raise --alpha (now 35) or lower --min-transmission")
+
+
+def test_no_propagator_at_all(monkeypatch):
+    # propagator() finds no bars when the distance it works from does not change between the poses
+    design_module = sys.modules["chacra.synthesis.design"]
+    monkeypatch.setattr(design_module, "propagator", lambda *arguments: None)
+    error = design_error(example("fish-tail"))
+    assert str(error) == (
+        "connection body -> tail1: no propagator carries the motion on to its children with the safety angle; "
+        "turn the parts less between the poses, or lower --alpha")
+
+
+# ------------------------------------------------------------------ the tree itself
+
+
+def test_a_root_without_children():
+    character = Character("lonely", "body", (Component("body", rect(0, 0, 50, 50)),), (), {}, {})
+    error = design_error(character)
+    assert str(error) == "connection body -> nothing: the root has no connected parts to move; connect a part to the root"
+
+
+def test_the_search_without_a_recorded_failure_still_names_a_connection():
+    # the search always records why a connection failed; this is its last resort
+    designer = sys.modules["chacra.synthesis.design"]._Designer(example("excavator"), DesignOptions())
+    error = designer.first_failure()
+    assert str(error) == "connection cab -> boom: no mechanism found; move pose b"
+
+
+def test_geared_limbs_that_clash(monkeypatch):
+    design_module = sys.modules["chacra.synthesis.design"]
+    monkeypatch.setattr(design_module, "plan_gear_train", lambda *arguments, **options: None)
+    character = example("flapping-bird")
+    with pytest.raises(DesignError) as raised:
+        synthesize(character)
+    error = raised.value
+    assert error.parent == character.root
+    assert error.reason == "no crank for this limb can be geared to the motor without two gears clashing"
+    assert error.hint == "move the limbs' joints apart on the root"
+
+
+# ------------------------------------------------------------------ the self-check
+
+
+def test_a_design_that_does_not_verify_is_not_returned(monkeypatch):
+    report_module = sys.modules["chacra.synthesis.report"]
+    real_verify = report_module.verify
+
+    def failing_verify(*arguments, **options):
+        report = real_verify(*arguments, **options)
+        return dataclasses.replace(report, ok=False, problems=("pose B is not reached",) + tuple(report.problems))
+
+    monkeypatch.setattr(report_module, "verify", failing_verify)
+    error = design_error(example("excavator"))
+    assert str(error) == ("connection cab -> boom: the mechanism built does not verify: pose B is not reached; "
+                          "try another --seed or move pose b")

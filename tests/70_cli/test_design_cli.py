@@ -1,0 +1,140 @@
+"""``chacra design``: writes a verified mechanism, or exits 1 naming the connection and writes nothing."""
+
+import cmath
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from chacra.cli.main import main
+from chacra.formats import load
+from chacra.geometry import Transform
+from chacra.model import Character, Component, Connection, Mechanism
+
+SLIDE_AWAY = ("error: connection base -> arm: no connector reaches pose b: the child slides 400 mm without turning, "
+              "and no two parallel bars fit in the regions; enlarge the regions or bring pose b closer")
+
+
+def rect(x0, y0, x1, y1):
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
+
+
+def turn_about(point, degrees: float) -> Transform:
+    turn = cmath.exp(1j * math.radians(degrees))
+    centre = complex(*point)
+    shift = centre - turn * centre
+    return Transform(degrees, (shift.real, shift.imag))
+
+
+def slide_away() -> Character:
+    """A plate and an arm whose pose b is 400 mm away, far beyond any coupling between 10 mm regions."""
+    region = rect(90, -5, 100, 5)
+    return Character("slide-away", "base", (Component("base", rect(0, -30, 100, 30)),
+                                            Component("arm", rect(90, -10, 180, 10))),
+                     (Connection("base", "arm", region, region),), {}, {"arm": Transform(0.0, (400.0, 0.0))})
+
+
+def rocker_cannot_drive() -> Character:
+    """Three parts: the first link turns 120 degrees, too far for a rocker to drive the second 60 more."""
+    square = lambda x: rect(x - 14, -14, x + 14, 14)  # noqa: E731
+    pose_b = turn_about((40.0, 0.0), 120.0)
+    return Character("three", "base", (Component("base", rect(-40, -30, 40, 30)), Component("a", rect(30, -8, 110, 8)),
+                                       Component("b", rect(100, -8, 180, 8))),
+                     (Connection("base", "a", square(40), square(40)), Connection("a", "b", square(110), square(110))),
+                     {}, {"a": pose_b, "b": pose_b.compose(turn_about((110.0, 0.0), 60.0))})
+
+
+def run(folder, *arguments, timeout=180):
+    environment = dict(os.environ, MPLBACKEND="Agg")
+    environment.pop("CHACRA_DEBUG", None)
+    return subprocess.run([sys.executable, "-m", "chacra", *map(str, arguments)], cwd=folder, capture_output=True,
+                          text=True, timeout=timeout, env=environment)
+
+
+def cli(arguments, capsys):
+    """Run ``main`` in process; returns (exit code, stdout, stderr)."""
+    capsys.readouterr()
+    try:
+        code = main([str(a) for a in arguments])
+    except SystemExit as stop:  # argparse
+        code = stop.code
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_an_impossible_character_exits_1_naming_the_connection_and_writes_nothing(tmp_path):
+    slide_away().save(tmp_path / "slide.chacra.json")
+    result = run(tmp_path, "design", "slide.chacra.json", "-o", "slide.mechanism.json")
+    assert result.returncode == 1
+    assert "Traceback" not in result.stderr + result.stdout
+    assert result.stderr.splitlines() == [SLIDE_AWAY]
+    assert not (tmp_path / "slide.mechanism.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["slide.chacra.json"]
+
+
+def test_a_failing_design_keeps_an_existing_output(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    slide_away().save("slide.chacra.json")
+    (tmp_path / "slide.mechanism.json").write_bytes(b"an older file")
+    code, out, err = cli(["design", "slide.chacra.json", "-o", "slide.mechanism.json"], capsys)
+    assert code == 1
+    assert err.splitlines() == [SLIDE_AWAY]
+    assert (tmp_path / "slide.mechanism.json").read_bytes() == b"an older file"
+
+
+def test_the_failing_connection_further_down_is_named(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    rocker_cannot_drive().save("three.chacra.json")
+    code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json"], capsys)
+    assert code == 1
+    assert err.splitlines() == [
+        "error: connection a -> b: no trimmer driven by the parent's rocker keeps the motion monotonic with enough "
+        "margin; turn the child less between the poses, or lower --alpha"]
+    assert not (tmp_path / "three.mechanism.json").exists()
+
+
+def test_design_writes_a_mechanism_that_verifies(tmp_path):
+    assert run(tmp_path, "examples", "excavator", "-o", "excavator.chacra.json").returncode == 0
+    result = run(tmp_path, "design", "excavator.chacra.json", "-o", "excavator.mechanism.json")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+    assert result.stdout.splitlines()[-1] == "wrote excavator.mechanism.json"
+    mechanism = load(tmp_path / "excavator.mechanism.json")
+    assert isinstance(mechanism, Mechanism)
+    assert mechanism.ground == "cab"
+    checked = run(tmp_path, "verify", "excavator.mechanism.json", "--character", "excavator.chacra.json")
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+
+
+def test_same_seed_same_file(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "nodding-bird", "-o", "bird.chacra.json"], capsys)[0] == 0
+    for name in ("first", "second"):
+        code, _, err = cli(["design", "bird.chacra.json", "-o", f"{name}.mechanism.json", "--seed", "7"], capsys)
+        assert code == 0, err
+    assert (tmp_path / "first.mechanism.json").read_bytes() == (tmp_path / "second.mechanism.json").read_bytes()
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("--alpha", "95", "error: --alpha: must be between 0 and 90 degrees, got 95"),
+    ("--alpha", "0", "error: --alpha: must be between 0 and 90 degrees, got 0"),
+    ("--min-transmission", "90", "error: --min-transmission: must be between 0 and 90 degrees, got 90"),
+])
+def test_out_of_range_options_exit_2_and_write_nothing(tmp_path, capsys, monkeypatch, option, value, message):
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "excavator", "-o", "excavator.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["design", "excavator.chacra.json", "-o", "out.mechanism.json", option, value], capsys)
+    assert code == 2
+    assert err.splitlines() == [message]
+    assert not (tmp_path / "out.mechanism.json").exists()
+
+
+def test_a_missing_character_file_exits_2(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(["design", "nowhere.chacra.json", "-o", "out.mechanism.json"], capsys)
+    assert code == 2
+    assert err.splitlines() == ["error: nowhere.chacra.json: no such file"]
+    assert list(tmp_path.iterdir()) == []
