@@ -1,25 +1,20 @@
 """Fixtures shared by every test folder."""
 
-import os
 from pathlib import Path
 
 import pytest
 
 
+#: Copies of the specification's example files, so that a clean clone tests without the shared folder.
+SPEC_EXAMPLES = Path(__file__).resolve().parent / "data" / "spec-examples"
+
+
 @pytest.fixture(scope="session")
 def shared_examples() -> Path:
-    """The folder of the shared example files (``shared/spec/examples``).
+    """The folder of the specification's example files (``shared/spec/examples``).
 
-    Looked up in the environment variable ``CHACRA_SHARED`` (either the
-    ``shared`` folder or the examples folder itself), then beside the
-    repository, in ``<repo>/../shared/spec/examples``.
+    The copies in ``tests/data/spec-examples``; ``tests/test_spec_copies.py``
+    checks them against the shared folder when it is there (``CHACRA_SHARED``
+    or ``<repo>/../shared``).
     """
-    candidates = []
-    configured = os.environ.get("CHACRA_SHARED")
-    if configured:
-        candidates += [Path(configured) / "spec" / "examples", Path(configured)]
-    candidates.append(Path(__file__).resolve().parent.parent.parent / "shared" / "spec" / "examples")
-    for candidate in candidates:
-        if candidate.is_dir() and any(candidate.glob("*.json")):
-            return candidate
-    pytest.fail("shared examples not found: set CHACRA_SHARED to the shared folder")
+    return SPEC_EXAMPLES

@@ -27,7 +27,7 @@ from chacra.model import Mechanism
 __all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "layering_problems", "largest_clique",
            "meshing_groups"]
 
-_ORDERS = 12  # greedy orders tried at most: a count, not a time, so that the result is reproducible
+_ORDERS = 24  # greedy orders tried at most: a count, not a time, so that the result is reproducible
 
 
 @dataclass(frozen=True, eq=False)
