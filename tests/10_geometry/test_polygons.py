@@ -41,11 +41,10 @@ def test_closing_vertex_repeated_is_allowed():
     assert polygon_problem(SQUARE + [[0, 0]]) is None
 
 
-@pytest.mark.xfail(strict=True, reason="polygon_problem checks the shoelace area before self-intersection: a "
-                                      "symmetric bow tie's two lobes cancel, so it is called 'zero area' although "
-                                      "it covers 50 mm^2 and intersects itself")
 def test_symmetric_bow_tie_is_self_intersecting_not_zero_area():
+    """The shoelace sum of a symmetric bow tie is 0, but its two lobes cover 50 mm^2: it intersects itself."""
     assert polygon_problem([[0, 0], [10, 10], [10, 0], [0, 10]]) == "polygon intersects itself at (5.0, 5.0)"
+    assert polygon_problem([[0, 0], [20, 10], [20, 0], [0, 10]]) == "polygon intersects itself at (10.0, 5.0)"
 
 
 # ------------------------------------------------------------ area and centroid

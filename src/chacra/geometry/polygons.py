@@ -42,9 +42,11 @@ def polygon_problem(points) -> str | None:
     points = np.asarray(points, dtype=float)
     if len(points) < 3:
         return f"a polygon needs at least 3 vertices, got {len(points)}"
-    if polygon_area(points) < POLYGON_MIN_AREA:
-        return "polygon has zero area"
     polygon = Polygon(points)
+    # The shoelace area lets the lobes of a self-intersecting outline cancel (a symmetric bow tie sums to 0),
+    # so "zero area" is decided on the area the outline covers, once made valid.
+    if polygon_area(points) < POLYGON_MIN_AREA and _covered_area(polygon) < POLYGON_MIN_AREA:
+        return "polygon has zero area"
     if polygon.is_valid:
         return None
     explanation = explain_validity(polygon)
@@ -55,6 +57,14 @@ def polygon_problem(points) -> str | None:
     if "Too few points" in explanation:
         return "polygon has too few distinct vertices"
     return f"polygon is not simple ({explanation.split('[')[0].strip().lower()}){where}"
+
+
+def _covered_area(polygon: Polygon) -> float:
+    """Area covered by a possibly self-intersecting polygon (its lobes added, not signed), mm^2."""
+    try:
+        return float(shapely.make_valid(polygon).area)
+    except shapely.errors.GEOSException:  # degenerate input that GEOS cannot repair covers nothing
+        return 0.0
 
 
 def regular_samples(points, count: int) -> np.ndarray:
