@@ -18,6 +18,13 @@ __all__ = [
     "POSE_B_RELATIVE",
     "LOCK_ANGLE_DEG",
     "BRANCH_JUMP_FACTOR",
+    "NEWTON_MAX_CORRECTION",
+    "NEWTON_MAX_ANGLE_CORRECTION",
+    "LOCK_SLACK",
+    "REFINE_SLOPE_SAFETY",
+    "REFINE_GRID",
+    "REFINE_ROUNDS",
+    "SINGULAR_LOCATION_DEG",
 ]
 
 #: Largest file that chacra reads (bytes).
@@ -48,3 +55,20 @@ POSE_B_RELATIVE = 0.005
 LOCK_ANGLE_DEG = 1e-6
 #: A step whose Newton correction exceeds this multiple of the predicted motion jumped branch.
 BRANCH_JUMP_FACTOR = 10.0
+#: A continuation step whose Newton correction moves a joint point by more than this fraction of the
+#: mechanism's size (its joints' extent in pose A) is too long for its prediction: it is halved.
+NEWTON_MAX_CORRECTION = 0.05
+#: ... or that turns a body by more than this (radians) from the prediction.
+NEWTON_MAX_ANGLE_CORRECTION = 0.25
+#: A dyad whose normalised squared height is below -this cannot close (rounding makes an exactly
+#: collinear dyad come out a hair negative).
+LOCK_SLACK = 1e-12
+#: Between two motor steps a dyad's transmission sine is taken to change at most this many times its
+#: largest change over the step and its neighbours (closed-form check of what happens between steps).
+REFINE_SLOPE_SAFETY = 2.0
+#: Points per interval when the closed-form solver refines a motor interval (a lock, a possible singularity).
+REFINE_GRID = 16
+#: Most refinement rounds; each narrows the interval 8 times (from 1 degree steps to 1/4096 degree in 4).
+REFINE_ROUNDS = 10
+#: A singular configuration between two steps is located to within this motor angle (degrees).
+SINGULAR_LOCATION_DEG = 1e-4

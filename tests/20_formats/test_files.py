@@ -9,7 +9,8 @@ import pytest
 
 from chacra.errors import FormatError
 from chacra.formats import files
-from chacra.formats.files import load, load_character, load_mechanism, load_motion, read_bytes, write_atomic
+from chacra.formats.files import (load, load_any, load_character, load_mechanism, load_motion, read_bytes,
+                                 write_atomic)
 from chacra.model import Character, Mechanism, Motion
 from chacra.tolerances import MAX_FILE_BYTES
 
@@ -89,6 +90,19 @@ def test_load_motion(tmp_path):
     motion.save(path)
     loaded = load_motion(path)
     assert loaded.steps == 2 and np.array_equal(loaded.poses["crank"], motion.poses["crank"])
+
+
+def test_load_any_reads_all_three_formats(tmp_path, shared_examples):
+    motion = Motion("m", np.array([0.0, 180.0]), {"crank": np.array([[0.0, 0.0, 0.0], [180.0, 0.0, 0.0]])})
+    motion.save(tmp_path / "m.motion.json")
+    assert isinstance(load_any(tmp_path / "m.motion.json"), Motion)
+    assert isinstance(load_any(shared_examples / "two-links.chacra.json"), Character)
+    assert isinstance(load_any(shared_examples / "two-links.mechanism.json"), Mechanism)
+    (tmp_path / "x.json").write_text('{"format": "chacra-drawing", "version": 1}', encoding="utf-8")
+    assert message(load_any, tmp_path / "x.json") == (
+        f"{tmp_path / 'x.json'}: format: expected 'chacra-character', 'chacra-mechanism' or 'chacra-motion', "
+        "got 'chacra-drawing'")
+    assert message(load_any, tmp_path / "absent.json") == f"{tmp_path / 'absent.json'}: no such file"
 
 
 # ------------------------------------------------------------ writing

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from chacra.errors import FormatError
-from chacra.formats.reading import parse_character, parse_document, parse_mechanism, parse_motion
+from chacra.formats.reading import (parse_any_document, parse_character, parse_document, parse_mechanism,
+                                   parse_motion)
 from chacra.geometry import Transform
 from chacra.model import Character, Mechanism, Motion
 
@@ -454,3 +455,23 @@ def test_long_values_are_cut_in_messages():
     assert refusal(parse_document, text) == (
         f"{SOURCE}: format: expected 'chacra-character' or 'chacra-mechanism', got '{'x' * 36}..."
     )
+
+
+def test_parse_any_document_reads_every_format(character_example, mechanism_example):
+    assert isinstance(parse_any_document(json.dumps(character_example)), Character)
+    assert isinstance(parse_any_document(json.dumps(mechanism_example)), Mechanism)
+    assert isinstance(parse_any_document(json.dumps(motion_example())), Motion)
+
+
+@pytest.mark.parametrize(
+    ("document", "message"),
+    [
+        ({"version": 1}, "missing key 'format'"),
+        ({"format": "svg", "version": 1},
+         "format: expected 'chacra-character', 'chacra-mechanism' or 'chacra-motion', got 'svg'"),
+        ({"format": "chacra-motion", "version": 1}, "missing key 'mechanism'"),
+        ([], "expected a JSON object, got a list"),
+    ],
+)
+def test_parse_any_document_refusals(document, message):
+    assert refusal(parse_any_document, document) == f"{SOURCE}: {message}"

@@ -194,9 +194,6 @@ def test_change_point_sampled_exactly_is_singular():
     assert set(singular[0].bodies) == {"coupler", "rocker"}
 
 
-@pytest.mark.xfail(strict=True, reason="closed_form._dyad takes np.sqrt of a squared height in [-1e-12, 0) (allowed "
-                                      "by _LOCK_SLACK) at the exact collinear step: NaN poses, and the NaN sine hides "
-                                      "the singular configuration")
 def test_change_point_on_a_step_gives_finite_poses_and_singular():
     kinematics = Kinematics(change_point(0.0))
     trace = kinematics.trace(FULL_TURN, "closed-form")
@@ -205,9 +202,17 @@ def test_change_point_on_a_step_gives_finite_poses_and_singular():
     assert singular and singular[0].motor_deg == pytest.approx(180.0, abs=1.0)
 
 
-@pytest.mark.xfail(strict=True, reason="the closed-form solver only compares the transmission sine at the sampled "
-                                      "steps with SINGULAR_SINE; a dyad that passes collinear between two steps "
-                                      "(sine 0.008 at the nearest step) is not reported")
+def test_change_point_on_a_step_is_collinear_there():
+    """At the exact collinear step the rounding-negative height is clamped: the dyad is placed collinear."""
+    kinematics = Kinematics(change_point(0.0))
+    trace = kinematics.trace(FULL_TURN, "closed-form")
+    (singular,) = [f for f in trace.findings if f.kind == "singular"]
+    assert singular.motor_deg == pytest.approx(180.0, abs=1e-9) and singular.value < 1e-6
+    tip = joint_world(kinematics, trace, "crank-coupler", "a")[180]
+    elbow = joint_world(kinematics, trace, "coupler-rocker", "b")[180]
+    assert np.allclose(tip, [-20.0, 0.0], atol=1e-9) and np.allclose(elbow, [20.0, 0.0], atol=1e-4)
+
+
 @pytest.mark.parametrize("start", [0.5, 37.3])
 def test_change_point_between_steps_is_singular(start):
     kinematics = Kinematics(change_point(start))
@@ -216,10 +221,43 @@ def test_change_point_between_steps_is_singular(start):
     assert singular and singular[0].motor_deg == pytest.approx(180.0 - start, abs=1.0)
 
 
+@pytest.mark.parametrize("start, steps", [(0.5, 360), (37.3, 360), (3.0, 36), (11.0, 12), (0.01, 360)])
+def test_change_point_between_steps_is_located(start, steps):
+    """The refinement finds the collinear configuration itself, to a small fraction of a step."""
+    kinematics = Kinematics(change_point(start))
+    trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)), "closed-form")
+    (singular,) = trace.findings
+    assert singular.kind == "singular" and trace.locked is None
+    assert singular.motor_deg == pytest.approx(180.0 - start, abs=1e-2 * 360.0 / steps)
+    assert singular.value < 1e-3 and set(singular.bodies) == {"coupler", "rocker"}
+    # the margin reports the refined minimum, not the smallest sampled step
+    (margin,) = trace.margins
+    assert margin.smallest_angle_deg < 0.06 and margin.motor_deg == pytest.approx(singular.motor_deg)
+
+
+@pytest.mark.parametrize("name", EXAMPLES)
+def test_no_singular_configuration_where_there_is_none(traces, name):
+    """The check between steps does not invent findings: coarse steps of the valid examples find none."""
+    kinematics, _, _ = traces[name]
+    for steps in (4, 12, 36, 360):
+        assert kinematics.trace(np.radians(motor_angles(steps, full_turn=True)), "closed-form").findings == ()
+
+
+def test_a_near_change_point_is_not_singular():
+    """crank + frame = coupler + rocker + 0.5 mm: the links come within a few degrees of collinear, no closer."""
+    kinematics = Kinematics(four_bar(20.0, 40.0, 30.5, 50.0, input_deg=0.5))
+    trace = kinematics.trace(FULL_TURN, "closed-form")
+    assert trace.findings == ()
+    (margin,) = trace.margins
+    # the transmission angle at the crank angle 180 degrees: cos = (40^2 + 30.5^2 - 70^2) / (2 * 40 * 30.5)
+    expected = math.degrees(math.acos((40.0 ** 2 + 30.5 ** 2 - 70.0 ** 2) / (2 * 40.0 * 30.5)))
+    assert margin.smallest_angle_deg == pytest.approx(180.0 - expected, abs=0.05)
+
+
 # ------------------------------------------------------------ Jansen's leg
 
 
-def jansen_points(crank_deg, branches=(1.0, -1.0, 1.0, 1.0, 1.0)):
+def jansen_points(crank_deg, branches=(-1.0, 1.0, -1.0, -1.0, -1.0)):
     """Every joint of the leg by circle intersections written out here (not chacra's), for one crank angle."""
     n = JANSEN_LENGTHS
 
@@ -273,9 +311,6 @@ def test_jansen_follows_its_own_circle_intersections(traces):
     assert np.max(np.abs(path - expected)) < 1e-8
 
 
-@pytest.mark.xfail(strict=True, reason="examples.jansen_leg assembles every dyad on the mirror branch: its foot is "
-                                      "above the crank axle (y 47..80 mm) and its path is 62.4 x 33.8 mm, not "
-                                      "Jansen's leg (foot below the axle, path about 67.9 x 22.5 mm)")
 def test_jansen_foot_path_has_the_published_proportions(traces):
     kinematics, closed, _ = traces["jansen-leg"]
     path = foot_path(kinematics, closed)
@@ -290,7 +325,8 @@ def test_jansen_foot_path_has_the_published_proportions(traces):
 
 
 def test_published_jansen_leg_for_reference():
-    """The mirror branches give the published leg (GIBBON's Jansen demo lists these points at 90 degrees)."""
+    """The branches of examples.jansen_leg give the published leg (GIBBON's Jansen demo lists these points at 90
+    degrees); the opposite branches fold the leg up over the crank axle."""
     points = jansen_points(90.0, branches=(-1.0, 1.0, -1.0, -1.0, -1.0))
     assert np.allclose(points["foot"], [-7.69, -90.39], atol=0.01)
     assert np.allclose(points["knee"], [-57.45, -47.49], atol=0.01)
@@ -317,16 +353,33 @@ def test_driven_gear_turns_ratio_times_the_motor(traces, name, ratio):
 # ------------------------------------------------------------ a lock between two steps
 
 
-@pytest.mark.xfail(strict=True, reason="the closed-form solver looks for a negative dyad height only at the sampled "
-                                      "steps: four_bar(20, 40, 29.9999, 50, input_deg=0.5) cannot pass motor "
-                                      "179.29..179.71 degrees (the crank tip is farther than coupler + rocker from "
-                                      "the rocker pivot) but both neighbouring steps close, so no lock is reported")
 def test_lock_narrower_than_a_step_is_reported():
     crank, coupler, rocker, frame, start = 20.0, 40.0, 29.9999, 50.0, 0.5
     kinematics = Kinematics(four_bar(crank, coupler, rocker, frame, input_deg=start))
     trace = kinematics.trace(FULL_TURN, "closed-form")
     assert trace.locked is not None
     assert trace.locked.motor_deg == pytest.approx(lock_motor_deg(crank, coupler, rocker, frame, start), abs=1e-4)
+
+
+@pytest.mark.parametrize("steps", [360, 36, 7])
+def test_lock_narrower_than_a_step_ends_the_trace(steps):
+    crank, coupler, rocker, frame, start = 20.0, 40.0, 29.9999, 50.0, 0.5
+    kinematics = Kinematics(four_bar(crank, coupler, rocker, frame, input_deg=start))
+    trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)), "closed-form")
+    expected = lock_motor_deg(crank, coupler, rocker, frame, start)
+    assert [f.kind for f in trace.findings] == ["lock"]
+    assert trace.locked.motor_deg == pytest.approx(expected, abs=1e-4)
+    assert set(trace.locked.bodies) == {"coupler", "rocker"}
+    # the steps before the lock are kept, none after it
+    assert math.degrees(trace.motor_rad[-1]) <= trace.locked.motor_deg < math.degrees(trace.motor_rad[-1]) + 360 / steps
+    assert trace.angles.shape == (len(trace.motor_rad), kinematics.compiled.body_count)
+
+
+def test_lock_between_steps_comes_before_a_sampled_lock():
+    """A double-rocker that locks at a sampled step, started so that a narrow gap comes first: the gap is reported."""
+    kinematics = Kinematics(four_bar(20.0, 40.0, 29.9999, 50.0, input_deg=0.5))
+    trace = kinematics.trace(np.radians(np.arange(0.0, 300.0, 1.0)), "closed-form")
+    assert trace.locked.motor_deg == pytest.approx(179.2857, abs=1e-3)
 
 
 def test_lock_narrower_than_a_step_closed_form_angle():

@@ -169,9 +169,6 @@ def test_newton_halves_big_steps_and_keeps_the_branch():
     assert np.max(np.abs(newton.angles - closed.angles)) < 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="newton._Tracer.advance accepts a converged step on another assembly branch "
-                                      "(the coupler and rocker of gear_pair(-2) flip to the mirror elbow at motor "
-                                      "180 with 4 steps); it is then reported as 'singular' twice, not as 'branch'")
 def test_newton_coarse_steps_stay_on_the_branch_or_report_a_jump():
     kinematics = Kinematics(gear_pair(-2.0))
     coarse = np.radians(motor_angles(4, full_turn=True))
@@ -183,12 +180,70 @@ def test_newton_coarse_steps_stay_on_the_branch_or_report_a_jump():
     assert not any(f.kind == "singular" for f in newton.findings)
 
 
-@pytest.mark.xfail(strict=True, reason="on the Jansen leg with 3 steps the Newton tracer lands on another assembly "
-                                      "branch (77 mm off) and reports it as 'singular', not 'branch'")
 def test_newton_jansen_coarse_steps():
     kinematics = Kinematics(jansen_leg())
     coarse = np.radians(motor_angles(3, full_turn=True))
     newton = kinematics.trace(coarse, "newton")
     closed = kinematics.trace(coarse, "closed-form")
-    same_branch = np.max(np.abs(newton.positions - closed.positions)) < 1e-8
+    # the angles too: bars framed at a pin keep their origin on the other branch, only their angle tells
+    same_branch = (np.max(np.abs(newton.positions - closed.positions)) < 1e-8
+                   and np.max(np.abs(newton.angles - closed.angles)) < 1e-9)
     assert same_branch or any(f.kind == "branch" for f in newton.findings)
+
+
+MECHANISMS = {"jansen-leg": jansen_leg, "gear-pair-2": lambda: gear_pair(-2.0), "gear-pair-1.5": lambda: gear_pair(1.5),
+              "crank-rocker": lambda: four_bar(20.0, 50.0, 40.0, 50.0, input_deg=30.0),
+              "crank-rocker-below": lambda: four_bar(15.0, 60.0, 45.0, 55.0, input_deg=-70.0, branch=-1.0)}
+
+
+@pytest.mark.parametrize("name", list(MECHANISMS))
+@pytest.mark.parametrize("steps", [2, 3, 4, 5, 8])
+def test_newton_keeps_the_branch_however_coarse_the_steps(name, steps):
+    """Steps whose prediction is poor are halved until Newton's correction is small: the branch of pose A."""
+    kinematics = Kinematics(MECHANISMS[name]())
+    coarse = np.radians(motor_angles(steps, full_turn=True))
+    newton = kinematics.trace(coarse, "newton")
+    closed = kinematics.trace(coarse, "closed-form")
+    assert newton.findings == () and closed.findings == ()
+    assert np.max(np.abs(newton.angles - closed.angles)) < 1e-9
+    assert np.max(np.abs(newton.positions - closed.positions)) < 1e-8
+
+
+def test_a_step_that_cannot_be_halved_enough_is_a_branch_jump(monkeypatch):
+    """With no halving allowed, Jansen's leg in thirds of a turn lands on other branches: each is reported."""
+    import chacra.kinematics.newton as newton_module
+
+    monkeypatch.setattr(newton_module, "NEWTON_MAX_HALVINGS", 0)
+    kinematics = Kinematics(jansen_leg())
+    coarse = np.radians(motor_angles(3, full_turn=True))
+    newton = kinematics.trace(coarse, "newton")
+    closed = kinematics.trace(coarse, "closed-form")
+    branches = [f.motor_deg for f in newton.findings if f.kind == "branch"]
+    assert branches and branches[0] == pytest.approx(120.0)
+    assert set(np.round(branches, 6)) <= {120.0, 240.0, 360.0}  # reported at the motor step where it happens
+    assert np.max(np.abs(newton.angles - closed.angles)) > 1.0  # it did leave the branch
+    assert "jumps to another assembly branch at motor angle 120.00 degrees" in newton.findings[0].describe()
+
+
+def test_smallest_singular_value_of_a_tall_matrix():
+    """More equations than unknowns (a redundant constraint): the normal matrix is factored instead."""
+    rng = np.random.default_rng(3)
+    dense = rng.standard_normal((260, 250)) + 5 * np.eye(260, 250)
+    expected = np.linalg.svd(dense, compute_uv=False)[-1]
+    assert smallest_singular_value(sparse.csc_matrix(dense)) == pytest.approx(expected, rel=1e-6)
+    assert smallest_singular_value(sparse.csc_matrix(np.ones((130, 200)))) == 0.0
+
+
+def test_smallest_singular_value_sparse_agrees_with_dense():
+    kinematics = Kinematics(jansen_leg())
+    system = kinematics.system
+    jacobian = system.jacobian(pose_a(system))
+    exact = np.linalg.svd(jacobian.toarray(), compute_uv=False)[-1]
+    import chacra.kinematics.newton as newton_module
+
+    limit = newton_module._DENSE_SVD_COLUMNS
+    try:
+        newton_module._DENSE_SVD_COLUMNS = 0
+        assert smallest_singular_value(jacobian) == pytest.approx(exact, rel=1e-6)
+    finally:
+        newton_module._DENSE_SVD_COLUMNS = limit

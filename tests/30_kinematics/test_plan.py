@@ -9,7 +9,7 @@ from chacra.examples import JANSEN_LENGTHS, four_bar, gear_pair, jansen_leg
 from chacra.formats import load_mechanism
 from chacra.geometry import Transform, circle_intersection
 from chacra.kinematics import Kinematics, compile_mechanism, make_plan, motor_angles, simulate
-from chacra.kinematics.plan import CrankUnit, DyadUnit, GearUnit, linear_angle
+from chacra.kinematics.plan import CrankUnit, DyadUnit, GearUnit, angle_coefficients, linear_angle
 from chacra.model import MechanismBuilder
 
 
@@ -205,9 +205,6 @@ def test_motor_with_the_ground_as_body_b_turns_the_other_way():
     assert np.allclose(np.degrees(trace.angles[:, crank]), [30.0, 20.0, 10.0])
 
 
-@pytest.mark.xfail(strict=True, raises=KeyError,
-                   reason="plan.try_gear accepts a driven joint whose known body (the coupler) is not linear in the "
-                          "motor; linear_angle then looks it up in the linear coefficients: KeyError")
 def test_gear_on_a_coupler_simulates_like_newton():
     mechanism = geared_coupler()
     kinematics = Kinematics(mechanism)
@@ -227,3 +224,60 @@ def test_gear_on_a_coupler_newton_reference():
     ids = kinematics.compiled.body_ids
     relative = trace.angles[:, ids.index("gear")] - trace.angles[:, ids.index("coupler")]
     assert np.allclose(relative - relative[0], 2.0 * motor, atol=1e-9)
+
+
+def test_gear_on_a_coupler_plan():
+    """The gear is placed by a gear unit on the coupler, which a dyad placed: its angle is not linear in the motor."""
+    compiled, plan = plan_of(geared_coupler())
+    ids = compiled.body_ids
+    assert plan.complete
+    assert kinds(plan) == ["CrankUnit", "DyadUnit", "GearUnit"]
+    gear = plan.units[2]
+    assert ids[gear.body] == "gear" and ids[gear.known] == "coupler" and gear.ratio == 2.0
+    assert plan.linear == frozenset({compiled.ground, ids.index("crank")})
+    linear, relative = angle_coefficients(compiled, plan)
+    assert set(linear) == {ids.index("frame"), ids.index("crank")}
+    # angle(gear) = angle(coupler) + (their pose A difference) + 2 motor
+    offset = compiled.angle_a[ids.index("gear")] - compiled.angle_a[ids.index("coupler")]
+    assert relative == {ids.index("gear"): (ids.index("coupler"), pytest.approx(offset), pytest.approx(2.0))}
+
+
+def test_gear_driven_through_a_chain_of_gears_on_a_coupler():
+    """A second gear meshing with the first (on the same coupler) follows it: the carrier of a carrier."""
+    mechanism = geared_coupler()
+    builder = MechanismBuilder("gear-train-on-a-coupler", ground="frame")
+    for body in mechanism.bodies:
+        builder.add_body(body.id, body.role, body.pose_a, body.pose_b, body.outline)
+    builder.joints = list(mechanism.joints)
+    builder.gears = list(mechanism.gears)
+    builder.motor(mechanism.motor)
+    axle = mechanism.body("gear").pose_a.apply([0.0, 0.0])
+    builder.add_body("idler", "gear", Transform(0.0, tuple(axle)))
+    builder.gear("gear-axle", builder.pin("gear", "idler", axle, "idler-axle"), -1.0)
+    kinematics = Kinematics(builder.build())
+    motor = np.radians(motor_angles(36, full_turn=True))
+    # the idler's driving joint (the gear on the coupler) is not linear in the motor: Newton places it
+    assert not kinematics.plan.complete
+    trace = kinematics.trace(motor)
+    assert trace.solver == "newton" and trace.findings == ()
+    ids = kinematics.compiled.body_ids
+    relative = trace.angles[:, ids.index("idler")] - trace.angles[:, ids.index("gear")]
+    assert np.allclose(relative - relative[0], -2.0 * motor, atol=1e-9)
+
+
+@pytest.mark.parametrize("ratio", [2.0, -0.5, 3.0])
+def test_gear_on_a_coupler_over_a_turn_both_solvers(ratio):
+    mechanism = geared_coupler()
+    mechanism = type(mechanism)(mechanism.character, mechanism.ground, mechanism.bodies, mechanism.joints,
+                                (type(mechanism.gears[0])(mechanism.gears[0].joint_a, mechanism.gears[0].joint_b,
+                                                          ratio),), mechanism.motor)
+    kinematics = Kinematics(mechanism)
+    motor = np.radians(motor_angles(360, full_turn=True))
+    closed, newton = kinematics.trace(motor, "closed-form"), kinematics.trace(motor, "newton")
+    assert closed.findings == () and newton.findings == ()
+    assert np.max(np.abs(closed.angles - newton.angles)) < 1e-9
+    ids = kinematics.compiled.body_ids
+    relative = closed.angles[:, ids.index("gear")] - closed.angles[:, ids.index("coupler")]
+    assert np.allclose(relative - relative[0], ratio * motor, atol=1e-12)
+    # after the turn the coupler is back and the gear has turned ratio turns relative to it
+    assert relative[-1] - relative[0] == pytest.approx(2 * math.pi * ratio)

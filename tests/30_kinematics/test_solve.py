@@ -343,3 +343,17 @@ def test_trace_in_degrees_and_motion_from_trace():
     assert np.allclose(motion.motor_deg, [0.0, 90.0, 180.0])
     assert np.allclose(motion.poses["crank"][:, 0], [0.0, 90.0, 180.0])
     assert trace(mechanism, [0.0, 90.0], solver="newton").solver == "newton"
+
+
+@pytest.mark.parametrize("solver", ["closed-form", "newton"])
+@pytest.mark.parametrize("make", [jansen_leg, lambda: gear_pair(-0.5), lambda: four_bar(20.0, 50.0, 40.0, 50.0)])
+def test_motion_rows_are_the_trace(make, solver):
+    """Every body's [rotation_deg, tx, ty] row, step by step, whichever solver traced it."""
+    kinematics = Kinematics(make())
+    result = kinematics.trace(np.radians(motor_angles(24)), solver)
+    motion = motion_from_trace(kinematics, result)
+    for b, body in enumerate(kinematics.compiled.body_ids):
+        expected = np.column_stack([np.degrees(result.angles[:, b]), result.positions[:, b]])
+        assert motion.poses[body].shape == (24, 3)
+        assert np.array_equal(motion.poses[body], expected)
+    assert np.array_equal(result.body_angles, result.angles.T)

@@ -3,7 +3,6 @@
 import copy
 import json
 
-import numpy as np
 import pytest
 
 from chacra.analysis import VerifyReport, verify
@@ -201,23 +200,58 @@ def test_examples_are_valid(make):
 # ------------------------------------------------------------ bugs found
 
 
-@pytest.mark.xfail(strict=True, raises=np.linalg.LinAlgError,
-                   reason="closed-form NaN poses at the exact collinear step reach _singular_values: "
-                          "'SVD did not converge' instead of a report")
 def test_change_point_on_a_step_is_reported_not_raised():
     report = verify(four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.0))
     assert not report.ok
 
 
-@pytest.mark.xfail(strict=True, reason="a change point between two steps is missed by the closed-form solver and by "
-                                      "the 72-sample singular value check: the linkage is called valid")
 def test_change_point_between_steps_is_not_valid():
     report = verify(four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.5))
     assert not report.ok
 
 
-@pytest.mark.xfail(strict=True, reason="a lock narrower than one motor step is missed by the closed-form solver: "
-                                      "the linkage is called valid")
 def test_lock_between_steps_is_not_valid():
     report = verify(four_bar(20.0, 40.0, 29.9999, 50.0, input_deg=0.5))
     assert not report.ok
+
+
+def test_change_point_between_steps_is_reported_with_its_angle():
+    report = verify(four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.5))
+    (finding,) = report.findings
+    assert finding.kind == "singular" and finding.motor_deg == pytest.approx(179.5, abs=1e-3)
+    assert "the mechanism passes a singular configuration at motor angle 179.50 degrees (rocker, coupler)" in (
+        report.problems)
+    # measured where it is singular, between two steps, not only at the steps
+    assert report.smallest_singular_value < SINGULAR_VALUE
+    assert report.smallest_singular_value_motor_deg == pytest.approx(179.5, abs=1e-3)
+    assert report.smallest_transmission.smallest_angle_deg < 0.06
+
+
+def test_lock_between_steps_is_reported_with_its_angle():
+    report = verify(four_bar(20.0, 40.0, 29.9999, 50.0, input_deg=0.5))
+    assert [f.kind for f in report.findings] == ["lock"]
+    assert "the mechanism locks at motor angle 179.29 degrees (rocker, coupler)" in report.problems
+    assert report.return_error_mm is None
+
+
+def test_over_constrained_is_a_problem():
+    mechanism = four_bar(20.0, 50.0, 40.0, 50.0)
+    builder = MechanismBuilder("braced", ground="frame")
+    for b in mechanism.bodies:
+        builder.add_body(b.id, b.role, b.pose_a, b.pose_b, b.outline)
+    builder.joints = list(mechanism.joints)
+    middle = 0.5 * (mechanism.body("coupler").pose_a.apply([0.0, 0.0]) + mechanism.body("rocker").pose_a.apply([40.0, 0.0]))
+    builder.add_bar("brace", "bar", [25.0, -20.0], middle)
+    builder.pin("frame", "brace", [25.0, -20.0])
+    builder.pin("brace", "coupler", middle)
+    builder.motor(mechanism.motor)
+    report = verify(builder.build())
+    assert not report.ok and report.degrees_of_freedom == 0
+    assert report.problems == ("the mechanism has 0 degrees of freedom, not 1",)
+
+
+@pytest.mark.parametrize("steps", [36, 90, 360, 720])
+def test_shared_example_pose_b_for_any_step_count(shared_mechanism, steps):
+    report = verify(shared_mechanism, steps=steps)
+    assert report.ok, report.problems
+    assert report.pose_b_motor_deg == pytest.approx(195.14, abs=0.05)

@@ -18,7 +18,6 @@ from chacra.kinematics import Kinematics, joint_gaps, motor_angles
 from chacra.kinematics.newton import smallest_singular_value, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
-from chacra.geometry import Transform
 from chacra.tolerances import JOINT_GAP, POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
 
 __all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
@@ -193,18 +192,37 @@ def _refine_pose_b(kinematics: Kinematics, trace: Trace, targets: _Targets, erro
 
 
 def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float]:
-    """Smallest singular value of the full constraint Jacobian along the motion, and where."""
+    """Smallest singular value of the full constraint Jacobian along the motion, and where.
+
+    It is measured at evenly spread steps, at the step where the weakest
+    dyad is weakest and, with the closed-form solver, at the very motor
+    angles of the singular findings, which may lie between two steps.
+    """
     count = len(trace.motor_rad)
     samples = set(np.linspace(0, count - 1, min(count, _SINGULAR_SAMPLES)).round().astype(int).tolist())
-    for margin in trace.margins:  # also where each dyad is weakest
-        samples.add(int(np.argmin(np.abs(trace.motor_rad - math.radians(margin.motor_deg)))))
+    weakest = min(trace.margins, key=lambda margin: margin.smallest_angle_deg, default=None)
+    between = {math.radians(f.motor_deg) for f in trace.findings if f.kind == "singular"}
+    if weakest is not None:
+        between.add(math.radians(weakest.motor_deg))
+    for motor in between:  # the nearest steps too
+        samples.add(int(np.argmin(np.abs(trace.motor_rad - motor))))
     system = kinematics.system
+    states = [(system.state_from_poses(trace.angles[step], trace.positions[step]), float(trace.motor_rad[step]))
+              for step in sorted(samples)]
+    if kinematics.plan.complete and between:
+        solver = kinematics.closed_form
+        motors = np.array(sorted(between))
+        evaluation = solver.evaluate(motors)
+        angles = solver.body_angles(evaluation.rotation, motors)
+        positions = np.stack([evaluation.translation.real, evaluation.translation.imag], axis=-1)
+        states += [(system.state_from_poses(angles[:, k], positions[:, k]), float(motors[k])) for k in range(len(motors))]
     smallest, where = math.inf, 0.0
-    for step in sorted(samples):
-        state = system.state_from_poses(trace.angles[step], trace.positions[step])
+    for state, motor in states:
+        if not np.all(np.isfinite(state)):
+            continue
         value = smallest_singular_value(system.jacobian(state))
         if value < smallest:
-            smallest, where = value, math.degrees(trace.motor_rad[step])
+            smallest, where = value, math.degrees(motor)
     return smallest, where
 
 
@@ -255,7 +273,12 @@ def verify(mechanism: Mechanism, character: Character | None = None, steps: int 
     sigma = where = None
     if len(trace.motor_rad):
         sigma, where = _singular_values(kinematics, trace)
-        if sigma < SINGULAR_VALUE and not any(f.kind == "singular" for f in findings):
+        # With the closed form every dyad's transmission is checked, at the steps and between them, so a singular
+        # configuration is a finding already; a small singular value alone is then the conditioning of a long
+        # chain (it shrinks geometrically with the number of links: 1e-4 at 30, 1e-7 at 300 components), not a
+        # mechanism that can move two ways. Only Newton's method needs the singular value to tell.
+        if (sigma < SINGULAR_VALUE and trace.solver != "closed-form"
+                and not any(f.kind == "singular" for f in findings)):
             problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
     return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
                         findings, sigma, where, trace.margins, trace.solver)

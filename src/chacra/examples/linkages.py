@@ -55,15 +55,22 @@ def four_bar(crank: float, coupler: float, rocker: float, frame: float, input_de
 
 
 def jansen_leg(input_deg: float = 0.0) -> Mechanism:
-    """Theo Jansen's leg: a crank, six bars and two rigid triangles (the foot is the lower triangle)."""
+    """Theo Jansen's leg: a crank, six bars and two rigid triangles (the foot is the lower triangle).
+
+    The crank axle is at (0, 0) and the fixed pivot at (-a, -l); with the
+    crank at ``input_deg`` = 90 the foot is at (-7.69, -90.39), as published,
+    and over a turn it traces a path about 67.9 mm long and 22.5 mm high.
+    """
     n = JANSEN_LENGTHS
     axle, fixed = np.zeros(2), np.array([-n["a"], -n["l"]])
     tip = n["m"] * np.array([math.cos(math.radians(input_deg)), math.sin(math.radians(input_deg))])
-    upper = circle_intersection(tip, n["j"], fixed, n["b"], 1.0)
-    lower = circle_intersection(tip, n["k"], fixed, n["c"], -1.0)
-    back = circle_intersection(upper, n["e"], fixed, n["d"], 1.0)
-    knee = circle_intersection(back, n["f"], lower, n["g"], 1.0)
-    foot = circle_intersection(knee, n["h"], lower, n["i"], 1.0)
+    # the assembly of Jansen's leg: the upper joint above and the lower joint below the crank, the knee
+    # outside and the foot hanging below the axle (the other branches give a leg folded up over the axle)
+    upper = circle_intersection(tip, n["j"], fixed, n["b"], -1.0)
+    lower = circle_intersection(tip, n["k"], fixed, n["c"], 1.0)
+    back = circle_intersection(upper, n["e"], fixed, n["d"], -1.0)
+    knee = circle_intersection(back, n["f"], lower, n["g"], -1.0)
+    foot = circle_intersection(knee, n["h"], lower, n["i"], -1.0)
     builder = MechanismBuilder("jansen-leg", ground="frame")
     builder.add_body("frame", "component", Transform(), Transform(), outline=_frame_outline([axle, fixed]))
     builder.add_bar("crank", "crank", axle, tip)

@@ -7,13 +7,20 @@ Every refusal is a :class:`chacra.errors.FormatError`.
 
 from chacra.formats.files import (
     load,
+    load_any,
     load_character,
     load_mechanism,
     load_motion,
     read_bytes,
     write_atomic,
 )
-from chacra.formats.reading import parse_character, parse_document, parse_mechanism, parse_motion
+from chacra.formats.reading import (
+    parse_any_document,
+    parse_character,
+    parse_document,
+    parse_mechanism,
+    parse_motion,
+)
 from chacra.formats.schemas import schema, shipped_schema, write_schema_files
 from chacra.formats.writing import character_to_json, mechanism_to_json, motion_to_json
 
@@ -22,6 +29,7 @@ __all__ = [
     "parse_mechanism",
     "parse_motion",
     "parse_document",
+    "parse_any_document",
     "character_to_json",
     "mechanism_to_json",
     "motion_to_json",
@@ -30,6 +38,7 @@ __all__ = [
     "write_schema_files",
     "read_bytes",
     "load",
+    "load_any",
     "load_character",
     "load_mechanism",
     "load_motion",

@@ -15,11 +15,17 @@ import stat
 from pathlib import Path
 
 from chacra.errors import FormatError
-from chacra.formats.reading import parse_character, parse_document, parse_mechanism, parse_motion
+from chacra.formats.reading import (
+    parse_any_document,
+    parse_character,
+    parse_document,
+    parse_mechanism,
+    parse_motion,
+)
 from chacra.model import Character, Mechanism, Motion
 from chacra.tolerances import MAX_FILE_BYTES
 
-__all__ = ["read_bytes", "load", "load_character", "load_mechanism", "load_motion", "write_atomic"]
+__all__ = ["read_bytes", "load", "load_any", "load_character", "load_mechanism", "load_motion", "write_atomic"]
 
 #: The size limit as people read it, e.g. ``"20 MB"``.
 _LIMIT_TEXT = f"{MAX_FILE_BYTES // (1024 * 1024)} MB"
@@ -82,6 +88,25 @@ def load(path: str | os.PathLike) -> Character | Mechanism:
         When the file cannot be read or is not a valid document.
     """
     return parse_document(read_bytes(path), str(path))
+
+
+def load_any(path: str | os.PathLike) -> Character | Mechanism | Motion:
+    """Read a character, a mechanism or a motion file, whichever its ``format`` names.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Character, Mechanism or Motion
+
+    Raises
+    ------
+    FormatError
+        When the file cannot be read or is not a valid document of any of the three formats.
+    """
+    return parse_any_document(read_bytes(path), str(path))
 
 
 def load_character(path: str | os.PathLike) -> Character:

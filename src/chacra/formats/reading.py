@@ -49,7 +49,7 @@ from chacra.geometry import Transform, polygon_problem
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 from chacra.tolerances import ROOT_POSE_TOLERANCE
 
-__all__ = ["parse_character", "parse_mechanism", "parse_motion", "parse_document"]
+__all__ = ["parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
 
 #: Longest rendering of an offending value inside a message.
 _SHOWN_LENGTH = 40
@@ -144,13 +144,42 @@ def parse_document(data: bytes | str, source: str = "<input>") -> Character | Me
         When the format is neither ``chacra-character`` nor
         ``chacra-mechanism``, or the document is not valid.
     """
-    document = _decode(data, source)
-    readers = {CHARACTER_FORMAT: _character_from_object, MECHANISM_FORMAT: _mechanism_from_object}
+    return _dispatch(_decode(data, source), source, {CHARACTER_FORMAT: _character_from_object,
+                                                     MECHANISM_FORMAT: _mechanism_from_object})
+
+
+def parse_any_document(data: bytes | str, source: str = "<input>") -> Character | Mechanism | Motion:
+    """Parse a character, a mechanism or a motion, whichever its ``format`` key names.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The JSON text (bytes are decoded as UTF-8).
+    source : str
+        Name of the document in messages, usually the file name.
+
+    Returns
+    -------
+    Character, Mechanism or Motion
+
+    Raises
+    ------
+    FormatError
+        When the format is none of the three, or the document is not valid.
+    """
+    return _dispatch(_decode(data, source), source, {CHARACTER_FORMAT: _character_from_object,
+                                                     MECHANISM_FORMAT: _mechanism_from_object,
+                                                     MOTION_FORMAT: _motion_from_object})
+
+
+def _dispatch(document: dict[str, Any], source: str, readers: dict) -> Any:
+    """Hand a decoded document to the reader of its ``format``, refusing any other format."""
     if "format" not in document:
         raise FormatError(source, "", "missing key 'format'")
     reader = readers.get(document["format"]) if isinstance(document["format"], str) else None
     if reader is None:
-        expected = " or ".join(f"'{name}'" for name in readers)
+        names = [f"'{name}'" for name in readers]
+        expected = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
         raise FormatError(source, "format", f"expected {expected}, got {_show(document['format'])}")
     return reader(document, source)
 

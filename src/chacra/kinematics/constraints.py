@@ -59,6 +59,20 @@ class ConstraintSystem:
         positions[self.free_bodies] = block[:, 1:]
         return angles, positions
 
+    def joint_points(self, state: np.ndarray) -> np.ndarray:
+        """World positions (J, 2) of every joint's point on its ``body_a`` side, mm."""
+        compiled = self.compiled
+        angles, positions = self.poses_from_state(state)
+        return _world(angles, positions, compiled.joint_body_a, compiled.joint_point_a)
+
+    def size(self) -> float:
+        """Extent of the joints in pose A (mm, at least 1): the length scale of the mechanism."""
+        compiled = self.compiled
+        points = _world(compiled.angle_a, compiled.position_a, compiled.joint_body_a, compiled.joint_point_a)
+        if not len(points):
+            return 1.0
+        return max(float(np.max(points.max(axis=0) - points.min(axis=0))), 1.0)
+
     # -- residual --------------------------------------------------------
     def residual(self, state: np.ndarray, motor_rad: float = 0.0) -> np.ndarray:
         """Constraint residuals, shape (m,)."""

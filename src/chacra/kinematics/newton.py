@@ -19,6 +19,8 @@ from chacra.model import Finding
 from chacra.tolerances import (
     BRANCH_JUMP_FACTOR,
     LOCK_ANGLE_DEG,
+    NEWTON_MAX_ANGLE_CORRECTION,
+    NEWTON_MAX_CORRECTION,
     NEWTON_MAX_HALVINGS,
     NEWTON_MAX_ITERATIONS,
     NEWTON_RESIDUAL,
@@ -55,36 +57,78 @@ def solve_configuration(system: ConstraintSystem, guess: np.ndarray, motor_rad: 
     return state, bool(np.max(np.abs(residual), initial=0.0) < NEWTON_RESIDUAL)
 
 
+#: Columns up to which the smallest singular value comes from a dense SVD; beyond, from sparse inverse
+#: iteration, which agrees to 1e-11 on chacra's Jacobians in about 1 ms (a dense SVD of a 1200-column
+#: Jacobian takes half a second).
+_DENSE_SVD_COLUMNS = 120
+_POWER_ITERATIONS = 200  # at most; a smallest singular value apart from the next settles in a few
+_POWER_SETTLED = 1e-12  # relative change of the estimate at which the iteration stops
+
+
 def smallest_singular_value(jacobian) -> float:
-    """Smallest singular value of a sparse Jacobian (dense SVD up to 1500 columns, else inverse iteration)."""
+    """Smallest singular value of a sparse Jacobian (m, n).
+
+    A dense SVD up to 120 columns, else inverse iteration: power iteration on
+    ``(J^T J)^-1`` with a sparse LU of ``J`` (square) or of ``J^T J`` (more
+    rows than columns). A matrix with fewer rows than columns has 0.
+    """
     rows, columns = jacobian.shape
-    if columns <= 1500:
+    if columns <= _DENSE_SVD_COLUMNS:
         values = np.linalg.svd(jacobian.toarray(), compute_uv=False)
-        return float(values[-1]) if rows >= columns else 0.0
+        return float(values[-1]) if rows >= columns and len(values) else 0.0
+    if rows < columns:
+        return 0.0
+    square = rows == columns
     try:
-        factor = sparse_linalg.splu(jacobian.tocsc())
-    except RuntimeError:
+        factor = sparse_linalg.splu((jacobian if square else (jacobian.T @ jacobian)).tocsc())
+    except (RuntimeError, ValueError):  # exactly singular
         return 0.0
     vector = np.random.default_rng(0).standard_normal(columns)
     estimate = 0.0
-    for _ in range(8):  # power iteration on (J^T J)^-1
-        vector = factor.solve(factor.solve(vector, trans="T"))
+    for _ in range(_POWER_ITERATIONS):  # power iteration on (J^T J)^-1, until its largest eigenvalue settles
+        vector = factor.solve(factor.solve(vector, trans="T")) if square else factor.solve(vector)
         norm = np.linalg.norm(vector)
         if norm == 0 or not np.isfinite(norm):
             return 0.0
+        settled = abs(norm - estimate) <= _POWER_SETTLED * norm
         estimate, vector = norm, vector / norm
+        if settled:
+            break
     return float(1.0 / math.sqrt(estimate))
 
 
 class _Tracer:
-    """Continuation along the motor angle with step halving."""
+    """Continuation along the motor angle with step halving.
+
+    A step is halved when its prediction was poor, for a poor prediction is
+    how Newton's method lands on another assembly branch: when the correction
+    moves a joint by more than NEWTON_MAX_CORRECTION of the mechanism's size
+    or turns a body by more than NEWTON_MAX_ANGLE_CORRECTION, when it is far
+    larger than the motion predicted, or when the sign of det(J) changes (the
+    configuration would have crossed a singular one). At the smallest step a
+    sign change that persists is a true singular configuration (the caller
+    reports it) and a correction still too large is a branch jump.
+    """
 
     def __init__(self, system: ConstraintSystem) -> None:
         self.system = system
         self.findings: list[Finding] = []
+        self.size = system.size()
 
-    def advance(self, state, previous, motor_from, motor_to, depth=0):
-        """Solve at ``motor_to`` starting from the solution at ``motor_from``; None when it locks."""
+    def correction_too_large(self, guess: np.ndarray, solution: np.ndarray) -> bool:
+        """Whether Newton's method moved a joint or turned a body too far from the predicted state (n,)."""
+        moved = np.max(np.abs(self.system.joint_points(solution) - self.system.joint_points(guess)), initial=0.0)
+        turned = np.max(np.abs(solution[0::3] - guess[0::3]), initial=0.0)
+        return bool(moved > NEWTON_MAX_CORRECTION * self.size or turned > NEWTON_MAX_ANGLE_CORRECTION)
+
+    def advance(self, state, sign, previous, motor_from, motor_to, depth=0):
+        """Solve at ``motor_to`` from the solution ``state`` (det(J) sign ``sign``) at ``motor_from``.
+
+        Returns
+        -------
+        tuple (ndarray, float) or None
+            The state at ``motor_to`` and the sign of its det(J); None when the mechanism locks.
+        """
         velocity = None if previous is None else state - previous[0]
         span = motor_to - motor_from
         if velocity is not None and previous[1] != 0:
@@ -92,22 +136,28 @@ class _Tracer:
         else:
             guess = state
         solution, converged = solve_configuration(self.system, guess, motor_to)
+        poor = flipped = False
+        new_sign = sign
         if converged:
-            jump = np.max(np.abs(solution - guess))
+            jump = np.max(np.abs(solution - guess), initial=0.0)
             expected = 0.0 if velocity is None else np.max(np.abs(velocity)) * abs(span / (previous[1] or 1))
-            suspicious = velocity is not None and jump > BRANCH_JUMP_FACTOR * max(expected, 1e-6)
-            if not suspicious:
-                return solution
+            poor = self.correction_too_large(guess, solution) or (
+                velocity is not None and jump > BRANCH_JUMP_FACTOR * max(expected, 1e-6))
+            new_sign = _jacobian_sign(self.system, solution)
+            flipped = sign * new_sign < 0
+            if not poor and not flipped:
+                return solution, new_sign or sign
         if depth >= NEWTON_MAX_HALVINGS:
-            if converged:
+            if not converged:
+                return None
+            if poor:
                 self.findings.append(Finding("branch", math.degrees(motor_to)))
-                return solution
-            return None
+            return solution, new_sign or sign
         middle = 0.5 * (motor_from + motor_to)
-        half = self.advance(state, previous, motor_from, middle, depth + 1)
+        half = self.advance(state, sign, previous, motor_from, middle, depth + 1)
         if half is None:
             return None
-        return self.advance(half, (state, middle - motor_from), middle, motor_to, depth + 1)
+        return self.advance(half[0], half[1], (state, middle - motor_from), middle, motor_to, depth + 1)
 
 
 def _lock_angle(tracer: _Tracer, state: np.ndarray, motor_from: float, motor_to: float) -> float:
@@ -139,12 +189,12 @@ def trace_newton(system: ConstraintSystem, start: np.ndarray, motor_rad: np.ndar
         states.append(state)
         last_sign = _jacobian_sign(system, state)
         for k in range(1, len(motor_rad)):
-            solution = tracer.advance(state, previous, float(motor_rad[k - 1]), float(motor_rad[k]))
-            if solution is None:
+            advanced = tracer.advance(state, last_sign, previous, float(motor_rad[k - 1]), float(motor_rad[k]))
+            if advanced is None:
                 angle = _lock_angle(tracer, state, float(motor_rad[k - 1]), float(motor_rad[k]))
                 tracer.findings.append(Finding("lock", math.degrees(angle)))
                 break
-            sign = _jacobian_sign(system, solution)
+            solution, sign = advanced
             if sign * last_sign < 0:
                 tracer.findings.append(Finding("singular", math.degrees(motor_rad[k]), value=0.0))
             last_sign = sign or last_sign

@@ -10,7 +10,6 @@ vectorized numpy; otherwise the general Newton solver takes over.
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -18,12 +17,12 @@ import numpy as np
 
 from chacra.kinematics.compiled import CompiledMechanism
 
-__all__ = ["CrankUnit", "GearUnit", "DyadUnit", "Plan", "make_plan"]
+__all__ = ["CrankUnit", "GearUnit", "DyadUnit", "Plan", "make_plan", "angle_coefficients", "linear_angle"]
 
 _SHORT = 1e-9  # mm: a dyad side shorter than this does not fix its body's angle
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class CrankUnit:
     """The body turned by the motor: angle = ground angle + offset + sign * motor."""
 
@@ -35,9 +34,16 @@ class CrankUnit:
     body_point: complex  # motor pin on the body, body frame
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class GearUnit:
-    """A body whose angle follows a linear body through a gear pair (angle is linear in the motor)."""
+    """A body turned through a gear pair, relative to the placed body it is pinned to.
+
+    The driving joint's two bodies turn linearly with the motor, so the
+    driven joint's relative rotation is linear in the motor too. The body's
+    own angle is linear when ``known`` is (then it joins ``Plan.linear``);
+    otherwise, e.g. for a gear carried by a coupler, it is ``known``'s angle
+    plus that linear relative rotation.
+    """
 
     body: int
     known: int  # the body it is pinned to
@@ -50,7 +56,7 @@ class GearUnit:
     body_is_b: bool  # the driven body is body_b of its joint
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class DyadUnit:
     """Two bodies pinned to each other, each pinned to a placed body.
 
@@ -104,20 +110,27 @@ class _Planner:
         self.used_joints: set[int] = set()
         self.used_gears: set[int] = set()
         self.units: list = []
-        self.neighbours: list[list[int]] = [[] for _ in range(compiled.body_count)]
-        for j in range(compiled.joint_count):
-            self.neighbours[compiled.joint_body_a[j]].append(j)
-            self.neighbours[compiled.joint_body_b[j]].append(j)
+        # plain Python lists: the planner looks joints up one at a time, and numpy scalars are slow at that
+        self.body_a: list[int] = compiled.joint_body_a.tolist()
+        self.body_b: list[int] = compiled.joint_body_b.tolist()
+        self.point_a: list[complex] = (compiled.joint_point_a[:, 0] + 1j * compiled.joint_point_a[:, 1]).tolist()
+        self.point_b: list[complex] = (compiled.joint_point_b[:, 0] + 1j * compiled.joint_point_b[:, 1]).tolist()
+        self.rotation_a: list[complex] = np.exp(1j * compiled.angle_a).tolist()
+        self.position_a: list[complex] = (compiled.position_a[:, 0] + 1j * compiled.position_a[:, 1]).tolist()
+        # the joints of body b are joint_order[joint_start[b]:joint_start[b + 1]]: two flat lists rather than a
+        # list per body, for every container made here is more work for the garbage collector
+        ends = np.concatenate([compiled.joint_body_a, compiled.joint_body_b])
+        order = np.argsort(ends, kind="stable")
+        self.joint_order: list[int] = (order % max(compiled.joint_count, 1)).tolist()
+        self.joint_start: list[int] = np.searchsorted(ends[order], np.arange(compiled.body_count + 1)).tolist()
         self.queue: deque[int] = deque([compiled.ground])
 
     def other(self, joint: int, body: int) -> int:
-        a, b = self.compiled.joint_body_a[joint], self.compiled.joint_body_b[joint]
-        return int(b if a == body else a)
+        a = self.body_a[joint]
+        return self.body_b[joint] if a == body else a
 
     def point(self, joint: int, body: int) -> complex:
-        compiled = self.compiled
-        point = compiled.joint_point_a[joint] if compiled.joint_body_a[joint] == body else compiled.joint_point_b[joint]
-        return complex(point[0], point[1])
+        return self.point_a[joint] if self.body_a[joint] == body else self.point_b[joint]
 
     def place(self, body: int, unit, *joints: int, linear: bool = False) -> None:
         self.known.add(body)
@@ -132,7 +145,8 @@ class _Planner:
         while self.queue:
             body = self.queue.popleft()
             self.try_gears()
-            for joint in self.neighbours[body]:
+            for index in range(self.joint_start[body], self.joint_start[body + 1]):
+                joint = self.joint_order[index]
                 if joint not in self.used_joints:
                     self.try_dyads_from(body, joint)
         compiled = self.compiled
@@ -165,11 +179,18 @@ class _Planner:
                     break
 
     def try_gear(self, gear: int, driving: int, driven: int, ratio: float) -> bool:
+        """Place the unknown body of the ``driven`` joint when both bodies of ``driving`` turn linearly.
+
+        Only the driving side has to be linear (its relative rotation times the
+        ratio must be a known function of the motor); the driven body's own
+        angle is then its known neighbour's plus a linear term, and it is
+        linear itself only when that neighbour is.
+        """
         compiled = self.compiled
-        reference = (int(compiled.joint_body_a[driving]), int(compiled.joint_body_b[driving]))
+        reference = (self.body_a[driving], self.body_b[driving])
         if not all(b in self.linear for b in reference) or driven in self.used_joints:
             return False
-        a, b = int(compiled.joint_body_a[driven]), int(compiled.joint_body_b[driven])
+        a, b = self.body_a[driven], self.body_b[driven]
         if (a in self.known) == (b in self.known):
             return False
         body, known = (b, a) if a in self.known else (a, b)
@@ -177,20 +198,23 @@ class _Planner:
                         float(compiled.joint_relative_a[driving]), ratio,
                         float(compiled.joint_relative_a[driven]), body == b)
         self.used_gears.add(gear)
-        self.place(body, unit, driven, linear=True)
+        self.place(body, unit, driven, linear=known in self.linear)
         return True
 
     def try_dyads_from(self, known: int, joint: int) -> None:
         first = self.other(joint, known)
         if first in self.known:
             return
-        for middle in self.neighbours[first]:
+        order, starts = self.joint_order, self.joint_start
+        for middle_index in range(starts[first], starts[first + 1]):
+            middle = order[middle_index]
             if middle == joint or middle in self.used_joints:
                 continue
             second = self.other(middle, first)
             if second in self.known or second == first:
                 continue
-            for outer in self.neighbours[second]:
+            for outer_index in range(starts[second], starts[second + 1]):
+                outer = order[outer_index]
                 if outer in (middle, joint) or outer in self.used_joints:
                     continue
                 second_known = self.other(outer, second)
@@ -205,23 +229,24 @@ class _Planner:
         unit = DyadUnit(first, known, self.point(joint, known), first_point, first_joint_point,
                         second, second_known, self.point(outer, second_known), second_point, second_joint_point,
                         middle, self.branch_at_pose_a(joint, known, outer, second_known, middle, first))
-        self.known.update((first, second))
-        self.used_joints.update((joint, middle, outer))
+        self.known.add(first)
+        self.known.add(second)
+        self.used_joints.add(joint)
+        self.used_joints.add(middle)
+        self.used_joints.add(outer)
         self.units.append(unit)
-        self.queue.extend((first, second))
+        self.queue.append(first)
+        self.queue.append(second)
         return True
 
+    def world(self, joint: int, body: int) -> complex:
+        """Pose-A world position of ``joint``'s point on ``body``."""
+        return self.position_a[body] + self.rotation_a[body] * self.point(joint, body)
+
     def branch_at_pose_a(self, joint, known, outer, second_known, middle, first) -> float:
-        compiled = self.compiled
-        angles, positions = compiled.angle_a, compiled.position_a
-
-        def world(j, body):
-            point = self.point(j, body)
-            return complex(*positions[body]) + complex(math.cos(angles[body]), math.sin(angles[body])) * point
-
-        first_pin = world(joint, known)
-        second_pin = world(outer, second_known)
-        meeting = world(middle, first)
+        first_pin = self.world(joint, known)
+        second_pin = self.world(outer, second_known)
+        meeting = self.world(middle, first)
         cross = ((second_pin - first_pin).conjugate() * (meeting - first_pin)).imag
         return 1.0 if cross >= 0 else -1.0
 
@@ -231,22 +256,43 @@ def make_plan(compiled: CompiledMechanism) -> Plan:
     return _Planner(compiled).run()
 
 
-def linear_angle(compiled: CompiledMechanism, plan: Plan) -> dict[int, tuple[float, float]]:
-    """For bodies turned by the motor or by gears: ``angle = c0 + c1 * motor`` as ``{body: (c0, c1)}``."""
-    coefficients = {compiled.ground: (float(compiled.angle_a[compiled.ground]), 0.0)}
+def angle_coefficients(compiled: CompiledMechanism, plan: Plan
+                       ) -> tuple[dict[int, tuple[float, float]], dict[int, tuple[int, float, float]]]:
+    """How the bodies placed by cranks and gears turn with the motor (radians).
+
+    Returns
+    -------
+    linear : dict
+        ``{body: (c0, c1)}`` with ``angle = c0 + c1 * motor``, for the ground
+        and every body turned by the motor or by gears from linear bodies.
+    relative : dict
+        ``{body: (known, c0, c1)}`` with ``angle = angle(known) + c0 + c1 * motor``,
+        for geared bodies carried by a body that is not linear (e.g. a coupler).
+    """
+    linear = {compiled.ground: (float(compiled.angle_a[compiled.ground]), 0.0)}
+    relative: dict[int, tuple[int, float, float]] = {}
     for unit in plan.units:
         if isinstance(unit, CrankUnit):
-            c0, c1 = coefficients[unit.ground]
-            coefficients[unit.body] = (c0 + unit.offset, c1 + unit.sign)
+            c0, c1 = linear[unit.ground]
+            linear[unit.body] = (c0 + unit.offset, c1 + unit.sign)
         elif isinstance(unit, GearUnit):
-            (a0, a1), (b0, b1) = coefficients[unit.reference[0]], coefficients[unit.reference[1]]
+            (a0, a1), (b0, b1) = linear[unit.reference[0]], linear[unit.reference[1]]
             # relative turn at the driving joint, from pose A: (b - a) - reference_relative_a
             turn0, turn1 = (b0 - a0) - unit.reference_relative_a, b1 - a1
-            k0, k1 = coefficients[unit.known]
+            # the driven joint's relative rotation (its body_b minus its body_a) ...
             relative0 = unit.relative_a + unit.ratio * turn0
             relative1 = unit.ratio * turn1
-            if unit.body_is_b:
-                coefficients[unit.body] = (k0 + relative0, k1 + relative1)
+            # ... is the body's angle minus its neighbour's when the body is body_b, the opposite otherwise
+            if not unit.body_is_b:
+                relative0, relative1 = -relative0, -relative1
+            if unit.known in linear:
+                k0, k1 = linear[unit.known]
+                linear[unit.body] = (k0 + relative0, k1 + relative1)
             else:
-                coefficients[unit.body] = (k0 - relative0, k1 - relative1)
-    return coefficients
+                relative[unit.body] = (unit.known, relative0, relative1)
+    return linear, relative
+
+
+def linear_angle(compiled: CompiledMechanism, plan: Plan) -> dict[int, tuple[float, float]]:
+    """For bodies turned linearly by the motor or by gears: ``angle = c0 + c1 * motor`` as ``{body: (c0, c1)}``."""
+    return angle_coefficients(compiled, plan)[0]

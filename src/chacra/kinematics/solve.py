@@ -13,6 +13,7 @@ from chacra.kinematics.constraints import ConstraintSystem
 from chacra.kinematics.newton import trace_newton
 from chacra.kinematics.plan import Plan, make_plan
 from chacra.kinematics.trace import Trace
+from chacra.kinematics.workspace import take
 from chacra.model import Mechanism, Motion
 from chacra.tolerances import RANK_RELATIVE
 
@@ -33,8 +34,15 @@ class Kinematics:
         self.mechanism = mechanism
         self.compiled: CompiledMechanism = compile_mechanism(mechanism)
         self.plan: Plan = make_plan(self.compiled)
-        self.system = ConstraintSystem(self.compiled)
+        self._system: ConstraintSystem | None = None
         self._closed_form: ClosedFormSolver | None = None
+
+    @property
+    def system(self) -> ConstraintSystem:
+        """The constraint system, motor included (built when first asked for: the closed form does without)."""
+        if self._system is None:
+            self._system = ConstraintSystem(self.compiled)
+        return self._system
 
     @property
     def closed_form(self) -> ClosedFormSolver:
@@ -119,11 +127,26 @@ def degrees_of_freedom(mechanism: Mechanism) -> int:
 
 
 def motion_from_trace(kinematics: Kinematics, trace_result: Trace) -> Motion:
+    """The :class:`~chacra.model.Motion` of a trace: ``[rotation_deg, tx, ty]`` rows of every body.
+
+    The rows of all bodies are filled into one (B, S, 3) array, and each body's
+    (S, 3) pose array is a view on it: a few array operations whatever the
+    number of bodies.
+    """
     compiled = kinematics.compiled
-    poses = {}
-    degrees = np.degrees(trace_result.angles)
-    for b, body_id in enumerate(compiled.body_ids):
-        poses[body_id] = np.column_stack([degrees[:, b], trace_result.positions[:, b, :]])
+    body_angles = trace_result.body_angles
+    bodies, steps = body_angles.shape
+    rows = take((bodies, steps, 3))
+    np.degrees(body_angles, out=rows[:, :, 0])
+    # (tx, ty) copied as one complex number per row: a strided copy of pairs is three times slower
+    target = np.ndarray((bodies, steps), dtype=complex, buffer=rows, offset=rows.itemsize,
+                        strides=(rows.strides[0], rows.strides[1]))
+    source = trace_result.positions.transpose(1, 0, 2)
+    if source.strides[2] == source.itemsize:
+        np.copyto(target, source.view(complex)[:, :, 0])
+    else:
+        rows[:, :, 1:] = source
+    poses = dict(zip(compiled.body_ids, rows))
     return Motion(compiled.name, np.degrees(trace_result.motor_rad), poses, trace_result.findings)
 
 

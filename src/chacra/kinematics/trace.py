@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -46,9 +45,12 @@ class Trace:
     motor_rad : ndarray, shape (S,)
         The motor angles solved (fewer than asked when the mechanism locks).
     angles : ndarray, shape (S, B)
-        Body rotations, radians, continuous along the motion.
+        Body rotations, radians, continuous along the motion (may be a
+        transposed view of ``body_angles``).
+    body_angles : ndarray, shape (B, S)
+        The same angles, body by body.
     positions : ndarray, shape (S, B, 2)
-        Body translations, mm.
+        Body translations, mm (may be a strided view on the solver's arrays).
     findings : tuple of Finding
         Lock, singular configurations, branch jumps, in motor order.
     margins : tuple of DyadMargin
@@ -60,25 +62,41 @@ class Trace:
     def __init__(self, motor_rad: np.ndarray, findings: tuple[Finding, ...], solver: str, *,
                  angles: np.ndarray | Callable[[], np.ndarray],
                  positions: np.ndarray | Callable[[], np.ndarray],
-                 margins: tuple[DyadMargin, ...] | Callable[[], tuple[DyadMargin, ...]] = ()) -> None:
+                 margins: tuple[DyadMargin, ...] | Callable[[], tuple[DyadMargin, ...]] = (),
+                 body_angles: np.ndarray | Callable[[], np.ndarray] | None = None) -> None:
         self.motor_rad = motor_rad
         self.findings = findings
         self.solver = solver
-        self._sources = {"angles": angles, "positions": positions, "margins": margins}
+        self._sources = {"angles": angles, "positions": positions, "margins": margins, "body_angles": body_angles}
 
     def _get(self, name: str):
-        source = self._sources[name]
-        return source() if callable(source) else source
+        """A result, computed from its source the first time it is asked for.
 
-    @cached_property
+        (Plain properties over this cache: ``functools.cached_property`` takes a
+        lock on every first access in Python 3.11, which costs more than
+        converting a four-bar's poses.)
+        """
+        source = self._sources[name]
+        if callable(source):
+            source = self._sources[name] = source()
+        return source
+
+    @property
     def angles(self) -> np.ndarray:
         return self._get("angles")
 
-    @cached_property
+    @property
     def positions(self) -> np.ndarray:
         return self._get("positions")
 
-    @cached_property
+    @property
+    def body_angles(self) -> np.ndarray:
+        """The angles body by body, shape (B, S) (``angles`` transposed, without a copy when the solver has them so)."""
+        if self._sources["body_angles"] is None:
+            return self.angles.T
+        return self._get("body_angles")
+
+    @property
     def margins(self) -> tuple[DyadMargin, ...]:
         return self._get("margins")
 
