@@ -14,6 +14,7 @@ from chacra.cli.main import main
 from chacra.examples import four_bar
 from chacra.formats import load, parse_mechanism, parse_motion, schema
 from chacra.geometry import Transform
+from chacra.model import MechanismBuilder
 
 MECHANISM = "two-links.mechanism.json"
 CHARACTER = "two-links.chacra.json"
@@ -61,12 +62,12 @@ class Background:
 
 @pytest.fixture(scope="module", autouse=True)
 def background(tmp_path_factory, shared_examples):
-    """``chacra simulate two-links.mechanism.json -o out`` (360 steps) and ``chacra demo -o demo-out``."""
+    """``chacra simulate two-links.mechanism.json -o out`` (360 steps) and ``chacra demo -o demo-out --no-serve``."""
     simulate_folder = tmp_path_factory.mktemp("simulate")
     shutil.copyfile(shared_examples / MECHANISM, simulate_folder / MECHANISM)
     demo_folder = tmp_path_factory.mktemp("demo")
     jobs = {"simulate": Background(simulate_folder, "simulate", MECHANISM, "-o", "out"),
-            "demo": Background(demo_folder, "demo", "-o", "demo-out")}
+            "demo": Background(demo_folder, "demo", "-o", "demo-out", "--no-serve")}
     yield jobs
     for job in jobs.values():
         if job.process.poll() is None:
@@ -237,6 +238,178 @@ def test_verify_invalid_character_exits_2(folder, capsys, monkeypatch):
     assert_one_error_line(result, "bad.chacra.json")
 
 
+# ------------------------------------------------------------ every invalid input of the engine issue, end to end
+#
+# Each case edits the shared example and names the exact one-line message that every command reading the
+# file prints: "error: FILE: JSON-PATH: reason", exit code 2, nothing on stdout and no file written.
+
+
+def edit_set(*path_and_value):
+    *path, value = path_and_value
+
+    def edit(document):
+        *parents, last = path
+        for key in parents:
+            document = document[key]
+        document[last] = value
+
+    return edit
+
+
+def edit_delete(*path):
+    def edit(document):
+        *parents, last = path
+        for key in parents:
+            document = document[key]
+        del document[last]
+
+    return edit
+
+
+def edit_append(*path_and_value):
+    *path, value = path_and_value
+
+    def edit(document):
+        for key in path:
+            document = document[key]
+        document.append(value)
+
+    return edit
+
+
+BOW_TIE = [[0, 0], [30, 0], [0, 10], [10, 10]]
+
+MECHANISM_REFUSALS = {
+    "not-json": (None, "not valid JSON: expecting property name enclosed in double quotes at line 1, column 31"),
+    "wrong-format": (edit_set("format", "chacra-character"), "format: expected 'chacra-mechanism', got 'chacra-character'"),
+    "wrong-version": (edit_set("version", 2), "version: only version 1 is supported, got 2"),
+    "missing-key": (edit_delete("joints"), "missing key 'joints'"),
+    "wrong-type": (edit_set("bodies", 1, "pose_a", "rotation_deg", "25"),
+                   "bodies[1].pose_a.rotation_deg: expected a number, got a string"),
+    "nan": (edit_set("bodies", 3, "pose_a", "translation", 0, float("nan")),
+            "bodies[3].pose_a.translation[0]: NaN and infinite numbers are not allowed"),
+    "infinite": (edit_set("joints", 0, "point_a", 1, float("inf")),
+                 "joints[0].point_a[1]: NaN and infinite numbers are not allowed"),
+    "duplicate-id": (edit_set("bodies", 4, "id", "crank01"), "bodies[4].id: duplicate id 'crank01' (also used by bodies[3])"),
+    "empty-id": (edit_set("joints", 0, "id", ""), "joints[0].id: an id must not be empty"),
+    "unknown-ground": (edit_set("ground", "base"), "ground: unknown body 'base'"),
+    "unknown-joint-body": (edit_set("joints", 2, "body_b", "ghost"), "joints[2].body_b: unknown body 'ghost'"),
+    "unknown-gear-joint": (edit_set("gears", [{"joint_a": "j1", "joint_b": "jx", "ratio": 2}]),
+                           "gears[0].joint_b: unknown joint 'jx'"),
+    "unknown-motor-joint": (edit_set("motor", "joint", "j99"), "motor.joint: unknown joint 'j99'"),
+    "few-vertices": (edit_set("bodies", 1, "outline", [[0, 0], [1, 0]]),
+                     "bodies[1].outline: a polygon needs at least 3 vertices, got 2"),
+    "zero-area": (edit_set("bodies", 1, "outline", [[0, 0], [10, 0], [20, 0]]), "bodies[1].outline: polygon has zero area"),
+    "self-intersection": (edit_set("bodies", 2, "outline", BOW_TIE),
+                          "bodies[2].outline: polygon intersects itself at (7.5, 7.5)"),
+    "motor-off-the-ground": (edit_set("motor", "joint", "j3"),
+                             "motor.joint: the motor joint 'j3' must hold the ground 'C0' (it joins 'L01' and 'C1')"),
+    "over-20-MB": ("huge", "file is larger than 20 MB"),
+}
+
+CHARACTER_REFUSALS = {
+    "not-json": (None, "not valid JSON: expecting property name enclosed in double quotes at line 1, column 31"),
+    "wrong-format": (edit_set("format", "chacra-mechanism"), "format: expected 'chacra-character', got 'chacra-mechanism'"),
+    "wrong-version": (edit_set("version", "1"), "version: only version 1 is supported, got '1'"),
+    "missing-key": (edit_delete("root"), "missing key 'root'"),
+    "wrong-type": (edit_set("components", 0, "outline", 1, 0, "12"),
+                   "components[0].outline[1][0]: expected a number, got a string"),
+    "nan": (edit_set("poses", "b", "C1", "rotation_deg", float("nan")),
+            "poses.b.C1.rotation_deg: NaN and infinite numbers are not allowed"),
+    "infinite": (edit_set("components", 1, "outline", 2, 1, float("-inf")),
+                 "components[1].outline[2][1]: NaN and infinite numbers are not allowed"),
+    "duplicate-id": (edit_set("components", 2, "id", "C1"), "components[2].id: duplicate id 'C1' (also used by components[1])"),
+    "empty-id": (edit_set("components", 1, "id", ""), "components[1].id: an id must not be empty"),
+    "unknown-root": (edit_set("root", "C9"), "root: unknown component 'C9'"),
+    "unknown-connection-parent": (edit_set("connections", 1, "parent", "wing"),
+                                  "connections[1].parent: unknown component 'wing'"),
+    "unknown-connection-child": (edit_set("connections", 1, "child", "wing"),
+                                 "connections[1].child: unknown component 'wing'"),
+    "unknown-pose-component": (edit_set("poses", "b", "boom", {"rotation_deg": 25, "translation": [0, 0]}),
+                               "poses.b.boom: unknown component 'boom'"),
+    "cycle": (edit_set("connections", [{"parent": "C2", "child": "C1"}, {"parent": "C1", "child": "C2"}]),
+              "connections[1]: the connections form a cycle (C2 -> C1 -> C2) that the root 'C0' does not reach"),
+    "orphan": (edit_delete("connections", 1),
+               "components[2]: component 'C2' is not connected to the root 'C0' (no connection has it as child)"),
+    "second-parent": (edit_append("connections", {"parent": "C0", "child": "C2"}),
+                      "connections[2].child: second parent for 'C2': 'C0' here and 'C1' in connections[1]"),
+    "few-vertices": (edit_set("components", 1, "outline", [[0, 0], [1, 0]]),
+                     "components[1].outline: a polygon needs at least 3 vertices, got 2"),
+    "zero-area": (edit_set("components", 1, "outline", [[1, 1]] * 4), "components[1].outline: polygon has zero area"),
+    "self-intersection": (edit_set("components", 2, "outline", BOW_TIE),
+                          "components[2].outline: polygon intersects itself at (7.5, 7.5)"),
+    "symmetric-bow-tie": (edit_set("components", 2, "outline", [[0, 0], [10, 10], [10, 0], [0, 10]]),
+                          "components[2].outline: polygon intersects itself at (5.0, 5.0)"),
+    "root-moves": (edit_set("poses", "b", "C0", {"rotation_deg": 10, "translation": [0, 0]}),
+                   "poses.b.C0: the root 'C0' must not move: its pose a and pose b differ"),
+    "over-20-MB": ("huge", "file is larger than 20 MB"),
+}
+
+
+def refused_file(folder, original, name, edit):
+    """Write the shared example ``original`` changed by ``edit`` (None: broken JSON; "huge": padded past 20 MB)."""
+    text = (folder / original).read_text()
+    if edit is None:
+        kind = "chacra-character" if original == CHARACTER else "chacra-mechanism"
+        (folder / name).write_text('{"format": "%s",' % kind)  # cut off after the first key
+    elif edit == "huge":
+        (folder / name).write_text(text[:-1] + " " * (20 * 1024 * 1024 + 1 - len(text.encode())) + "}")
+    else:
+        document = json.loads(text)
+        edit(document)
+        (folder / name).write_text(json.dumps(document))
+    return name
+
+
+def assert_refused(result, name, reason):
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert result.stderr == f"error: {name}: {reason}\n"
+    assert result.stdout == ""
+
+
+@pytest.mark.parametrize("case", list(MECHANISM_REFUSALS))
+def test_every_invalid_mechanism_is_refused_by_every_command(folder, capsys, monkeypatch, case):
+    monkeypatch.chdir(folder)
+    edit, reason = MECHANISM_REFUSALS[case]
+    name = refused_file(folder, MECHANISM, f"{case}.mechanism.json", edit)
+    before = files_in(folder)
+    for arguments in (["verify", name], ["simulate", name, "-o", "out", "--steps", "6"]):
+        assert_refused(Captured(*cli(arguments, capsys)), name, reason)
+    # validate reads whatever format a file names: this one is then checked, and refused, as a character
+    validated = "missing key 'name'" if case == "wrong-format" else reason
+    assert_refused(Captured(*cli(["validate", name], capsys)), name, validated)
+    assert files_in(folder) == before
+
+
+@pytest.mark.parametrize("case", list(CHARACTER_REFUSALS))
+def test_every_invalid_character_is_refused_by_every_command(folder, capsys, monkeypatch, case):
+    monkeypatch.chdir(folder)
+    edit, reason = CHARACTER_REFUSALS[case]
+    name = refused_file(folder, CHARACTER, f"{case}.chacra.json", edit)
+    before = files_in(folder)
+    # validate reads whatever format a file names: this one is then checked, and refused, as a mechanism
+    validated = "missing key 'character'" if case == "wrong-format" else reason
+    assert_refused(Captured(*cli(["validate", name], capsys)), name, validated)
+    assert_refused(Captured(*cli(["verify", MECHANISM, "--character", name], capsys)), name, reason)
+    assert files_in(folder) == before
+
+
+def test_validate_refuses_an_unknown_format(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    name = refused_file(folder, CHARACTER, "drawing.chacra.json", edit_set("format", "chacra-drawing"))
+    assert_refused(Captured(*cli(["validate", name], capsys)), name,
+                   "format: expected 'chacra-character', 'chacra-mechanism' or 'chacra-motion', got 'chacra-drawing'")
+
+
+@pytest.mark.parametrize("case", ["wrong-version", "root-moves"])
+def test_invalid_character_exits_2_as_a_process(folder, case):
+    """The same refusals through ``python -m chacra``: the process exit code and no traceback."""
+    edit, reason = CHARACTER_REFUSALS[case]
+    name = refused_file(folder, CHARACTER, f"{case}.chacra.json", edit)
+    result = run(folder, "verify", MECHANISM, "--character", name)
+    assert_refused(result, name, reason)
+
+
 # ------------------------------------------------------------ usage errors
 
 
@@ -342,7 +515,133 @@ def test_simulate_undetermined_mechanism_exits_1(folder, capsys, monkeypatch):
     result = Captured(*cli(["simulate", "loose.mechanism.json", "-o", "loose"], capsys))
     assert result.returncode == 1
     assert_one_error_line(result, "degrees of freedom")
+    assert result.stderr == ("error: the mechanism has 3 degrees of freedom, not 1: the motor does not determine "
+                             "every body; free to move: C2, L12\n")
     assert not (folder / "loose.motion.json").exists()
+    code, out, err = cli(["verify", "loose.mechanism.json"], capsys)
+    assert code == 1 and err == ""
+    assert "  problem: the mechanism has 3 degrees of freedom, not 1" in out.splitlines()
+    assert "  degrees of freedom: 3" in out.splitlines()
+
+
+# ------------------------------------------------------------ valid mechanisms that fail: exit 1, with the motor angle
+
+
+def braced_four_bar():
+    """A crank-rocker whose coupler is also pinned to the frame through a brace: no motion left."""
+    mechanism = four_bar(20.0, 50.0, 40.0, 50.0)
+    builder = MechanismBuilder("braced", ground="frame")
+    for body in mechanism.bodies:
+        builder.add_body(body.id, body.role, body.pose_a, body.pose_b, body.outline)
+    builder.joints = list(mechanism.joints)
+    middle = 0.5 * (mechanism.body("coupler").pose_a.apply([0.0, 0.0]) + mechanism.body("rocker").pose_a.apply([40.0, 0.0]))
+    builder.add_bar("brace", "bar", [25.0, -20.0], middle)
+    builder.pin("frame", "brace", [25.0, -20.0])
+    builder.pin("brace", "coupler", middle)
+    builder.motor(mechanism.motor)
+    return builder.build()
+
+
+def triad():
+    """A plate held by two rockers and pushed from the crank: an Assur triad, which only Newton's method solves."""
+    builder = MechanismBuilder("triad", ground="frame")
+    axle, left_pivot, right_pivot = np.array([-30.0, 30.0]), np.array([-10.0, 80.0]), np.array([30.0, 85.0])
+    tip, left, right, push = np.array([-25.0, 30.0]), np.array([-10.0, 50.0]), np.array([30.0, 50.0]), np.array([5.0, 30.0])
+    builder.add_body("frame", "component", Transform(), Transform(), outline=[[-50, 0], [50, 0], [50, 100], [-50, 100]])
+    builder.add_bar("crank", "crank", axle, tip)
+    builder.add_body("plate", "component", Transform(0.0, tuple(push)), Transform(0.0, tuple(push)),
+                     outline=[left - push, right - push, [0.0, -5.0]])
+    builder.add_bar("left", "rocker", left_pivot, left)
+    builder.add_bar("right", "rocker", right_pivot, right)
+    builder.add_bar("push", "bar", tip, push)
+    builder.motor(builder.pin("frame", "crank", axle, "motor"))
+    for pair, point in ((("frame", "left"), left_pivot), (("left", "plate"), left), (("frame", "right"), right_pivot),
+                        (("right", "plate"), right), (("crank", "push"), tip), (("push", "plate"), push)):
+        builder.pin(*pair, point)
+    return builder.build()
+
+
+FAILING = {
+    # name: (mechanism, verify arguments, the problem line, the simulate error line or None when it simulates)
+    "singular-on-a-step": (lambda: four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.0), [],
+                           "the mechanism passes a singular configuration at motor angle 180.00 degrees (rocker, coupler)",
+                           None),
+    "singular-between-steps": (lambda: four_bar(20.0, 40.0, 30.0, 50.0, input_deg=0.5), [],
+                               "the mechanism passes a singular configuration at motor angle 179.50 degrees "
+                               "(rocker, coupler)", None),
+    "lock": (lambda: four_bar(40.0, 30.0, 45.0, 50.0, input_deg=60.0), [],
+             "the mechanism locks at motor angle 52.41 degrees (rocker, coupler)",
+             "the mechanism locks at motor angle 52.41 degrees (rocker, coupler cannot follow)"),
+    "lock-between-steps": (lambda: four_bar(20.0, 40.0, 29.9999, 50.0, input_deg=0.5), [],
+                           "the mechanism locks at motor angle 179.29 degrees (rocker, coupler)",
+                           "the mechanism locks at motor angle 179.29 degrees (rocker, coupler cannot follow)"),
+    "no-degree-of-freedom": (braced_four_bar, [], "the mechanism has 0 degrees of freedom, not 1",
+                             "the mechanism has 0 degrees of freedom, not 1: its constraints leave the motor no room "
+                             "to turn"),
+}
+
+
+@pytest.mark.parametrize("case", list(FAILING))
+def test_valid_mechanism_that_fails_exits_1(folder, capsys, monkeypatch, case):
+    monkeypatch.chdir(folder)
+    make, extra, problem, simulate_error = FAILING[case]
+    name = write_mechanism(folder, f"{case}.mechanism.json", make()).name
+    code, out, err = cli(["verify", name, *extra], capsys)
+    assert (code, err) == (1, "")
+    lines = out.splitlines()
+    assert lines[0] == f"{name}: not valid"
+    assert f"  problem: {problem}" in lines
+    before = files_in(folder)
+    code, out, err = cli(["simulate", name, "-o", case, "--steps", "360"], capsys)
+    if simulate_error is None:  # a singular configuration does not stop the motion: the files are written
+        assert code == 0 and (folder / f"{case}.motion.json").exists()
+        assert err.startswith("warning: singular configuration at motor angle ")  # ... with a warning
+        assert err.rstrip().endswith("; run chacra verify for the report")
+    else:
+        assert (code, out, err) == (1, "", f"error: {simulate_error}\n")
+        assert files_in(folder) == before
+
+
+def test_branch_jump_exits_1_with_its_angle(folder, capsys, monkeypatch):
+    """Newton's method allowed no halving (monkeypatched) cannot follow the triad in 30-degree steps."""
+    import chacra.kinematics.newton as newton
+
+    monkeypatch.chdir(folder)
+    name = write_mechanism(folder, "triad.mechanism.json", triad()).name
+    assert cli(["verify", name, "--steps", "12"], capsys)[0] == 0  # with halving it follows its branch
+    monkeypatch.setattr(newton, "NEWTON_MAX_HALVINGS", 0)
+    code, out, err = cli(["verify", name, "--steps", "12"], capsys)
+    assert (code, err) == (1, "")
+    assert "  problem: the mechanism jumps to another assembly branch at motor angle 30.00 degrees" in out.splitlines()
+    assert "  branch jumps: 30.00 degrees" in out.splitlines()
+
+
+def test_verify_two_links_report(folder, capsys, monkeypatch):
+    """The shared example: valid, one degree of freedom, pose B reached at about 195 degrees, back in pose A."""
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["verify", MECHANISM, "--character", CHARACTER], capsys)
+    assert (code, err) == (0, "")
+    lines = out.splitlines()
+    assert lines[0] == f"{MECHANISM}: valid"
+    assert "  degrees of freedom: 1" in lines
+    assert any(line.startswith("  pose B: reached, closest at motor angle 195.14 degrees, error 0.00")
+               and line.endswith("(tolerance 1.00 mm)") for line in lines)
+    assert "  back in pose A after a full turn: yes (error 0.0000 mm)" in lines
+    assert {"  lock: none", "  singular configurations: none", "  branch jumps: none"} <= set(lines)
+    assert not any("problem" in line for line in lines)
+
+
+def test_simulate_two_links_reaches_pose_b(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["simulate", MECHANISM, "-o", "two"], capsys)
+    assert (code, err) == (0, "")
+    motion = parse_motion((folder / "two.motion.json").read_bytes())
+    mechanism = parse_mechanism((folder / MECHANISM).read_bytes())
+    assert motion.steps == 360 and np.allclose(motion.motor_deg, np.arange(360.0))
+    # at the step nearest 195 degrees every component is next to its pose B
+    for body in mechanism.components:
+        near = Transform.from_row(motion.poses[body.id][195])
+        assert np.max(np.abs(near.apply(body.outline) - body.pose_b.apply(body.outline))) < 1.5
 
 
 # ------------------------------------------------------------ schema, validate, demo
@@ -376,13 +675,12 @@ def test_validate_valid_files_in_process(folder, capsys, monkeypatch, name, kind
     assert out.strip() == f"{name}: a valid {kind} file"
 
 
-@pytest.mark.xfail(strict=True, reason="cli/main.py _validate uses formats.load, which reads only characters and "
-                                      "mechanisms: a motion file that chacra wrote itself is refused with exit 2")
 def test_validate_a_motion_file(folder, capsys, monkeypatch):
     monkeypatch.chdir(folder)
     assert cli(["simulate", MECHANISM, "--steps", "6", "-o", "small"], capsys)[0] == 0
     code, out, err = cli(["validate", "small.motion.json"], capsys)
     assert code == 0, err
+    assert out.strip() == "small.motion.json: a valid motion file"
 
 
 def test_demo(background):
@@ -394,8 +692,14 @@ def test_demo(background):
     suffixes = {suffix for suffix in (".mechanism.json", ".motion.json", ".svg", ".gif")
                 if any(name.endswith(suffix) for name in written)}
     assert suffixes == {".mechanism.json", ".motion.json", ".svg", ".gif"}
+    assert "cut" in written, "the demo writes its cut sheets into cut/"
+    cut = tmp_path / "demo-out" / "cut"
+    assert any(p.suffix == ".svg" for p in cut.iterdir()) and any(p.suffix == ".pdf" for p in cut.iterdir())
+    assert f"cut and assembly files into {Path('demo-out') / 'cut'}" in result.stdout
     for name in written:
         path = tmp_path / "demo-out" / name
+        if path.is_dir():
+            continue
         assert path.stat().st_size > 0
         assert f"wrote {Path('demo-out') / name}" in result.stdout
         if name.endswith((".mechanism.json", ".chacra.json")):
@@ -502,19 +806,19 @@ def geared_coupler_file(folder):
     return write_mechanism(folder, "geared.mechanism.json", builder.build()).name
 
 
-@pytest.mark.xfail(strict=True, raises=np.linalg.LinAlgError,
-                   reason="verify of a change-point four-bar sampled at its collinear step: NaN closed-form poses, "
-                          "numpy 'SVD did not converge' escapes main() as a traceback")
 def test_verify_change_point_gives_a_report(folder, capsys, monkeypatch):
+    """A change point sampled exactly at a step (crank angle 180 degrees) is reported, not a numpy traceback."""
     monkeypatch.chdir(folder)
     code, out, err = cli(["verify", change_point_file(folder)], capsys)
-    assert code == 1 and "singular" in out
+    assert code == 1 and err == ""
+    assert "passes a singular configuration at motor angle 180.00 degrees (rocker, coupler)" in out
 
 
-@pytest.mark.xfail(strict=True, raises=KeyError,
-                   reason="simulate of a valid mechanism with a gear carried by a coupler: KeyError in "
-                          "plan.linear_angle escapes main() as a traceback")
 def test_simulate_gear_on_a_coupler(folder, capsys, monkeypatch):
     monkeypatch.chdir(folder)
     code, out, err = cli(["simulate", geared_coupler_file(folder), "--steps", "12", "-o", "geared"], capsys)
     assert code == 0, err
+    motion = parse_motion((folder / "geared.motion.json").read_bytes())
+    # the gear turns twice the motor relative to the coupler that carries it
+    relative = motion.poses["gear"][:, 0] - motion.poses["coupler"][:, 0]
+    assert np.allclose(relative - relative[0], 2.0 * motion.motor_deg, atol=1e-6)

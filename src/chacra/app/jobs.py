@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +27,7 @@ class SimulationOutputs:
     svg: Path
     gif: Path
     mp4: Path | None
+    findings: tuple = ()  # what the simulation met: locks, singular configurations, branch jumps
 
 
 def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Path) -> SimulationOutputs:
@@ -46,7 +49,8 @@ def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int
     """Simulate the mechanism file for one motor revolution and write its motion and animations."""
     mechanism = load_mechanism(mechanism_path)
     motion = simulate(mechanism, steps=steps)
-    return write_motion_outputs(mechanism, motion, prefix)
+    outputs = write_motion_outputs(mechanism, motion, prefix)
+    return dataclasses.replace(outputs, findings=tuple(motion.findings))
 
 
 def verify_files(mechanism_path: str | Path, character_path: str | Path | None = None,

@@ -96,6 +96,11 @@ def _simulate(arguments) -> int:
     print("wrote " + ", ".join(str(p) for p in written))
     if outputs.mp4 is None:
         print("note: no ffmpeg available, so no .mp4 was written")
+    for finding in outputs.findings:  # the motion was written, but a real build would not run smoothly
+        what = {"singular": "singular configuration", "branch": "jump to another assembly branch"}.get(
+            finding.kind, finding.kind)
+        print(f"warning: {what} at motor angle {finding.motor_deg:.2f} degrees "
+              f"({', '.join(finding.bodies)}); run chacra verify for the report", file=sys.stderr)
     return EXIT_OK
 
 

@@ -28,6 +28,8 @@ __all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "lay
            "meshing_groups"]
 
 _ORDERS = 24  # greedy orders tried at most: a count, not a time, so that the result is reproducible
+_LARGE = 60  # bodies: above this each greedy order is costly (its checks grow with the square), so ...
+_LARGE_ORDERS = 4  # ... only this many are tried
 
 
 @dataclass(frozen=True, eq=False)
@@ -296,7 +298,7 @@ def largest_clique(nodes: list[str], neighbours: dict[str, set[str]]) -> int:
     return best
 
 
-def assign_layers(constraints: Constraints, seed: int = 0, orders: int = _ORDERS) -> Layering:
+def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = None) -> Layering:
     """The fewest layers (then the shortest pins) found that meet the constraints.
 
     Parameters
@@ -304,8 +306,9 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int = _ORDERS
     constraints : Constraints
     seed : int
         Seed of the shuffled orders: the same constraints and seed give the same layers.
-    orders : int
-        How many greedy orders to try at most (fewer when one meets the lower bound).
+    orders : int, optional
+        How many greedy orders to try at most (fewer when one meets the lower bound);
+        by default 24, or 4 for mechanisms of more than 60 bodies.
 
     Returns
     -------
@@ -317,6 +320,8 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int = _ORDERS
         When meshing gears collide with each other.
     """
     started = time.perf_counter()
+    if orders is None:
+        orders = _ORDERS if len(constraints.bodies) <= _LARGE else _LARGE_ORDERS
     search = _Search(constraints)
     rng = np.random.default_rng(seed)
     lower = max(largest_clique(search.nodes, search.neighbours), 1)
