@@ -200,6 +200,10 @@ def test_cli_out_of_phase(tmp_path, capsys):
     example("flapping-bird").save(character)
     assert main(["design", str(character), "-o", str(tmp_path / "bird.mechanism.json"), "--out-of-phase", "head"]) == 0
     assert main(["verify", str(tmp_path / "bird.mechanism.json")]) == 0
+    mechanism = str(tmp_path / "bird.mechanism.json")
+    assert main(["verify", mechanism, "--character", str(character), "--out-of-phase", "head", "--dynamics"]) == 0
+    assert main(["verify", mechanism, "--character", str(character)]) == 1  # the head is half a turn behind
+    capsys.readouterr()
     assert main(["design", str(character), "-o", str(tmp_path / "x.mechanism.json"), "--out-of-phase", "tail"]) == 2
     assert capsys.readouterr().err.strip().endswith("out-of-phase: tail: not a part joined to the root; "
                                                     "choose one of wing-near, wing-far, head")

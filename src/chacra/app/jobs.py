@@ -14,6 +14,7 @@ from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
 from chacra.render import animated_svg, gif_bytes, mp4_bytes
 from chacra.synthesis import DesignOptions, DesignReport, design_with_report
+from chacra.synthesis.report import out_of_phase_character
 
 __all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
            "write_motion_outputs"]
@@ -54,17 +55,26 @@ def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int
 
 
 def verify_files(mechanism_path: str | Path, character_path: str | Path | None = None,
-                 steps: int = 360) -> VerifyReport:
-    """Verify a mechanism file, against a character file when one is given."""
+                 steps: int = 360, out_of_phase=()) -> VerifyReport:
+    """Verify a mechanism file, against a character file when one is given.
+
+    ``out_of_phase`` names the limbs the mechanism was designed to run half a
+    turn out of phase: they are checked against the character with their poses exchanged.
+    """
     mechanism = load_mechanism(mechanism_path)
     character = load_character(character_path) if character_path is not None else None
+    if character is not None:
+        character = out_of_phase_character(character, out_of_phase)
     return verify(mechanism, character, steps=steps)
 
 
-def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path | None = None) -> DynamicsReport:
+def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path | None = None,
+                          out_of_phase=()) -> DynamicsReport:
     """Drive the mechanism file in MuJoCo (see :func:`chacra.analysis.verify_dynamics`)."""
     mechanism = load_mechanism(mechanism_path)
     character = load_character(character_path) if character_path is not None else None
+    if character is not None:
+        character = out_of_phase_character(character, out_of_phase)
     return verify_dynamics(mechanism, character)
 
 

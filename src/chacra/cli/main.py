@@ -49,6 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("mechanism", help="a .mechanism.json file")
     verify.add_argument("--character", help="the .chacra.json file it was built for")
     verify.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+    verify.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
+                        help="a limb the mechanism runs half a turn out of phase (as given to design)")
     verify.add_argument("--dynamics", action="store_true",
                         help="also drive it in a physics engine (MuJoCo) and check it still reaches pose B")
 
@@ -107,13 +109,14 @@ def _simulate(arguments) -> int:
 def _verify(arguments) -> int:
     from chacra.app import verify_files
 
-    report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps)
+    report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps,
+                          out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
     ok = report.ok
     if arguments.dynamics and ok:
         from chacra.app import verify_dynamics_files
 
-        dynamics = verify_dynamics_files(arguments.mechanism, arguments.character)
+        dynamics = verify_dynamics_files(arguments.mechanism, arguments.character, arguments.out_of_phase)
         print(dynamics.describe())
         ok = dynamics.ok
     return EXIT_OK if ok else EXIT_FAILED
