@@ -53,7 +53,7 @@ def excavator() -> Character:
     return _posed("Excavator", ("cab", cab), [
         ("boom", boom, "cab", (118, 45), 18.0),
         ("stick", stick, "boom", (265, 122), -28.0),
-        ("bucket", bucket, "stick", (305, 16), 35.0),
+        ("bucket", bucket, "stick", (305, 16), 45.0),
     ], {"cab": "#f0c05a", "boom": "#e8a33d", "stick": "#d98b2b", "bucket": "#8a6d4b"})
 
 
