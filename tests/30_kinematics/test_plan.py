@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from chacra.examples import JANSEN_LENGTHS, four_bar, gear_pair, jansen_leg
+from chacra.examples.linkages import JANSEN_LENGTHS, four_bar, gear_pair, geared_coupler, jansen_leg
 from chacra.formats import load_mechanism
-from chacra.geometry import Transform, circle_intersection
+from chacra.geometry import Transform
 from chacra.kinematics import Kinematics, compile_mechanism, make_plan, motor_angles, simulate
 from chacra.kinematics.plan import CrankUnit, DyadUnit, GearUnit, angle_coefficients, linear_angle
 from chacra.model import MechanismBuilder
@@ -33,26 +33,6 @@ def triad_mechanism():
     builder.pin("right", "plate", right)
     builder.pin("crank", "push", tip)
     builder.pin("push", "plate", push)
-    return builder.build()
-
-
-def geared_coupler():
-    """A crank-rocker whose coupler carries a gear, turned through a gear pair on the motor joint."""
-    builder = MechanismBuilder("geared-coupler", ground="frame")
-    tip, pivot = np.array([20.0, 0.0]), np.array([50.0, 0.0])
-    elbow = circle_intersection(tip, 50.0, pivot, 40.0, 1.0)
-    middle = 0.5 * (tip + elbow)
-    builder.add_body("frame", "component", Transform(), Transform(), outline=[[-10, -10], [60, -10], [60, 10], [-10, 10]])
-    builder.add_bar("crank", "crank", [0.0, 0.0], tip)
-    builder.add_bar("coupler", "coupler", tip, elbow)
-    builder.add_bar("rocker", "rocker", pivot, elbow)
-    builder.add_body("gear", "gear", Transform(0.0, tuple(middle)))
-    motor = builder.pin("frame", "crank", [0.0, 0.0], "motor")
-    builder.motor(motor)
-    builder.pin("crank", "coupler", tip)
-    builder.pin("coupler", "rocker", elbow)
-    builder.pin("frame", "rocker", pivot)
-    builder.gear(motor, builder.pin("coupler", "gear", middle, "gear-axle"), 2.0)
     return builder.build()
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from chacra.analysis import VerifyReport, verify
 from chacra.analysis.verify import pose_b_tolerance
-from chacra.examples import four_bar, gear_pair, jansen_leg
+from chacra.examples.linkages import braced_four_bar, four_bar, gear_pair, jansen_leg
 from chacra.formats import parse_character, parse_mechanism
 from chacra.model import MechanismBuilder
 from chacra.tolerances import SINGULAR_VALUE
@@ -235,17 +235,7 @@ def test_lock_between_steps_is_reported_with_its_angle():
 
 
 def test_over_constrained_is_a_problem():
-    mechanism = four_bar(20.0, 50.0, 40.0, 50.0)
-    builder = MechanismBuilder("braced", ground="frame")
-    for b in mechanism.bodies:
-        builder.add_body(b.id, b.role, b.pose_a, b.pose_b, b.outline)
-    builder.joints = list(mechanism.joints)
-    middle = 0.5 * (mechanism.body("coupler").pose_a.apply([0.0, 0.0]) + mechanism.body("rocker").pose_a.apply([40.0, 0.0]))
-    builder.add_bar("brace", "bar", [25.0, -20.0], middle)
-    builder.pin("frame", "brace", [25.0, -20.0])
-    builder.pin("brace", "coupler", middle)
-    builder.motor(mechanism.motor)
-    report = verify(builder.build())
+    report = verify(braced_four_bar())
     assert not report.ok and report.degrees_of_freedom == 0
     assert report.problems == ("the mechanism has 0 degrees of freedom, not 1",)
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from chacra.cli.main import main
-from chacra.examples import four_bar
+from chacra.examples.linkages import braced_four_bar, four_bar, geared_coupler
 from chacra.formats import load, parse_mechanism, parse_motion, schema
 from chacra.geometry import Transform
 from chacra.model import MechanismBuilder
@@ -527,21 +527,6 @@ def test_simulate_undetermined_mechanism_exits_1(folder, capsys, monkeypatch):
 # ------------------------------------------------------------ valid mechanisms that fail: exit 1, with the motor angle
 
 
-def braced_four_bar():
-    """A crank-rocker whose coupler is also pinned to the frame through a brace: no motion left."""
-    mechanism = four_bar(20.0, 50.0, 40.0, 50.0)
-    builder = MechanismBuilder("braced", ground="frame")
-    for body in mechanism.bodies:
-        builder.add_body(body.id, body.role, body.pose_a, body.pose_b, body.outline)
-    builder.joints = list(mechanism.joints)
-    middle = 0.5 * (mechanism.body("coupler").pose_a.apply([0.0, 0.0]) + mechanism.body("rocker").pose_a.apply([40.0, 0.0]))
-    builder.add_bar("brace", "bar", [25.0, -20.0], middle)
-    builder.pin("frame", "brace", [25.0, -20.0])
-    builder.pin("brace", "coupler", middle)
-    builder.motor(mechanism.motor)
-    return builder.build()
-
-
 def triad():
     """A plate held by two rockers and pushed from the crank: an Assur triad, which only Newton's method solves."""
     builder = MechanismBuilder("triad", ground="frame")
@@ -785,27 +770,7 @@ def change_point_file(folder):
 
 
 def geared_coupler_file(folder):
-    from chacra.geometry import circle_intersection
-    from chacra.model import MechanismBuilder
-
-    builder = MechanismBuilder("geared-coupler", ground="frame")
-    tip, pivot = np.array([20.0, 0.0]), np.array([50.0, 0.0])
-    elbow = circle_intersection(tip, 50.0, pivot, 40.0, 1.0)
-    middle = 0.5 * (tip + elbow)
-    builder.add_body("frame", "component", Transform(), Transform(), outline=[[-10, -10], [60, -10], [60, 10], [-10, 10]])
-    builder.add_bar("crank", "crank", [0.0, 0.0], tip)
-    builder.add_bar("coupler", "coupler", tip, elbow)
-    builder.add_bar("rocker", "rocker", pivot, elbow)
-    builder.add_body("gear", "gear", Transform(0.0, tuple(middle)))
-    motor = builder.pin("frame", "crank", [0.0, 0.0], "motor")
-    builder.motor(motor)
-    builder.pin("crank", "coupler", tip)
-    builder.pin("coupler", "rocker", elbow)
-    builder.pin("frame", "rocker", pivot)
-    builder.gear(motor, builder.pin("coupler", "gear", middle, "gear-axle"), 2.0)
-    return write_mechanism(folder, "geared.mechanism.json", builder.build()).name
-
-
+    return write_mechanism(folder, "geared.mechanism.json", geared_coupler()).name
 def test_verify_change_point_gives_a_report(folder, capsys, monkeypatch):
     """A change point sampled exactly at a step (crank angle 180 degrees) is reported, not a numpy traceback."""
     monkeypatch.chdir(folder)

@@ -9,7 +9,7 @@ import numpy as np
 from chacra.geometry import Transform, circle_intersection
 from chacra.model import Mechanism, MechanismBuilder
 
-__all__ = ["four_bar", "jansen_leg", "gear_pair", "JANSEN_LENGTHS"]
+__all__ = ["four_bar", "jansen_leg", "gear_pair", "geared_coupler", "braced_four_bar", "JANSEN_LENGTHS"]
 
 #: Theo Jansen's "holy numbers" (mm): crank m, fixed offsets a and l, links b..k.
 JANSEN_LENGTHS = {"a": 38.0, "b": 41.5, "c": 39.3, "d": 40.1, "e": 55.8, "f": 39.4, "g": 36.7,
@@ -111,4 +111,39 @@ def gear_pair(ratio: float = -0.5, distance: float = 60.0) -> Mechanism:
     builder.pin("driven", "coupler", eccentric)
     builder.pin("coupler", "rocker", elbow)
     builder.pin("plate", "rocker", pivot)
+    return builder.build()
+
+
+def geared_coupler() -> Mechanism:
+    """A crank-rocker whose coupler carries a gear, turned through a gear pair on the motor joint."""
+    builder = MechanismBuilder("geared-coupler", ground="frame")
+    tip, pivot = np.array([20.0, 0.0]), np.array([50.0, 0.0])
+    elbow = circle_intersection(tip, 50.0, pivot, 40.0, 1.0)
+    middle = 0.5 * (tip + elbow)
+    builder.add_body("frame", "component", Transform(), Transform(), outline=[[-10, -10], [60, -10], [60, 10], [-10, 10]])
+    builder.add_bar("crank", "crank", [0.0, 0.0], tip)
+    builder.add_bar("coupler", "coupler", tip, elbow)
+    builder.add_bar("rocker", "rocker", pivot, elbow)
+    builder.add_body("gear", "gear", Transform(0.0, tuple(middle)))
+    motor = builder.pin("frame", "crank", [0.0, 0.0], "motor")
+    builder.motor(motor)
+    builder.pin("crank", "coupler", tip)
+    builder.pin("coupler", "rocker", elbow)
+    builder.pin("frame", "rocker", pivot)
+    builder.gear(motor, builder.pin("coupler", "gear", middle, "gear-axle"), 2.0)
+    return builder.build()
+
+
+def braced_four_bar() -> Mechanism:
+    """A crank-rocker whose coupler is also pinned to the frame through a brace: no motion left."""
+    mechanism = four_bar(20.0, 50.0, 40.0, 50.0)
+    builder = MechanismBuilder("braced", ground="frame")
+    for body in mechanism.bodies:
+        builder.add_body(body.id, body.role, body.pose_a, body.pose_b, body.outline)
+    builder.joints = list(mechanism.joints)
+    middle = 0.5 * (mechanism.body("coupler").pose_a.apply([0.0, 0.0]) + mechanism.body("rocker").pose_a.apply([40.0, 0.0]))
+    builder.add_bar("brace", "bar", [25.0, -20.0], middle)
+    builder.pin("frame", "brace", [25.0, -20.0])
+    builder.pin("brace", "coupler", middle)
+    builder.motor(mechanism.motor)
     return builder.build()

@@ -17,12 +17,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from chacra.errors import DesignError
 import shapely
 
+from chacra.errors import DesignError
 from chacra.geometry import regular_samples
-from chacra.model import Character, Connection, Mechanism
+from chacra.model import Character, Connection
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
 from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, to_complex
@@ -296,6 +295,8 @@ class _Designer:
         # a root with several children must leave room for the gear train between their cranks
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
+        self.root_outline = shapely.Polygon(character.component(character.root).outline)
+        shapely.prepare(self.root_outline)  # asked once per candidate idler
         self.connectors: dict[str, list[Connector]] = {}
 
     # -- connectors ------------------------------------------------------
@@ -549,16 +550,14 @@ class _Designer:
                 return None
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
+    def on_root(self, centre: complex) -> bool:
+        """True where the root can carry a gear's axle (inside its outline, root frame)."""
+        return bool(shapely.contains_xy(self.root_outline, centre.real, centre.imag))
+
     def gear_train(self, motor_placement: Placement, limbs) -> GearTrain | None:
-        outline = shapely.Polygon(self.character.component(self.character.root).outline)
-        shapely.prepare(outline)
-
-        def on_root(centre: complex) -> bool:
-            return bool(shapely.contains_xy(outline, centre.real, centre.imag))
-
         for spec in (self.options.gears, GearSpec(1.25, 20), GearSpec(1.0, 18)):
             train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec,
-                                    on_root=on_root)
+                                    on_root=self.on_root)
             if train is not None:
                 return train
         return None
