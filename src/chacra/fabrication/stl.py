@@ -18,18 +18,31 @@ from chacra.fabrication.sheets import cut_hole
 __all__ = ["part_solid", "part_stl", "stl_bytes"]
 
 
+def _section(points: np.ndarray) -> manifold3d.CrossSection:
+    """One closed contour as a cross-section, counter-clockwise whatever its drawn direction."""
+    x, y = points[:, 0], points[:, 1]
+    if np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)) < 0:
+        points = points[::-1]
+    return manifold3d.CrossSection([points.tolist()])
+
+
 def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, np.ndarray]:
-    """The extruded part at its nominal size (no kerf): vertices (n, 3) and triangles (m, 3) of int."""
-    contours = [np.asarray(part.outline, dtype=float)]
+    """The extruded part at its nominal size (no kerf): vertices (n, 3) and triangles (m, 3) of int.
+
+    The part is its outline less the union of its holes. Boolean operations,
+    not a fill rule, decide what is material: two holes that merge make one
+    larger hole instead of the floating chip an even-odd fill leaves, and the
+    API is the same in manifold3d 3.x and 4.x (4.0 dropped ``FillRule``).
+    """
     nominal = settings.with_options(kerf=0.0, compensate_kerf=False) if settings.kerf_offset else settings
+    section = _section(np.asarray(part.outline, dtype=float))
     for hole in part.holes:
         cut = cut_hole(hole, nominal)
         if cut.points is None:
             points = ring(cut.centre, cut.radius, settings.arc_segments(cut.radius) * 2)
         else:
-            points = cut.points
-        contours.append(points[::-1])  # clockwise: a hole
-    section = manifold3d.CrossSection([c.tolist() for c in contours], manifold3d.FillRule.EvenOdd)
+            points = np.asarray(cut.points, dtype=float)
+        section = section - _section(points)
     solid = manifold3d.Manifold.extrude(section, settings.thickness)
     mesh = solid.to_mesh()
     vertices = np.asarray(mesh.vert_properties, dtype=float)[:, :3]
