@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
+from chacra.hardware import DEFAULT_HARDWARE, Hardware
+
 __all__ = ["ColourPreset", "COLOUR_PRESETS", "FabricationSettings"]
 
 
@@ -75,7 +77,9 @@ class FabricationSettings:
     press_fit_hole : float or None
         Hole of the part that holds the pin; ``pin - 0.1`` when None.
     min_wall : float
-        Material left around every hole, and between two holes of a part.
+        Material left between two holes of a part (:attr:`chacra.hardware.Hardware.wall`).
+    rim : float
+        Material left around every hole, to the outline (:attr:`chacra.hardware.Hardware.rim`).
     bar_width : float
         Width of the rounded slots cut for bars (at least ``hole + 2 min_wall``).
     pin_overhang : float
@@ -107,15 +111,16 @@ class FabricationSettings:
     sheet_height: float = 400.0
     sheet_margin: float = 5.0
     part_spacing: float = 3.0
-    thickness: float = 4.0
+    thickness: float = DEFAULT_HARDWARE.thickness
     layer_gap: float = 0.5
     kerf: float = 0.15
     compensate_kerf: bool = True
-    pin: float = 3.0
-    hole: float = 3.2
+    pin: float = DEFAULT_HARDWARE.pin
+    hole: float = DEFAULT_HARDWARE.hole
     press_fit: bool = False
     press_fit_hole: float | None = None
-    min_wall: float = 2.0
+    min_wall: float = DEFAULT_HARDWARE.wall
+    rim: float = DEFAULT_HARDWARE.rim
     bar_width: float = 8.0
     pin_overhang: float = 0.5
     motor_shaft: float = 3.0
@@ -133,7 +138,7 @@ class FabricationSettings:
         positive = ("sheet_width", "sheet_height", "thickness", "pin", "hole", "min_wall", "bar_width",
                     "motor_shaft", "motor_shaft_flat", "label_height", "min_label_height", "nesting_resolution",
                     "arc_tolerance")
-        non_negative = ("sheet_margin", "part_spacing", "layer_gap", "kerf", "pin_overhang", "motion_clearance")
+        non_negative = ("rim", "sheet_margin", "part_spacing", "layer_gap", "kerf", "pin_overhang", "motion_clearance")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -162,6 +167,17 @@ class FabricationSettings:
             raise ValueError(f"sheet_margin: leaves no room on a {self.sheet_width:g} x {self.sheet_height:g} mm sheet")
 
     # derived sizes -----------------------------------------------------------------------------------------------
+
+    @property
+    def hardware(self) -> Hardware:
+        """The pins, holes, walls and thickness of these settings, as synthesis and the checks read them."""
+        return Hardware(pin=self.pin, hole=self.hole, wall=self.min_wall, rim=self.rim, thickness=self.thickness)
+
+    @classmethod
+    def from_hardware(cls, hardware: Hardware, **others) -> FabricationSettings:
+        """Settings for ``hardware``, the rest at their defaults or as given."""
+        return cls(pin=hardware.pin, hole=hardware.hole, min_wall=hardware.wall, rim=hardware.rim,
+                   thickness=hardware.thickness, **others)
 
     @property
     def palette(self) -> ColourPreset:

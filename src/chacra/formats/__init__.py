@@ -1,7 +1,7 @@
 """The chacra file formats: parse, check, write and describe them.
 
 Character (``*.chacra.json``), mechanism (``*.mechanism.json``) and motion
-(``*.motion.json``) documents, version 1, as specified in ``formats.md``.
+(``*.motion.json``) documents, version 1, as specified in ``docs/formats.md`` of the repository.
 Every refusal is a :class:`chacra.errors.FormatError`.
 """
 
