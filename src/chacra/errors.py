@@ -98,7 +98,9 @@ class DesignError(ChacraError):
     reason : str
         Why, e.g. ``"no connector reaches pose b: the parts move 430 mm apart"``.
     hint : str
-        What the person could change, e.g. ``"enlarge the regions or bring pose b closer"``.
+        What the person could change, e.g. ``"enlarge the regions or bring pose b closer"``. It may name
+        design options by key in braces (``"raise {alpha} (now 25)"``, see :mod:`chacra.wording`): ``str()``
+        names them as the command line does, :meth:`in_terms` as the designer's page does.
     """
 
     def __init__(self, parent: str, child: str, reason: str, hint: str = "") -> None:
@@ -109,5 +111,11 @@ class DesignError(ChacraError):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        hint = f"; {self.hint}" if self.hint else ""
-        return f"connection {self.parent} -> {self.child}: {self.reason}{hint}"
+        return self.in_terms("cli")
+
+    def in_terms(self, audience: str) -> str:
+        """The message with its advice named for ``audience``: ``"cli"`` (flags) or ``"page"`` (the designer)."""
+        from chacra.wording import phrase
+
+        hint = f"; {phrase(self.hint, audience)}" if self.hint else ""
+        return f"connection {self.parent} -> {self.child}: {phrase(self.reason, audience)}{hint}"

@@ -11,6 +11,8 @@ import sys
 import numpy as np
 import pytest
 
+from chacra.wording import phrase
+
 import chacra
 from chacra.errors import DesignError
 from chacra.examples import example
@@ -28,7 +30,7 @@ def design_error(character, **options) -> DesignError:
         chacra.design(character, **options)
     error = raised.value
     # one line, naming the connection, the reason and the hint
-    assert str(error) == f"connection {error.parent} -> {error.child}: {error.reason}; {error.hint}"
+    assert str(error) == f"connection {error.parent} -> {error.child}: {error.reason}; {phrase(error.hint, 'cli')}"
     assert "\n" not in str(error)
     return error
 

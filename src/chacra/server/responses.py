@@ -12,6 +12,7 @@ from starlette.responses import JSONResponse, Response
 
 from chacra.app.designer import ExportUnavailable
 from chacra.errors import ChacraError, DesignError, FormatError
+from chacra.wording import phrase
 from chacra.server.limits import TooLarge, UnsupportedType
 
 __all__ = ["api", "error_body", "error_response", "json_response", "NotFound", "Conflict", "download"]
@@ -41,8 +42,9 @@ def error_body(error: BaseException) -> tuple[int, dict[str, Any]]:
         return 400, {"error": str(error), "kind": "format", "source": error.source, "path": error.path,
                      "reason": error.reason}
     if isinstance(error, DesignError):
-        return 422, {"error": str(error), "kind": "design", "parent": error.parent, "child": error.child,
-                     "reason": error.reason, "hint": error.hint}
+        # the page names its own controls, not the command line's flags (chacra.wording)
+        return 422, {"error": error.in_terms("page"), "kind": "design", "parent": error.parent,
+                     "child": error.child, "reason": phrase(error.reason, "page"), "hint": phrase(error.hint, "page")}
     if isinstance(error, ExportUnavailable):
         return 501, {"error": str(error), "kind": "unavailable"}
     if isinstance(error, ChacraError):

@@ -431,7 +431,7 @@ class _Designer:
         results.sort(key=lambda p: -p.score)
         if not results:
             self.fail(connection, "no trimmer driven by the parent's rocker keeps the motion monotonic "
-                                  "with enough margin", "turn the child less between the poses, or lower --alpha")
+                                  "with enough margin", "turn the child less between the poses, or lower {alpha}")
         return results[: self.options.breadth]
 
     def evaluate_arms(self, connection, connector, o, gamma, x_a, x_b, points, rocker, frame_a, pose_b_index,
@@ -500,10 +500,10 @@ class _Designer:
                 self.fail(connection, f"the best propagator to its children keeps a transmission angle of only "
                                       f"{thin:.0f} degrees, below the minimum of "
                                       f"{self.options.min_transmission_deg:g}",
-                          f"raise --alpha (now {self.options.alpha_deg:g}) or lower --min-transmission")
+                          f"raise {{alpha}} (now {self.options.alpha_deg:g}) or lower {{min_transmission}}")
             else:
                 self.fail(connection, "no propagator carries the motion on to its children with the safety angle",
-                          "turn the parts less between the poses, or lower --alpha")
+                          "turn the parts less between the poses, or lower {alpha}")
         return False
 
     def run(self) -> Structure:
