@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Install what the tests need and run them all. Used by the README and by CI (.ci/run).
+# Extra arguments go to pytest (e.g. `bash scripts/test.sh -x tests/20_formats`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+# the newest versions pyproject.toml allows, dependencies of dependencies too: what a fresh install gets
+python -m pip install --quiet --disable-pip-version-check --upgrade --upgrade-strategy eager -e '.[test]'
 bash scripts/install-chromium.sh  # Debian's Chromium for the designer's browser tests (tests/90_browser)
 set +e
-python -m pytest "$@"
+python -m pytest -rs "$@"
 status=$?
 set -e
 if [[ $status -eq 5 ]]; then
