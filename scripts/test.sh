@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 # the newest versions pyproject.toml allows, dependencies of dependencies too: what a fresh install gets
 python -m pip install --quiet --disable-pip-version-check --upgrade --upgrade-strategy eager -e '.[test]'
 bash scripts/install-chromium.sh  # Debian's Chromium for the designer's browser tests (tests/90_browser)
+python -m ruff check .
 set +e
 python -m pytest -rs "$@"
 status=$?

@@ -9,7 +9,7 @@ from chacra.examples.linkages import JANSEN_LENGTHS, four_bar, gear_pair, geared
 from chacra.formats import load_mechanism
 from chacra.geometry import Transform
 from chacra.kinematics import Kinematics, compile_mechanism, make_plan, motor_angles, simulate
-from chacra.kinematics.plan import CrankUnit, DyadUnit, GearUnit, angle_coefficients, linear_angle
+from chacra.kinematics.plan import DyadUnit, angle_coefficients, linear_angle
 from chacra.model import MechanismBuilder
 
 

@@ -185,7 +185,7 @@ def rocker_drive(gamma: float, o=0j, pivot=30 + 25j, x_a=30 + 0j, turn_deg=30.0,
 
 def test_arm_offset_in_the_middle_never_lets_k_and_l_become_collinear():
     """|x - o| grows monotonically as the rotor turns 30 degrees; M turns 60 degrees."""
-    o, pivot, x_a = 0j, 30 + 25j, 30 + 0j
+    o, x_a = 0j, 30 + 0j
     _, _, x_b = rocker_drive(0.0)
     offsets = arm_offsets(o, 1 + 0j, cmath.exp(1j * math.radians(60.0)), x_a, x_b)
     assert bool(offsets.finite)
