@@ -2,7 +2,6 @@
 
 import os
 import stat
-import time
 
 import numpy as np
 import pytest
@@ -51,13 +50,12 @@ def test_unreadable_file(tmp_path):
         path.chmod(stat.S_IRUSR | stat.S_IWUSR)
 
 
-def test_file_larger_than_the_limit_is_refused_quickly(tmp_path):
+def test_file_larger_than_the_limit_is_refused(tmp_path):
+    """(How long the refusal takes: ``python benchmarks/stages.py``.)"""
     path = tmp_path / "huge.chacra.json"
     with open(path, "wb") as stream:
         stream.truncate(21 * 1024 * 1024)
-    start = time.perf_counter()
     assert message(read_bytes, path) == f"{path}: file is larger than 20 MB"
-    assert time.perf_counter() - start < 0.5
 
 
 def test_file_at_the_limit_is_read(tmp_path):

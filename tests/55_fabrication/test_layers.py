@@ -1,6 +1,5 @@
 """The layers, checked independently: re-simulate the layered mechanism and test every pair with shapely."""
 
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -8,10 +7,9 @@ import pytest
 import shapely
 
 import chacra
-from chacra.fabrication import FabricationSettings, plan_fabrication
-from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows, sweep
-from chacra.fabrication.layers import assign_layers, layer_constraints, meshing_groups
-from chacra.fabrication.parts import physical_parts
+from chacra.fabrication import plan_fabrication
+from chacra.fabrication.collisions import collision_outline, pose_rows, sweep
+from chacra.fabrication.layers import meshing_groups
 from chacra.fabrication.pins import pin_groups
 from chacra.formats.reading import parse_mechanism
 
@@ -91,27 +89,6 @@ def test_as_few_layers_as_the_search_can_prove_or_close(plans):
         # short rocker arms cost it 13 layers against a lower bound of 8
         assert layering.lower_bound <= layering.count <= layering.lower_bound + 5, name
         assert sorted(set(plan.layers.values())) == list(range(layering.count)), name
-
-
-def test_layering_the_ballerina_is_fast(designed):
-    """Layering the Ballerina's 37 bodies (collisions over the cycle and the search) takes at most ~100 ms."""
-    mechanism = designed["ballerina"]
-    settings = FabricationSettings()
-    groups = pin_groups(mechanism)
-    parts, _ = physical_parts(mechanism, groups, settings)
-    motion = chacra.simulate(mechanism, steps=settings.check_steps)
-    rows = pose_rows(mechanism, motion)
-    outlines = {part.body: collision_outline(part.outline, part.role) for part in parts}
-    gears = frozenset(part.body for part in parts if part.role == "gear")
-    times = []
-    for _ in range(3):
-        started = time.perf_counter()
-        shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=10.0,
-                                    round_bodies=gears)
-        layering = assign_layers(layer_constraints(mechanism, groups, shapes, settings))
-        times.append(time.perf_counter() - started)
-    print(f"ballerina: {len(mechanism.bodies)} bodies, {layering.count} layers in {min(times) * 1000:.0f} ms")
-    assert min(times) < 0.15  # measured about 75 ms; the margin is for a busy machine
 
 
 def test_sound_layers_of_a_file_are_kept_and_unsound_ones_replaced(designed):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import time
 
 import imageio.v3 as iio
 import numpy as np
@@ -65,24 +64,44 @@ def test_frames_show_the_background_and_the_parts(four_bar):
     assert np.any(np.abs(frame.reshape(-1, 3).astype(int) - crank).max(axis=1) < 40)
 
 
-def test_a_ten_body_gif_of_120_frames_is_quick(ten_bodies):
+def test_a_ten_body_gif_of_360_steps_keeps_120_frames(ten_bodies):
+    """(How long this takes: ``python benchmarks/stages.py``.)"""
     mechanism, motion = ten_bodies
     steps = 360
     rows = {body_id: np.repeat(pose, 10, axis=0) for body_id, pose in motion.poses.items()}
     long_motion = Motion(motion.mechanism, np.arange(steps, dtype=float), rows)
-    started = time.perf_counter()
     data = gif_bytes(mechanism, long_motion)
-    elapsed = time.perf_counter() - started
     assert iio.imread(data, index=None).shape == (120, 480, 640, 3)
-    assert elapsed < 10.0
+
+
+def _colour(hex_colour: str) -> np.ndarray:
+    return np.array([int(hex_colour[i : i + 2], 16) for i in (1, 3, 5)])
+
+
+def _drawn_fraction(image: np.ndarray) -> float:
+    """The share of pixels that are not the background colour (give or take the GIF palette's and video's rounding)."""
+    return float(np.mean(np.abs(image[..., :3].astype(int) - _colour(style.BACKGROUND)).max(axis=-1) > 12))
 
 
 def test_raster_artifacts(four_bar, ten_bodies, artifacts):
-    data = gif_bytes(*four_bar)
-    frame = iio.imread(data, index=5)
+    """The files kept for a person to look at: an animation of every step, a frame, ten bodies, a video."""
+    mechanism, motion = four_bar
+    data = gif_bytes(mechanism, motion)
+    frames = iio.imread(data, index=None)
+    assert frames.shape[:3] == (motion.steps, 480, 640)
+    assert all(0.05 < _drawn_fraction(frame) < 0.9 for frame in frames)  # parts drawn, background around them
+    frame = frames[5]
+    assert len(np.unique(frame.reshape(-1, frame.shape[-1]), axis=0)) >= 8  # parts, pins, text: several colours
+    assert not np.array_equal(frames[0], frames[5])  # the parts move
     (artifacts / "render_frame.png").write_bytes(iio.imwrite("<bytes>", frame, extension=".png"))
     (artifacts / "render_animation.gif").write_bytes(data)
-    (artifacts / "render_ten_bodies.png").write_bytes(png_bytes(*ten_bodies, 20))
+    still = png_bytes(*ten_bodies, 20)
+    image = iio.imread(still)
+    assert image.shape[:2] == (480, 640) and 0.05 < _drawn_fraction(image) < 0.9
+    (artifacts / "render_ten_bodies.png").write_bytes(still)
     video = mp4_bytes(*four_bar)
-    if video is not None:
-        (artifacts / "render_animation.mp4").write_bytes(video)
+    assert video is not None and video[4:8] == b"ftyp"  # imageio-ffmpeg, a dependency, brings ffmpeg
+    video_frames = iio.imread(video, index=None, plugin="FFMPEG", extension=".mp4")
+    assert video_frames.shape[:3] == (motion.steps, 480, 640)
+    assert _drawn_fraction(video_frames[0]) > 0.05
+    (artifacts / "render_animation.mp4").write_bytes(video)

@@ -122,5 +122,21 @@ def test_odd_names_are_escaped(four_bar):
 
 
 def test_svg_artifact(four_bar, artifacts):
-    (artifacts / "render_animation.svg").write_bytes(animated_svg(*four_bar))
-    (artifacts / "render_still.svg").write_bytes(still_svg(*four_bar, 12))
+    """The files kept for a person to look at: the animation and a still of step 12."""
+    mechanism, motion = four_bar
+    animated = animated_svg(mechanism, motion)
+    root = parse(animated)
+    groups = {group.get("data-body"): group for group in body_groups(root)}
+    assert set(groups) == {body.id for body in mechanism.bodies}
+    assert all(len(list(group.iter(f"{SVG}path"))) == 1 for group in groups.values())
+    moving = [body for body, group in groups.items() if animations(group)]
+    assert sorted(moving) == ["coupler", "crank", "flag"]
+    assert root.find(f"{SVG}title").text == "Waving flag"
+    (artifacts / "render_animation.svg").write_bytes(animated)
+    still = still_svg(mechanism, motion, 12)
+    root = parse(still)
+    assert not list(root.iter(f"{SVG}animateTransform"))
+    assert {group.get("data-body") for group in body_groups(root)} == set(groups)
+    assert len([c for c in root.iter(f"{SVG}circle") if (c.get("class") or "").startswith("pin")]) >= len(
+        mechanism.joints)
+    (artifacts / "render_still.svg").write_bytes(still)
