@@ -26,7 +26,7 @@ import numpy as np
 from chacra.kinematics.compiled import CompiledMechanism
 from chacra.kinematics.plan import CrankUnit, DyadUnit, GearUnit, Plan, angle_coefficients
 from chacra.kinematics.trace import DyadMargin, Trace
-from chacra.kinematics.workspace import take
+from chacra.kinematics.workspace import release, take
 from chacra.model import Finding
 from chacra.tolerances import (
     LOCK_ANGLE_DEG,
@@ -93,6 +93,11 @@ class Evaluation:
     def blocked(self) -> np.ndarray:
         """Where a dyad cannot close (or the numbers broke down), shape (D, S) of bool."""
         return ~(self.heights >= -LOCK_SLACK)  # NaN counts as blocked
+
+    def release(self) -> None:
+        """Give the arrays back to the workspace pool: the evaluation, and any view of it, must not be used after."""
+        release(self.rotation, self.translation, self.heights, self.unscaled_sines, self._sines)
+        self.rotation = self.translation = self.heights = self.unscaled_sines = self._sines = None
 
 
 class ClosedFormSolver:
@@ -312,11 +317,16 @@ class ClosedFormSolver:
         else:
             rotation, translation = evaluation.rotation, evaluation.translation
         body_angles = _Once(lambda: self.body_angles(rotation, motor_rad))
+
+        def give_back():
+            release(body_angles.value)
+            evaluation.release()
+
         return Trace(motor_rad, tuple(findings), "closed-form",
                      angles=lambda: body_angles().T,
                      positions=lambda: _positions(translation),
                      margins=lambda: self._margins(evaluation.sines[:, :solved], motor_rad, smallest),
-                     body_angles=body_angles)
+                     body_angles=body_angles, release=give_back)
 
     def _merge_between_steps(self, motor_rad, unscaled, lowest, smallest, solved, lock):
         """Add what happens between the sampled steps: an earlier lock, singular configurations."""
@@ -457,6 +467,11 @@ class _Once:
     def __call__(self) -> np.ndarray:
         if self._value is None:
             self._value = self._compute()
+        return self._value
+
+    @property
+    def value(self) -> np.ndarray | None:
+        """The result if it was computed, else None."""
         return self._value
 
 

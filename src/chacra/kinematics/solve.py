@@ -174,4 +174,6 @@ def simulate(mechanism: Mechanism, steps: int = 360, solver: str = "auto") -> Mo
     lock = result.locked
     if lock is not None:
         raise LockError(lock.motor_deg, lock.bodies)
-    return motion_from_trace(kinematics, result)
+    motion = motion_from_trace(kinematics, result)  # copies the poses out of the trace's arrays
+    result.release()  # which the next simulation may reuse
+    return motion

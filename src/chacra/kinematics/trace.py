@@ -12,6 +12,10 @@ from chacra.model import Finding
 __all__ = ["DyadMargin", "Trace"]
 
 
+def _released():
+    raise RuntimeError("this trace was released: its arrays belong to the workspace pool again")
+
+
 @dataclass(frozen=True)
 class DyadMargin:
     """How far a passively driven dyad stays from its singular (collinear) configuration.
@@ -63,11 +67,26 @@ class Trace:
                  angles: np.ndarray | Callable[[], np.ndarray],
                  positions: np.ndarray | Callable[[], np.ndarray],
                  margins: tuple[DyadMargin, ...] | Callable[[], tuple[DyadMargin, ...]] = (),
-                 body_angles: np.ndarray | Callable[[], np.ndarray] | None = None) -> None:
+                 body_angles: np.ndarray | Callable[[], np.ndarray] | None = None,
+                 release: Callable[[], None] | None = None) -> None:
         self.motor_rad = motor_rad
         self.findings = findings
         self.solver = solver
         self._sources = {"angles": angles, "positions": positions, "margins": margins, "body_angles": body_angles}
+        self._release = release
+
+    def release(self) -> None:
+        """Give the solver's arrays back to its pool (:mod:`chacra.kinematics.workspace`), for the next trace.
+
+        For the owner of a trace that nothing else uses: the trace, and every
+        array read from it (``angles``, ``positions``... may be views), must
+        not be used afterwards. Copy what is to be kept first. A trace that is
+        not released is simply left to the garbage collector.
+        """
+        release, self._release = self._release, None
+        self._sources = dict.fromkeys(self._sources, _released)
+        if release is not None:
+            release()
 
     def _get(self, name: str):
         """A result, computed from its source the first time it is asked for.
