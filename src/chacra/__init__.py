@@ -9,50 +9,38 @@ poses, simulates it and writes the files to cut it.
 >>> motion = chacra.simulate(mechanism, steps=360)            # doctest: +SKIP
 >>> chacra.verify(mechanism).ok                               # doctest: +SKIP
 True
+
+The package root is lazy: ``import chacra`` loads only the errors, and each
+public name below imports its layer the first time it is used, so that the
+command line and the server start quickly and ``import chacra.geometry``
+loads the geometry alone.
 """
 
-from chacra.analysis import VerifyReport
-from chacra.analysis import verify as _verify
+from __future__ import annotations
+
+import importlib
+
 from chacra.errors import ChacraError, DegreesOfFreedomError, DesignError, FormatError, KinematicsError, LockError
-from chacra.formats import load
-from chacra.kinematics import simulate as _simulate
-from chacra.model import Character, Mechanism, Motion
-from chacra.synthesis import feasibility
-
-from chacra.threads import single_threaded
-
-# small matrices: one BLAS thread is fastest, and far faster on a busy machine (see chacra.threads)
-verify = single_threaded(_verify)
-simulate = single_threaded(_simulate)
-
-
-@single_threaded
-def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
-           fabricate: bool = True, **options) -> Mechanism:
-    """The mechanism that moves ``character`` between its poses on one motor, layered and ready to cut.
-
-    See :func:`chacra.app.design.design` (imported on first use, so that
-    ``import chacra`` stays light). Raises :class:`DesignError` when a
-    connection cannot be built.
-    """
-    from chacra.app.design import design as design_ready_to_cut
-
-    return design_ready_to_cut(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
-                               fabricate=fabricate, **options)
-
 
 __version__ = "0.1.0"
 
+#: The public names imported on first use: name -> (module, attribute, whether it runs single-threaded).
+#: Calls that do linear algebra on small matrices run with one BLAS thread, far faster on a busy machine
+#: (see chacra.threads). A new public name is one line here.
+_LAZY: dict[str, tuple[str, str, bool]] = {
+    "load": ("chacra.formats", "load", False),
+    "simulate": ("chacra.kinematics", "simulate", True),
+    "verify": ("chacra.analysis", "verify", True),
+    "design": ("chacra.app.design", "design", True),
+    "feasibility": ("chacra.synthesis", "feasibility", False),
+    "Character": ("chacra.model", "Character", False),
+    "Mechanism": ("chacra.model", "Mechanism", False),
+    "Motion": ("chacra.model", "Motion", False),
+    "VerifyReport": ("chacra.analysis", "VerifyReport", False),
+}
+
 __all__ = [
-    "load",
-    "simulate",
-    "verify",
-    "design",
-    "feasibility",
-    "Character",
-    "Mechanism",
-    "Motion",
-    "VerifyReport",
+    *_LAZY,
     "ChacraError",
     "FormatError",
     "KinematicsError",
@@ -60,3 +48,22 @@ __all__ = [
     "DesignError",
     "DegreesOfFreedomError",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import a public name of :data:`_LAZY` on first use and keep it in the module."""
+    try:
+        module_name, attribute, single = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'chacra' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module_name), attribute)
+    if single:
+        from chacra.threads import single_threaded
+
+        value = single_threaded(value)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -191,3 +191,16 @@ def test_model_save_writes_atomically(tmp_path, shared_examples):
     character.save(path)
     assert path.read_bytes() == (shared_examples / "two-links.chacra.json").read_bytes()
     assert leftovers(tmp_path) == []
+
+
+def test_the_formats_layer_saves_every_document(shared_examples, tmp_path):
+    from chacra.formats import save, to_json
+
+    for name in ("two-links.chacra.json", "two-links.mechanism.json"):
+        document = load(shared_examples / name)
+        save(document, tmp_path / name)
+        assert (tmp_path / name).read_bytes() == to_json(document)
+        document.save(tmp_path / f"method-{name}")  # the model's method is a thin call to it
+        assert (tmp_path / f"method-{name}").read_bytes() == to_json(document)
+    with pytest.raises(TypeError, match="not a chacra document: dict"):
+        to_json({})

@@ -12,6 +12,7 @@ from chacra.formats.files import (
     load_mechanism,
     load_motion,
     read_bytes,
+    save,
     write_atomic,
 )
 from chacra.formats.reading import (
@@ -22,7 +23,7 @@ from chacra.formats.reading import (
     parse_motion,
 )
 from chacra.formats.schemas import schema, shipped_schema, write_schema_files
-from chacra.formats.writing import character_to_json, mechanism_to_json, motion_to_json
+from chacra.formats.writing import character_to_json, mechanism_to_json, motion_to_json, to_json
 
 __all__ = [
     "parse_character",
@@ -33,6 +34,7 @@ __all__ = [
     "character_to_json",
     "mechanism_to_json",
     "motion_to_json",
+    "to_json",
     "schema",
     "shipped_schema",
     "write_schema_files",
@@ -42,5 +44,6 @@ __all__ = [
     "load_character",
     "load_mechanism",
     "load_motion",
+    "save",
     "write_atomic",
 ]

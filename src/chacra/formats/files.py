@@ -22,10 +22,11 @@ from chacra.formats.reading import (
     parse_mechanism,
     parse_motion,
 )
+from chacra.formats.writing import to_json
 from chacra.model import Character, Mechanism, Motion
 from chacra.tolerances import MAX_FILE_BYTES
 
-__all__ = ["read_bytes", "load", "load_any", "load_character", "load_mechanism", "load_motion", "write_atomic"]
+__all__ = ["read_bytes", "load", "load_any", "load_character", "load_mechanism", "load_motion", "save", "write_atomic"]
 
 #: The size limit as people read it, e.g. ``"20 MB"``.
 _LIMIT_TEXT = f"{MAX_FILE_BYTES // (1024 * 1024)} MB"
@@ -164,6 +165,11 @@ def load_motion(path: str | os.PathLike) -> Motion:
         When the file cannot be read or is not a valid motion.
     """
     return parse_motion(read_bytes(path), str(path))
+
+
+def save(document: Character | Mechanism | Motion, path: str | os.PathLike) -> None:
+    """Write a character, mechanism or motion file atomically (see :func:`write_atomic`)."""
+    write_atomic(path, to_json(document))
 
 
 def write_atomic(path: str | os.PathLike, data: bytes) -> None:

@@ -16,7 +16,18 @@ from chacra.formats.documents import CHARACTER_FORMAT, MECHANISM_FORMAT, MOTION_
 from chacra.geometry import Transform
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 
-__all__ = ["character_to_json", "mechanism_to_json", "motion_to_json"]
+__all__ = ["character_to_json", "mechanism_to_json", "motion_to_json", "to_json"]
+
+
+def to_json(document: Character | Mechanism | Motion) -> bytes:
+    """The file's bytes of a character, a mechanism or a motion."""
+    if isinstance(document, Character):
+        return character_to_json(document)
+    if isinstance(document, Mechanism):
+        return mechanism_to_json(document)
+    if isinstance(document, Motion):
+        return motion_to_json(document)
+    raise TypeError(f"not a chacra document: {type(document).__name__}")
 
 
 def character_to_json(character: Character) -> bytes:

@@ -123,12 +123,13 @@ class Character:
         return Character(self.name, self.root, self.components, self.connections, dict(self.pose_a), dict(pose_b))
 
     def to_json(self) -> bytes:
-        from chacra.formats.writing import character_to_json
+        """The character file's bytes (:func:`chacra.formats.to_json`)."""
+        from chacra.formats.writing import to_json  # the formats layer writes; imported on first use
 
-        return character_to_json(self)
+        return to_json(self)
 
     def save(self, path: str | Path) -> None:
-        """Write the character file atomically."""
-        from chacra.formats.files import write_atomic
+        """Write the character file atomically (:func:`chacra.formats.save`)."""
+        from chacra.formats.files import save
 
-        write_atomic(path, self.to_json())
+        save(self, path)

@@ -102,12 +102,13 @@ class Mechanism:
         return tuple(b for b in self.bodies if b.role == "component")
 
     def to_json(self) -> bytes:
-        from chacra.formats.writing import mechanism_to_json
+        """The mechanism file's bytes (:func:`chacra.formats.to_json`)."""
+        from chacra.formats.writing import to_json  # the formats layer writes; imported on first use
 
-        return mechanism_to_json(self)
+        return to_json(self)
 
     def save(self, path: str | Path) -> None:
-        """Write the mechanism file atomically."""
-        from chacra.formats.files import write_atomic
+        """Write the mechanism file atomically (:func:`chacra.formats.save`)."""
+        from chacra.formats.files import save
 
-        write_atomic(path, self.to_json())
+        save(self, path)

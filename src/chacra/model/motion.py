@@ -66,11 +66,13 @@ class Motion:
         return len(self.motor_deg)
 
     def to_json(self) -> bytes:
-        from chacra.formats.writing import motion_to_json
+        """The motion file's bytes (:func:`chacra.formats.to_json`)."""
+        from chacra.formats.writing import to_json  # the formats layer writes; imported on first use
 
-        return motion_to_json(self)
+        return to_json(self)
 
     def save(self, path: str | Path) -> None:
-        from chacra.formats.files import write_atomic
+        """Write the motion file atomically (:func:`chacra.formats.save`)."""
+        from chacra.formats.files import save
 
-        write_atomic(path, self.to_json())
+        save(self, path)
