@@ -96,8 +96,11 @@ def test_imports_point_down_the_layers():
         if len(parts) == 1 and parts[0] in ("__init__", "__main__"):
             continue  # the root and ``python -m chacra`` stand above every layer
         package = parts[0]
+        for target in sorted(module_imports(path) | {package}):
+            if target not in rank:
+                upward.append(f"chacra.{target} is in no layer: add it to LAYERS in tests/test_imports.py")
         for target in module_imports(path) - {package}:
-            if rank[target] > rank[package] or (rank[target] == rank[package]
-                                                and (package, target) not in WITHIN_A_LAYER):
+            if rank.get(target, -1) > rank.get(package, -1) or (
+                    rank.get(target) == rank.get(package) and (package, target) not in WITHIN_A_LAYER):
                 upward.append(f"{path.relative_to(SOURCE)} imports chacra.{target}")
-    assert upward == []
+    assert sorted(set(upward)) == []
