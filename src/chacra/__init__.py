@@ -41,6 +41,18 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
                                fabricate=fabricate, **options)
 
 
+@single_threaded
+def analyze(mechanism: Mechanism, **options):
+    """Motor torque, pin and bar forces and play of ``mechanism`` over one motor revolution.
+
+    See :func:`chacra.app.analysis.analyze` (imported on first use) for the options;
+    returns a :class:`chacra.analysis.statics.Analysis`.
+    """
+    from chacra.app.analysis import analyze as analyze_mechanism
+
+    return analyze_mechanism(mechanism, **options)
+
+
 __version__ = "0.1.0"
 
 __all__ = [
@@ -48,6 +60,7 @@ __all__ = [
     "simulate",
     "verify",
     "design",
+    "analyze",
     "feasibility",
     "Character",
     "Mechanism",

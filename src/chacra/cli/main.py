@@ -12,6 +12,7 @@ import os
 import sys
 from pathlib import Path
 
+from chacra.cli import analyze as analyze_command
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
@@ -185,7 +186,7 @@ def _demo(arguments) -> int:
     return serve_command.serve(demo_character_path(folder), projects=folder, open_browser=not arguments.no_browser)
 
 
-_MODULE_COMMANDS = {"export": export_command, "serve": serve_command}
+_MODULE_COMMANDS = {"export": export_command, "serve": serve_command, "analyze": analyze_command}
 
 _COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examples": _examples, "schema": _schema, "validate": _validate, "demo": _demo}
 

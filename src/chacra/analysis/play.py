@@ -1,0 +1,141 @@
+"""Play: how far the clearance of the pins in their holes lets every part wander from its pose.
+
+A pin of diameter ``pin`` in a hole of ``hole`` lets the two joint points part
+by up to the radial clearance ``c = (hole - pin) / 2``. With the motor held,
+the offsets ``delta_j`` (|delta_j| <= c) move the bodies by the linearized
+``dx = J^-1 [delta; 0]`` (the Jacobian of the very constraints the solver
+uses, each pin's two rows set to its offset, the gear and motor rows to 0).
+A point p of body i moves by ``du = sum_j M_j(p) delta_j`` with
+``M_j(p) = [d(t_i)/d(delta_j)] + perp(R p) d(theta_i)/d(delta_j)`` (2 x 2), and
+the worst case over the clearances is bounded by ``c sum_j ||M_j(p)||_2``: the
+sum of what each clearance can do on its own, reached when their effects line
+up (a chain of pins usually does, at its far end). A rigid displacement grows
+with the distance from the centre of rotation, so its largest value over a part
+lies on the part's convex hull: the hull's vertices are checked (a hull of many
+vertices is replaced by a circumscribed octagon, at most 8 % larger).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
+
+#: steps x vertices x pins evaluated at most; beyond, the play is evaluated every k-th step
+PLAY_BUDGET = 500_000
+_CIRCUMSCRIBED = 8  # sides of the polygon standing for a hull with more vertices
+
+
+@dataclass(frozen=True)
+class PlayResult:
+    """The play of every body (B,): largest over the steps evaluated (``steps``), and at pose B.
+
+    ``play`` and ``at_pose_b`` in mm, ``angular`` and ``angular_at_pose_b`` in radians,
+    ``worst_step`` indexes the motor angles.
+    """
+
+    play: np.ndarray
+    worst_step: np.ndarray
+    angular: np.ndarray
+    at_pose_b: np.ndarray
+    angular_at_pose_b: np.ndarray
+    steps: np.ndarray
+
+
+def part_vertices(outline: np.ndarray) -> np.ndarray:
+    """Points whose worst displacement bounds that of the whole part: its hull's vertices, shape (k <= 8, 2) or
+    the hull's own when fewer."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    points = np.asarray(outline, dtype=float).reshape(-1, 2)
+    if len(points) < 3:
+        return points
+    try:
+        hull = points[ConvexHull(points).vertices]
+    except QhullError:  # degenerate (collinear) outline
+        return points
+    if len(hull) <= _CIRCUMSCRIBED:
+        return hull
+    # the circumscribed octagon, turned to the hull's principal axis
+    centred = hull - hull.mean(axis=0)
+    _, _, axes = np.linalg.svd(centred, full_matrices=False)
+    start = math.atan2(axes[0, 1], axes[0, 0])
+    angles = start + np.arange(_CIRCUMSCRIBED) * (2 * math.pi / _CIRCUMSCRIBED)
+    normals = np.column_stack([np.cos(angles), np.sin(angles)])
+    support = (hull @ normals.T).max(axis=0)
+    following = np.roll(np.arange(_CIRCUMSCRIBED), -1)
+    corners = []
+    for k in range(_CIRCUMSCRIBED):  # intersection of the support lines k and k + 1
+        matrix = np.array([normals[k], normals[following[k]]])
+        corners.append(np.linalg.solve(matrix, [support[k], support[following[k]]]))
+    return np.array(corners)
+
+
+def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
+         pose_b: int | None) -> PlayResult:
+    """Worst displacement of every body's vertices through the clearance of every pin.
+
+    Parameters
+    ----------
+    jacobian : BatchedJacobian
+        At every step of ``angles``.
+    system : ConstraintSystem
+    compiled : CompiledMechanism
+    angles : ndarray, shape (S, B)
+    vertices : dict of str to ndarray (k, 2)
+        Points of each body (body frame) to check.
+    clearance : float
+        Radial clearance of every pin, mm.
+    pose_b : int or None
+        The step of pose B, always evaluated.
+    """
+    steps, bodies = angles.shape
+    pins = compiled.joint_count
+    free = system.free_bodies
+    work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in free)
+    stride = max(1, math.ceil(work / PLAY_BUDGET))
+    chosen = set(range(0, steps, stride))
+    if pose_b is not None:
+        chosen.add(pose_b)
+    chosen = np.array(sorted(chosen), dtype=int)
+    sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
+    offsets = np.zeros((len(chosen), system.n_equations, 2 * pins))
+    offsets[:, np.arange(2 * pins), np.arange(2 * pins)] = 1.0
+    sensitivity = sub.solve(offsets)  # (S', n, 2P): d(x) / d(delta)
+    result = np.zeros((4, bodies))
+    worst_step = np.zeros(bodies, dtype=int)
+    where_b = None if pose_b is None else int(np.searchsorted(chosen, pose_b))
+    influence = np.any(sensitivity != 0, axis=0).reshape(-1, 3, pins, 2).any(axis=(1, 3))  # (free, P)
+    for k, b in enumerate(free):
+        moved = np.flatnonzero(influence[k])  # the pins that move this body at all
+        if not len(moved):
+            continue
+        block = sensitivity[:, 3 * k:3 * k + 3, :].reshape(len(chosen), 3, pins, 2)[:, :, moved, :]
+        rotation, shift_x, shift_y = block[:, 0], block[:, 1], block[:, 2]  # (S', P', 2) each
+        # ||M_j(p)||_2 from the entries' invariants, each a quadratic (Frobenius) or linear (determinant)
+        # function of the point: a few numbers per pin and step, then a few operations per vertex
+        g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]
+        x0, x1 = shift_x[..., 0][:, None], shift_x[..., 1][:, None]
+        y0, y1 = shift_y[..., 0][:, None], shift_y[..., 1][:, None]
+        local = vertices[compiled.body_ids[b]]
+        if not len(local):
+            local = np.zeros((1, 2))
+        turned = angles[chosen, b][:, None]
+        c, s = np.cos(turned), np.sin(turned)
+        rx = (c * local[:, 0] - s * local[:, 1])[:, :, None]  # (S', V, 1)
+        ry = (s * local[:, 0] + c * local[:, 1])[:, :, None]
+        half = 0.5 * ((x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1) + (rx * rx + ry * ry) * (g0 * g0 + g1 * g1)) \
+            + rx * (y0 * g0 + y1 * g1) - ry * (x0 * g0 + x1 * g1)
+        determinant = (x0 * y1 - x1 * y0) + rx * (x0 * g1 - x1 * g0) - ry * (g0 * y1 - g1 * y0)
+        largest = np.sqrt(np.maximum(half + np.sqrt(np.maximum(half * half - determinant * determinant, 0.0)), 0.0))
+        wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
+        turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
+        worst = int(np.argmax(wander))
+        result[0, b], result[1, b] = wander[worst], turn.max()
+        worst_step[b] = chosen[worst]
+        if where_b is not None:
+            result[2, b], result[3, b] = wander[where_b], turn[where_b]
+    return PlayResult(result[0], worst_step, result[1], result[2], result[3], chosen)

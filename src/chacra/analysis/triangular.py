@@ -1,0 +1,221 @@
+"""Batched linear solves with the constraint Jacobian at every step of a motion.
+
+The Jacobians of chacra's mechanisms are block triangular: a crank, a geared
+body or a dyad adds equations that involve its own bodies and bodies placed
+before it. Ordered so (the block triangular form: a matching of equations to
+variables, then the strongly connected components of the dependencies in
+topological order), a solve is a forward or a backward substitution through
+blocks of 3 or 6 unknowns, each solved for all steps at once (one batched
+LAPACK call per block). A mechanism
+with redundant constraints (more equations than unknowns) or that is
+structurally singular falls back to a dense least-norm solve per step.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
+
+__all__ = ["BatchedJacobian"]
+
+
+@dataclass(frozen=True, eq=False)
+class _Block:
+    rows: np.ndarray  # (d,) equations
+    columns: np.ndarray  # (d,) variables
+    diagonal: np.ndarray  # (E,) entries inside the block
+    diagonal_scatter: np.ndarray  # (E, d * d) 0/1: their place in the flattened block
+    row_entries: np.ndarray  # entries in the block's rows, outside its columns (forward solve)
+    row_scatter: np.ndarray  # (d, E) 0/1: the local row of each
+    column_entries: np.ndarray  # entries in the block's columns, outside its rows (transposed solve)
+    column_scatter: np.ndarray  # (d, E) 0/1: the local column of each
+
+
+class BatchedJacobian:
+    """The Jacobian (m, n) at S steps, given as COO entries with values (S, nnz).
+
+    Parameters
+    ----------
+    rows, columns : ndarray of int, shape (nnz,)
+        The structure (duplicates are summed).
+    values : ndarray, shape (S, nnz)
+    shape : tuple of int
+        (m, n).
+    """
+
+    def __init__(self, rows: np.ndarray, columns: np.ndarray, values: np.ndarray, shape: tuple[int, int],
+                 blocks: list[_Block] | None | bool = True) -> None:
+        self.rows, self.columns, self.values = rows, columns, values
+        self.shape = shape
+        self.steps = values.shape[0]
+        self.blocks = _block_triangular(rows, columns, shape) if blocks is True else blocks
+        if self.blocks is None:
+            self._dense_pinv = np.linalg.pinv(self.dense())
+            self._diagonal = self._inverses = None
+        else:
+            self._dense_pinv = None
+            self._inverses = None
+            self._diagonal = [(values[:, block.diagonal] @ block.diagonal_scatter).reshape(self.steps, len(block.rows),
+                                                                                            len(block.rows))
+                              for block in self.blocks]
+
+    def factorize(self) -> BatchedJacobian:
+        """Invert the diagonal blocks once (blocks of one size in one call), for matrices solved with many times.
+
+        Returns the matrix itself; its solves then multiply by the inverses.
+        """
+        if self._diagonal is None or self._inverses is not None:
+            return self
+        inverses: list = [None] * len(self.blocks)
+        sizes: dict[int, list[int]] = {}
+        for k, block in enumerate(self.blocks):
+            sizes.setdefault(len(block.rows), []).append(k)
+        for d, members in sizes.items():
+            stacked = np.stack([self._diagonal[k] for k in members], axis=1).reshape(-1, d, d)
+            try:
+                inverted = np.linalg.inv(stacked)
+            except np.linalg.LinAlgError:  # a singular configuration at some step
+                inverted = np.linalg.pinv(stacked)
+            inverted = inverted.reshape(self.steps, len(members), d, d)
+            for position, k in enumerate(members):
+                inverses[k] = np.ascontiguousarray(inverted[:, position])
+        self._inverses = inverses
+        return self
+
+    def with_values(self, values: np.ndarray) -> BatchedJacobian:
+        """A matrix of the same structure with other values (S, nnz), keeping the ordering."""
+        return BatchedJacobian(self.rows, self.columns, values, self.shape, self.blocks)
+
+    def at_steps(self, steps: np.ndarray) -> BatchedJacobian:
+        """The same Jacobian at a subset of its steps (indices (S',)), reusing the structure."""
+        subset = object.__new__(BatchedJacobian)
+        subset.rows, subset.columns, subset.values = self.rows, self.columns, self.values[steps]
+        subset.shape, subset.steps, subset.blocks = self.shape, len(steps), self.blocks
+        subset._dense_pinv = None if self._dense_pinv is None else self._dense_pinv[steps]
+        subset._diagonal = None if self._diagonal is None else [block[steps] for block in self._diagonal]
+        subset._inverses = None if self._inverses is None else [block[steps] for block in self._inverses]
+        return subset
+
+    def dense(self) -> np.ndarray:
+        """The Jacobian of every step, shape (S, m, n)."""
+        m, n = self.shape
+        matrix = np.zeros((self.steps, m * n))
+        np.add.at(matrix.T, self.rows * n + self.columns, self.values.T)
+        return matrix.reshape(self.steps, m, n)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """``x`` with ``J x = rhs`` at every step; rhs (S, m) or (S, m, R)."""
+        single = rhs.ndim == 2
+        rhs = rhs[..., None] if single else rhs
+        if self.blocks is None:
+            result = np.matmul(self._dense_pinv, rhs)
+        else:
+            result = np.zeros((self.steps, self.shape[1], rhs.shape[2]))
+            for k, block in enumerate(self.blocks):
+                local = rhs[:, block.rows, :]
+                if len(block.row_entries):
+                    known = self.values[:, block.row_entries, None] * result[:, self.columns[block.row_entries], :]
+                    local = local - np.matmul(block.row_scatter, known)
+                if self._inverses is not None:
+                    result[:, block.columns, :] = np.matmul(self._inverses[k], local)
+                else:
+                    result[:, block.columns, :] = _solve(self._diagonal[k], local)
+        return result[..., 0] if single else result
+
+    def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
+        """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""
+        single = rhs.ndim == 2
+        rhs = rhs[..., None] if single else rhs
+        if self.blocks is None:
+            result = np.matmul(self._dense_pinv.transpose(0, 2, 1), rhs)
+        else:
+            result = np.zeros((self.steps, self.shape[0], rhs.shape[2]))
+            for k in range(len(self.blocks) - 1, -1, -1):
+                block = self.blocks[k]
+                local = rhs[:, block.columns, :]
+                if len(block.column_entries):
+                    known = self.values[:, block.column_entries, None] * result[:, self.rows[block.column_entries], :]
+                    local = local - np.matmul(block.column_scatter, known)
+                if self._inverses is not None:
+                    result[:, block.rows, :] = np.matmul(self._inverses[k].transpose(0, 2, 1), local)
+                else:
+                    result[:, block.rows, :] = _solve(self._diagonal[k].transpose(0, 2, 1), local)
+        return result[..., 0] if single else result
+
+
+def _solve(matrices: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Batched ``solve(matrices (S, d, d), rhs (S, d, R))``; least-norm where a matrix is singular."""
+    try:
+        return np.linalg.solve(matrices, rhs)
+    except np.linalg.LinAlgError:  # a singular configuration at some step
+        return np.matmul(np.linalg.pinv(matrices), rhs)
+
+
+def _block_triangular(rows: np.ndarray, columns: np.ndarray, shape: tuple[int, int]) -> list[_Block] | None:
+    """The diagonal blocks in forward order, or None when the structure has no square triangular form."""
+    m, n = shape
+    if m != n or n == 0:
+        return None
+    pattern = sparse.csr_matrix((np.ones(len(rows)), (rows, columns)), shape=shape)
+    match = maximum_bipartite_matching(pattern, perm_type="column")  # column matched to each row
+    if np.any(match < 0):
+        return None
+    owner = np.empty(n, dtype=int)
+    owner[match] = np.arange(m)  # the equation that owns each variable
+    # equation r depends on equation owner[c] for every variable c in it
+    dependency = owner[columns]
+    keep = dependency != rows
+    graph = sparse.csr_matrix((np.ones(int(keep.sum())), (rows[keep], dependency[keep])), shape=(m, m))
+    count, labels = connected_components(graph, directed=True, connection="strong")
+    edges = {(int(a), int(b)) for a, b in zip(labels[rows[keep]], labels[dependency[keep]]) if a != b}
+    # topological order: a block after every block it depends on
+    waiting = np.zeros(count, dtype=int)
+    dependants: list[list[int]] = [[] for _ in range(count)]
+    for block, needed in edges:
+        waiting[block] += 1
+        dependants[needed].append(block)
+    ready = deque(int(b) for b in np.flatnonzero(waiting == 0))
+    order = []
+    while ready:
+        block = ready.popleft()
+        order.append(block)
+        for other in dependants[block]:
+            waiting[other] -= 1
+            if waiting[other] == 0:
+                ready.append(other)
+    members = [[] for _ in range(count)]
+    for row in range(m):
+        members[labels[row]].append(row)
+    row_block = labels
+    column_block = labels[owner]
+    local_row = np.empty(m, dtype=int)
+    local_column = np.empty(n, dtype=int)
+    blocks = []
+    for label in order:
+        block_rows = np.array(members[label], dtype=int)
+        block_columns = match[block_rows]
+        local_row[block_rows] = np.arange(len(block_rows))
+        local_column[block_columns] = np.arange(len(block_rows))
+        in_rows = row_block[rows] == label
+        in_columns = column_block[columns] == label
+        diagonal = np.flatnonzero(in_rows & in_columns)
+        row_entries = np.flatnonzero(in_rows & ~in_columns)
+        column_entries = np.flatnonzero(in_columns & ~in_rows)
+        d = len(block_rows)
+        blocks.append(_Block(block_rows, block_columns, diagonal,
+                             _scatter(local_row[rows[diagonal]] * d + local_column[columns[diagonal]], d * d).T,
+                             row_entries, _scatter(local_row[rows[row_entries]], d),
+                             column_entries, _scatter(local_column[columns[column_entries]], d)))
+    return blocks
+
+
+def _scatter(local: np.ndarray, size: int) -> np.ndarray:
+    """The (size, E) matrix that adds entry e into row ``local[e]``."""
+    matrix = np.zeros((size, len(local)))
+    matrix[local, np.arange(len(local))] = 1.0
+    return matrix
+

@@ -1,0 +1,90 @@
+"""``chacra analyze``: the motor torque, the bar loads and the play of a mechanism, before cutting."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from chacra.errors import FormatError
+from chacra.hardware import DEFAULT_HARDWARE
+
+__all__ = ["add_parser", "run"]
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def _whole(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Add the ``analyze`` sub-command."""
+    analyze = commands.add_parser(
+        "analyze", help="the torque the motor must give, the force in every bar and the play of every part",
+        description="Hold the mechanism in equilibrium at every step of one motor revolution from pose A "
+                    "(gravity on every part, Coulomb friction at the pins) and report the motor torque, the "
+                    "largest tension and compression of every bar with its safety against buckling, and how far "
+                    "the clearance of the pins lets every part wander.")
+    analyze.add_argument("mechanism", help="a .mechanism.json file")
+    analyze.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
+    analyze.add_argument("--thickness", type=_number, default=DEFAULT_HARDWARE.thickness, metavar="MM",
+                         help=f"plate thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+    analyze.add_argument("--density", type=_number, default=0.68, metavar="G_CM3",
+                         help="plate density in g/cm^3 (default 0.68, birch plywood)")
+    analyze.add_argument("--friction", type=_number, default=0.3, metavar="MU",
+                         help="friction coefficient between pins and holes (default 0.3)")
+    analyze.add_argument("--pin", type=_number, default=DEFAULT_HARDWARE.pin, metavar="MM",
+                         help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g})")
+    analyze.add_argument("--hole", type=_number, default=DEFAULT_HARDWARE.hole, metavar="MM",
+                         help=f"hole diameter in mm (default {DEFAULT_HARDWARE.hole:g})")
+    analyze.add_argument("--steps", type=_whole, default=360, help="motor steps per revolution (default 360)")
+    analyze.add_argument("--modulus", type=_number, default=8000.0, metavar="MPA",
+                         help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
+
+
+def _check(arguments: argparse.Namespace) -> None:
+    """Every option in range, or a FormatError naming it."""
+    for option in ("thickness", "density", "pin", "hole", "modulus"):
+        value = getattr(arguments, option)
+        if not math.isfinite(value) or value <= 0:
+            raise FormatError(f"--{option}", "", f"must be more than 0, got {value:g}")
+    if not math.isfinite(arguments.friction) or arguments.friction < 0:
+        raise FormatError("--friction", "", f"must be at least 0, got {arguments.friction:g}")
+    if arguments.hole <= arguments.pin:
+        raise FormatError("--hole", "", f"must be larger than the pin ({arguments.pin:g} mm) for the parts to turn, "
+                                        f"got {arguments.hole:g}")
+    if arguments.steps < 1:
+        raise FormatError("--steps", "", f"must be a whole number of at least 1, got {arguments.steps}")
+
+
+def run(arguments: argparse.Namespace) -> int:
+    """Run ``chacra analyze``; returns the exit code."""
+    from chacra.app.analysis import analyze_file
+    from chacra.hardware import HardwareError
+
+    _check(arguments)
+    try:
+        analysis = analyze_file(arguments.mechanism, thickness=arguments.thickness, density=arguments.density,
+                                friction=arguments.friction, pin=arguments.pin, hole=arguments.hole,
+                                steps=arguments.steps, modulus=arguments.modulus)
+    except HardwareError as error:
+        raise FormatError(f"--{error.field}", "", error.reason) from None
+    if arguments.json:
+        print(json.dumps(analysis.to_dict(), allow_nan=False))
+    else:
+        print(analysis.describe(Path(arguments.mechanism).name))
+        from chacra.analysis.motor import motor_requirement
+
+        for line in motor_requirement(analysis).splitlines():
+            print(f"  {line}")
+    return 0
