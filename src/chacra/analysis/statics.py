@@ -622,7 +622,8 @@ def _with_friction(jacobian: BatchedJacobian, structure: _Structure, gravity: np
     arm = settings.friction * settings.pin / 2  # mm: friction torque per newton of pin force
     turning = np.sign(relative_rate)
     joints, signs = structure.theta_joints, structure.theta_signs
-    scale = max(float(np.abs(multipliers[:, :2 * pins]).max(initial=0.0)), 1e-12)
+    frictionless = multipliers[:, :2 * pins].reshape(steps, pins, 2)
+    scale = max(float(np.hypot(frictionless[..., 0], frictionless[..., 1]).max(initial=0.0)), 1e-12)
     for _ in range(_FRICTION_PASSES):
         force = multipliers[:, :2 * pins].reshape(steps, pins, 2)
         magnitude = np.hypot(force[..., 0], force[..., 1])
@@ -665,10 +666,16 @@ class FrictionLockError(KinematicsError):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        return (f"friction at the pins locks the mechanism near motor angle {self.motor_deg:.1f} degrees "
-                f"(friction {self.friction:g} on {self.pin:g} mm pins; the weight alone puts up to "
-                f"{self.largest_force_n:.1f} N on a pin): its arms are too short for their loads; lengthen the "
-                "driving arms (a larger safety angle) or use smoother pins")
+        return self.in_terms("cli")
+
+    def in_terms(self, audience: str) -> str:
+        """The message with its advice named for ``audience``: ``"cli"`` or ``"page"`` (see :mod:`chacra.wording`)."""
+        from chacra.wording import phrase
+
+        return (f"friction at the pins locks the mechanism near motor angle {self.motor_deg:.1f} degrees: with "
+                f"friction {self.friction:g} on {self.pin:g} mm pins no motor torque turns it (the weight alone puts "
+                f"up to {self.largest_force_n:.2g} N on a pin); its driving arms are too short for their loads: "
+                + phrase("design it with a larger {alpha}, or use smoother pins", audience))
 
 
 def _pose_b_step(mechanism: Mechanism, compiled, angles: np.ndarray, positions: np.ndarray) -> int | None:
