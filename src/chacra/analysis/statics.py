@@ -212,7 +212,8 @@ class Analysis:
     body_ids : tuple of str
     body_torque_nmm : ndarray, shape (S, B)
         Each body's share of ``torque_nmm``: the rate of its potential energy and half
-        the friction of each of its pins (the columns sum to ``torque_nmm``).
+        the friction of each of its pins, all of it for a pin on the ground (the
+        columns sum to ``torque_nmm``; the ground's is 0).
     joint_ids : tuple of str
     joint_force_n : ndarray, shape (S, J)
         Magnitude of every pin's force, with friction.
@@ -578,8 +579,12 @@ def analyze_mechanism(mechanism: Mechanism, settings: AnalysisSettings | None = 
     potential_rate = -(gravity * velocity).reshape(steps, -1, 3).sum(axis=2)
     shares[:, free] = potential_rate
     dissipated = friction_torque * np.abs(relative_rate) if settings.friction > 0 else np.zeros_like(relative_rate)
-    np.add.at(shares.T, compiled.joint_body_a, 0.5 * dissipated.T)
-    np.add.at(shares.T, compiled.joint_body_b, 0.5 * dissipated.T)
+    # a pin's friction is shared by its two bodies, or all the moving one's when the other is the ground
+    on_ground_a = compiled.joint_body_a == compiled.ground
+    on_ground_b = compiled.joint_body_b == compiled.ground
+    part_a = np.where(on_ground_a, 0.0, np.where(on_ground_b, 1.0, 0.5))
+    np.add.at(shares.T, compiled.joint_body_a, (part_a * dissipated).T)
+    np.add.at(shares.T, compiled.joint_body_b, ((1.0 - part_a) * dissipated).T)
 
     pose_b = _pose_b_step(mechanism, compiled, angles, positions)
     points = pin_points(mechanism)

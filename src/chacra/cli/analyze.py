@@ -10,7 +10,7 @@ from pathlib import Path
 from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "design_within_torque", "motor_line", "run"]
 
 
 def _number(text: str) -> float:
@@ -87,4 +87,30 @@ def run(arguments: argparse.Namespace) -> int:
 
         for line in motor_requirement(analysis).splitlines():
             print(f"  {line}")
+    return 0
+
+
+def motor_line(mechanism_path) -> str:
+    """The design report's line on the motor: peak torque and worst play of the mechanism file written."""
+    from chacra.app.steering import SteeredDesign, analysed
+    from chacra.formats.files import load_mechanism
+
+    analysis, note = analysed(load_mechanism(mechanism_path))
+    return SteeredDesign(None, None, analysis, (), note).describe_motor()
+
+
+def design_within_torque(arguments: argparse.Namespace) -> int:
+    """``chacra design --max-torque NMM``: the best candidate within the budget, or exit 1 naming the costliest
+    connection."""
+    from chacra.app.steering import design_steered_to_file
+
+    if not (math.isfinite(arguments.max_torque) and arguments.max_torque > 0):
+        raise FormatError("--max-torque", "", f"must be more than 0 N*mm, got {arguments.max_torque:g}")
+    result = design_steered_to_file(arguments.character, arguments.output, max_torque=arguments.max_torque,
+                                    alpha=arguments.alpha, seed=arguments.seed,
+                                    min_transmission=arguments.min_transmission,
+                                    out_of_phase=arguments.out_of_phase, fabricate=not arguments.no_fabricate)
+    print(result.report.describe())
+    print(result.describe_motor())
+    print(f"wrote {arguments.output}")
     return 0

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from chacra.cli import analyze as analyze_command
+from chacra.cli import analyze as analyze_command
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
@@ -66,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
     design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
                         help="a part joined to the root whose limb runs half a turn out of phase: it starts in "
                              "pose b and is in pose a when the others reach pose b (repeat for several)")
+    design.add_argument("--max-torque", type=float, metavar="NMM",
+                        help="the motor's torque in N*mm: keep the best of several candidates that needs at most "
+                             "this at its peak (lower torque, smaller play), or fail naming the costliest connection")
     design.add_argument("--no-fabricate", action="store_true",
                         help="write the bare mechanism: no layers and no physical outlines for the added parts")
 
@@ -130,10 +134,13 @@ def _design(arguments) -> int:
         raise FormatError("--alpha", "", f"must be between 0 and 90 degrees, got {arguments.alpha:g}")
     if not 0 <= arguments.min_transmission < 90:
         raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
+    if arguments.max_torque is not None:  # steered by the motor's torque (chacra.app.steering)
+        return analyze_command.design_within_torque(arguments)
     report = design_to_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
                             min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase,
                             fabricate=not arguments.no_fabricate)
     print(report.describe())
+    print(analyze_command.motor_line(arguments.output))
     print(f"wrote {arguments.output}")
     return EXIT_OK
 

@@ -1,0 +1,178 @@
+"""Design steered by the motor: ``chacra design --max-torque NMM``.
+
+The paper optimized its moment arms until its prototypes moved; here the real
+quantity decides. Several buildable candidates are designed (the safety angle
+``alpha`` sets the propagators' moment arms, the seed the sampling), each is
+analysed (:mod:`chacra.analysis.statics`), and among those within the torque
+budget the one with the lowest peak torque and the smallest play, each
+relative to the best candidate's, is kept. When none is within the budget the
+design is refused, naming the connection that costs most: the motor's torque
+is the sum of what every body costs (the rate of its potential energy and the
+friction of its pins, :attr:`Analysis.body_torque_nmm`), and a connection's
+bodies are its child, the bars chacra added for it and the child's rocker.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from chacra.analysis.statics import Analysis, FrictionLockError
+from chacra.app.analysis import analyze
+from chacra.errors import DesignError, KinematicsError
+from chacra.fabrication import fabricate as fabricate_mechanism
+from chacra.formats.files import load_character
+from chacra.model import Character, Mechanism
+from chacra.synthesis import DesignOptions, DesignReport, design_with_report
+from chacra.synthesis.assembly import body_ids
+
+__all__ = ["Candidate", "SteeredDesign", "analysed", "connection_costs", "design_steered", "design_steered_to_file"]
+
+_ALPHA_STEPS = (0.0, 10.0, 20.0, -10.0)  # degrees added to the asked safety angle (larger: longer moment arms)
+_SEEDS = 1  # seeds tried per safety angle (the sampling is seeded; today's search is deterministic)
+_ALPHA_RANGE = (10.0, 60.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Candidate:
+    """One design tried: its safety angle, seed, peak torque (inf when friction locks it) and worst play."""
+
+    alpha: float
+    seed: int
+    peak_torque_nmm: float
+    worst_play_mm: float
+    mechanism: Mechanism
+    report: DesignReport
+    analysis: Analysis | None
+
+
+@dataclass(frozen=True, eq=False)
+class SteeredDesign:
+    """The mechanism kept, its design report, its analysis (None when it cannot be analysed) and the candidates."""
+
+    mechanism: Mechanism
+    report: DesignReport
+    analysis: Analysis | None
+    candidates: tuple[Candidate, ...]
+    note: str = ""
+
+    def describe_motor(self) -> str:
+        """One line for the design report: the peak torque and the worst play."""
+        analysis = self.analysis
+        if analysis is None:
+            return f"motor: {self.note}"
+        worst = analysis.worst_play
+        play = "" if worst is None else f", worst play {worst.play_mm:.2f} mm ({worst.body})"
+        tried = f" (best of {len(self.candidates)} candidates)" if len(self.candidates) > 1 else ""
+        return (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS {analysis.rms_torque_nmm:.1f} N*mm)"
+                f"{play}{tried}")
+
+
+def connection_costs(character: Character, analysis: Analysis, step: int) -> dict[tuple[str, str], float]:
+    """What each connection's bodies cost the motor at ``step``, N*mm: ``{(parent, child): torque}``."""
+    share = dict(zip(analysis.body_ids, analysis.body_torque_nmm[step]))
+    costs = {}
+    for connection in character.connections:
+        bodies = {connection.child, *body_ids(connection.parent, connection.child).values()}
+        costs[(connection.parent, connection.child)] = float(sum(share.get(b, 0.0) for b in bodies))
+    return costs
+
+
+def analysed(mechanism: Mechanism) -> tuple[Analysis | None, str]:
+    """The analysis with the default settings, or None and why it cannot be made (friction locks it, ...)."""
+    try:
+        return analyze(mechanism), ""
+    except FrictionLockError as error:
+        return None, str(error)
+    except KinematicsError as error:  # verified designs turn; a safety net
+        return None, str(error)
+
+
+def _candidate_settings(alpha: float, seed: int, max_torque: float | None) -> list[tuple[float, int]]:
+    if max_torque is None:
+        return [(alpha, seed)]
+    alphas = []
+    for step in _ALPHA_STEPS:
+        value = alpha if step == 0 else min(max(alpha + step, _ALPHA_RANGE[0]), _ALPHA_RANGE[1])
+        if value not in alphas:
+            alphas.append(value)
+    return [(a, seed + k) for a in alphas for k in range(_SEEDS)]
+
+
+def design_steered(character: Character, *, max_torque: float | None = None, alpha: float = 35.0, seed: int = 0,
+                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True) -> SteeredDesign:
+    """Design ``character``; with ``max_torque`` (N*mm), the best of several candidates within that peak torque.
+
+    Raises
+    ------
+    DesignError
+        When no candidate can be built, or none needs at most ``max_torque``
+        (naming the connection that costs the motor most).
+    """
+    tried: list[Candidate] = []
+    first_error: DesignError | None = None
+    for candidate_alpha, candidate_seed in _candidate_settings(alpha, seed, max_torque):
+        options = DesignOptions(alpha_deg=candidate_alpha, seed=candidate_seed, min_transmission_deg=min_transmission,
+                                out_of_phase=tuple(out_of_phase))
+        try:
+            mechanism, report = design_with_report(character, options)
+        except DesignError as error:
+            first_error = first_error or error
+            continue
+        if max_torque is None:  # no steering: the design as asked, analysed for its report
+            if fabricate:
+                mechanism = fabricate_mechanism(mechanism)
+            analysis, note = analysed(mechanism)
+            return SteeredDesign(mechanism, report, analysis, (), note)
+        analysis, _ = analysed(mechanism)
+        peak = math.inf if analysis is None else analysis.peak_torque_nmm
+        play = math.inf if analysis is None or analysis.worst_play is None else analysis.worst_play.play_mm
+        tried.append(Candidate(candidate_alpha, candidate_seed, peak, play, mechanism, report, analysis))
+    if not tried:
+        raise first_error
+    within = [c for c in tried if c.peak_torque_nmm <= max_torque]
+    if not within:
+        raise _over_budget(character, tried, max_torque)
+    best_peak = max(min(c.peak_torque_nmm for c in within), 1e-12)
+    best_play = max(min(c.worst_play_mm for c in within), 1e-12)
+    chosen = min(within, key=lambda c: c.peak_torque_nmm / best_peak + c.worst_play_mm / best_play)
+    mechanism = fabricate_mechanism(chosen.mechanism) if fabricate else chosen.mechanism
+    analysis, note = analysed(mechanism) if fabricate else (chosen.analysis, "")
+    if analysis is None or analysis.peak_torque_nmm > max_torque:  # the parts as cut weigh a little more
+        raise _over_budget(character, [chosen if analysis is None else
+                                       Candidate(chosen.alpha, chosen.seed, analysis.peak_torque_nmm,
+                                                 chosen.worst_play_mm, mechanism, chosen.report, analysis)],
+                           max_torque)
+    return SteeredDesign(mechanism, chosen.report, analysis, tuple(tried), note)
+
+
+def _over_budget(character: Character, tried: list[Candidate], max_torque: float) -> DesignError:
+    analysed = [c for c in tried if c.analysis is not None]
+    if not analysed:
+        connection = character.connections[0]
+        return DesignError(connection.parent, connection.child,
+                           "friction at the pins locks every candidate mechanism: no motor turns it",
+                           "lengthen the parts that carry the load, or raise {alpha} (now "
+                           f"{tried[0].alpha:g})")
+    best = min(analysed, key=lambda c: c.peak_torque_nmm)
+    analysis = best.analysis
+    step = int(np.argmax(analysis.torque_nmm))
+    costs = connection_costs(character, analysis, step)
+    (parent, child), cost = max(costs.items(), key=lambda item: item[1])
+    return DesignError(parent, child,
+                       f"the motor needs {analysis.peak_torque_nmm:.1f} N*mm at its peak (motor angle "
+                       f"{analysis.motor_deg[step]:.0f} degrees) even in the best of {len(tried)} candidates, more "
+                       f"than the {max_torque:g} N*mm allowed; this connection costs most there ({cost:.1f} N*mm)",
+                       f"lighten or shorten {child}, pose it to hang nearer below its joint, or raise {{max_torque}} "
+                       f"(now {max_torque:g})")
+
+
+def design_steered_to_file(character_path: str | Path, mechanism_path: str | Path, **options) -> SteeredDesign:
+    """:func:`design_steered` of a character file, written to ``mechanism_path`` (nothing written on failure)."""
+    character = load_character(character_path)
+    result = design_steered(character, **options)
+    result.mechanism.save(mechanism_path)
+    return result
