@@ -275,3 +275,16 @@ def test_the_inertia_seen_from_the_motor_of_a_single_part():
     expected = properties.inertia_g_mm2 + properties.mass_g * float(properties.centroid @ properties.centroid)
     np.testing.assert_allclose(analysis.inertia_g_mm2, expected, rtol=1e-12)
     assert motor_need(analysis).fastest_rpm == 1000.0  # a constant inertia adds no torque at a steady speed
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+def test_inverse_columns_are_those_of_the_dense_inverse(name):
+    kinematics = Kinematics(MECHANISMS[name]())
+    trace = kinematics.trace(np.radians(motor_angles(10)))
+    jacobian = jacobians(kinematics, trace.angles)
+    rows = np.array([5, 0, 3, 1, jacobian.shape[0] - 1])
+    expected = np.linalg.inv(jacobian.dense())[:, :, rows]
+    np.testing.assert_allclose(jacobian.inverse_columns(rows), expected, atol=1e-9)
+    np.testing.assert_allclose(jacobian.factorize().inverse_columns(rows), expected, atol=1e-9)
+    np.testing.assert_allclose(jacobian.inverse_columns(rows, variables_first=True), expected.transpose(1, 0, 2),
+                               atol=1e-9)

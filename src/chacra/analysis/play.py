@@ -12,7 +12,8 @@ sum of what each clearance can do on its own, reached when their effects line
 up (a chain of pins usually does, at its far end). A rigid displacement grows
 with the distance from the centre of rotation, so its largest value over a part
 lies on the part's convex hull: the hull's vertices are checked (a hull of many
-vertices is replaced by a circumscribed octagon, at most 8 % larger).
+vertices is replaced by a circumscribed octagon, at most 8 % larger, or for a
+slender bar by the four corners of its box, about 1 % larger at its ends).
 """
 
 from __future__ import annotations
@@ -25,7 +26,9 @@ import numpy as np
 __all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
 
 #: steps x vertices x pins evaluated at most; beyond, the play is evaluated every k-th step
-PLAY_BUDGET = 500_000
+PLAY_BUDGET = 300_000
+_FEWEST_STEPS = 36  # the play is evaluated at this many steps at least (every 10 degrees of 360)
+_SLENDER = 3.0  # a hull this many times longer than wide (by its principal spreads) is boxed: 4 corners
 _CIRCUMSCRIBED = 8  # sides of the polygon standing for a hull with more vertices
 
 
@@ -46,32 +49,36 @@ class PlayResult:
 
 
 def part_vertices(outline: np.ndarray) -> np.ndarray:
-    """Points whose worst displacement bounds that of the whole part: its hull's vertices, shape (k <= 8, 2) or
-    the hull's own when fewer."""
-    from scipy.spatial import ConvexHull, QhullError
+    """Points whose worst displacement bounds that of the whole part: its hull's vertices, shape (k <= 8, 2), or
+    the corners of an octagon around the hull when it has more."""
+    import shapely
 
     points = np.asarray(outline, dtype=float).reshape(-1, 2)
     if len(points) < 3:
         return points
-    try:
-        hull = points[ConvexHull(points).vertices]
-    except QhullError:  # degenerate (collinear) outline
+    hull = shapely.convex_hull(shapely.multipoints(points))
+    if hull.geom_type != "Polygon":  # collinear points
         return points
+    hull = np.asarray(hull.exterior.coords, dtype=float)[:-1]
     if len(hull) <= _CIRCUMSCRIBED:
         return hull
+    centre = hull.mean(axis=0)
+    _, spread, axes = np.linalg.svd(hull - centre, full_matrices=False)
+    if spread[0] > _SLENDER * spread[1]:  # a bar: the corners of its box along its axis are near enough
+        along, across = (hull - centre) @ axes[0], (hull - centre) @ axes[1]
+        corners = [(a, b) for a in (along.min(), along.max()) for b in (across.min(), across.max())]
+        return centre + np.array([a * axes[0] + b * axes[1] for a, b in corners])
     # the circumscribed octagon, turned to the hull's principal axis
-    centred = hull - hull.mean(axis=0)
-    _, _, axes = np.linalg.svd(centred, full_matrices=False)
-    start = math.atan2(axes[0, 1], axes[0, 0])
-    angles = start + np.arange(_CIRCUMSCRIBED) * (2 * math.pi / _CIRCUMSCRIBED)
+    angles = math.atan2(axes[0, 1], axes[0, 0]) + np.arange(_CIRCUMSCRIBED) * (2 * math.pi / _CIRCUMSCRIBED)
     normals = np.column_stack([np.cos(angles), np.sin(angles)])
-    support = (hull @ normals.T).max(axis=0)
+    support = ((hull - centre) @ normals.T).max(axis=0)
     following = np.roll(np.arange(_CIRCUMSCRIBED), -1)
-    corners = []
-    for k in range(_CIRCUMSCRIBED):  # intersection of the support lines k and k + 1
-        matrix = np.array([normals[k], normals[following[k]]])
-        corners.append(np.linalg.solve(matrix, [support[k], support[following[k]]]))
-    return np.array(corners)
+    # the corner where the support lines k and k + 1 meet: n_k . x = h_k, n_k+1 . x = h_k+1 (Cramer's rule)
+    first, second = normals, normals[following]
+    determinant = first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]
+    x = (support * second[:, 1] - support[following] * first[:, 1]) / determinant
+    y = (first[:, 0] * support[following] - second[:, 0] * support) / determinant
+    return centre + np.column_stack([x, y])
 
 
 def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
@@ -96,30 +103,32 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
     pins = compiled.joint_count
     free = system.free_bodies
     work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in free)
-    stride = max(1, math.ceil(work / PLAY_BUDGET))
+    stride = max(1, min(math.ceil(work / PLAY_BUDGET), steps // _FEWEST_STEPS))
     chosen = set(range(0, steps, stride))
     if pose_b is not None:
         chosen.add(pose_b)
     chosen = np.array(sorted(chosen), dtype=int)
     sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
-    offsets = np.zeros((len(chosen), system.n_equations, 2 * pins))
-    offsets[:, np.arange(2 * pins), np.arange(2 * pins)] = 1.0
-    sensitivity = sub.solve(offsets)  # (S', n, 2P): d(x) / d(delta)
+    sensitivity = sub.inverse_columns(np.arange(2 * pins), variables_first=True)  # (n, S', 2P): d(x) / d(delta)
     result = np.zeros((4, bodies))
     worst_step = np.zeros(bodies, dtype=int)
     where_b = None if pose_b is None else int(np.searchsorted(chosen, pose_b))
-    influence = np.any(sensitivity != 0, axis=0).reshape(-1, 3, pins, 2).any(axis=(1, 3))  # (free, P)
+    influence = np.any(sensitivity != 0, axis=1).reshape(-1, 3, pins, 2).any(axis=(1, 3))  # (free, P)
     for k, b in enumerate(free):
         moved = np.flatnonzero(influence[k])  # the pins that move this body at all
         if not len(moved):
             continue
-        block = sensitivity[:, 3 * k:3 * k + 3, :].reshape(len(chosen), 3, pins, 2)[:, :, moved, :]
-        rotation, shift_x, shift_y = block[:, 0], block[:, 1], block[:, 2]  # (S', P', 2) each
-        # ||M_j(p)||_2 from the entries' invariants, each a quadratic (Frobenius) or linear (determinant)
-        # function of the point: a few numbers per pin and step, then a few operations per vertex
-        g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]
+        block = sensitivity[3 * k:3 * k + 3].reshape(3, len(chosen), pins, 2)[:, :, moved, :]
+        rotation, shift_x, shift_y = block  # (S', P', 2) each
+        # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
+        # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
+        g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]  # (S', 1, P')
         x0, x1 = shift_x[..., 0][:, None], shift_x[..., 1][:, None]
         y0, y1 = shift_y[..., 0][:, None], shift_y[..., 1][:, None]
+        constant = 0.5 * (x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1)
+        turning = g0 * g0 + g1 * g1
+        along_x, along_y = y0 * g0 + y1 * g1, x0 * g0 + x1 * g1
+        fixed, across_x, across_y = x0 * y1 - x1 * y0, x0 * g1 - x1 * g0, g0 * y1 - g1 * y0
         local = vertices[compiled.body_ids[b]]
         if not len(local):
             local = np.zeros((1, 2))
@@ -127,10 +136,24 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
         c, s = np.cos(turned), np.sin(turned)
         rx = (c * local[:, 0] - s * local[:, 1])[:, :, None]  # (S', V, 1)
         ry = (s * local[:, 0] + c * local[:, 1])[:, :, None]
-        half = 0.5 * ((x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1) + (rx * rx + ry * ry) * (g0 * g0 + g1 * g1)) \
-            + rx * (y0 * g0 + y1 * g1) - ry * (x0 * g0 + x1 * g1)
-        determinant = (x0 * y1 - x1 * y0) + rx * (x0 * g1 - x1 * g0) - ry * (g0 * y1 - g1 * y0)
-        largest = np.sqrt(np.maximum(half + np.sqrt(np.maximum(half * half - determinant * determinant, 0.0)), 0.0))
+        half = (0.5 * (rx * rx + ry * ry)) * turning  # (S', V, P')
+        half += constant
+        scratch = rx * along_x
+        half += scratch
+        np.multiply(ry, along_y, out=scratch)
+        half -= scratch
+        determinant = rx * across_x
+        determinant += fixed
+        np.multiply(ry, across_y, out=scratch)
+        determinant -= scratch
+        np.multiply(determinant, determinant, out=determinant)
+        largest = np.multiply(half, half, out=scratch)
+        largest -= determinant
+        np.maximum(largest, 0.0, out=largest)
+        np.sqrt(largest, out=largest)
+        largest += half
+        np.maximum(largest, 0.0, out=largest)
+        np.sqrt(largest, out=largest)
         wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
         turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
         worst = int(np.argmax(wander))

@@ -702,6 +702,10 @@ def _pose_b_step(mechanism: Mechanism, compiled, angles: np.ndarray, positions: 
 def _bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, motor_deg) -> dict[str, BarLoad]:
     """Axial loads of every two-pin body (not the ground, not a gear)."""
     bars = {}
+    seats: dict[int, list[tuple[int, np.ndarray, float]]] = {}  # body -> (joint, point, sign) of its pins
+    for j in range(compiled.joint_count):
+        seats.setdefault(int(compiled.joint_body_a[j]), []).append((j, compiled.joint_point_a[j], 1.0))
+        seats.setdefault(int(compiled.joint_body_b[j]), []).append((j, compiled.joint_point_b[j], -1.0))
     for b, body in enumerate(mechanism.bodies):
         ends = points[body.id]
         if b == compiled.ground or body.role == "gear" or len(ends) != 2:
@@ -712,13 +716,9 @@ def _bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings,
             continue
         # the force on the body at each end: +lambda where it is body a of the joint, -lambda where body b
         end_force = np.zeros((len(motor_deg), 2, 2))
-        for j in range(compiled.joint_count):
-            for side_body, point, sign in ((compiled.joint_body_a[j], compiled.joint_point_a[j], 1.0),
-                                           (compiled.joint_body_b[j], compiled.joint_point_b[j], -1.0)):
-                if side_body != b:
-                    continue
-                end = 0 if np.hypot(*(point - ends[0])) < np.hypot(*(point - ends[1])) else 1
-                end_force[:, end] += sign * pin_force[:, j]
+        for j, point, sign in seats.get(b, ()):
+            end = 0 if np.hypot(*(point - ends[0])) < np.hypot(*(point - ends[1])) else 1
+            end_force[:, end] += sign * pin_force[:, j]
         direction = axis / length
         c, s = np.cos(angles[:, b]), np.sin(angles[:, b])
         world = np.column_stack([c * direction[0] - s * direction[1], s * direction[0] + c * direction[1]])

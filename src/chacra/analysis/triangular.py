@@ -126,6 +126,54 @@ class BatchedJacobian:
                     result[:, block.columns, :] = _solve(self._diagonal[k], local)
         return result[..., 0] if single else result
 
+    def inverse_columns(self, rows: np.ndarray, variables_first: bool = False) -> np.ndarray:
+        """The columns ``rows`` (R,) of ``J^-1`` at every step, shape (S, n, R), or (n, S, R) with
+        ``variables_first``.
+
+        Column r is nonzero only from the block of equation r on: with the columns
+        sorted by their block, block k of the forward solve works on the columns
+        of the blocks up to k only (half the work of a full solve for a chain).
+        """
+        rows = np.asarray(rows, dtype=int)
+        if self.blocks is None:
+            columns = self._dense_pinv[:, :, rows]
+            return columns.transpose(1, 0, 2).copy() if variables_first else columns
+        position = np.empty(self.shape[0], dtype=int)
+        for k, block in enumerate(self.blocks):
+            position[block.rows] = k
+        order = np.argsort(position[rows], kind="stable")
+        ordered = rows[order]
+        ends = np.searchsorted(position[ordered], np.arange(len(self.blocks)), side="right")
+        # variables first, (n, S, R): a block's rows and the entries it reads are then whole slabs, and the
+        # coupling to earlier blocks is one matrix product for all steps
+        result = np.zeros((self.shape[1], self.steps, len(rows)))
+        values = self.values.T  # (nnz, S)
+        for k, block in enumerate(self.blocks):
+            count = int(ends[k])
+            if count == 0:
+                continue
+            d = len(block.rows)
+            local = np.zeros((d, self.steps, count))
+            own = np.flatnonzero(position[ordered[:count]] == k)
+            local_row = {int(row): i for i, row in enumerate(block.rows)}
+            local[[local_row[int(r)] for r in ordered[own]], :, own] = 1.0
+            if len(block.row_entries):
+                known = values[block.row_entries][:, :, None] * result[self.columns[block.row_entries], :, :count]
+                local -= (block.row_scatter @ known.reshape(len(block.row_entries), -1)).reshape(d, self.steps, count)
+            local = local.transpose(1, 0, 2)  # (S, d, count)
+            if self._inverses is not None:
+                solved = np.matmul(self._inverses[k], local)
+            else:
+                solved = _solve(self._diagonal[k], local)
+            result[block.columns, :, :count] = solved.transpose(1, 0, 2)
+        if variables_first:
+            unordered = np.empty_like(result)
+            unordered[:, :, order] = result
+            return unordered
+        unordered = np.empty((self.steps, self.shape[1], len(rows)))
+        unordered[:, :, order] = result.transpose(1, 0, 2)
+        return unordered
+
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""
         single = rhs.ndim == 2
