@@ -288,3 +288,14 @@ def test_inverse_columns_are_those_of_the_dense_inverse(name):
     np.testing.assert_allclose(jacobian.factorize().inverse_columns(rows), expected, atol=1e-9)
     np.testing.assert_allclose(jacobian.inverse_columns(rows, variables_first=True), expected.transpose(1, 0, 2),
                                atol=1e-9)
+
+
+@pytest.mark.parametrize("name", MECHANISMS)
+def test_inverse_rows_are_those_of_the_dense_inverse(name):
+    kinematics = Kinematics(MECHANISMS[name]())
+    trace = kinematics.trace(np.radians(motor_angles(10)))
+    jacobian = jacobians(kinematics, trace.angles)
+    columns = np.array([4, 0, 2, jacobian.shape[1] - 1, 1])
+    expected = np.linalg.inv(jacobian.dense())[:, columns, :].transpose(2, 0, 1)
+    np.testing.assert_allclose(jacobian.inverse_rows(columns), expected, atol=1e-9)
+    np.testing.assert_allclose(jacobian.factorize().inverse_rows(columns), expected, atol=1e-9)

@@ -26,7 +26,7 @@ import numpy as np
 __all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
 
 #: steps x vertices x pins evaluated at most; beyond, the play is evaluated every k-th step
-PLAY_BUDGET = 300_000
+PLAY_BUDGET = 150_000
 _FEWEST_STEPS = 36  # the play is evaluated at this many steps at least (every 10 degrees of 360)
 _SLENDER = 3.0  # a hull this many times longer than wide (by its principal spreads) is boxed: 4 corners
 _CIRCUMSCRIBED = 8  # sides of the polygon standing for a hull with more vertices
@@ -82,7 +82,7 @@ def part_vertices(outline: np.ndarray) -> np.ndarray:
 
 
 def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
-         pose_b: int | None) -> PlayResult:
+         pose_b: int | None, detailed: set[int] | None = None) -> PlayResult:
     """Worst displacement of every body's vertices through the clearance of every pin.
 
     Parameters
@@ -98,28 +98,48 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
         Radial clearance of every pin, mm.
     pose_b : int or None
         The step of pose B, always evaluated.
+    detailed : set of int, optional
+        The bodies (the character's parts) evaluated at every step, or every k-th for a large mechanism; the
+        others (the bars and plates chacra adds) at a quarter of those steps. All bodies by default.
     """
     steps, bodies = angles.shape
+    free = [int(b) for b in system.free_bodies]
+    detailed = set(free) if detailed is None else set(detailed)
+    result = np.zeros((4, bodies))
+    worst_step = np.zeros(bodies, dtype=int)
+    evaluated: set[int] = set()
+    for group, coarser in (([b for b in free if b in detailed], 1), ([b for b in free if b not in detailed], 4)):
+        if group:
+            chosen = _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, coarser,
+                               result, worst_step)
+            evaluated.update(int(k) for k in chosen)
+    return PlayResult(result[0], worst_step, result[1], result[2], result[3], np.array(sorted(evaluated), dtype=int))
+
+
+def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, coarser, result, worst_step):
+    """The play of the bodies ``group`` into ``result`` and ``worst_step``; returns the steps evaluated."""
+    steps = angles.shape[0]
     pins = compiled.joint_count
-    free = system.free_bodies
-    work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in free)
-    stride = max(1, min(math.ceil(work / PLAY_BUDGET), steps // _FEWEST_STEPS))
+    work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in group)
+    fewest = max(_FEWEST_STEPS // coarser, 1)
+    stride = max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // fewest))
     chosen = set(range(0, steps, stride))
     if pose_b is not None:
         chosen.add(pose_b)
     chosen = np.array(sorted(chosen), dtype=int)
     sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
-    sensitivity = sub.inverse_columns(np.arange(2 * pins), variables_first=True)  # (n, S', 2P): d(x) / d(delta)
-    result = np.zeros((4, bodies))
-    worst_step = np.zeros(bodies, dtype=int)
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
+    # rows of J^-1 at the pins' rows: (2P, S', 3G), d(theta, tx, ty of each body) / d(delta)
+    sensitivity = sub.inverse_rows(columns)[:2 * pins]
+    influence = np.any(sensitivity != 0, axis=1).reshape(pins, 2, len(group), 3).any(axis=(1, 3))  # (P, G)
     where_b = None if pose_b is None else int(np.searchsorted(chosen, pose_b))
-    influence = np.any(sensitivity != 0, axis=1).reshape(-1, 3, pins, 2).any(axis=(1, 3))  # (free, P)
-    for k, b in enumerate(free):
-        moved = np.flatnonzero(influence[k])  # the pins that move this body at all
+    for q, b in enumerate(group):
+        moved = np.flatnonzero(influence[:, q])  # the pins that move this body at all
         if not len(moved):
             continue
-        block = sensitivity[3 * k:3 * k + 3].reshape(3, len(chosen), pins, 2)[:, :, moved, :]
-        rotation, shift_x, shift_y = block  # (S', P', 2) each
+        block = sensitivity[:, :, 3 * q:3 * q + 3].reshape(pins, 2, len(chosen), 3)[moved]  # (P', 2, S', 3)
+        rotation, shift_x, shift_y = block.transpose(3, 2, 0, 1)  # (S', P', 2) each
         # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
         # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
         g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]  # (S', 1, P')
@@ -161,4 +181,4 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
         worst_step[b] = chosen[worst]
         if where_b is not None:
             result[2, b], result[3, b] = wander[where_b], turn[where_b]
-    return PlayResult(result[0], worst_step, result[1], result[2], result[3], chosen)
+    return chosen

@@ -175,7 +175,8 @@ class PartLoad:
     mass_g : float
     play_mm : float
         Largest distance any point of the part can move from its simulated pose
-        through the clearance of the pins (motor held), at the worst moment.
+        through the clearance of the pins (motor held), at the worst moment (of
+        the steps evaluated: see :func:`chacra.analysis.play.play`).
     play_motor_deg : float
     angular_play_deg : float
         Largest rotation the clearances allow it, at the worst moment.
@@ -590,7 +591,8 @@ def analyze_mechanism(mechanism: Mechanism, settings: AnalysisSettings | None = 
     points = pin_points(mechanism)
     bars = _bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, motor_deg)
     vertices = {body_id: part_vertices(shapes[body_id].outline) for body_id in compiled.body_ids}
-    wander: PlayResult = play(jacobian, system, compiled, angles, vertices, settings.clearance, pose_b)
+    characters = {b for b, body in enumerate(mechanism.bodies) if body.role == "component"}
+    wander: PlayResult = play(jacobian, system, compiled, angles, vertices, settings.clearance, pose_b, characters)
     parts = {}
     for b, body_id in enumerate(compiled.body_ids):
         body = mechanism.bodies[b]

@@ -174,6 +174,49 @@ class BatchedJacobian:
         unordered[:, :, order] = result.transpose(1, 0, 2)
         return unordered
 
+    def inverse_rows(self, columns: np.ndarray) -> np.ndarray:
+        """The rows ``columns`` (R,) of ``J^-1`` at every step, as (m, S, R): ``[r, s, q] = J^-1[columns[q], r]``.
+
+        Solved as ``J^T y = e_c``; in the backward substitution the solution for a
+        variable of block k is nonzero only in blocks up to k, so with the columns
+        sorted by their block (last first) each block works on the columns of the
+        blocks after it only.
+        """
+        columns = np.asarray(columns, dtype=int)
+        if self.blocks is None:
+            return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy()
+        position = np.empty(self.shape[1], dtype=int)
+        for k, block in enumerate(self.blocks):
+            position[block.columns] = k
+        order = np.argsort(-position[columns], kind="stable")
+        ordered = columns[order]
+        result = np.zeros((self.shape[0], self.steps, len(columns)))
+        values = self.values.T  # (nnz, S)
+        block_of = position[ordered]
+        for k in range(len(self.blocks) - 1, -1, -1):
+            block = self.blocks[k]
+            count = int(np.count_nonzero(block_of >= k))  # a prefix: sorted by block, last first
+            if count == 0:
+                continue
+            d = len(block.rows)
+            local = np.zeros((d, self.steps, count))
+            own = np.flatnonzero(block_of[:count] == k)
+            local_column = {int(column): i for i, column in enumerate(block.columns)}
+            local[[local_column[int(c)] for c in ordered[own]], :, own] = 1.0
+            if len(block.column_entries):
+                known = values[block.column_entries][:, :, None] * result[self.rows[block.column_entries], :, :count]
+                local -= (block.column_scatter @ known.reshape(len(block.column_entries), -1)).reshape(
+                    d, self.steps, count)
+            local = local.transpose(1, 0, 2)  # (S, d, count)
+            if self._inverses is not None:
+                solved = np.matmul(self._inverses[k].transpose(0, 2, 1), local)
+            else:
+                solved = _solve(self._diagonal[k].transpose(0, 2, 1), local)
+            result[block.rows, :, :count] = solved.transpose(1, 0, 2)
+        unordered = np.empty_like(result)
+        unordered[:, :, order] = result
+        return unordered
+
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""
         single = rhs.ndim == 2
