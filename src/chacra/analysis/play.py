@@ -102,7 +102,7 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
         The bodies (the character's parts) evaluated at every step, or every k-th for a large mechanism; the
         others (the bars and plates chacra adds) at a quarter of those steps. All bodies by default.
     """
-    steps, bodies = angles.shape
+    bodies = angles.shape[1]
     free = [int(b) for b in system.free_bodies]
     detailed = set(free) if detailed is None else set(detailed)
     result = np.zeros((4, bodies))
