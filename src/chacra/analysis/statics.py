@@ -29,6 +29,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from chacra.analysis.bars import BarLoad, bar_loads
+from chacra.analysis.mass import MassProperties, PartShape, mass_properties, pin_points
 from chacra.analysis.play import PlayResult, part_vertices, play
 from chacra.analysis.triangular import BatchedJacobian
 from chacra.errors import KinematicsError, LockError
@@ -47,16 +49,14 @@ __all__ = [
     "PartShape",
     "analyze_mechanism",
     "default_shapes",
+    "jacobians",
     "mass_properties",
     "pin_points",
 ]
 
 GRAVITY = 9.81  # m/s^2
-_SAME_POINT = 1e-3  # mm: joint points of one body closer than this are one hole
 _FRICTION_PASSES = 3  # equilibrium solved again with the friction of the previous pass
-_NO_LOAD = 1e-9  # N: a bar never compressed more than this has no buckling to fear
 _LOCK_GROWTH = 1e4  # pin forces this many times those against gravity alone: friction locks it
-
 
 @dataclass(frozen=True)
 class AnalysisSettings:
@@ -105,64 +105,6 @@ class AnalysisSettings:
     def clearance(self) -> float:
         """Radial clearance of a pin in its hole, mm."""
         return (self.hole - self.pin) / 2
-
-
-@dataclass(frozen=True, eq=False)
-class PartShape:
-    """The material of a part in its body's frame: an outline less round holes.
-
-    Attributes
-    ----------
-    outline : ndarray, shape (n, 2)
-    holes : ndarray, shape (k, 2)
-        Hole centres; a hole whose centre lies outside the outline removes nothing.
-    hole_diameter : float
-    """
-
-    outline: np.ndarray
-    holes: np.ndarray
-    hole_diameter: float
-
-
-@dataclass(frozen=True)
-class MassProperties:
-    """Mass (g), centroid (body frame, mm) and moment of inertia about the centroid (g*mm^2) of a part."""
-
-    mass_g: float
-    centroid: np.ndarray
-    inertia_g_mm2: float
-    area_mm2: float
-
-
-@dataclass(frozen=True)
-class BarLoad:
-    """The axial load of a two-pin body over the cycle.
-
-    Attributes
-    ----------
-    body : str
-    length_mm, width_mm, thickness_mm : float
-    max_tension_n, max_compression_n : float
-        Largest pull and push along the line of its pins (0 when it never is).
-    critical_load_n : float
-        Euler's buckling load, pinned at both ends: ``pi^2 E I / L^2`` with the
-        cross-section's smaller second moment of area.
-    buckling_safety : float or None
-        ``critical_load / max_compression``; None when the bar is never compressed.
-    tension_motor_deg, compression_motor_deg : float
-        Where the largest loads occur.
-    """
-
-    body: str
-    length_mm: float
-    width_mm: float
-    thickness_mm: float
-    max_tension_n: float
-    max_compression_n: float
-    critical_load_n: float
-    buckling_safety: float | None
-    tension_motor_deg: float
-    compression_motor_deg: float
 
 
 @dataclass(frozen=True)
@@ -356,58 +298,7 @@ def _numbers(values: np.ndarray) -> list[float]:
     return [float(v) for v in np.round(np.asarray(values, dtype=float), 6)]
 
 
-# -- mass --------------------------------------------------------------------------------------------------------
-
-def mass_properties(shape: PartShape, thickness: float, density: float) -> MassProperties:
-    """Mass, centroid and inertia of a plate cut to ``shape`` (``density`` in g/cm^3, lengths mm)."""
-    outline = np.asarray(shape.outline, dtype=float).reshape(-1, 2)
-    x, y = outline[:, 0], outline[:, 1]
-    x1, y1 = np.concatenate([x[1:], x[:1]]), np.concatenate([y[1:], y[:1]])
-    cross = x * y1 - x1 * y
-    area = cross.sum() / 2
-    sign = 1.0 if area >= 0 else -1.0
-    area *= sign
-    if area <= 0:
-        return MassProperties(0.0, outline.mean(axis=0) if len(outline) else np.zeros(2), 0.0, 0.0)
-    first = sign * np.array([((x + x1) * cross).sum(), ((y + y1) * cross).sum()]) / 6  # area x centroid
-    polar = sign * ((x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1) * cross).sum() / 12  # about the origin
-    radius = shape.hole_diameter / 2
-    for centre in _holes_inside(outline, np.asarray(shape.holes, dtype=float).reshape(-1, 2)):
-        disc = math.pi * radius ** 2
-        area -= disc
-        first = first - disc * centre
-        polar -= disc * (radius ** 2 / 2 + float(centre @ centre))
-    area = max(area, 1e-12)
-    centroid = first / area
-    per_area = thickness * density * 1e-3  # g per mm^2
-    return MassProperties(area * per_area, centroid, max(polar - area * float(centroid @ centroid), 0.0) * per_area,
-                          area)
-
-
-def _holes_inside(outline: np.ndarray, centres: np.ndarray) -> np.ndarray:
-    """The centres (k, 2) inside the polygon (even-odd rule)."""
-    if not len(centres):
-        return centres
-    x, y = outline[:, 0], outline[:, 1]
-    x1, y1 = np.concatenate([x[1:], x[:1]]), np.concatenate([y[1:], y[:1]])
-    px, py = centres[:, 0:1], centres[:, 1:2]
-    straddles = (y > py) != (y1 > py)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        crossing = x + (py - y) * (x1 - x) / (y1 - y)
-    inside = np.sum(straddles & (px < crossing), axis=1) % 2 == 1
-    return centres[inside]
-
-
-def pin_points(mechanism: Mechanism) -> dict[str, np.ndarray]:
-    """The distinct pin points of every body in its frame, shape (k, 2) each."""
-    points: dict[str, list[np.ndarray]] = {body.id: [] for body in mechanism.bodies}
-    for joint in mechanism.joints:
-        for body, point in ((joint.body_a, joint.point_a), (joint.body_b, joint.point_b)):
-            point = np.asarray(point, dtype=float)
-            if not any(np.hypot(*(point - other)) < _SAME_POINT for other in points[body]):
-                points[body].append(point)
-    return {body: np.array(found, dtype=float).reshape(-1, 2) for body, found in points.items()}
-
+# -- the parts' material ------------------------------------------------------------------------------------------
 
 def default_shapes(mechanism: Mechanism, settings: AnalysisSettings) -> dict[str, PartShape]:
     """Every body's material: its outline, or for a body without one the convex hull of its pins grown by half
@@ -589,7 +480,7 @@ def analyze_mechanism(mechanism: Mechanism, settings: AnalysisSettings | None = 
 
     pose_b = _pose_b_step(mechanism, compiled, angles, positions)
     points = pin_points(mechanism)
-    bars = _bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, motor_deg)
+    bars = bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, motor_deg)
     vertices = {body_id: part_vertices(shapes[body_id].outline) for body_id in compiled.body_ids}
     characters = {b for b, body in enumerate(mechanism.bodies) if body.role == "component"}
     wander: PlayResult = play(jacobian, system, compiled, angles, vertices, settings.clearance, pose_b, characters)
@@ -699,56 +590,3 @@ def _pose_b_step(mechanism: Mechanism, compiled, angles: np.ndarray, positions: 
         distance = np.abs(placed - target).max(axis=1)
         error = distance if error is None else np.maximum(error, distance)
     return None if error is None else int(np.argmin(error))
-
-
-def _bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, motor_deg) -> dict[str, BarLoad]:
-    """Axial loads of every two-pin body (not the ground, not a gear)."""
-    bars = {}
-    seats: dict[int, list[tuple[int, np.ndarray, float]]] = {}  # body -> (joint, point, sign) of its pins
-    for j in range(compiled.joint_count):
-        seats.setdefault(int(compiled.joint_body_a[j]), []).append((j, compiled.joint_point_a[j], 1.0))
-        seats.setdefault(int(compiled.joint_body_b[j]), []).append((j, compiled.joint_point_b[j], -1.0))
-    for b, body in enumerate(mechanism.bodies):
-        ends = points[body.id]
-        if b == compiled.ground or body.role == "gear" or len(ends) != 2:
-            continue
-        axis = ends[1] - ends[0]
-        length = float(np.hypot(*axis))
-        if length < _SAME_POINT:
-            continue
-        # the force on the body at each end: +lambda where it is body a of the joint, -lambda where body b
-        end_force = np.zeros((len(motor_deg), 2, 2))
-        for j, point, sign in seats.get(b, ()):
-            end = 0 if np.hypot(*(point - ends[0])) < np.hypot(*(point - ends[1])) else 1
-            end_force[:, end] += sign * pin_force[:, j]
-        direction = axis / length
-        c, s = np.cos(angles[:, b]), np.sin(angles[:, b])
-        world = np.column_stack([c * direction[0] - s * direction[1], s * direction[0] + c * direction[1]])
-        # tension: the two ends pulled apart along the bar
-        axial = 0.5 * (np.sum(end_force[:, 1] * world, axis=1) - np.sum(end_force[:, 0] * world, axis=1))
-        width = _bar_width(shapes[body.id].outline if body.outline is not None else None, ends, settings.bar_width)
-        thickness = settings.thickness
-        second_moment = min(width * thickness ** 3, thickness * width ** 3) / 12
-        critical = math.pi ** 2 * settings.modulus * second_moment / length ** 2
-        tension = float(max(axial.max(), 0.0))
-        compression = float(max(-axial.min(), 0.0))
-        safety = critical / compression if compression > _NO_LOAD else None
-        bars[body.id] = BarLoad(body.id, length, width, thickness, tension, compression, critical, safety,
-                                float(motor_deg[int(np.argmax(axial))]), float(motor_deg[int(np.argmin(axial))]))
-    return bars
-
-
-def _bar_width(outline, ends: np.ndarray, default: float) -> float:
-    """Width of the part across the line of its pins, between them (the default without an outline)."""
-    if outline is None or len(outline) < 3:
-        return default
-    axis = ends[1] - ends[0]
-    length = np.hypot(*axis)
-    direction = axis / length
-    normal = np.array([-direction[1], direction[0]])
-    relative = np.asarray(outline, dtype=float) - ends[0]
-    along = relative @ direction
-    across = relative @ normal
-    between = (along >= -1e-6) & (along <= length + 1e-6)
-    chosen = across[between] if np.count_nonzero(between) >= 2 else across
-    return float(chosen.max() - chosen.min())
