@@ -114,16 +114,17 @@ def main(argv=None) -> int:
     if arguments.no_examples:
         return 0
     print()
-    print(f"{'example':14s} {'mass g':>7s} {'peak N*mm':>9s} {'RMS N*mm':>9s}  {'most loaded bar':38s} {'load N':>7s} "
-          f"{'buckling':>9s}  {'worst play':>10s}")
+    print(f"{'example':14s} {'mass g':>7s} {'peak N*mm':>9s} {'RMS N*mm':>9s}  {'most loaded bar':26s} {'load N':>7s} "
+          f"{'buckling':>9s}  {'weakest against buckling':26s} {'safety':>7s}  worst play")
     for name in example_names():
         analysis = chacra.analyze(chacra.design(example(name)))
         bar = analysis.most_loaded_bar
         load = max(bar.max_tension_n, bar.max_compression_n)
         safety = "never" if bar.buckling_safety is None else f"{bar.buckling_safety:.0f}x"
-        worst = analysis.worst_play
+        worst, weakest = analysis.worst_play, analysis.weakest_bar
         print(f"{name:14s} {analysis.mass_g:7.1f} {analysis.peak_torque_nmm:9.2f} {analysis.rms_torque_nmm:9.2f}  "
-              f"{bar.body:38s} {load:7.2f} {safety:>9s}  {worst.play_mm:7.2f} mm ({worst.body})")
+              f"{bar.body:26s} {load:7.2f} {safety:>9s}  {weakest.body:26s} {weakest.buckling_safety:6.0f}x  "
+              f"{worst.play_mm:.2f} mm ({worst.body})")
     return 0
 
 
