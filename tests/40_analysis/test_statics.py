@@ -299,3 +299,24 @@ def test_inverse_rows_are_those_of_the_dense_inverse(name):
     expected = np.linalg.inv(jacobian.dense())[:, columns, :].transpose(2, 0, 1)
     np.testing.assert_allclose(jacobian.inverse_rows(columns), expected, atol=1e-9)
     np.testing.assert_allclose(jacobian.factorize().inverse_rows(columns), expected, atol=1e-9)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"friction": -1}, "friction: must be a number of at least 0, got -1"),
+    ({"steps": 0}, "steps: must be a whole number of at least 1, got 0"),
+    ({"density": 0}, "density: must be a positive number, got 0"),
+    ({"modulus": float("inf")}, "modulus: must be a positive number, got inf"),
+    ({"thickness": -1}, "thickness: must be a positive number of mm (at most 1000), got -1"),
+    ({"hole": 2.5}, "hole: must be larger than the pin (3 mm) to turn on it, got 2.5"),
+])
+def test_settings_out_of_range_are_refused_by_name(options, message):
+    import chacra
+
+    with pytest.raises(ValueError) as error:
+        chacra.analyze(four_bar(20, 50, 40, 50), **options)
+    assert str(error.value) == message
+
+
+def test_steps_may_be_any_whole_number():
+    analysis = analyze_mechanism(four_bar(20, 50, 40, 50), AnalysisSettings(steps=np.int64(8)))
+    assert list(analysis.motor_deg) == [45.0 * k for k in range(8)]

@@ -25,6 +25,7 @@ potential energy along the simulated motion, and against MuJoCo.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -98,7 +99,7 @@ class AnalysisSettings:
             raise ValueError(f"friction: must be a number of at least 0, got {self.friction!r}")
         if self.hole <= self.pin:
             raise ValueError(f"hole: must be larger than the pin ({self.pin:g} mm), got {self.hole:g}")
-        if not isinstance(self.steps, int) or self.steps < 1:
+        if isinstance(self.steps, bool) or not isinstance(self.steps, numbers.Integral) or self.steps < 1:
             raise ValueError(f"steps: must be a whole number of at least 1, got {self.steps!r}")
 
     @property
