@@ -27,6 +27,7 @@ peak and RMS torque, the most loaded bar and its buckling safety, the worst play
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import sys
@@ -120,7 +121,7 @@ def main(argv=None) -> int:
         analysis = chacra.analyze(chacra.design(example(name)))
         bar = analysis.most_loaded_bar
         load = max(bar.max_tension_n, bar.max_compression_n)
-        safety = "never" if bar.buckling_safety is None else f"{bar.buckling_safety:.0f}x"
+        safety = "never" if math.isinf(bar.buckling_safety) else f"{bar.buckling_safety:.0f}x"
         worst, weakest = analysis.worst_play, analysis.weakest_bar
         print(f"{name:14s} {analysis.mass_g:7.1f} {analysis.peak_torque_nmm:9.2f} {analysis.rms_torque_nmm:9.2f}  "
               f"{bar.body:26s} {load:7.2f} {safety:>9s}  {weakest.body:26s} {weakest.buckling_safety:6.0f}x  "

@@ -257,11 +257,12 @@ def test_buckling_of_a_bar_by_euler():
     assert set(analysis.bars) == {"crank", "coupler", "rocker"}
 
 
-def test_a_bar_never_compressed_has_no_buckling_safety():
+def test_a_bar_never_compressed_is_infinitely_safe_and_null_in_json():
     mechanism = four_bar(20, 50, 40, 50)
     analysis = analyze_mechanism(mechanism, AnalysisSettings(density=1e-12, friction=0.0))
     assert analysis.peak_torque_nmm == pytest.approx(0.0, abs=1e-9)
-    assert all(bar.buckling_safety is None for bar in analysis.bars.values())
+    assert all(bar.buckling_safety == math.inf for bar in analysis.bars.values())
+    assert analysis.weakest_bar is None
     assert analysis.to_dict()["bars"]["coupler"]["buckling_safety"] is None
 
 

@@ -26,8 +26,9 @@ class BarLoad:
     critical_load_n : float
         Euler's buckling load, pinned at both ends: ``pi^2 E I / L^2`` with the
         cross-section's smaller second moment of area.
-    buckling_safety : float or None
-        ``critical_load / max_compression``; None when the bar is never compressed.
+    buckling_safety : float
+        ``critical_load / max_compression``; infinite when the bar is never compressed
+        (``null`` in the JSON output, which has no infinity).
     tension_motor_deg, compression_motor_deg : float
         Where the largest loads occur.
     """
@@ -39,7 +40,7 @@ class BarLoad:
     max_tension_n: float
     max_compression_n: float
     critical_load_n: float
-    buckling_safety: float | None
+    buckling_safety: float
     tension_motor_deg: float
     compression_motor_deg: float
 
@@ -90,7 +91,7 @@ def bar_loads(mechanism, compiled, angles, pin_force, points, shapes, settings, 
         critical = math.pi ** 2 * settings.modulus * second_moment / length ** 2
         tension = float(max(axial.max(), 0.0))
         compression = float(max(-axial.min(), 0.0))
-        safety = critical / compression if compression > _NO_LOAD else None
+        safety = critical / compression if compression > _NO_LOAD else math.inf
         bars[body.id] = BarLoad(body.id, length, width, thickness, tension, compression, critical, safety,
                                 float(motor_deg[int(np.argmax(axial))]), float(motor_deg[int(np.argmin(axial))]))
     return bars

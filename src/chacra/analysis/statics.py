@@ -220,7 +220,7 @@ class Analysis:
 
     @property
     def weakest_bar(self) -> BarLoad | None:
-        compressed = [bar for bar in self.bars.values() if bar.buckling_safety is not None]
+        compressed = [bar for bar in self.bars.values() if math.isfinite(bar.buckling_safety)]
         return min(compressed, key=lambda bar: bar.buckling_safety, default=None)
 
     def to_dict(self) -> dict:
@@ -252,7 +252,7 @@ class Analysis:
                 for part in self.parts.values()},
             "bars": {bar.body: {
                 "max_tension_n": _number(bar.max_tension_n), "max_compression_n": _number(bar.max_compression_n),
-                "buckling_safety": None if bar.buckling_safety is None else _number(bar.buckling_safety),
+                "buckling_safety": _number(bar.buckling_safety) if math.isfinite(bar.buckling_safety) else None,
                 "critical_load_n": _number(bar.critical_load_n), "length_mm": _number(bar.length_mm),
                 "width_mm": _number(bar.width_mm), "tension_motor_deg": _number(bar.tension_motor_deg),
                 "compression_motor_deg": _number(bar.compression_motor_deg)}
