@@ -94,3 +94,26 @@ def test_the_design_report_gives_the_motor_line(fish, tmp_path, capsys):
     assert out.splitlines()[-2] == (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
                                     f"{analysis.rms_torque_nmm:.1f} N*mm), worst play {worst.play_mm:.2f} mm "
                                     f"({worst.body})")
+
+
+def test_a_character_that_cannot_be_built_fails_as_without_a_budget(tmp_path, capsys):
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("design_cases", Path(__file__).with_name("test_design_cli.py"))
+    cases = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cases)
+    SLIDE_AWAY, slide_away = cases.SLIDE_AWAY, cases.slide_away
+    slide_away().save(tmp_path / "slide.chacra.json")
+    code, out, err = cli(["design", tmp_path / "slide.chacra.json", "-o", tmp_path / "slide.mechanism.json",
+                          "--max-torque", "50"], capsys)
+    assert code == 1 and out == ""
+    assert err.splitlines() == [SLIDE_AWAY]
+    assert not (tmp_path / "slide.mechanism.json").exists()
+
+
+def test_the_motor_line_says_why_there_is_no_torque():
+    from chacra.app.steering import SteeredDesign
+
+    line = SteeredDesign(None, None, None, (), "friction at the pins locks the mechanism").describe_motor()
+    assert line == "motor: friction at the pins locks the mechanism"
