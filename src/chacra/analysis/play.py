@@ -29,6 +29,7 @@ __all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
 PLAY_BUDGET = 150_000
 _FEWEST_STEPS = 36  # the play is evaluated at this many steps at least (every 10 degrees of 360)
 _SLENDER = 3.0  # a hull this many times longer than wide (by its principal spreads) is boxed: 4 corners
+_REFINED = 3  # worst moments the sampled play closes in on (halving the spacing around them)
 _CIRCUMSCRIBED = 8  # sides of the polygon standing for a hull with more vertices
 
 
@@ -109,31 +110,43 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
     worst_step = np.zeros(bodies, dtype=int)
     evaluated: set[int] = set()
     for group, coarser in (([b for b in free if b in detailed], 1), ([b for b in free if b not in detailed], 4)):
-        if group:
-            chosen = _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, coarser,
-                               result, worst_step)
-            evaluated.update(int(k) for k in chosen)
+        if not group:
+            continue
+        steps = angles.shape[0]
+        work = steps * compiled.joint_count * sum(len(vertices[compiled.body_ids[b]]) for b in group)
+        stride = max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // max(_FEWEST_STEPS // coarser, 1)))
+        chosen = set(range(0, steps, stride)) | ({pose_b} if pose_b is not None else set())
+        _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, sorted(chosen), result,
+                  worst_step)
+        evaluated |= chosen
+        if stride > 1 and coarser == 1:  # the character's parts: close in on the worst moments between samples
+            spacing = stride
+            while spacing > 1:
+                spacing = (spacing + 1) // 2
+                centres = sorted({int(worst_step[b]) for b in group}, key=lambda k: -max(
+                    result[0, b] for b in group if worst_step[b] == k))[:_REFINED]
+                around = {(k + side * spacing) % steps for k in centres for side in (-1, 1)} - evaluated
+                if around:
+                    near = [b for b in group if int(worst_step[b]) in centres]
+                    _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, near, sorted(around),
+                              result, worst_step)
+                    evaluated |= around
     return PlayResult(result[0], worst_step, result[1], result[2], result[3], np.array(sorted(evaluated), dtype=int))
 
 
-def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, coarser, result, worst_step):
-    """The play of the bodies ``group`` into ``result`` and ``worst_step``; returns the steps evaluated."""
+def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, chosen, result, worst_step):
+    """The play of the bodies ``group`` at the steps ``chosen``: the largest found so far into ``result`` and
+    ``worst_step`` (and the values at pose B when it is one of them)."""
     steps = angles.shape[0]
     pins = compiled.joint_count
-    work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in group)
-    fewest = max(_FEWEST_STEPS // coarser, 1)
-    stride = max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // fewest))
-    chosen = set(range(0, steps, stride))
-    if pose_b is not None:
-        chosen.add(pose_b)
-    chosen = np.array(sorted(chosen), dtype=int)
+    chosen = np.asarray(chosen, dtype=int)
     sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
     position = {int(b): k for k, b in enumerate(system.free_bodies)}
     columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
     # rows of J^-1 at the pins' rows: (2P, S', 3G), d(theta, tx, ty of each body) / d(delta)
     sensitivity = sub.inverse_rows(columns)[:2 * pins]
     influence = np.any(sensitivity != 0, axis=1).reshape(pins, 2, len(group), 3).any(axis=(1, 3))  # (P, G)
-    where_b = None if pose_b is None else int(np.searchsorted(chosen, pose_b))
+    where_b = None if pose_b is None or pose_b not in set(chosen.tolist()) else int(np.searchsorted(chosen, pose_b))
     for q, b in enumerate(group):
         moved = np.flatnonzero(influence[:, q])  # the pins that move this body at all
         if not len(moved):
@@ -177,8 +190,8 @@ def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, g
         wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
         turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
         worst = int(np.argmax(wander))
-        result[0, b], result[1, b] = wander[worst], turn.max()
-        worst_step[b] = chosen[worst]
+        if wander[worst] > result[0, b]:
+            result[0, b], worst_step[b] = wander[worst], chosen[worst]
+        result[1, b] = max(result[1, b], turn.max())
         if where_b is not None:
             result[2, b], result[3, b] = wander[where_b], turn[where_b]
-    return chosen
