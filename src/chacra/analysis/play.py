@@ -14,6 +14,12 @@ with the distance from the centre of rotation, so its largest value over a part
 lies on the part's convex hull: the hull's vertices are checked (a hull of many
 vertices is replaced by a circumscribed octagon, at most 8 % larger, or for a
 slender bar by the four corners of its box, about 1 % larger at its ends).
+
+The character's parts are evaluated at every step while that stays within
+:data:`PLAY_BUDGET` (steps x vertices x pins), else at every k-th step (at least
+36 over the revolution) and then closer and closer around their worst moments;
+the parts chacra adds at a quarter of those steps. The gear pairs are held
+exact (no backlash), and so is the motor.
 """
 
 from __future__ import annotations
