@@ -13,7 +13,6 @@ import sys
 from pathlib import Path
 
 from chacra.cli import analyze as analyze_command
-from chacra.cli import analyze as analyze_command
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
