@@ -32,6 +32,7 @@ _LAZY: dict[str, tuple[str, str, bool]] = {
     "simulate": ("chacra.kinematics", "simulate", True),
     "verify": ("chacra.analysis", "verify", True),
     "design": ("chacra.app.design", "design", True),
+    "analyze": ("chacra.app.analysis", "analyze", True),
     "feasibility": ("chacra.synthesis", "feasibility", False),
     "Character": ("chacra.model", "Character", False),
     "Mechanism": ("chacra.model", "Mechanism", False),

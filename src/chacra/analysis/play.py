@@ -1,0 +1,203 @@
+"""Play: how far the clearance of the pins in their holes lets every part wander from its pose.
+
+A pin of diameter ``pin`` in a hole of ``hole`` lets the two joint points part
+by up to the radial clearance ``c = (hole - pin) / 2``. With the motor held,
+the offsets ``delta_j`` (|delta_j| <= c) move the bodies by the linearized
+``dx = J^-1 [delta; 0]`` (the Jacobian of the very constraints the solver
+uses, each pin's two rows set to its offset, the gear and motor rows to 0).
+A point p of body i moves by ``du = sum_j M_j(p) delta_j`` with
+``M_j(p) = [d(t_i)/d(delta_j)] + perp(R p) d(theta_i)/d(delta_j)`` (2 x 2), and
+the worst case over the clearances is bounded by ``c sum_j ||M_j(p)||_2``: the
+sum of what each clearance can do on its own, reached when their effects line
+up (a chain of pins usually does, at its far end). A rigid displacement grows
+with the distance from the centre of rotation, so its largest value over a part
+lies on the part's convex hull: the hull's vertices are checked (a hull of many
+vertices is replaced by a circumscribed octagon, at most 8 % larger, or for a
+slender bar by the four corners of its box, about 1 % larger at its ends).
+
+The character's parts are evaluated at every step while that stays within
+:data:`PLAY_BUDGET` (steps x vertices x pins), else at every k-th step (at least
+36 over the revolution) and then closer and closer around their worst moments;
+the parts chacra adds at a quarter of those steps. The gear pairs are held
+exact (no backlash), and so is the motor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
+
+#: steps x vertices x pins evaluated at most; beyond, the play is evaluated every k-th step
+PLAY_BUDGET = 150_000
+_FEWEST_STEPS = 36  # the play is evaluated at this many steps at least (every 10 degrees of 360)
+_SLENDER = 3.0  # a hull this many times longer than wide (by its principal spreads) is boxed: 4 corners
+_REFINED = 3  # worst moments the sampled play closes in on (halving the spacing around them)
+_CIRCUMSCRIBED = 8  # sides of the polygon standing for a hull with more vertices
+
+
+@dataclass(frozen=True)
+class PlayResult:
+    """The play of every body (B,): largest over the steps evaluated (``steps``), and at pose B.
+
+    ``play`` and ``at_pose_b`` in mm, ``angular`` and ``angular_at_pose_b`` in radians,
+    ``worst_step`` indexes the motor angles.
+    """
+
+    play: np.ndarray
+    worst_step: np.ndarray
+    angular: np.ndarray
+    at_pose_b: np.ndarray
+    angular_at_pose_b: np.ndarray
+    steps: np.ndarray
+
+
+def part_vertices(outline: np.ndarray) -> np.ndarray:
+    """Points whose worst displacement bounds that of the whole part: its hull's vertices, shape (k <= 8, 2), or
+    the corners of an octagon around the hull when it has more."""
+    import shapely
+
+    points = np.asarray(outline, dtype=float).reshape(-1, 2)
+    if len(points) < 3:
+        return points
+    hull = shapely.convex_hull(shapely.multipoints(points))
+    if hull.geom_type != "Polygon":  # collinear points
+        return points
+    hull = np.asarray(hull.exterior.coords, dtype=float)[:-1]
+    if len(hull) <= _CIRCUMSCRIBED:
+        return hull
+    centre = hull.mean(axis=0)
+    _, spread, axes = np.linalg.svd(hull - centre, full_matrices=False)
+    if spread[0] > _SLENDER * spread[1]:  # a bar: the corners of its box along its axis are near enough
+        along, across = (hull - centre) @ axes[0], (hull - centre) @ axes[1]
+        corners = [(a, b) for a in (along.min(), along.max()) for b in (across.min(), across.max())]
+        return centre + np.array([a * axes[0] + b * axes[1] for a, b in corners])
+    # the circumscribed octagon, turned to the hull's principal axis
+    angles = math.atan2(axes[0, 1], axes[0, 0]) + np.arange(_CIRCUMSCRIBED) * (2 * math.pi / _CIRCUMSCRIBED)
+    normals = np.column_stack([np.cos(angles), np.sin(angles)])
+    support = ((hull - centre) @ normals.T).max(axis=0)
+    following = np.roll(np.arange(_CIRCUMSCRIBED), -1)
+    # the corner where the support lines k and k + 1 meet: n_k . x = h_k, n_k+1 . x = h_k+1 (Cramer's rule)
+    first, second = normals, normals[following]
+    determinant = first[:, 0] * second[:, 1] - first[:, 1] * second[:, 0]
+    x = (support * second[:, 1] - support[following] * first[:, 1]) / determinant
+    y = (first[:, 0] * support[following] - second[:, 0] * support) / determinant
+    return centre + np.column_stack([x, y])
+
+
+def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
+         pose_b: int | None, detailed: set[int] | None = None) -> PlayResult:
+    """Worst displacement of every body's vertices through the clearance of every pin.
+
+    Parameters
+    ----------
+    jacobian : BatchedJacobian
+        At every step of ``angles``.
+    system : ConstraintSystem
+    compiled : CompiledMechanism
+    angles : ndarray, shape (S, B)
+    vertices : dict of str to ndarray (k, 2)
+        Points of each body (body frame) to check.
+    clearance : float
+        Radial clearance of every pin, mm.
+    pose_b : int or None
+        The step of pose B, always evaluated.
+    detailed : set of int, optional
+        The bodies (the character's parts) evaluated at every step, or every k-th for a large mechanism; the
+        others (the bars and plates chacra adds) at a quarter of those steps. All bodies by default.
+    """
+    bodies = angles.shape[1]
+    free = [int(b) for b in system.free_bodies]
+    detailed = set(free) if detailed is None else set(detailed)
+    result = np.zeros((4, bodies))
+    worst_step = np.zeros(bodies, dtype=int)
+    evaluated: set[int] = set()
+    for group, coarser in (([b for b in free if b in detailed], 1), ([b for b in free if b not in detailed], 4)):
+        if not group:
+            continue
+        steps = angles.shape[0]
+        work = steps * compiled.joint_count * sum(len(vertices[compiled.body_ids[b]]) for b in group)
+        stride = max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // max(_FEWEST_STEPS // coarser, 1)))
+        chosen = set(range(0, steps, stride)) | ({pose_b} if pose_b is not None else set())
+        _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, sorted(chosen), result,
+                  worst_step)
+        evaluated |= chosen
+        if stride > 1 and coarser == 1:  # the character's parts: close in on the worst moments between samples
+            spacing = stride
+            while spacing > 1:
+                spacing = (spacing + 1) // 2
+                centres = sorted({int(worst_step[b]) for b in group}, key=lambda k: -max(
+                    result[0, b] for b in group if worst_step[b] == k))[:_REFINED]
+                around = {(k + side * spacing) % steps for k in centres for side in (-1, 1)} - evaluated
+                if around:
+                    near = [b for b in group if int(worst_step[b]) in centres]
+                    _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, near, sorted(around),
+                              result, worst_step)
+                    evaluated |= around
+    return PlayResult(result[0], worst_step, result[1], result[2], result[3], np.array(sorted(evaluated), dtype=int))
+
+
+def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, chosen, result, worst_step):
+    """The play of the bodies ``group`` at the steps ``chosen``: the largest found so far into ``result`` and
+    ``worst_step`` (and the values at pose B when it is one of them)."""
+    steps = angles.shape[0]
+    pins = compiled.joint_count
+    chosen = np.asarray(chosen, dtype=int)
+    sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
+    # rows of J^-1 at the pins' rows: (2P, S', 3G), d(theta, tx, ty of each body) / d(delta)
+    sensitivity = sub.inverse_rows(columns)[:2 * pins]
+    influence = np.any(sensitivity != 0, axis=1).reshape(pins, 2, len(group), 3).any(axis=(1, 3))  # (P, G)
+    where_b = None if pose_b is None or pose_b not in set(chosen.tolist()) else int(np.searchsorted(chosen, pose_b))
+    for q, b in enumerate(group):
+        moved = np.flatnonzero(influence[:, q])  # the pins that move this body at all
+        if not len(moved):
+            continue
+        block = sensitivity[:, :, 3 * q:3 * q + 3].reshape(pins, 2, len(chosen), 3)[moved]  # (P', 2, S', 3)
+        rotation, shift_x, shift_y = block.transpose(3, 2, 0, 1)  # (S', P', 2) each
+        # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
+        # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
+        g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]  # (S', 1, P')
+        x0, x1 = shift_x[..., 0][:, None], shift_x[..., 1][:, None]
+        y0, y1 = shift_y[..., 0][:, None], shift_y[..., 1][:, None]
+        constant = 0.5 * (x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1)
+        turning = g0 * g0 + g1 * g1
+        along_x, along_y = y0 * g0 + y1 * g1, x0 * g0 + x1 * g1
+        fixed, across_x, across_y = x0 * y1 - x1 * y0, x0 * g1 - x1 * g0, g0 * y1 - g1 * y0
+        local = vertices[compiled.body_ids[b]]
+        if not len(local):
+            local = np.zeros((1, 2))
+        turned = angles[chosen, b][:, None]
+        c, s = np.cos(turned), np.sin(turned)
+        rx = (c * local[:, 0] - s * local[:, 1])[:, :, None]  # (S', V, 1)
+        ry = (s * local[:, 0] + c * local[:, 1])[:, :, None]
+        half = (0.5 * (rx * rx + ry * ry)) * turning  # (S', V, P')
+        half += constant
+        scratch = rx * along_x
+        half += scratch
+        np.multiply(ry, along_y, out=scratch)
+        half -= scratch
+        determinant = rx * across_x
+        determinant += fixed
+        np.multiply(ry, across_y, out=scratch)
+        determinant -= scratch
+        np.multiply(determinant, determinant, out=determinant)
+        largest = np.multiply(half, half, out=scratch)
+        largest -= determinant
+        np.maximum(largest, 0.0, out=largest)
+        np.sqrt(largest, out=largest)
+        largest += half
+        np.maximum(largest, 0.0, out=largest)
+        np.sqrt(largest, out=largest)
+        wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
+        turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
+        worst = int(np.argmax(wander))
+        if wander[worst] > result[0, b]:
+            result[0, b], worst_step[b] = wander[worst], chosen[worst]
+        result[1, b] = max(result[1, b], turn.max())
+        if where_b is not None:
+            result[2, b], result[3, b] = wander[where_b], turn[where_b]
