@@ -122,7 +122,7 @@ def test_build_designs_simulates_and_reports(client):
 
 def test_build_options_are_checked_like_the_cli(client, two_parts, one_line_error):
     one_line_error(client.post("/api/build", json={"document": two_parts(), "options": {"alpha": 95}}), 400,
-                   "alpha: must be between 0 and 90 degrees")
+                   "options: alpha: must be from 20° to 50°, got 95")
     one_line_error(client.post("/api/build", json={"document": two_parts(), "options": {"seed": -1}}), 400, "seed")
 
 

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+from chacra.errors import DesignError
 from chacra.fabrication import FabricationSettings
 from chacra.fabrication import fabricate as fabricate_mechanism
 from chacra.model import Character, Mechanism
-from chacra.synthesis import design as synthesize_design
+from chacra.synthesis import DesignReport
+from chacra.synthesis import design_with_report as synthesize_with_report
+from chacra.synthesis.design import DesignOptions
+from chacra.synthesis.precheck import blame, require_posed
 
-__all__ = ["design"]
+__all__ = ["design", "design_with_report"]
 
 
 def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
@@ -35,9 +39,25 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
     Raises
     ------
     DesignError
-        When a connection cannot be built.
+        When a connection cannot be built: the first joint not posed yet, or the
+        first joint the shared check (:mod:`chacra.synthesis.precheck`) refuses.
     """
-    mechanism = synthesize_design(character, alpha=alpha, seed=seed, min_transmission=min_transmission, **options)
-    if not fabricate:
-        return mechanism
-    return fabricate_mechanism(mechanism, fabrication)
+    return design_with_report(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
+                              fabricate=fabricate, fabrication=fabrication, **options)[0]
+
+
+def design_with_report(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+                       fabricate: bool = True, fabrication: FabricationSettings | None = None,
+                       **options) -> tuple[Mechanism, DesignReport]:
+    """:func:`design`, with the design report (connectors, arms, warnings, verification)."""
+    require_posed(character)
+    if "out_of_phase" in options:
+        options["out_of_phase"] = tuple(options["out_of_phase"])
+    settings = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission, **options)
+    try:
+        mechanism, report = synthesize_with_report(character, settings)
+    except DesignError as error:
+        raise blame(character, error, seed=seed, min_transmission_deg=min_transmission) from None
+    if fabricate:
+        mechanism = fabricate_mechanism(mechanism, fabrication)
+    return mechanism, report

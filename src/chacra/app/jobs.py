@@ -13,7 +13,7 @@ from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
 from chacra.render import animated_svg, gif_bytes, mp4_bytes
-from chacra.synthesis import DesignOptions, DesignReport, design_with_report
+from chacra.synthesis import DesignReport
 from chacra.synthesis.report import out_of_phase_character
 
 __all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
@@ -86,14 +86,12 @@ def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, al
     its ``layer`` and every added body the outline of its physical part
     (:func:`chacra.fabrication.fabricate`).
     """
-    from chacra.fabrication import fabricate as fabricate_mechanism
+    from chacra.app.design import design_with_report as design_ready_to_cut
 
     character = load_character(character_path)
-    options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
-                            out_of_phase=tuple(out_of_phase))
-    mechanism, report = design_with_report(character, options)
-    if fabricate:
-        mechanism = fabricate_mechanism(mechanism)
+    # the page's Build and this command share one path: the same pre-check, the same messages
+    mechanism, report = design_ready_to_cut(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
+                                            out_of_phase=tuple(out_of_phase), fabricate=fabricate)
     mechanism.save(mechanism_path)
     return report
 

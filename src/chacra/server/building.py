@@ -18,6 +18,7 @@ from chacra.app.designer import (
     simulate_view,
 )
 from chacra.app.designer.exports import file_stem
+from chacra.app.designer.options import options_table
 from chacra.errors import FormatError
 from chacra.server.documents import document_of, source_name
 from chacra.server.limits import read_json
@@ -36,7 +37,8 @@ _EXPORTS = {
 @api
 async def build_route(request: Request) -> Response:
     body = await read_json(request)
-    options = BuildOptions.from_json(body.get("options"))
+    # no options given: the build uses the ones the document keeps (designer.options)
+    options = None if body.get("options") is None else BuildOptions.from_json(body["options"])
     result = await run_in_threadpool(build, document_of(body), source_name(body.get("source")), options)
     return json_response(result)
 
@@ -66,7 +68,13 @@ async def export_route(request: Request) -> Response:
     return download(data, file_stem(mechanism) + suffix, media_type)
 
 
+@api
+async def options_route(request: Request) -> Response:
+    return json_response({"options": options_table()})
+
+
 routes = [
+    Route("/api/options", options_route, methods=["GET"]),
     Route("/api/build", build_route, methods=["POST"]),
     Route("/api/simulate", simulate_route, methods=["POST"]),
     Route("/api/export/{kind}", export_route, methods=["POST"]),

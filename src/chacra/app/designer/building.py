@@ -3,20 +3,24 @@
 from __future__ import annotations
 
 import json
-import math
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from chacra.app.design import design_with_report
 from chacra.app.designer.documents import checked_draft
+from chacra.app.designer.drafts import EXTENSION
+from chacra.app.designer.options import defaults, design_keywords, read_options
 from chacra.errors import FormatError
 from chacra.formats import mechanism_to_json
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
 from chacra.render import style
-from chacra.render.shapes import body_shapes, pose_rows
-from chacra.synthesis import DesignOptions, DesignReport, design_with_report
+from chacra.render.shapes import body_shapes, place, pose_rows
+from chacra.synthesis import DesignReport
+from chacra.wording import OPTION_WORDS, phrase
 
 __all__ = ["BuildOptions", "build", "simulate_view", "report_view", "scene_view", "STEPS"]
 
@@ -30,64 +34,146 @@ SHORT_MOMENT_ARM_MM = 1.0
 
 @dataclass(frozen=True)
 class BuildOptions:
-    """The options of :func:`chacra.design`, as the page sends them."""
+    """Checked Build options (see :mod:`chacra.app.designer.options`): ``values`` by design keyword."""
 
-    alpha: float = 35.0
-    seed: int = 0
-    min_transmission: float = 25.0
+    values: dict[str, Any] = field(default_factory=defaults)
 
     @classmethod
     def from_json(cls, value: Any, source: str = "options") -> BuildOptions:
-        """Read ``{"alpha": 35, "seed": 0, "min_transmission": 25}`` (every key optional), checked like the CLI."""
-        if value is None:
-            return cls()
-        if not isinstance(value, dict):
-            raise FormatError(source, "", "expected an object")
-        defaults = cls()
-        alpha = _number(value.get("alpha", defaults.alpha), source, "alpha")
-        seed = value.get("seed", defaults.seed)
-        minimum = _number(value.get("min_transmission", defaults.min_transmission), source, "min_transmission")
-        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
-            raise FormatError(source, "seed", "expected a whole number from 0 to 4294967295")
-        if not 0 < alpha < 90:
-            raise FormatError(source, "alpha", f"must be between 0 and 90 degrees, got {alpha:g}")
-        if not 0 <= minimum < 90:
-            raise FormatError(source, "min_transmission", f"must be between 0 and 90 degrees, got {minimum:g}")
-        return cls(alpha, seed, minimum)
+        """Read the page's options (every key optional), each checked against its range."""
+        return cls(read_options(value, source))
 
-    def design_options(self) -> DesignOptions:
-        return DesignOptions(alpha_deg=self.alpha, seed=self.seed, min_transmission_deg=self.min_transmission)
-
-
-def _number(value: Any, source: str, path: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise FormatError(source, path, "expected a number")
-    return float(value)
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`chacra.app.design.design`."""
+        return design_keywords(self.values)
 
 
 def _round(value: float | None, digits: int = 2) -> float | None:
     return None if value is None else round(float(value), digits)
 
 
-def report_view(report: DesignReport) -> dict[str, Any]:
-    """The design report as the page's report panel lists it, with warnings."""
-    connections = []
+def _connection_parts(mechanism: Mechanism | None, parent: str, child: str) -> list[str]:
+    """The parts built for one connection: its two parts and the bars added between them."""
+    parts = [parent, child]
+    if mechanism is not None:
+        prefixes = (f"{parent}/{child}:", f"{child}:")
+        parts += [body.id for body in mechanism.bodies if body.id.startswith(prefixes)]
+    return parts
+
+
+def page_words(text: str) -> str:
+    """``text`` in the page's words: options in braces, and any command-line flag, named as Build options."""
+    text = phrase(text, "page")
+    for flag, words in sorted(OPTION_WORDS.values(), key=lambda pair: -len(pair[0])):
+        if flag.startswith("--"):
+            text = re.sub(rf"{re.escape(flag)}(?![\w-])", words, text)
+    return text
+
+
+def _item(kind: str, text: str, parts=(), pins=(), severity: str = "warning") -> dict[str, Any]:
+    """One line of the report's list of warnings and problems, with what it concerns (to highlight)."""
+    return {"kind": kind, "text": page_words(text), "parts": list(parts), "pins": list(pins),
+            "severity": severity}
+
+
+def _problem_item(problem: Any, mechanism: Mechanism) -> dict[str, Any]:
+    """A fabrication problem as a report item: ``part X`` / ``pin N`` subjects, or named parts and pins."""
+    bodies = {body.id for body in mechanism.bodies}
+    joints = {joint.id for joint in mechanism.joints}
+    parts = [p for p in (getattr(problem, "parts", None) or getattr(problem, "bodies", None) or ()) if p in bodies]
+    pins = [str(p) for p in ((getattr(problem, "pins", None) or ()) or
+                             ([problem.pin] if getattr(problem, "pin", None) is not None else []))]
+    subject = str(getattr(problem, "subject", ""))
+    if subject.startswith("part ") and subject[5:] in bodies:
+        parts.append(subject[5:])
+    text = problem.describe() if hasattr(problem, "describe") else str(problem)
+    for number in re.findall(r"\bpin (\d+)", text):
+        if f"j{number}" in joints:
+            pins.append(f"j{number}")
+    pins = [p if p in joints else f"j{p}" for p in pins if p in joints or f"j{p}" in joints]
+    severity = "problem" if getattr(problem, "severity", "error") == "error" else "note"
+    return _item("fabrication", text, dict.fromkeys(parts), dict.fromkeys(pins), severity)
+
+
+def fabrication_problems(mechanism: Mechanism) -> list[Any]:
+    """What the fabrication finds in the mechanism (:func:`chacra.fabrication.check.check_fabrication` when present)."""
+    try:
+        from chacra.fabrication.check import check_fabrication
+    except ImportError:
+        check_fabrication = None
+    if check_fabrication is not None:
+        return list(check_fabrication(mechanism))
+    from chacra.fabrication.plan import plan_fabrication
+
+    return list(plan_fabrication(mechanism).problems)
+
+
+def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 24,
+                    tolerance_mm2: float = 4.0) -> list[dict[str, Any]]:
+    """Added bars that leave the character's outline somewhere in the cycle (they would show in front).
+
+    Returns report items, the largest excursion first.
+    """
+    import shapely
+
+    shapes = body_shapes(mechanism)
+    rows = pose_rows(mechanism, motion)
+    components = [body.id for body in mechanism.bodies if body.role == "component"]
+    added = [body.id for body in mechanism.bodies if body.role != "component"]
+    steps = np.unique(np.linspace(0, max(motion.steps - 1, 0), samples).astype(int))
+    worst: dict[str, tuple[float, float]] = {}
+    for step in steps:
+        outline = shapely.union_all([shapely.Polygon(place(shapes[c], rows[c][step])).buffer(0) for c in components])
+        for body_id in added:
+            bar = shapely.Polygon(place(shapes[body_id], rows[body_id][step])).buffer(0)
+            out = bar.difference(outline).area
+            if out > worst.get(body_id, (0.0, 0.0))[0]:
+                worst[body_id] = (out, float(motion.motor_deg[step]) if motion.steps else 0.0)
+    items = []
+    for body_id, (area, motor) in sorted(worst.items(), key=lambda item: -item[1][0]):
+        if area > tolerance_mm2:
+            items.append(_item("outside", f"{body_id} runs outside the character's outline ({area:.0f} mm² at "
+                                          f"motor {motor:.0f}°): it shows in front of the character",
+                               [body_id], severity="note"))
+    return items
+
+
+def report_view(report: DesignReport, mechanism: Mechanism | None = None,
+                motion: Motion | None = None) -> dict[str, Any]:
+    """The design report as the page's report panel lists it.
+
+    Every warning the command line prints (``chacra design``: arms too short for
+    their pins, levers added, ...) is listed, in the page's words, with the
+    parts and pins it concerns; so are the fabrication problems and the bars
+    that leave the character's outline (when ``mechanism`` and ``motion`` are given).
+    """
+    connections, items = [], []
     for c in report.connections:
-        warnings = []
+        parts = _connection_parts(mechanism, c.parent, c.child)
+        warnings = [page_words(w) for w in c.warnings]
         if c.smallest_transmission_deg < LOW_TRANSMISSION_DEG:
             warnings.append(f"low transmission angle ({c.smallest_transmission_deg:.0f}°): the joint may bind; "
-                            "bring pose b closer or raise the minimum transmission angle")
+                            "bring pose b closer or raise the minimum transmission angle in Build options")
         if c.moment_arm_mm is not None and c.moment_arm_mm < SHORT_MOMENT_ARM_MM:
             warnings.append(f"short moment arm ({c.moment_arm_mm:.1f} mm): the motor needs more torque; "
-                            "raise alpha or enlarge the regions")
+                            "raise the safety angle in Build options or enlarge the regions")
+        items += [_item("connection", f"{c.parent} -> {c.child}: {w}", parts) for w in warnings]
         connections.append({"parent": c.parent, "child": c.child, "connector": c.connector,
                             "trimmer_mm": [_round(c.trimmer_mm[0], 1), _round(c.trimmer_mm[1], 1)],
                             "moment_arm_mm": _round(c.moment_arm_mm, 1),
                             "smallest_transmission_deg": _round(c.smallest_transmission_deg, 1),
-                            "warnings": warnings})
+                            "warnings": warnings, "parts": parts})
     verification = report.verification
+    for finding in verification.findings:
+        items.append(_item("motion", finding.describe(), getattr(finding, "bodies", ()) or ()))
+    items += [_item("verification", problem, severity="problem") for problem in verification.problems]
+    if mechanism is not None:
+        items += [_problem_item(problem, mechanism) for problem in fabrication_problems(mechanism)]
+        if motion is not None:
+            items += outside_outline(mechanism, motion)
     return {
         "connections": connections,
+        "items": items,
         "motor_deg_at_pose_b": _round(report.motor_deg_at_pose_b, 1),
         "verification": {
             "ok": verification.ok,
@@ -101,7 +187,7 @@ def report_view(report: DesignReport) -> dict[str, Any]:
             "smallest_singular_value": (None if verification.smallest_singular_value is None
                                         else float(f"{verification.smallest_singular_value:.3g}")),
         },
-        "text": report.describe(),
+        "text": page_words(report.describe()),
     }
 
 
@@ -121,7 +207,8 @@ def scene_view(mechanism: Mechanism, motion: Motion) -> dict[str, Any]:
         front_a = depth.get(joint.body_a, -1) >= depth.get(joint.body_b, -1)
         carrier, point = (joint.body_a, joint.point_a) if front_a else (joint.body_b, joint.point_b)
         if carrier in pins:
-            pins[carrier].append({"at": _rounded(point), "motor": joint.id == mechanism.motor})
+            pins[carrier].append({"at": _rounded(point), "motor": joint.id == mechanism.motor, "joint": joint.id,
+                                  "bodies": [joint.body_a, joint.body_b]})
     rows = pose_rows(mechanism, motion)
     bodies = []
     for body in order:
@@ -131,7 +218,7 @@ def scene_view(mechanism: Mechanism, motion: Motion) -> dict[str, Any]:
                        "shape": _rounded(shapes[body.id]), "pins": pins[body.id]})
     legend = [{"label": entry.label, "fill": entry.fill, "edge": entry.edge, "marker": entry.marker}
               for entry in style.legend_entries(mechanism)]
-    return {"bodies": bodies, "legend": legend, "motor_color": style.MOTOR_COLOR,
+    return {"bodies": bodies, "legend": legend, "motor_color": style.MOTOR_COLOR, "motor": mechanism.motor,
             "motion": {"steps": motion.steps, "motor_deg": _rounded(motion.motor_deg, 2),
                        "poses": {body_id: _rounded(row, 3) for body_id, row in rows.items()},
                        "findings": [finding.describe() for finding in motion.findings]}}
@@ -144,23 +231,32 @@ def simulate_view(mechanism: Mechanism, steps: int = STEPS) -> dict[str, Any]:
 
 def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
           options: BuildOptions | None = None) -> dict[str, Any]:
-    """Design the page's character, simulate one turn and describe it all.
+    """Design the page's character with :func:`chacra.app.design.design`, simulate one turn and describe it all.
+
+    Parameters
+    ----------
+    document
+        The page's document; its Build options (``designer.options``) are used
+        unless ``options`` is given.
+    options : BuildOptions, optional
 
     Returns
     -------
     dict
-        ``mechanism`` (the mechanism file's content), ``report`` (:func:`report_view`)
-        and ``scene`` (:func:`scene_view`).
+        ``mechanism`` (the mechanism file's content, ready to cut), ``report``
+        (:func:`report_view`), ``scene`` (:func:`scene_view`) and ``options``
+        (the options the build used).
 
     Raises
     ------
     FormatError
-        When the document is invalid, empty, or has parts not yet connected.
+        When the document or an option is invalid, empty, or has parts not yet connected.
     DesignError
         When a connection cannot be built (``connection P -> C: reason; hint``).
     """
-    options = options or BuildOptions()
     draft = checked_draft(document, source)
+    if options is None:
+        options = BuildOptions(read_options(draft.document.get(EXTENSION, {}).get("options")))
     if draft.character is None:
         raise FormatError(source, "components", "nothing to build yet: draw a part first")
     if draft.unconnected:
@@ -169,6 +265,7 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
                           "connect each part to the character or delete it")
     if not draft.character.connections:
         raise FormatError(source, "connections", "nothing moves yet: draw a second part and connect it to the root")
-    mechanism, report = design_with_report(draft.character, options.design_options())
-    return {"mechanism": json.loads(mechanism_to_json(mechanism)), "report": report_view(report),
-            "scene": simulate_view(mechanism)}
+    mechanism, report = design_with_report(draft.character, **options.keywords())
+    motion = simulate(mechanism, steps=STEPS)
+    return {"mechanism": json.loads(mechanism_to_json(mechanism)), "report": report_view(report, mechanism, motion),
+            "scene": scene_view(mechanism, motion), "options": dict(options.values)}

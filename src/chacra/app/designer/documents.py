@@ -14,11 +14,13 @@ from typing import Any
 
 from shapely.geometry.base import BaseGeometry
 
-from chacra.app.designer.drafts import Draft, decode_json, draft_file_bytes, draft_from_file, parse_draft
+from chacra.app.designer.drafts import EXTENSION, Draft, decode_json, draft_file_bytes, draft_from_file, parse_draft
+from chacra.app.designer.options import defaults, read_options
 from chacra.errors import FormatError
 from chacra.model import Character, Connection
-from chacra.synthesis import feasibility
+from chacra.synthesis.precheck import check_joint
 from chacra.synthesis.regions import connection_regions
+from chacra.wording import phrase
 
 __all__ = ["MAX_PARTS", "MAX_VERTICES", "check_document", "connection_feedback", "empty_document", "file_bytes",
            "open_file", "document_view", "checked_draft"]
@@ -30,8 +32,6 @@ MAX_PARTS = 200
 #: Most vertices an outline or a region may have.
 MAX_VERTICES = 5000
 _DIGITS = 3
-#: A child that moves less than this (mm and degrees) relative to its parent is not posed yet.
-_UNPOSED = 1e-3
 
 
 def empty_document(name: str = "Untitled") -> dict[str, Any]:
@@ -112,22 +112,16 @@ def _number(value: float | None, digits: int = 2) -> float | None:
     return None if value is None else round(float(value), digits)
 
 
-def _unposed(pair: Character, connection: Connection) -> bool:
-    """Whether the child has not moved relative to its parent between the poses (not posed yet)."""
-    relative = [pair.transform(connection.parent, pose).inverse().compose(pair.transform(connection.child, pose))
-                for pose in ("a", "b")]
-    return relative[0].is_close(relative[1], _UNPOSED)
+def _feasibility(pair: Character, connection: Connection, options: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The shared check of one connection (:mod:`chacra.synthesis.precheck`), as the page shows it.
 
-
-def _feasibility(pair: Character, connection: Connection) -> dict[str, Any]:
-    """The fast check of one connection: ``state`` is ``"ok"``, ``"fail"`` or ``"unposed"``."""
-    if _unposed(pair, connection):
-        return {"parent": connection.parent, "child": connection.child, "feasible": None, "state": "unposed",
-                "connector": None, "reason": "not posed yet: the child does not move relative to its parent",
-                "hint": "drag it (or turn its handle) in pose B", "error_mm": None, "margin_deg": None,
-                "message": f"{connection.parent} -> {connection.child}: not posed yet"}
+    ``state`` is ``"ok"``, ``"fail"`` or ``"unposed"``; Build refuses both of the
+    last two, with the same words.
+    """
+    options = options or defaults()
     try:
-        answer = feasibility(pair, connection.parent, connection.child)
+        check = check_joint(pair, connection, seed=options.get("seed", 0),
+                            min_transmission_deg=options.get("min_transmission", 25.0))
     except Exception as error:  # the page must keep working; the log keeps the details
         log.exception("feasibility of %s -> %s failed", connection.parent, connection.child)
         return {"parent": connection.parent, "child": connection.child, "feasible": False, "state": "fail",
@@ -135,22 +129,37 @@ def _feasibility(pair: Character, connection: Connection) -> dict[str, Any]:
                 "reason": f"cannot check this connection ({type(error).__name__})", "hint": "redraw its regions",
                 "error_mm": None, "margin_deg": None,
                 "message": f"{connection.parent} -> {connection.child}: cannot check this connection"}
-    return {"parent": answer.parent, "child": answer.child, "feasible": answer.feasible,
-            "state": "ok" if answer.feasible else "fail", "connector": answer.connector,
-            "reason": answer.reason, "hint": answer.hint, "error_mm": _number(answer.error_mm, 3),
-            "margin_deg": _number(answer.margin_deg, 1), "message": answer.describe()}
+    answer = check.feasibility
+    reason = phrase(check.reason, "page") if check.reason else None
+    hint = phrase(check.hint, "page") if check.hint else None
+    if check.state == "ok":
+        message = answer.describe()
+    else:
+        message = f"{connection.parent} -> {connection.child}: {reason}; {hint}"
+    return {"parent": connection.parent, "child": connection.child,
+            "feasible": None if check.state == "unposed" else check.buildable, "state": check.state,
+            "connector": answer.connector if answer else None, "reason": reason, "hint": hint,
+            "error_mm": _number(answer.error_mm, 3) if answer else None,
+            "margin_deg": _number(answer.margin_deg, 1) if answer else None, "message": message}
+
+
+def _options(draft: Draft) -> dict[str, Any]:
+    return read_options(draft.document.get(EXTENSION, {}).get("options"))
 
 
 def connection_feedback(draft: Draft) -> list[dict[str, Any]]:
     """Whether each connection of the draft can reach pose b, and with which connector (fast)."""
     if draft.whole is None:
         return []
-    return [_feasibility(_pair(draft.whole, connection), connection) for connection in draft.whole.connections]
+    options = _options(draft)
+    return [_feasibility(_pair(draft.whole, connection), connection, options)
+            for connection in draft.whole.connections]
 
 
 def document_view(draft: Draft) -> dict[str, Any]:
     """What the page shows for a checked draft."""
     connections = []
+    options = _options(draft)
     if draft.whole is not None:
         for connection in draft.whole.connections:
             pair = _pair(draft.whole, connection)
@@ -163,7 +172,7 @@ def document_view(draft: Draft) -> dict[str, Any]:
                 log.exception("regions of %s -> %s failed", connection.parent, connection.child)
                 shown = {"parent": [], "child": [], "default_parent": True, "default_child": True}
             connections.append({"parent": connection.parent, "child": connection.child, "regions": shown,
-                                "feasibility": _feasibility(pair, connection)})
+                                "feasibility": _feasibility(pair, connection, options)})
     return {"document": draft.document, "unconnected": list(draft.unconnected), "complete": draft.complete,
             "connections": connections}
 

@@ -22,11 +22,12 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from chacra.app.designer.options import read_options
 from chacra.errors import FormatError
 from chacra.formats import character_to_json, parse_character
 from chacra.model import Character
 
-__all__ = ["Draft", "parse_draft", "draft_file_bytes", "draft_from_file", "decode_json"]
+__all__ = ["Draft", "draft_options", "parse_draft", "draft_file_bytes", "draft_from_file", "decode_json"]
 
 #: Key of the designer's extension in a character file.
 EXTENSION = "designer"
@@ -108,7 +109,31 @@ def _empty(document: dict[str, Any]) -> bool:
     return isinstance(document.get("components"), list) and not document["components"]
 
 
+def draft_options(document: dict[str, Any], source: str) -> dict[str, Any] | None:
+    """The Build options kept in the document (``designer.options``), checked; None when it keeps none."""
+    extension = document.get(EXTENSION)
+    if not isinstance(extension, dict) or extension.get("options") is None:
+        return None
+    return read_options(extension["options"], f"{source}: {EXTENSION}.options")
+
+
+def _with_options(shown: dict[str, Any], options: dict[str, Any] | None) -> dict[str, Any]:
+    if options is None:
+        return shown
+    return {**shown, EXTENSION: {"options": options}}
+
+
 def parse_draft(data: bytes | str | dict, source: str = "<input>", normalise: bool = True) -> Draft:
+    """Check a designer document (and its Build options) and split it into the connected character and loose parts."""
+    document = decode_json(data, source)
+    options = draft_options(document, source)
+    draft = _parse_draft(document, source, normalise)
+    if options is None or draft.document is document:
+        return draft
+    return Draft(draft.character, draft.unconnected, _with_options(draft.document, options), draft.whole)
+
+
+def _parse_draft(data: bytes | str | dict, source: str = "<input>", normalise: bool = True) -> Draft:
     """Check a designer document and split it into the connected character and the loose parts.
 
     With ``normalise=False`` the checks are the same but ``Draft.document`` is the
@@ -236,16 +261,22 @@ def draft_file_bytes(draft: Draft) -> bytes:
         raise FormatError(draft.document.get("name") or "<input>", "components",
                           "nothing to save yet: draw a part first")
     text = character_to_json(draft.character)
-    if not draft.unconnected:
+    options = draft.document.get(EXTENSION, {}).get("options")
+    if not draft.unconnected and options is None:
         return text
     document = json.loads(text)
-    loose = set(draft.unconnected)
-    whole = draft.document
-    document[EXTENSION] = {"unconnected": {
-        "components": [c for c in whole["components"] if c["id"] in loose],
-        "connections": [c for c in whole["connections"] if c["child"] in loose],
-        "poses": {pose: {k: v for k, v in whole["poses"][pose].items() if k in loose} for pose in ("a", "b")},
-    }}
+    extension: dict[str, Any] = {}
+    if options is not None:
+        extension["options"] = options
+    if draft.unconnected:
+        loose = set(draft.unconnected)
+        whole = draft.document
+        extension["unconnected"] = {
+            "components": [c for c in whole["components"] if c["id"] in loose],
+            "connections": [c for c in whole["connections"] if c["child"] in loose],
+            "poses": {pose: {k: v for k, v in whole["poses"][pose].items() if k in loose} for pose in ("a", "b")},
+        }
+    document[EXTENSION] = extension
     return json.dumps(document, indent=1, ensure_ascii=False).encode("utf-8")
 
 
@@ -260,10 +291,15 @@ def draft_from_file(data: bytes | str, source: str) -> Draft:
     document = decode_json(data, source)
     extension = document.get(EXTENSION)
     loose = extension.get("unconnected") if isinstance(extension, dict) else None
+    kept = {"options": extension["options"]} if isinstance(extension, dict) and "options" in extension else None
     if not isinstance(loose, dict):
         document.pop(EXTENSION, None)
+        if kept is not None:
+            document[EXTENSION] = kept
         return parse_draft(document, source)
     merged = {key: value for key, value in document.items() if key != EXTENSION}
+    if kept is not None:
+        merged[EXTENSION] = kept
     merged["components"] = list(document["components"]) + _list(loose.get("components"), source, "components")
     merged["connections"] = list(document["connections"]) + _list(loose.get("connections"), source, "connections")
     poses = loose.get("poses") if isinstance(loose.get("poses"), dict) else {}

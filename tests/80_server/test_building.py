@@ -1,0 +1,143 @@
+"""Build options, the shared joint check and the report, through the API (what the page sends and receives)."""
+
+import json
+import math
+
+import pytest
+
+from chacra.app.designer.options import OPTIONS, read_options
+from chacra.errors import DesignError, FormatError
+
+
+def _turn(angle_deg, centre, before=None):
+    """The transform turning by ``angle_deg`` about ``centre``, after ``before`` (both as pose dicts)."""
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    cx, cy = centre
+    rotation, (tx, ty) = (0.0, (0.0, 0.0)) if before is None else (before["rotation_deg"], before["translation"])
+    # apply before, then the turn about centre
+    nx, ny = c * (tx - cx) - s * (ty - cy) + cx, s * (tx - cx) + c * (ty - cy) + cy
+    return {"rotation_deg": rotation + angle_deg, "translation": [nx, ny]}
+
+
+def arm(hand_posed=False):
+    """Body, upper arm, forearm and hand in a row; pose b turns the upper arm and the forearm, the hand maybe."""
+    bars = {"body": [[0, 0], [100, 0], [100, 60], [0, 60]],
+            "upper": [[80, 20], [200, 20], [200, 40], [80, 40]],
+            "fore": [[180, 20], [300, 20], [300, 40], [180, 40]],
+            "hand": [[280, 15], [340, 15], [340, 45], [280, 45]]}
+    document = {"format": "chacra-character", "version": 1, "name": "Arm", "units": "mm", "root": "body",
+                "components": [{"id": k, "outline": v} for k, v in bars.items()],
+                "connections": [{"parent": "body", "child": "upper"}, {"parent": "upper", "child": "fore"},
+                                {"parent": "fore", "child": "hand"}],
+                "poses": {"a": {}, "b": {}}}
+    upper = _turn(25, (90, 30))
+    fore_joint = (190 * 1.0, 30.0)
+    # the forearm's joint moves with the upper arm, then the forearm turns 25 more about it
+    c, s = math.cos(math.radians(25)), math.sin(math.radians(25))
+    jx, jy = c * (fore_joint[0] - 90) - s * (fore_joint[1] - 30) + 90, s * (fore_joint[0] - 90) + c * (fore_joint[1] - 30) + 30
+    fore = _turn(25, (jx, jy), upper)
+    hand = fore
+    if hand_posed:
+        c2, s2 = math.cos(math.radians(50)), math.sin(math.radians(50))
+        kx, ky = 290 - 90, 0.0
+        hx = c2 * kx - s2 * ky + 90
+        hy = s2 * kx + c2 * ky + 30
+        hand = _turn(20, (hx, hy), fore)
+    document["poses"]["b"] = {"upper": upper, "fore": fore, "hand": hand}
+    return document
+
+
+def test_every_option_is_checked_against_its_range():
+    assert read_options(None) == {"alpha": 35.0, "min_transmission": 25.0, "seed": 0}
+    assert read_options({"alpha": 30})["alpha"] == 30.0
+    with pytest.raises(FormatError) as error:
+        read_options({"alpha": 60})
+    assert str(error.value) == "options: alpha: must be from 20° to 50°, got 60"
+    with pytest.raises(FormatError) as error:
+        read_options({"alpha": "30"})
+    assert str(error.value) == "options: alpha: expected a number"
+    with pytest.raises(FormatError) as error:
+        read_options({"seed": 1.5})
+    assert str(error.value) == "options: seed: expected a whole number"
+    with pytest.raises(FormatError) as error:
+        read_options({"colour": 1})
+    assert str(error.value) == "options: colour: not a Build option; choose from alpha, min_transmission, seed"
+    assert {option.key for option in OPTIONS} >= {"alpha", "seed", "min_transmission", "pin", "hole", "thickness"}
+
+
+def test_session_sends_the_option_table(client):
+    table = client.get("/api/options").json()["options"]
+    alpha = next(option for option in table if option["key"] == "alpha")
+    assert (alpha["minimum"], alpha["maximum"], alpha["default"], alpha["unit"]) == (20, 50, 35.0, "°")
+
+
+def test_the_build_uses_the_documents_options(client):
+    document = client.get("/api/examples/nodding-bird").json()["document"]
+    document["designer"] = {"options": {"alpha": 30, "seed": 3}}
+    checked = client.post("/api/check", json={"document": document}).json()
+    assert checked["document"]["designer"]["options"] == {"alpha": 30.0, "min_transmission": 25.0, "seed": 3}
+    result = client.post("/api/build", json={"document": checked["document"]}).json()
+    assert result["options"] == {"alpha": 30.0, "min_transmission": 25.0, "seed": 3}
+    # the options sent with the request win over the document's
+    result = client.post("/api/build", json={"document": checked["document"], "options": {"alpha": 40}}).json()
+    assert result["options"]["alpha"] == 40.0
+    # saved and read back with the file
+    saved = client.post("/api/download", json={"document": checked["document"]}).content
+    assert json.loads(saved)["designer"]["options"]["alpha"] == 30.0
+    opened = client.post("/api/open?name=bird.chacra.json", content=saved,
+                         headers={"Content-Type": "application/json"}).json()
+    assert opened["document"]["designer"]["options"]["seed"] == 3
+
+
+def test_an_out_of_range_option_in_the_document_is_refused(client, one_line_error):
+    document = client.get("/api/examples/nodding-bird").json()["document"]
+    document["designer"] = {"options": {"alpha": 70}}
+    one_line_error(client.post("/api/check", json={"document": document, "source": "bird.chacra.json"}), 400,
+                   "bird.chacra.json: designer.options: alpha: must be from 20° to 50°, got 70")
+
+
+def test_an_unposed_joint_is_flagged_and_build_names_it(client, one_line_error):
+    view = client.post("/api/check", json={"document": arm()}).json()
+    states = {(c["parent"], c["child"]): c["feasibility"]["state"] for c in view["connections"]}
+    assert states == {("body", "upper"): "ok", ("upper", "fore"): "ok", ("fore", "hand"): "unposed"}
+    hand = next(c["feasibility"] for c in view["connections"] if c["child"] == "hand")
+    assert hand["hint"] == "drag hand (or turn its handle) in pose B: every joint must move"
+    body = one_line_error(client.post("/api/build", json={"document": arm()}), 422,
+                          "connection fore -> hand: not posed yet: hand does not move relative to fore between "
+                          "pose a and pose b; drag hand (or turn its handle) in pose B: every joint must move")
+    assert (body["parent"], body["child"]) == ("fore", "hand")
+    assert "--" not in body["error"]
+
+
+def test_the_command_line_names_the_same_joint(tmp_path):
+    from chacra.app.jobs import design_to_file
+
+    path = tmp_path / "arm.chacra.json"
+    path.write_text(json.dumps(arm()))
+    with pytest.raises(DesignError) as error:
+        design_to_file(path, tmp_path / "arm.mechanism.json")
+    assert (error.value.parent, error.value.child) == ("fore", "hand")
+    assert str(error.value).startswith("connection fore -> hand: not posed yet")
+
+
+def test_the_report_lists_the_command_lines_warnings_with_their_parts(client):
+    document = client.get("/api/examples/dragon-neck").json()["document"]
+    report = client.post("/api/build", json={"document": document}).json()["report"]
+    short = [item for item in report["items"] if "driving arm K" in item["text"]]
+    assert len(short) == 4  # one per neck joint, as `chacra design` warns
+    assert short[0]["text"].startswith("neck1 -> neck2: the driving arm K is 3.0 mm long")
+    assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(short[0]["parts"])
+    fabrication = [item for item in report["items"] if item["kind"] == "fabrication"]
+    assert fabrication and all(item["parts"] or item["pins"] for item in fabrication)
+    assert not any("--" in item["text"] for item in report["items"])
+    assert any(item["kind"] == "outside" for item in report["items"])
+
+
+def test_a_joint_torn_off_is_the_one_build_names(client, one_line_error):
+    document = arm()
+    document["poses"]["b"]["hand"] = {"rotation_deg": 80.0, "translation": [400.0, -300.0]}
+    view = client.post("/api/check", json={"document": document}).json()
+    hand = next(c["feasibility"] for c in view["connections"] if c["child"] == "hand")
+    assert hand["state"] == "fail"
+    body = one_line_error(client.post("/api/build", json={"document": document}), 422, "connection fore -> hand: ")
+    assert body["reason"] == hand["reason"] and body["hint"] == hand["hint"]
