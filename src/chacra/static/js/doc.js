@@ -238,9 +238,29 @@ export function setPoseB(doc, id, t) {
   movePose(doc, id, "b", g.compose(t, g.inverse(pose(doc, id, "b"))));
 }
 
-/** Put a part (and its children) back where it is in pose a. */
+/**
+ * Put a part back in its pose-a place relative to its parent: it stays attached where its parent is in pose b,
+ * and its children follow it. The root (no parent) goes back to its pose a.
+ */
 export function resetPoseB(doc, id) {
-  movePose(doc, id, "b", g.compose(pose(doc, id, "a"), g.inverse(pose(doc, id, "b"))));
+  const up = parentConnection(doc, id);
+  const target = up
+    ? g.compose(pose(doc, up.parent, "b"), g.compose(g.inverse(pose(doc, up.parent, "a")), pose(doc, id, "a")))
+    : pose(doc, id, "a");
+  movePose(doc, id, "b", g.compose(target, g.inverse(pose(doc, id, "b"))));
+}
+
+/** A part's pose relative to its parent's (the world pose for the root or a loose part). */
+export function relativePose(doc, id, which) {
+  const up = parentConnection(doc, id);
+  const own = pose(doc, id, which);
+  return up ? g.compose(g.inverse(pose(doc, up.parent, which)), own) : own;
+}
+
+/** A part's pose-b turn relative to its parent, less that in pose a (0 when not posed), degrees. */
+export function relativeTurn(doc, id) {
+  const b = relativePose(doc, id, "b").rotation_deg, a = relativePose(doc, id, "a").rotation_deg;
+  return g.wrapDegrees(b - a);
 }
 
 export function hasPoseB(doc) {
@@ -250,4 +270,19 @@ export function hasPoseB(doc) {
 /** Every outline in a pose, for fitting the view. */
 export function allPoints(doc, which) {
   return doc.components.flatMap((c) => worldOutline(doc, c.id, which));
+}
+
+// ------------------------------------------------------------------ build options
+
+/** The document's Build options (kept under designer.options), every option of `table` at its default if unset. */
+export function options(doc, table) {
+  const kept = doc?.designer?.options || {};
+  const out = {};
+  for (const option of table) out[option.key] = kept[option.key] ?? option.default;
+  return out;
+}
+
+export function setOption(doc, key, value) {
+  doc.designer = { ...(doc.designer || {}) };
+  doc.designer.options = { ...(doc.designer.options || {}), [key]: value };
 }

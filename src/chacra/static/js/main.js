@@ -15,6 +15,7 @@ import { installKeys } from "./keys.js";
 import { Autosave } from "./projects.js";
 import * as dialogs from "./dialogs.js";
 import * as files from "./files.js";
+import { FALLBACK, checkOption } from "./options.js";
 
 const $ = (selector) => document.querySelector(selector);
 
@@ -46,8 +47,9 @@ class App {
       stage: "sketch", tool: "freehand", pose: "b", selected: null, selectedConnection: null, vertex: null,
       connectFirst: null, preview: null, gesture: null, polygon: null, pointerWorld: null, feedback: new Map(),
       feedbackFloor: 0, snap: false, brushRadius: 6, brushErase: false, background: null, mechanism: null,
-      buildError: null, building: false, options: { alpha: 35, seed: 0, min_transmission: 25 },
+      buildError: null, building: false, optionErrors: {},
     };
+    this.optionTable = FALLBACK;
     this.project = null;
     this.metrics = { feedback: [], pending: [], build: [], serverMs: [], roundTrip: [], toSend: [], render: [] };
     this.player = new Player(this);
@@ -77,6 +79,11 @@ class App {
   }
 
   feedbackFor(parent, child) {
+    const refused = this.ui.buildError;
+    if (refused && refused.kind === "design" && refused.version === this.store.version && refused.body
+        && refused.body.parent === parent && refused.body.child === child) {
+      return { parent, child, state: "fail", reason: refused.body.reason, hint: refused.body.hint, message: refused.message };
+    }
     const key = feedbackKey(parent, child);
     if (this.ui.feedback.has(key)) return this.ui.feedback.get(key);
     return this.store.connectionView(parent, child)?.feasibility || null;
@@ -338,9 +345,39 @@ class App {
 
   // ---------------------------------------------------------------- build and play
 
+  /** Take a Build option from its field: refused (with its range) when out of range, else an edit of the document. */
+  setOptionFromField(input) {
+    const option = this.optionTable.find((o) => o.key === input.dataset.option);
+    if (!option) return true;
+    const checked = checkOption(option, option.kind === "boolean" ? input.checked : input.value);
+    if (!checked.ok) {
+      this.ui.optionErrors[option.key] = { text: input.value, message: checked.message };
+      this.status(checked.message, "error");
+      this.renderPanel(true);
+      return false;
+    }
+    const had = this.ui.optionErrors[option.key];
+    delete this.ui.optionErrors[option.key];
+    const current = D.options(this.store.doc, this.optionTable)[option.key];
+    if (current !== checked.value) {
+      const shown = option.kind === "boolean" ? (checked.value ? "on" : "off") : `${checked.value}${option.unit === "°" ? "°" : option.unit ? ` ${option.unit}` : ""}`;
+      this.commit(`set ${option.label.toLowerCase()} to ${shown}`, (d) => D.setOption(d, option.key, checked.value))
+        .then((ok) => ok && this.status(`${option.label}: ${shown}. The next build uses it.`));
+    } else if (had) this.renderPanel(true);
+    return true;
+  }
+
   async build({ play = true } = {}) {
     const { ui, store } = this;
     if (ui.building) return false;
+    const active = document.activeElement;
+    if (active?.dataset?.option) this.setOptionFromField(active);
+    const wrong = Object.values(ui.optionErrors)[0];
+    if (wrong) {
+      if (ui.stage !== "build") this.setStage("build");
+      this.status(`${wrong.message}: correct it in Build options, then build.`, "error");
+      return false;
+    }
     await store.queue;
     if (ui.stage !== "build") { ui.stage = "build"; ui.tool = null; }
     ui.building = true;
@@ -349,7 +386,8 @@ class App {
     this.render();
     const started = performance.now();
     const version = store.version;
-    const result = await api.post("/api/build", { document: store.doc, options: this.readOptions(), source: store.source });
+    const options = D.options(store.doc, this.optionTable);
+    const result = await api.post("/api/build", { document: store.doc, options, source: store.source });
     ui.building = false;
     if (!result.ok) {
       ui.mechanism = null;
@@ -371,17 +409,11 @@ class App {
     this.fit();
     const shown = () => requestAnimationFrame(() => this.metrics.build.push(performance.now() - started));
     if (play) { this.player.onFirstFrame = shown; this.player.play(); } else shown();
-    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut.`, "ok");
+    const items = result.data.report.items || [];
+    const problems = items.filter((i) => i.severity !== "note").length;
+    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut`
+      + (problems ? `; ${problems} warning${problems === 1 ? "" : "s"} in the report.` : "."), problems ? "" : "ok");
     return true;
-  }
-
-  readOptions() {
-    const number = (id, fallback) => { const v = Number($(id)?.value); return Number.isFinite(v) ? v : fallback; };
-    const o = this.ui.options;
-    o.alpha = number("#opt-alpha", o.alpha);
-    o.seed = Math.max(0, Math.round(number("#opt-seed", o.seed)));
-    o.min_transmission = number("#opt-min", o.min_transmission);
-    return { ...o };
   }
 
   togglePlay() {
@@ -598,6 +630,8 @@ function wirePanel(app) {
       const t = { rotation_deg: inputs[0], translation: [inputs[1], inputs[2]] };
       const which = ui.pose;
       app.commit(`set pose ${which.toUpperCase()} of ${id}`, (d) => D.movePose(d, id, which, g.compose(t, g.inverse(D.pose(d, id, which)))));
+    } else if (target.dataset.option) {
+      app.setOptionFromField(target);
     } else if (target.id === "brush-erase") {
       ui.brushErase = target.checked;
     } else if (target.id === "bg-width") {
@@ -633,6 +667,8 @@ async function boot() {
     return;
   }
   app.session = session.data;
+  const table = await api.get("/api/options");
+  if (table.ok) app.optionTable = table.data.options;
   const wanted = /#project=([^&]+)/.exec(location.hash);
   if (!(wanted && await app.openProject(decodeURIComponent(wanted[1])))) {
     const initial = session.data.initial;

@@ -4,6 +4,7 @@ import * as D from "./doc.js";
 import * as g from "./geometry.js";
 import { escapeHtml as h } from "./dialogs.js";
 import { feedbackKey, partColor } from "./scene.js";
+import { rangeText } from "./options.js";
 
 const GUIDES = {
   sketch: ["1 · Sketch the parts", "Draw each rigid part of the character: drag around its outline, or click its corners with <b>Polygon</b>. Parts may overlap where they will be joined. The first part is the <b>root</b>: it stays fixed and holds the motor."],
@@ -16,7 +17,7 @@ const NEXT = { sketch: ["connect", "Next: connect →"], connect: ["pose", "Next
 
 function stateChip(f) {
   const state = f?.state || "pending";
-  const text = state === "ok" ? `✓ ${h(f.connector)}` : state === "fail" ? "✕ cannot reach B" : state === "unposed" ? "not posed yet" : "checking…";
+  const text = state === "ok" ? `✓ ${h(f.connector)}` : state === "fail" ? "✕ cannot reach B" : state === "unposed" ? "⚠ not posed yet" : "checking…";
   return `<span class="chip ${state}" data-chip>${text}</span>`;
 }
 
@@ -101,7 +102,7 @@ function connectionsCard(app) {
       : c.parent_region && c.child_region ? "brushed regions on both parts"
         : `brushed region on ${h(c.parent_region ? c.parent : c.child)}, default on ${h(c.parent_region ? c.child : c.parent)}`;
     const empty = view && (!view.regions.parent.length || !view.regions.child.length) ? ` · <span class="conn-reason">a region is empty</span>` : "";
-    const reason = f?.state === "fail" ? `<div class="conn-reason" data-reason>${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span></div>`
+    const reason = f?.state === "fail" || f?.state === "unposed" ? `<div class="conn-reason" data-reason>${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span></div>`
       : f?.state === "ok" ? `<div class="conn-meta" data-reason>${okText(f)}</div>`
         : `<div data-reason></div>`;
     const tools = selected && stage === "connect" ? `<div class="conn-tools"><button class="btn" data-action="brush-regions">Brush regions</button>
@@ -141,12 +142,21 @@ function poseCard(app) {
 }
 
 function optionsHtml(app) {
-  const o = app.ui.options;
-  return `<div class="options">
-    <label title="Safety angle of the propagators (20–50° work well)">alpha (°)<input type="number" id="opt-alpha" min="1" max="89" step="1" value="${o.alpha}"></label>
-    <label title="Sampling seed: same seed, same mechanism">seed<input type="number" id="opt-seed" min="0" step="1" value="${o.seed}"></label>
-    <label title="Smallest transmission angle allowed anywhere in the cycle">min. angle (°)<input type="number" id="opt-min" min="0" max="89" step="1" value="${o.min_transmission}"></label>
-  </div>`;
+  const values = D.options(app.store.doc, app.optionTable);
+  const fields = app.optionTable.map((o) => {
+    const error = app.ui.optionErrors[o.key];
+    const tip = h(`${o.help ? `${o.help}. ` : ""}${o.kind === "boolean" ? "" : rangeText(o)}`);
+    if (o.kind === "boolean") {
+      return `<label class="option check" title="${tip}"><input type="checkbox" data-option="${h(o.key)}" ${values[o.key] ? "checked" : ""}>${h(o.label)}</label>`;
+    }
+    const step = o.kind === "integer" ? 1 : o.unit === "mm" ? 0.1 : 1;
+    const shown = error ? error.text : values[o.key];
+    return `<label class="option${error ? " invalid" : ""}" title="${tip}"><span>${h(o.label)}${o.unit ? ` (${h(o.unit)})` : ""}</span>
+      <input type="number" id="opt-${h(o.key)}" data-option="${h(o.key)}" min="${o.minimum}" max="${o.maximum}" step="${step}" value="${h(shown)}"
+        aria-invalid="${error ? "true" : "false"}">
+      ${error ? `<span class="field-error" data-option-error="${h(o.key)}">${h(error.message)}</span>` : ""}</label>`;
+  }).join("");
+  return `<div class="options" id="build-options"><div class="options-title">Build options</div>${fields}</div>`;
 }
 
 function buildCard(app) {
@@ -209,7 +219,7 @@ export function updateChips(app, panel) {
     if (chip) chip.outerHTML = stateChip(f);
     const reason = item.querySelector("[data-reason]");
     if (reason && app.ui.stage === "pose") {
-      if (f?.state === "fail") { reason.className = "conn-reason"; reason.innerHTML = `${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`; }
+      if (f?.state === "fail" || f?.state === "unposed") { reason.className = "conn-reason"; reason.innerHTML = `${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`; }
       else if (f?.state === "ok") { reason.className = "conn-meta"; reason.textContent = okText(f); }
       else { reason.className = ""; reason.textContent = ""; }
     }

@@ -1,0 +1,129 @@
+"""Issue 13, items 1 and 2: the Build options are what gets built; the page's joint check is the build's."""
+
+import json
+
+SAVED = ("window.chacra.project && !window.chacra.autosave.dirty && !window.chacra.autosave.saving "
+         "&& !window.chacra.autosave.conflict && window.chacra.store.pending === 0")
+
+
+def type_into(tab, selector, text):
+    """Click a field, select what it holds and type over it, as a person does."""
+    tab.page.click(selector, click_count=3)
+    tab.page.keyboard.type(text)
+
+
+def builds(tab):
+    """The options of every /api/build request the page sends."""
+    sent = []
+    tab.page.on("request", lambda request: sent.append(json.loads(request.post_data)["options"])
+                if request.url.endswith("/api/build") else None)
+    return sent
+
+
+def part_point(tab, part, pose="b"):
+    """Where a part is drawn on the canvas (page pixels): the middle of its outline's corners."""
+    x, y = tab.js(f"""(() => {{ const a = window.chacra, d = a.store.doc, c = d.components.find(c => c.id === {json.dumps(part)});
+      const t = d.poses.{pose}[c.id] || {{rotation_deg: 0, translation: [0, 0]}}, r = t.rotation_deg * Math.PI / 180;
+      const pts = c.outline.map(([x, y]) => [Math.cos(r) * x - Math.sin(r) * y + t.translation[0], Math.sin(r) * x + Math.cos(r) * y + t.translation[1]]);
+      const m = [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
+      return a.viewport.toScreen(m); }})()""")
+    x0, y0 = tab.canvas_origin()
+    return x0 + x, y0 + y
+
+
+def wait_built(tab):
+    tab.page.wait_for_selector("#build-ok")
+
+
+def test_the_build_uses_the_options_typed_and_keeps_them(tab):
+    tab.open()
+    sent = builds(tab)
+    tab.page.click(".stage[data-stage=build]")
+    wait_built(tab)
+    assert sent[-1]["alpha"] == 35
+
+    # the toolbar's Build
+    type_into(tab, "#opt-alpha", "30")
+    with tab.page.expect_request("**/api/build") as request:
+        tab.page.click("#build")
+    assert json.loads(request.value.post_data)["options"]["alpha"] == 30
+    wait_built(tab)
+    assert tab.page.input_value("#opt-alpha") == "30"  # it does not snap back
+
+    # Ctrl+Enter while still in the field
+    type_into(tab, "#opt-alpha", "28")
+    with tab.page.expect_request("**/api/build") as request:
+        tab.page.keyboard.press("Control+Enter")
+    assert json.loads(request.value.post_data)["options"]["alpha"] == 28
+    wait_built(tab)
+
+    # the panel's own button
+    with tab.page.expect_request("**/api/build") as request:
+        tab.page.click("#panel [data-action=build]")
+    assert json.loads(request.value.post_data)["options"]["alpha"] == 28
+    wait_built(tab)
+    assert tab.page.input_value("#opt-alpha") == "28"
+
+    # out of range: refused in the field, with its range, and nothing is built
+    count = len(sent)
+    type_into(tab, "#opt-alpha", "60")
+    tab.page.keyboard.press("Tab")
+    error = tab.page.locator("[data-option-error=alpha]")
+    assert error.inner_text() == "Safety angle must be from 20° to 50° (not 60)"
+    assert tab.page.get_attribute("#opt-alpha", "aria-invalid") == "true"
+    tab.page.click("#build")
+    tab.page.wait_for_timeout(400)
+    assert len(sent) == count
+    assert "Safety angle must be from 20° to 50°" in tab.status()
+    tab.shot("13-1-option-refused")
+    type_into(tab, "#opt-alpha", "45")
+    tab.page.keyboard.press("Enter")
+    tab.page.wait_for_selector("[data-option-error=alpha]", state="detached")
+    tab.wait_idle()
+
+    # undoable like any edit
+    tab.page.locator("#canvas").focus()
+    tab.page.keyboard.press("Control+z")
+    tab.page.wait_for_function("document.querySelector('#opt-alpha').value === '28'")
+
+    # saved with the document and read back
+    tab.page.wait_for_function(SAVED)
+    tab.page.reload()
+    tab.page.wait_for_selector("body[data-ready=true]")
+    tab.page.click(".stage[data-stage=build]")
+    tab.page.wait_for_selector("#opt-alpha")
+    assert tab.page.input_value("#opt-alpha") == "28"
+
+
+def test_an_unposed_joint_is_flagged_and_build_names_it(tab):
+    tab.open()
+    tab.page.click("#open-gallery")
+    tab.page.click("#gallery [data-example=excavator]")
+    tab.page.wait_for_function("window.chacra.store.doc.name === 'Excavator'")
+    tab.page.click(".stage[data-stage=pose]")
+    tab.page.mouse.click(*part_point(tab, "bucket"))
+    tab.page.wait_for_selector("#pose-inspector")
+    # put the bucket back in pose A with the button: its joint is not posed any more
+    tab.page.click("#pose-inspector [data-action=reset-pose]")
+    badge = tab.page.locator("#badges [data-conn='stick->bucket']")
+    tab.page.wait_for_selector("#badges [data-conn='stick->bucket'][data-state=unposed]")
+    assert "not posed" in badge.text_content()
+    colour = tab.page.eval_on_selector("#badges [data-conn='stick->bucket'] rect", "r => getComputedStyle(r).fill")
+    assert colour not in ("rgb(255, 255, 255)", "rgb(30, 158, 90)")  # neither grey-white nor green
+    reason = tab.page.locator("#connections li[data-child=bucket] .conn-reason").inner_text()
+    assert "not posed yet: bucket does not move relative to stick" in reason
+    assert "--" not in reason
+    tab.shot("13-2-unposed-flagged")
+
+    with tab.page.expect_response("**/api/build") as response:
+        tab.page.keyboard.press("Control+Enter")
+    body = response.value.json()
+    assert (body["parent"], body["child"]) == ("stick", "bucket")
+    tab.page.wait_for_selector("#build-error")
+    assert "stick → bucket" in tab.page.inner_text("#build-error")
+    assert "--" not in tab.page.inner_text("#build-error") and "--" not in tab.status()
+    tab.shot("13-2-build-names-the-joint")
+    # back in Pose, the joint Build refused is red
+    tab.page.click(".stage[data-stage=pose]")
+    tab.page.wait_for_selector("#badges [data-conn='stick->bucket'][data-state=fail]")
+    assert tab.page.locator("#badges [data-conn='cab->boom'][data-state=ok]").count() == 1
