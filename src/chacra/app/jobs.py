@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
+import threading
+import time
+import uuid
 
 from dataclasses import dataclass
 from pathlib import Path
 
 from chacra.analysis import DynamicsReport, VerifyReport, verify, verify_dynamics
-from chacra.errors import FormatError
+from chacra.errors import ChacraError, FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
@@ -16,7 +20,7 @@ from chacra.render import animated_svg, gif_bytes, mp4_bytes
 from chacra.synthesis import DesignReport
 from chacra.synthesis.report import out_of_phase_character
 
-__all__ = ["SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
+__all__ = ["Cancelled", "Job", "JobBoard", "JobOutput", "SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
            "write_motion_outputs"]
 
 
@@ -99,3 +103,136 @@ def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, al
 def require_extension(path: str | Path, *endings: str) -> None:
     if not str(path).endswith(endings):
         raise FormatError(str(path), "", f"expected a file ending in {' or '.join(endings)}")
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Jobs the designer runs in the background: progress, cancel, one result per output.
+
+
+class Cancelled(Exception):
+    """Raised inside a job's work when the person cancelled it."""
+
+
+@dataclass
+class JobOutput:
+    """One output of a job: its bytes when it was made, else why not.
+
+    Attributes
+    ----------
+    name : str
+        What it is, for the person (``"STL parts"``).
+    filename : str
+    media_type : str
+    data : bytes or None
+    error : str or None
+        One line: why this output failed (the others are kept).
+    """
+
+    name: str
+    filename: str = ""
+    media_type: str = "application/octet-stream"
+    data: bytes | None = None
+    error: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None and self.data is not None
+
+
+class Job:
+    """Work running in a thread that says how far it is and stops when cancelled.
+
+    The work calls :meth:`step` as it goes (which raises :class:`Cancelled` once
+    the person cancelled) and :meth:`add` for every output, made or failed.
+    """
+
+    def __init__(self, identifier: str, kind: str, label: str) -> None:
+
+        self.id = identifier
+        self.kind = kind
+        self.label = label
+        self.state = "running"  # running, done, cancelled, failed
+        self.progress = 0.0
+        self.message = "starting"
+        self.error: str | None = None
+        self.outputs: list[JobOutput] = []
+        self.started = time.monotonic()
+        self.finished: float | None = None
+        self._cancel = threading.Event()
+        self._lock = threading.Lock()
+
+    def step(self, progress: float, message: str) -> None:
+        """Say how far the work is (0 to 1); raises :class:`Cancelled` when the person cancelled."""
+        if self._cancel.is_set():
+            raise Cancelled()
+        with self._lock:
+            self.progress = max(self.progress, min(max(float(progress), 0.0), 1.0))
+            self.message = message
+
+    def add(self, output: JobOutput) -> None:
+        with self._lock:
+            self.outputs.append(output)
+
+    def cancel(self) -> None:
+        self._cancel.set()
+
+    @property
+    def cancelled(self) -> bool:
+        return self._cancel.is_set()
+
+    def run(self, work) -> None:
+        """Run ``work(job)``; any error ends the job with one line (never a traceback)."""
+
+        try:
+            work(self)
+            state, error = ("cancelled", None) if self._cancel.is_set() else ("done", None)
+        except Cancelled:
+            state, error = "cancelled", None
+        except ChacraError as failure:
+            state, error = "failed", str(failure)
+        except Exception as failure:  # noqa: BLE001 - the page gets one line, the log the traceback
+            logging.getLogger("chacra.jobs").error("job %s failed", self.id, exc_info=failure)
+            state, error = "failed", f"internal error ({type(failure).__name__}: {failure})"
+        with self._lock:
+            self.state, self.error = state, error
+            if state == "done":
+                self.progress, self.message = 1.0, "done"
+            self.finished = time.monotonic()
+
+    def view(self) -> dict:
+        """What the page shows: state, progress, message and every output (without its bytes)."""
+
+        with self._lock:
+            end = self.finished if self.finished is not None else time.monotonic()
+            return {"id": self.id, "kind": self.kind, "label": self.label, "state": self.state,
+                    "progress": round(self.progress, 3), "message": self.message, "error": self.error,
+                    "seconds": round(end - self.started, 2),
+                    "outputs": [{"index": index, "name": o.name, "filename": o.filename, "ok": o.ok,
+                                 "error": o.error, "bytes": len(o.data) if o.data else 0}
+                                for index, o in enumerate(self.outputs)]}
+
+
+class JobBoard:
+    """The jobs of one server: start, look up, cancel; finished jobs are forgotten after a while."""
+
+    def __init__(self, keep: int = 16) -> None:
+
+        self.keep = keep
+        self.jobs: dict[str, Job] = {}
+        self._lock = threading.Lock()
+
+    def start(self, kind: str, label: str, work) -> Job:
+        """Run ``work(job)`` in a new thread and return the job at once."""
+
+        job = Job(uuid.uuid4().hex[:12], kind, label)
+        with self._lock:
+            finished = [j for j in self.jobs.values() if j.finished is not None]
+            for old in sorted(finished, key=lambda j: j.finished)[:max(len(finished) - self.keep, 0)]:
+                del self.jobs[old.id]
+            self.jobs[job.id] = job
+        threading.Thread(target=job.run, args=(work,), daemon=True, name=f"chacra-job-{job.id}").start()
+        return job
+
+    def get(self, identifier: str) -> Job | None:
+        with self._lock:
+            return self.jobs.get(identifier)

@@ -18,7 +18,7 @@ from starlette.staticfiles import StaticFiles
 
 import chacra
 from chacra.app.designer import MAX_PARTS, MAX_VERTICES, example_view
-from chacra.server import building, documents, project_routes, websocket
+from chacra.server import building, documents, job_routes, project_routes, websocket
 from chacra.server.limits import MAX_JSON_BYTES, MAX_UPLOAD_BYTES, MAX_WS_MESSAGE_BYTES
 from chacra.server.projects import ProjectStore
 from chacra.server.responses import NotFound, api, json_response
@@ -97,6 +97,7 @@ def create_app(projects: str | os.PathLike = "chacra-projects", *, initial: Init
         Route("/api/session", session, methods=["GET"]),
         *documents.routes,
         *building.routes,
+        *job_routes.routes,
         *project_routes.routes,
         *websocket.routes,
         Mount("/static", app=StaticFiles(directory=STATIC), name="static"),

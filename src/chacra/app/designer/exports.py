@@ -6,19 +6,37 @@ checks it again with the command line's reader, :func:`chacra.formats.parse_mech
 
 from __future__ import annotations
 
+import io
 import json
+import logging
 import re
 import threading
+import zipfile
 from typing import Any
+
+import numpy as np
 
 from chacra.errors import ChacraError, FormatError
 from chacra.formats import mechanism_to_json, parse_mechanism
 from chacra.kinematics import simulate
 from chacra.model import Mechanism
+from chacra.app.jobs import Cancelled, JobOutput
+from chacra.fabrication.dxf import sheet_dxf
+from chacra.fabrication.outputs import slug
+from chacra.fabrication.pdf import assembly_guide
+from chacra.fabrication.plan import plan_fabrication
+from chacra.fabrication.settings import FabricationSettings
+from chacra.fabrication.sheets import sheet_drawings
+from chacra.fabrication.stl import part_stl
+from chacra.fabrication.svg import sheet_svg
 from chacra.render import animated_svg, gif_bytes
+from chacra.render.raster import _encode_gif as encode_gif
+from chacra.render.raster import frame_steps, render_frames
 
 __all__ = ["ExportUnavailable", "parse_mechanism_document", "mechanism_file", "animation_svg", "animation_gif",
-           "cut_sheets", "file_stem"]
+           "cut_sheets", "file_stem", "export_work", "cut_sheet_outputs", "gif_frames_bytes", "EXPORT_NAMES"]
+
+log = logging.getLogger(__name__)
 
 #: Motor steps of the exported animations.
 EXPORT_STEPS = 360
@@ -87,3 +105,150 @@ def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None) -> 
             raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
     with _RASTER:
         return export_archive(mechanism, chosen)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Exports as jobs (progress, cancel): every output is made on its own, so that one failing loses no other.
+
+#: Frames and size of the page's GIF export: one turn in 36 frames of 420 x 315 (a few seconds to render).
+GIF_FRAMES = 36
+GIF_SIZE = (420, 315)
+GIF_SECONDS = 6.0
+#: The names of the exports, for the person.
+EXPORT_NAMES = {"mechanism": "mechanism file", "svg": "SVG animation", "gif": "GIF animation",
+                "cutsheets": "cut sheets"}
+
+
+def _failure(error: BaseException) -> str:
+    """One line saying why an output failed (a chacra error's own words; else the error's type and text)."""
+    if isinstance(error, ChacraError):
+        return str(error)
+    log.error("export output failed", exc_info=error)
+    text = str(error).strip().splitlines()[0] if str(error).strip() else ""
+    return f"internal error ({type(error).__name__}{': ' + text if text else ''})"
+
+
+def _make(job, name: str, filename: str, media_type: str, make) -> bytes | None:
+    """Make one output and add it to the job, made or failed; returns its bytes (None when it failed)."""
+    try:
+        data = make()
+    except Cancelled:
+        raise
+    except Exception as error:  # noqa: BLE001 - one failing output never loses the others
+        job.add(JobOutput(name, filename, media_type, None, _failure(error)))
+        return None
+    job.add(JobOutput(name, filename, media_type, data))
+    return data
+
+
+def gif_frames_bytes(mechanism: Mechanism, job=None, frames: int = GIF_FRAMES, size_px=GIF_SIZE) -> bytes:
+    """The page's GIF: one turn in ``frames`` frames, rendered a few at a time (progress, cancel between them)."""
+    motion = simulate(mechanism, steps=EXPORT_STEPS)
+    steps = frame_steps(motion.steps, frames)
+    chunks = np.array_split(steps, max(1, min(len(steps), 3)))
+    rendered = []
+    with _RASTER:
+        for index, chunk in enumerate(chunks):
+            if job is not None:
+                job.step(0.05 + 0.85 * index / len(chunks), f"rendering frames {chunk[0] + 1}–{chunk[-1] + 1} "
+                                                            f"of {motion.steps}")
+            rendered.append(render_frames(mechanism, motion, chunk, size_px))
+        if job is not None:
+            job.step(0.92, "encoding the GIF")
+        return encode_gif(np.concatenate(rendered), len(steps) / GIF_SECONDS)
+
+
+def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings | None = None) -> None:
+    """The cut sheets, each kind of file on its own: SVG and DXF sheets, the assembly guide, STL parts.
+
+    The outputs that can be made are zipped (``NAME-cut-sheets.zip``); each one
+    that fails is added to the job with its reason.
+    """
+    settings = settings or FabricationSettings()
+    job.step(0.05, "laying out the parts and pins")
+    with _RASTER:
+        plan = plan_fabrication(mechanism, settings)
+        job.step(0.25, "nesting the parts on sheets")
+        sheets = sheet_drawings(plan)
+    name = slug(plan.mechanism.character)
+    files: dict[str, bytes] = {f"{name}.mechanism.json": plan.mechanism.to_json()}
+    made = []
+
+    def sheet_files(writer, suffix):
+        return {f"{name}-sheet-{drawing.index}.{suffix}": writer(drawing, settings.palette)
+                for drawing in sheets.drawings}
+
+    def stl_files():
+        width = max(2, len(str(len(plan.parts))))
+        out = {f"stl/{name}-part-{number:0{width}d}-{slug(part.body)}.stl": part_stl(part, settings)
+               for number, part in enumerate(plan.parts, start=1)}
+        if plan.spacers:
+            out[f"stl/{name}-spacer-ring.stl"] = part_stl(plan.spacers[0], settings)
+        return out
+
+    steps = [("cut sheets (SVG)", 0.35, "drawing the SVG sheets", lambda: sheet_files(sheet_svg, "svg")),
+             ("cut sheets (DXF)", 0.5, "drawing the DXF sheets", lambda: sheet_files(sheet_dxf, "dxf")),
+             ("assembly guide (PDF)", 0.6, "writing the assembly guide",
+              lambda: {f"{name}-assembly.pdf": assembly_guide(plan, sheets)}),
+             ("STL parts", 0.8, "making the STL parts", stl_files)]
+    for label, progress, message, make in steps:
+        job.step(progress, message)
+        try:
+            with _RASTER:
+                part_files = make()
+        except Cancelled:
+            raise
+        except Exception as error:  # noqa: BLE001 - one failing output never loses the others
+            job.add(JobOutput(label, "", "", None, _failure(error)))
+            continue
+        files.update(part_files)
+        made.append(label)
+    job.step(0.95, "packing the zip")
+    if made:
+        job.add(JobOutput(f"cut sheets: {', '.join(made)}", f"{file_stem(mechanism)}-cut-sheets.zip",
+                          "application/zip", _zip(f"{name}-fabrication", files)))
+
+
+def _zip(folder: str, files: dict[str, bytes]) -> bytes:
+    stream = io.BytesIO()
+    with zipfile.ZipFile(stream, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for path, data in files.items():
+            info = zipfile.ZipInfo(f"{folder}/{path}", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            archive.writestr(info, data)
+    return stream.getvalue()
+
+
+def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any] | None = None):
+    """The work of an export job: every output of ``kinds`` (``mechanism``, ``svg``, ``gif``, ``cutsheets``)."""
+    unknown = [kind for kind in kinds if kind not in EXPORT_NAMES]
+    if unknown or not kinds:
+        raise FormatError("request", "outputs", f"choose from {', '.join(EXPORT_NAMES)}")
+    chosen = None
+    if settings:
+        try:
+            chosen = FabricationSettings(**settings)
+        except (TypeError, ValueError) as error:
+            raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
+    stem = file_stem(mechanism)
+
+    def work(job) -> None:
+        for index, kind in enumerate(kinds):
+            job.step(index / len(kinds), f"preparing the {EXPORT_NAMES[kind]}")
+            if kind == "mechanism":
+                _make(job, "mechanism file", f"{stem}.mechanism.json", "application/json",
+                      lambda: mechanism_file(mechanism))
+            elif kind == "svg":
+                _make(job, "SVG animation", f"{stem}.svg", "image/svg+xml", lambda: animation_svg(mechanism))
+            elif kind == "gif":
+                _make(job, "GIF animation", f"{stem}.gif", "image/gif", lambda: gif_frames_bytes(mechanism, job))
+            else:
+                try:
+                    cut_sheet_outputs(mechanism, job, chosen)
+                except Cancelled:
+                    raise
+                except Exception as error:  # noqa: BLE001 - the layout failed: no cut sheet can be made
+                    job.add(JobOutput("cut sheets", "", "", None, _failure(error)))
+
+    return work
