@@ -2,7 +2,6 @@
 import * as api from "./api.js";
 import * as D from "./doc.js";
 import * as g from "./geometry.js";
-import { toast } from "./dialogs.js";
 
 function pick(input) {
   return new Promise((resolve) => {
@@ -100,18 +99,10 @@ export function setBackgroundWidth(app, width) {
   app.render();
 }
 
-const EXPORT_NAMES = { mechanism: "mechanism file", svg: "SVG animation", gif: "GIF animation", cutsheets: "cut sheets" };
-
 export async function exportFile(app, kind) {
   if (!app.mechanismCurrent()) {
     const built = await app.build({ play: false });
     if (!built) return;
   }
-  app.status(`Preparing the ${EXPORT_NAMES[kind]}…`);
-  const mechanism = app.ui.mechanism.result.mechanism;
-  const result = await api.post(`/api/export/${kind}`, { mechanism });
-  if (!result.ok) { app.status(result.error, "error"); return; }
-  api.saveBlob(result.blob, result.filename);
-  app.status(`Exported ${result.filename}.`, "ok");
-  toast(`Saved ${result.filename}`);
+  await app.jobs.export(app.ui.mechanism.result.mechanism, [kind]);
 }

@@ -16,6 +16,7 @@ import { Autosave } from "./projects.js";
 import * as dialogs from "./dialogs.js";
 import * as files from "./files.js";
 import { FALLBACK, checkOption } from "./options.js";
+import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
 
@@ -55,6 +56,7 @@ class App {
     this.player = new Player(this);
     this.live = new Live((reply) => this.onLive(reply));
     this.autosave = new Autosave(this);
+    this.jobs = new Jobs(this);
     this.frame = null;
     this.overlayFrame = null;
   }
