@@ -76,21 +76,30 @@ def _item(kind: str, text: str, parts=(), pins=(), severity: str = "warning") ->
             "severity": severity}
 
 
-def _problem_item(problem: Any, mechanism: Mechanism) -> dict[str, Any]:
-    """A fabrication problem as a report item: ``part X`` / ``pin N`` subjects, or named parts and pins."""
+def _pin_joints(mechanism: Mechanism) -> dict[str, tuple[str, ...]]:
+    """The fabrication's pin names (``pin 3``, ``motor shaft``) -> the mechanism's joints each pin realizes."""
+    from chacra.fabrication.pins import pin_groups
+
+    return {group.id: tuple(group.joints) for group in pin_groups(mechanism)}
+
+
+def _problem_item(problem: Any, mechanism: Mechanism, pins_of: dict[str, tuple[str, ...]]) -> dict[str, Any]:
+    """A fabrication problem as a report item: its parts (``part X``) and the joints of the pins it names."""
     bodies = {body.id for body in mechanism.bodies}
     joints = {joint.id for joint in mechanism.joints}
     parts = [p for p in (getattr(problem, "parts", None) or getattr(problem, "bodies", None) or ()) if p in bodies]
-    pins = [str(p) for p in ((getattr(problem, "pins", None) or ()) or
-                             ([problem.pin] if getattr(problem, "pin", None) is not None else []))]
+    named = list(getattr(problem, "pins", None) or ())
+    if getattr(problem, "pin", None) is not None:
+        named.append(problem.pin)
     subject = str(getattr(problem, "subject", ""))
     if subject.startswith("part ") and subject[5:] in bodies:
         parts.append(subject[5:])
     text = problem.describe() if hasattr(problem, "describe") else str(problem)
-    for number in re.findall(r"\bpin (\d+)", text):
-        if f"j{number}" in joints:
-            pins.append(f"j{number}")
-    pins = [p if p in joints else f"j{p}" for p in pins if p in joints or f"j{p}" in joints]
+    named += re.findall(r"\b(pin \d+|motor shaft)\b", text)
+    pins = []
+    for name in named:
+        name = str(name)
+        pins += [name] if name in joints else list(pins_of.get(name, ()))
     severity = "problem" if getattr(problem, "severity", "error") == "error" else "note"
     return _item("fabrication", text, dict.fromkeys(parts), dict.fromkeys(pins), severity)
 
@@ -168,7 +177,8 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
         items.append(_item("motion", finding.describe(), getattr(finding, "bodies", ()) or ()))
     items += [_item("verification", problem, severity="problem") for problem in verification.problems]
     if mechanism is not None:
-        items += [_problem_item(problem, mechanism) for problem in fabrication_problems(mechanism)]
+        pins_of = _pin_joints(mechanism)
+        items += [_problem_item(problem, mechanism, pins_of) for problem in fabrication_problems(mechanism)]
         if motion is not None:
             items += outside_outline(mechanism, motion)
     return {

@@ -7,8 +7,8 @@ import * as g from "./geometry.js";
 import { Store } from "./store.js";
 import { Viewport } from "./viewport.js";
 import { Live } from "./live.js";
-import { Player } from "./player.js";
-import { renderScene, renderOverlay, refreshBadges, feedbackKey } from "./scene.js";
+import { Player, describeBody, place } from "./player.js";
+import { renderScene, renderOverlay, refreshBadges, feedbackKey, el } from "./scene.js";
 import { installPointer, cancelPolygon } from "./tools.js";
 import { panelHtml, updateChips } from "./panels.js";
 import { installKeys } from "./keys.js";
@@ -48,7 +48,7 @@ class App {
       stage: "sketch", tool: "freehand", pose: "b", selected: null, selectedConnection: null, vertex: null,
       connectFirst: null, preview: null, gesture: null, polygon: null, pointerWorld: null, feedback: new Map(),
       feedbackFloor: 0, snap: false, brushRadius: 6, brushErase: false, background: null, mechanism: null,
-      buildError: null, building: false, optionErrors: {},
+      buildError: null, building: false, optionErrors: {}, highlight: null,
     };
     this.optionTable = FALLBACK;
     this.project = null;
@@ -101,6 +101,7 @@ class App {
     renderScene(this);
     this.renderPanel();
     this.renderChrome();
+    this.placeBuildLabels();
   }
 
   renderSoon() {
@@ -406,6 +407,7 @@ class App {
       return false;
     }
     ui.mechanism = { result: result.data, version };
+    ui.highlight = null;
     this.player.load(result.data.scene, result.data.report);
     this.render();
     this.fit();
@@ -416,6 +418,39 @@ class App {
     this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut`
       + (problems ? `; ${problems} warning${problems === 1 ? "" : "s"} in the report.` : "."), problems ? "" : "ok");
     return true;
+  }
+
+  /** Show the parts and pins a report row concerns (null: show everything again). */
+  highlight(what) {
+    this.ui.highlight = what;
+    this.player.highlight(what);
+    this.player.resizePins();
+    this.renderPanel(true);
+    if (what) {
+      const names = [...what.parts, ...what.pins.map((p) => `pin ${p}`)];
+      this.status(names.length ? `Showing ${names.join(", ")}.` : "This line names no part.");
+    }
+  }
+
+  /** Part labels over the built mechanism, following the parts as they move. */
+  placeBuildLabels(step) {
+    const group = document.getElementById("build-labels");
+    const scene = this.player.loaded ? this.player.scene : null;
+    if (!scene || this.ui.stage !== "build") { if (group.childNodes.length) group.replaceChildren(); this.buildLabels = null; return; }
+    if (!this.buildLabels || this.buildLabels.scene !== scene) {
+      group.replaceChildren();
+      const labels = scene.bodies.filter((b) => b.role === "component").map((body) => {
+        const text = el("text", { class: "label build-label", "data-label": body.id }, group);
+        text.textContent = (body.id === this.store.doc?.root ? "★ " : "") + body.id;
+        return { text, rows: scene.motion.poses[body.id], centre: g.centroid(body.shape) };
+      });
+      this.buildLabels = { scene, labels };
+    }
+    const at = step ?? this.player.step;
+    for (const label of this.buildLabels.labels) {
+      const [x, y] = this.viewport.toScreen(place(label.centre, label.rows[at]));
+      label.text.setAttribute("x", x.toFixed(1)); label.text.setAttribute("y", y.toFixed(1));
+    }
   }
 
   togglePlay() {
@@ -520,7 +555,14 @@ function wire(app) {
     }
     if (type === "load") { ui.feedback = new Map(); }
   });
-  app.viewport.on(() => { renderOverlay(app); app.renderChrome(); });
+  app.viewport.on(() => { renderOverlay(app); app.renderChrome(); app.placeBuildLabels(); });
+  $("#traces").addEventListener("change", (event) => app.player.setTraces(event.target.checked));
+  app.layers.mechanism.addEventListener("pointerover", (event) => {
+    const group = event.target.closest?.("[data-body]");
+    const body = group && app.player.scene?.bodies.find((b) => b.id === group.dataset.body);
+    $("#hover-info").textContent = body ? describeBody(body) : "";
+  });
+  app.layers.mechanism.addEventListener("pointerout", () => { $("#hover-info").textContent = ""; });
   new ResizeObserver(() => app.viewport.apply()).observe(app.svg);
 
   document.querySelectorAll(".stage").forEach((b) => b.addEventListener("click", () => app.setStage(b.dataset.stage)));
@@ -610,6 +652,15 @@ function wirePanel(app) {
         case "background": files.chooseBackground(app); return;
         default: return;
       }
+    }
+    const row = event.target.closest("li[data-item], li[data-report]");
+    if (row && app.mechanismCurrent()) {
+      const report = app.ui.mechanism.result.report;
+      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}` : `conn-${row.dataset.report}`;
+      const chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
+        : report.connections.find((c) => `${c.parent}->${c.child}` === row.dataset.report);
+      app.highlight(ui.highlight?.source === source ? null : { source, parts: chosen.parts || [], pins: chosen.pins || [] });
+      return;
     }
     const connection = event.target.closest("li[data-conn]");
     if (connection) { app.selectConnection({ parent: connection.dataset.parent, child: connection.dataset.child }); return; }

@@ -178,17 +178,39 @@ function buildCard(app) {
     <div class="body" style="padding-top:0">${verdict}</div></div>`;
 }
 
+const SEVERITY = { problem: ["✕", "problem"], warning: ["⚠", "warning"], note: ["ℹ", "note"] };
+
+function itemsCard(app) {
+  const items = app.ui.mechanism.result.report.items || [];
+  const chosen = app.ui.highlight;
+  const order = { problem: 0, warning: 1, note: 2 };
+  const rows = items.map((item, index) => ({ item, index })).sort((a, b) => order[a.item.severity] - order[b.item.severity] || a.index - b.index)
+    .map(({ item, index }) => {
+      const [icon, word] = SEVERITY[item.severity] || SEVERITY.warning;
+      const selected = chosen?.source === `item-${index}` ? " selected" : "";
+      return `<li class="report-row ${h(item.severity)}${selected}" data-item="${index}" data-kind="${h(item.kind)}" title="Click to show the parts and pins concerned">
+        <span class="icon" aria-label="${word}">${icon}</span><span class="text">${h(item.text)}</span></li>`;
+    }).join("");
+  const problems = items.filter((i) => i.severity !== "note").length;
+  return `<div class="card" id="report-items"><h3>Warnings and problems <span class="count">${problems} of ${items.length}</span></h3>
+    ${rows ? `<ul class="list report-rows">${rows}</ul>` : `<div class="body muted small">Nothing to warn about: every part can be cut and pinned as drawn.</div>`}</div>`;
+}
+
 function reportCard(app) {
   if (!app.mechanismCurrent()) return "";
   const { report, scene } = app.ui.mechanism.result;
-  const rows = report.connections.map((c) => `<li class="report-item" data-report="${h(c.parent)}->${h(c.child)}">
+  const chosen = app.ui.highlight;
+  const rows = report.connections.map((c) => {
+    const key = `${c.parent}->${c.child}`;
+    return `<li class="report-item${chosen?.source === `conn-${key}` ? " selected" : ""}" data-report="${h(key)}" title="Click to show its parts on the canvas">
       <div class="conn-head"><span class="name">${h(c.parent)} → ${h(c.child)}</span><span class="chip ok">${h(c.connector)}</span></div>
       <div class="report-figures"><span>moment arm <b>${c.moment_arm_mm == null ? "–" : `${c.moment_arm_mm} mm`}</b></span>
         <span>smallest transmission <b>${c.smallest_transmission_deg}°</b></span></div>
-      ${c.warnings.map((w) => `<div class="report-warning">⚠ ${h(w)}</div>`).join("")}</li>`).join("");
+      ${c.warnings.map((w) => `<div class="report-warning">⚠ ${h(w)}</div>`).join("")}</li>`;
+  }).join("");
   const findings = report.verification.findings.map((f) => `<li>${h(f)}</li>`).join("");
   const legend = scene.legend.map((e) => `<span><i class="${e.marker === "motor" ? "motor" : ""}" style="background:${h(e.fill)}"></i>${h(e.label)}</span>`).join("");
-  return `<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
+  return `${itemsCard(app)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
     <ul class="report-list">${rows}</ul>
     ${findings ? `<ul class="small">${findings}</ul>` : ""}
     <p class="muted small" style="margin-bottom:0">The moment arm is the propagator’s lever on the child (none at the end of a chain); the transmission angle is the smallest over the whole cycle.</p>

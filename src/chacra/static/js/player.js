@@ -2,6 +2,18 @@
 import { el } from "./scene.js";
 import { pathData } from "./geometry.js";
 
+/** A body-frame point placed by a pose row [rotation_deg, tx, ty]. */
+export function place(point, row) {
+  const a = (row[0] * Math.PI) / 180, c = Math.cos(a), s = Math.sin(a);
+  return [c * point[0] - s * point[1] + row[1], s * point[0] + c * point[1] + row[2]];
+}
+
+/** What hovering a built part tells: its name, its building block and its plywood layer. */
+export function describeBody(body) {
+  const layer = body.layer === null || body.layer === undefined ? "no layer yet" : `layer ${body.layer}`;
+  return `${body.id} · ${body.label} · ${layer}`;
+}
+
 export class Player {
   constructor(app) {
     this.app = app;
@@ -29,15 +41,37 @@ export class Player {
     this.steps = scene.motion.steps;
     this.poses = scene.motion.poses;
     this.layer.replaceChildren();
-    this.groups = []; this.pins = [];
+    this.groups = []; this.pins = []; this.labels = [];
+    const outside = new Set((report?.items || []).filter((i) => i.kind === "outside").flatMap((i) => i.parts));
+    this.traceGroup = el("g", { class: "mech-traces", "data-traces": "" }, this.layer);
+    this.traceGroup.style.display = this.tracesOn() ? "" : "none";
+    let motor = null;
     for (const body of scene.bodies) {
-      const group = el("g", { class: `mech ${body.role}`, "data-body": body.id, "data-role": body.role }, this.layer);
+      const classes = ["mech", body.role];
+      if (outside.has(body.id)) classes.push("outside");
+      const group = el("g", { class: classes.join(" "), "data-body": body.id, "data-role": body.role,
+        "data-layer": body.layer ?? "" }, this.layer);
       el("path", { class: "mech-body", d: pathData(body.shape), fill: body.fill, stroke: body.edge, "fill-opacity": body.opacity }, group);
+      const title = el("title", {}, group);
+      title.textContent = describeBody(body);
       for (const pin of body.pins) {
-        this.pins.push(el("circle", { class: `mech-pin${pin.motor ? " motor" : ""}`, cx: pin.at[0], cy: pin.at[1], r: 2, "data-motor": pin.motor ? "1" : null }, group));
+        this.pins.push(el("circle", { class: `mech-pin${pin.motor ? " motor" : ""}`, cx: pin.at[0], cy: pin.at[1], r: 2,
+          "data-motor": pin.motor ? "1" : null, "data-joint": pin.joint }, group));
+        if (pin.motor) motor = { body, pin };
       }
       this.groups.push([group, this.poses[body.id]]);
     }
+    // the motor, drawn above every part so that it is always seen: a ring in the motor's colour
+    this.motorMark = null;
+    if (motor) {
+      const group = el("g", { class: "mech-motor", "data-motor-mark": "" }, this.layer);
+      this.motorRings = [el("circle", { class: "motor-ring", cx: motor.pin.at[0], cy: motor.pin.at[1], r: 6, stroke: scene.motor_color }, group),
+        el("circle", { class: "motor-dot", cx: motor.pin.at[0], cy: motor.pin.at[1], r: 3, fill: scene.motor_color }, group)];
+      const title = el("title", {}, group);
+      title.textContent = `the motor (pin ${motor.pin.joint}), on ${motor.body.id}`;
+      this.motorMark = [group, this.poses[motor.body.id]];
+    }
+    this.drawTraces();
     this.loaded = true;
     this.slider.max = String(this.steps - 1);
     this.marks.replaceChildren();
@@ -54,13 +88,48 @@ export class Player {
     this.marks.appendChild(a);
     this.resizePins();
     this.show(0);
+    this.highlight(this.app.ui.highlight);
     this.bar.hidden = false;
+  }
+
+  tracesOn() { return Boolean(document.getElementById("traces")?.checked); }
+
+  /** The paths of every pin that moves over one turn (faint, dashed), under the parts. */
+  drawTraces() {
+    this.traceGroup.replaceChildren();
+    const seen = [];
+    for (const body of this.scene.bodies) {
+      const rows = this.poses[body.id];
+      for (const pin of body.pins) {
+        const path = rows.map((row) => place(pin.at, row));
+        const xs = path.map((p) => p[0]), ys = path.map((p) => p[1]);
+        if (Math.max(...xs) - Math.min(...xs) < 0.5 && Math.max(...ys) - Math.min(...ys) < 0.5) continue;
+        if (seen.some((other) => other.every((p, i) => Math.abs(p[0] - path[i][0]) < 0.5 && Math.abs(p[1] - path[i][1]) < 0.5))) continue;
+        seen.push(path);
+        el("path", { class: "mech-trace", d: pathData(path.filter((_, i) => i % 2 === 0)), stroke: body.edge, "data-trace": pin.joint }, this.traceGroup);
+      }
+    }
+  }
+
+  setTraces(on) { if (this.traceGroup) this.traceGroup.style.display = on ? "" : "none"; }
+
+  /** Highlight parts and pins (a report row clicked): everything else is dimmed. */
+  highlight(what) {
+    if (!this.loaded) return;
+    const parts = new Set(what?.parts || []), pins = new Set(what?.pins || []);
+    const any = parts.size || pins.size;
+    this.layer.classList.toggle("highlighting", Boolean(any));
+    for (const [group] of this.groups) {
+      const hit = parts.has(group.dataset.body) || [...group.querySelectorAll("[data-joint]")].some((p) => pins.has(p.dataset.joint));
+      group.classList.toggle("highlight", Boolean(any) && hit);
+    }
+    for (const pin of this.pins) pin.classList.toggle("highlight", pins.has(pin.dataset.joint));
   }
 
   clear() {
     this.pause();
     this.layer.replaceChildren();
-    this.groups = []; this.pins = [];
+    this.groups = []; this.pins = []; this.motorMark = null; this.motorRings = null;
     this.loaded = false;
     this.bar.hidden = true;
   }
@@ -68,7 +137,8 @@ export class Player {
   resizePins() {
     const s = this.app.viewport.scale;
     const r = Math.min(Math.max(2, 3.5 / s), 9 / s);
-    for (const pin of this.pins) pin.setAttribute("r", pin.dataset.motor ? r * 1.6 : r);
+    for (const pin of this.pins) pin.setAttribute("r", pin.classList.contains("highlight") ? r * 2 : pin.dataset.motor ? r * 1.6 : r);
+    if (this.motorRings) { this.motorRings[0].setAttribute("r", 11 / s); this.motorRings[1].setAttribute("r", 5 / s); }
   }
 
   show(step, keepPosition = false) {
@@ -79,6 +149,11 @@ export class Player {
       const row = rows[this.step];
       group.setAttribute("transform", `translate(${row[1]} ${row[2]}) rotate(${row[0]})`);
     }
+    if (this.motorMark) {
+      const row = this.motorMark[1][this.step];
+      this.motorMark[0].setAttribute("transform", `translate(${row[1]} ${row[2]}) rotate(${row[0]})`);
+    }
+    this.app.placeBuildLabels?.(this.step);
     this.slider.value = String(this.step);
     const angle = this.scene.motion.motor_deg[this.step];
     this.readout.textContent = `motor ${angle.toFixed(0)}°`;

@@ -1,0 +1,79 @@
+"""Issue 13, items 4 and 8: the report lists what the command line warns about, each row highlights its parts
+and pins; in Build the motor is marked, motion traces can be shown, parts are labelled and tell their layer."""
+
+import re
+
+from chacra.app.jobs import design_to_file
+from chacra.examples import example
+
+
+def open_built(tab, name="dragon-neck"):
+    tab.open()
+    tab.page.click("#open-gallery")
+    tab.page.click(f"#gallery [data-example={name}]")
+    tab.page.wait_for_function("window.chacra.store.doc.components.length > 0")
+    tab.page.click(".stage[data-stage=build]")
+    tab.page.wait_for_selector("#build-ok")
+
+
+def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
+    character = tmp_path / "dragon.chacra.json"
+    example("dragon-neck").save(character)
+    cli = design_to_file(character, tmp_path / "dragon.mechanism.json")
+    warnings = [w for c in cli.connections for w in c.warnings]
+    assert len(warnings) == 4  # the neck's arms are too short for two pins
+    open_built(tab)
+    rows = tab.page.locator("#report-items .report-row")
+    texts = [rows.nth(i).inner_text() for i in range(rows.count())]
+    for warning in warnings:
+        assert any(warning.split(";")[0] in text for text in texts), warning
+    assert any("closer than the 5.2 mm" in text for text in texts)  # the fabrication's problems too
+    assert not any("--" in text for text in texts)
+    tab.shot("13-4-report-warnings")
+
+    # a row shows its parts on the canvas, everything else dimmed
+    tab.page.click("#report-items .report-row:has-text('neck1 -> neck2: the driving arm K')")
+    tab.page.wait_for_selector("#layer-mechanism.highlighting")
+    assert tab.page.locator("#layer-mechanism [data-body='neck1/neck2:trimmer'].highlight").count() == 1
+    assert tab.page.locator("#layer-mechanism [data-body='neck4/head:trimmer'].highlight").count() == 0
+    assert "Showing neck1, neck2, neck1/neck2:trimmer" in tab.status()
+    # a fabrication problem names its pins
+    tab.page.click("#report-items .report-row:has-text('the holes of pin 3 and pin 5')")
+    tab.page.wait_for_selector("#layer-mechanism .mech-pin.highlight")
+    tab.shot("13-4-report-row-highlighted")
+    # a connection of the report too; a second click shows everything again
+    tab.page.click("#report .report-item[data-report='body->neck1']")
+    tab.page.wait_for_selector("#layer-mechanism [data-body='body/neck1:crank'].highlight")
+    tab.page.click("#report .report-item[data-report='body->neck1']")
+    tab.page.wait_for_selector("#layer-mechanism:not(.highlighting)")
+
+
+def test_build_marks_the_motor_labels_parts_traces_and_tells_layers(tab):
+    open_built(tab, "excavator")
+    mark = tab.page.locator("[data-motor-mark]")
+    assert mark.count() == 1 and mark.bounding_box()["width"] > 8
+    assert "the motor" in tab.page.locator("[data-motor-mark] title").text_content()
+    # drawn above every part
+    assert tab.js("document.querySelector('#layer-mechanism').lastElementChild.hasAttribute('data-motor-mark')")
+
+    labels = tab.page.locator("#build-labels text")
+    assert sorted(labels.nth(i).text_content() for i in range(labels.count())) == ["boom", "bucket", "stick", "★ cab"]
+    before = tab.page.locator("#build-labels [data-label=bucket]").bounding_box()
+    tab.page.wait_for_timeout(700)
+    after = tab.page.locator("#build-labels [data-label=bucket]").bounding_box()
+    assert (before["x"], before["y"]) != (after["x"], after["y"])  # the labels follow the moving parts
+
+    assert not tab.page.is_visible("[data-traces]")
+    tab.page.click("#traces")
+    tab.page.wait_for_selector("[data-traces]", state="visible")
+    assert tab.page.locator("[data-traces] .mech-trace").count() >= 3
+
+    tab.page.keyboard.press("Space")  # pause, then point at a bar
+    tab.page.wait_for_selector("#player:not(.playing)")
+    box = tab.page.locator("#layer-mechanism [data-body='boom:rocker'] .mech-body").bounding_box()
+    tab.page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    tab.page.wait_for_function("document.querySelector('#hover-info').textContent.length > 0")
+    assert re.search(r" · layer \d+$", tab.page.inner_text("#hover-info"))
+    assert tab.page.locator("#layer-mechanism .mech.outside").count() >= 1  # bars outside the outline, pointed out
+    assert tab.page.locator("#report-items .report-row[data-kind=outside]").count() >= 1
+    tab.shot("13-8-build-traces-labels")
