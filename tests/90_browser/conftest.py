@@ -3,6 +3,7 @@
 Screenshots of each step go to ``tests/artifacts/`` (not kept in git).
 """
 
+import json
 import os
 import socket
 import threading
@@ -161,6 +162,16 @@ class Page:
     def click_canvas(self, x, y):
         x0, y0 = self.canvas_origin()
         self.page.mouse.click(x0 + x, y0 + y)
+
+    def part_point(self, part, pose="b"):
+        """Where a part is drawn on the canvas (page pixels): the middle of its outline's corners."""
+        x, y = self.js(f"""(() => {{ const a = window.chacra, d = a.store.doc, c = d.components.find(c => c.id === {json.dumps(part)});
+          const t = d.poses.{pose}[c.id] || {{rotation_deg: 0, translation: [0, 0]}}, r = t.rotation_deg * Math.PI / 180;
+          const pts = c.outline.map(([x, y]) => [Math.cos(r) * x - Math.sin(r) * y + t.translation[0], Math.sin(r) * x + Math.cos(r) * y + t.translation[1]]);
+          const m = [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
+          return a.viewport.toScreen(m); }})()""")
+        x0, y0 = self.canvas_origin()
+        return x0 + x, y0 + y
 
     def status(self):
         return self.page.inner_text("#status")

@@ -20,17 +20,6 @@ def builds(tab):
     return sent
 
 
-def part_point(tab, part, pose="b"):
-    """Where a part is drawn on the canvas (page pixels): the middle of its outline's corners."""
-    x, y = tab.js(f"""(() => {{ const a = window.chacra, d = a.store.doc, c = d.components.find(c => c.id === {json.dumps(part)});
-      const t = d.poses.{pose}[c.id] || {{rotation_deg: 0, translation: [0, 0]}}, r = t.rotation_deg * Math.PI / 180;
-      const pts = c.outline.map(([x, y]) => [Math.cos(r) * x - Math.sin(r) * y + t.translation[0], Math.sin(r) * x + Math.cos(r) * y + t.translation[1]]);
-      const m = [pts.reduce((s, p) => s + p[0], 0) / pts.length, pts.reduce((s, p) => s + p[1], 0) / pts.length];
-      return a.viewport.toScreen(m); }})()""")
-    x0, y0 = tab.canvas_origin()
-    return x0 + x, y0 + y
-
-
 def wait_built(tab):
     tab.page.wait_for_selector("#build-ok")
 
@@ -101,7 +90,7 @@ def test_an_unposed_joint_is_flagged_and_build_names_it(tab):
     tab.page.click("#gallery [data-example=excavator]")
     tab.page.wait_for_function("window.chacra.store.doc.name === 'Excavator'")
     tab.page.click(".stage[data-stage=pose]")
-    tab.page.mouse.click(*part_point(tab, "bucket"))
+    tab.page.mouse.click(*tab.part_point("bucket"))
     tab.page.wait_for_selector("#pose-inspector")
     # put the bucket back in pose A with the button: its joint is not posed any more
     tab.page.click("#pose-inspector [data-action=reset-pose]")

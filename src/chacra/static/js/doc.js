@@ -286,3 +286,23 @@ export function setOption(doc, key, value) {
   doc.designer = { ...(doc.designer || {}) };
   doc.designer.options = { ...(doc.designer.options || {}), [key]: value };
 }
+
+// ------------------------------------------------------------------ poses relative to the parent
+
+/**
+ * How a part moves from pose a to pose b as seen from its parent: R with Cb = Pb · R · Pa⁻¹ · Ca (identity when
+ * not posed). R's turn is the angle the joint turns through; its translation is in the parent's pose-a frame.
+ */
+export function relativeMotion(doc, id) {
+  const up = parentConnection(doc, id);
+  const Pa = up ? pose(doc, up.parent, "a") : g.identity(), Pb = up ? pose(doc, up.parent, "b") : g.identity();
+  return g.compose(g.inverse(Pb), g.compose(pose(doc, id, "b"), g.compose(g.inverse(pose(doc, id, "a")), Pa)));
+}
+
+/** Set a part's motion relative to its parent (see relativeMotion); its children follow it. */
+export function setRelativeMotion(doc, id, motion) {
+  const up = parentConnection(doc, id);
+  const Pa = up ? pose(doc, up.parent, "a") : g.identity(), Pb = up ? pose(doc, up.parent, "b") : g.identity();
+  const target = g.compose(Pb, g.compose(motion, g.compose(g.inverse(Pa), pose(doc, id, "a"))));
+  movePose(doc, id, "b", g.compose(target, g.inverse(pose(doc, id, "b"))));
+}

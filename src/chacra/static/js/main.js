@@ -247,7 +247,8 @@ class App {
       const b = this.ui.background;
       points = [[b.x, b.y], [b.x + b.width, b.y - b.height]];
     }
-    this.viewport.fit(points);
+    // the margin holds the rotate handles (26 px beyond a part's far end, 9 px round) and the joint badges
+    this.viewport.fit(points, this.ui.stage === "build" ? 50 : 80);
     this.player.resizePins();
   }
 
@@ -682,7 +683,11 @@ function wirePanel(app) {
       if (!inputs.every(Number.isFinite)) return;
       const t = { rotation_deg: inputs[0], translation: [inputs[1], inputs[2]] };
       const which = ui.pose;
-      app.commit(`set pose ${which.toUpperCase()} of ${id}`, (d) => D.movePose(d, id, which, g.compose(t, g.inverse(D.pose(d, id, which)))));
+      if (target.closest(".triple")?.querySelector("[data-frame=parent]")) {
+        app.commit(`set pose B of ${id}`, (d) => D.setRelativeMotion(d, id, t));
+      } else {
+        app.commit(`set pose ${which.toUpperCase()} of ${id}`, (d) => D.movePose(d, id, which, g.compose(t, g.inverse(D.pose(d, id, which)))));
+      }
     } else if (target.dataset.option) {
       app.setOptionFromField(target);
     } else if (target.id === "brush-erase") {

@@ -131,14 +131,21 @@ function poseCard(app) {
   const id = app.ui.selected;
   if (!id || !D.component(doc, id)) return "";
   if (id === doc.root) return `<div class="card"><h3>${h(id)}</h3><div class="body small muted">The root stays fixed in both poses: it holds the motor. Move its children.</div></div>`;
-  const t = D.pose(doc, id, app.ui.pose);
+  const world = D.pose(doc, id, app.ui.pose);
+  const up = D.parentConnection(doc, id);
+  const relative = app.ui.pose === "b" && up;
+  const t = relative ? D.relativeMotion(doc, id) : world;
+  const worldText = `in the world: turned ${g.round(g.wrapDegrees(world.rotation_deg), 1)}°, at x ${g.round(world.translation[0], 1)}, y ${g.round(world.translation[1], 1)} mm`;
+  const caption = relative ? `relative to ${h(up.parent)}, from pose A` : "in the world";
   return `<div class="card" id="pose-inspector"><h3>Pose ${app.ui.pose.toUpperCase()} of ${h(id)}</h3><div class="body">
-    <div class="triple">
-      <label><span>turn (°)</span><input type="number" step="1" data-pose-field="r" value="${g.round(g.wrapDegrees(t.rotation_deg), 2)}"></label>
+    <div class="muted small" id="pose-frame">${caption}</div>
+    <div class="triple" title="${h(worldText)}">
+      <label><span>turn (°)</span><input type="number" step="1" data-pose-field="r" data-frame="${relative ? "parent" : "world"}" value="${g.round(g.wrapDegrees(t.rotation_deg), 2)}"></label>
       <label><span>x (mm)</span><input type="number" step="1" data-pose-field="x" value="${g.round(t.translation[0], 2)}"></label>
       <label><span>y (mm)</span><input type="number" step="1" data-pose-field="y" value="${g.round(t.translation[1], 2)}"></label>
     </div>
-    ${app.ui.pose === "b" ? `<div class="buttons"><button class="btn" data-action="reset-pose">Back to pose A</button></div>` : ""}</div></div>`;
+    ${relative ? `<div class="world small" id="pose-world">${h(worldText)}</div>` : ""}
+    ${app.ui.pose === "b" ? `<div class="buttons"><button class="btn" data-action="reset-pose" title="Put it back where it sits on ${h(up?.parent || "the root")} in pose A (its children follow)">Back to pose A</button></div>` : ""}</div></div>`;
 }
 
 function optionsHtml(app) {

@@ -5,6 +5,20 @@ import * as api from "./api.js";
 import { pivotWorld } from "./scene.js";
 
 const CLICK_PX = 4;
+/** Dragging this close to the canvas's edge (px) pans the view towards it, faster the closer. */
+const EDGE_PX = 36;
+const EDGE_SPEED = 14; // px per frame at the very edge
+const AUTO_PAN = new Set(["move", "rotate", "vertex", "freehand", "brush"]);
+
+/** How far to pan this frame for a pointer at `screen` on a canvas of `size` (0, 0 when away from the edges). */
+export function edgePan(screen, size) {
+  const push = (position, length) => {
+    if (position < EDGE_PX) return Math.min(1, (EDGE_PX - position) / EDGE_PX);
+    if (position > length - EDGE_PX) return -Math.min(1, (position - (length - EDGE_PX)) / EDGE_PX);
+    return 0;
+  };
+  return [push(screen[0], size.width) * EDGE_SPEED, push(screen[1], size.height) * EDGE_SPEED];
+}
 
 export function installPointer(app) {
   const svg = app.svg;
@@ -39,6 +53,7 @@ export function installPointer(app) {
       for (const e of events.length ? events : [event]) ui.gesture.move?.(e, vp.eventPoint(e));
       if (ui.gesture?.live) ui.gesture.live(event);
       app.renderSoon();
+      if (AUTO_PAN.has(ui.gesture.type)) autoPan(app, event, screen);
       return;
     }
     hover(app, event);
@@ -70,6 +85,30 @@ export function installPointer(app) {
     if (gesture.cursor) app.setCursor(gesture.cursor);
     app.render();
   }
+}
+
+/**
+ * While a drag is held near the canvas's edge the view pans towards it, and the dragged thing follows the
+ * pointer (which stays where it is on the screen while the world moves under it).
+ */
+function autoPan(app, event, screen) {
+  const ui = app.ui;
+  ui.edge = { event, screen };
+  if (ui.edgeFrame) return;
+  const tick = () => {
+    ui.edgeFrame = null;
+    const gesture = ui.gesture;
+    if (!gesture || !ui.edge) return;
+    const [dx, dy] = edgePan(ui.edge.screen, app.viewport.size());
+    if (!dx && !dy) { ui.edge = null; return; }
+    app.viewport.pan(dx, dy);
+    gesture.panned?.(dx, dy);
+    gesture.move?.(ui.edge.event, ui.edge.screen);
+    if (gesture.live) gesture.live(ui.edge.event);
+    app.renderSoon();
+    ui.edgeFrame = requestAnimationFrame(tick);
+  };
+  ui.edgeFrame = requestAnimationFrame(tick);
 }
 
 function hover(app, event) {
