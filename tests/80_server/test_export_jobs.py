@@ -58,13 +58,13 @@ def test_one_failing_output_loses_no_other(client, monkeypatch):
 
 
 def test_a_job_can_be_cancelled(client, monkeypatch):
-    real = exports.render_frames
+    real = exports.show_step
 
     def slow(*args, **kwargs):
-        time.sleep(0.4)
+        time.sleep(0.2)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(exports, "render_frames", slow)
+    monkeypatch.setattr(exports, "show_step", slow)
     job = client.post("/api/jobs/export", json={"mechanism": _mechanism(client), "outputs": ["gif"]}).json()
     time.sleep(0.1)
     assert client.delete(f"/api/jobs/{job['id']}").status_code == 200

@@ -46,21 +46,21 @@ def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, 
 
 
 def test_a_long_export_can_be_cancelled(tab, monkeypatch):
-    real = exports.render_frames
+    real = exports.show_step
 
     def slow(*args, **kwargs):
-        time.sleep(1.0)
+        time.sleep(0.2)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(exports, "render_frames", slow)
+    monkeypatch.setattr(exports, "show_step", slow)
     built(tab)
     downloads = []
     tab.page.on("download", lambda d: downloads.append(d))
     tab.page.click("#export-menu .menu-button")
     tab.page.click("#export-menu [data-export=gif]")
-    tab.page.wait_for_function("document.querySelector('#job .job-text').textContent.includes('rendering frames')")
+    tab.page.wait_for_function("document.querySelector('#job .job-text').textContent.includes('rendering frame')")
     progress = tab.page.inner_text("#job .job-text")
-    assert progress.startswith("GIF animation: rendering frames") and progress.endswith("%")
+    assert progress.startswith("GIF animation: rendering frame") and progress.endswith("%")
     with tab.page.expect_request(lambda r: r.method == "DELETE" and "/api/jobs/" in r.url):
         tab.page.click("#job-cancel")
     tab.page.wait_for_selector("#job", state="hidden")

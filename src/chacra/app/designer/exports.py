@@ -30,8 +30,11 @@ from chacra.fabrication.sheets import sheet_drawings
 from chacra.fabrication.stl import part_stl
 from chacra.fabrication.svg import sheet_svg
 from chacra.render import animated_svg, gif_bytes
+# the raster module's scene builder and GIF encoder, shared so that the page's GIF looks like the command line's
 from chacra.render.raster import _encode_gif as encode_gif
-from chacra.render.raster import frame_steps, render_frames
+from chacra.render.raster import _scene as raster_scene
+from chacra.render.raster import _show_step as show_step
+from chacra.render.raster import frame_steps
 
 __all__ = ["ExportUnavailable", "parse_mechanism_document", "mechanism_file", "animation_svg", "animation_gif",
            "cut_sheets", "file_stem", "export_work", "cut_sheet_outputs", "gif_frames_bytes", "EXPORT_NAMES"]
@@ -110,9 +113,9 @@ def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None) -> 
 # ---------------------------------------------------------------------------------------------------------------
 # Exports as jobs (progress, cancel): every output is made on its own, so that one failing loses no other.
 
-#: Frames and size of the page's GIF export: one turn in 36 frames of 420 x 315 (a few seconds to render).
+#: Frames and size of the page's GIF export: one turn in 36 frames of 600 x 400 (a second or two to render).
 GIF_FRAMES = 36
-GIF_SIZE = (420, 315)
+GIF_SIZE = (600, 400)
 GIF_SECONDS = 6.0
 #: The names of the exports, for the person.
 EXPORT_NAMES = {"mechanism": "mechanism file", "svg": "SVG animation", "gif": "GIF animation",
@@ -141,21 +144,43 @@ def _make(job, name: str, filename: str, media_type: str, make) -> bytes | None:
     return data
 
 
+def _blitted_frames(mechanism: Mechanism, motion, steps, size_px, job=None) -> np.ndarray:
+    """Frames drawn as :func:`chacra.render.raster.render_frames` draws them, with what does not move drawn once.
+
+    The title, legend and pin trails are drawn once and copied under every frame;
+    only the parts, the pins and the angle label are drawn again (blitting): half
+    the time of drawing every frame whole, the same picture but for the trails,
+    which lie under every part here.
+    """
+    scene = raster_scene(mechanism, motion, size_px)
+    moving = [*scene.polygons.values(), *(pin.rim for pin in scene.pins), *(pin.centre for pin in scene.pins)]
+    for artist in (*moving, scene.angle_text):
+        artist.set_animated(True)
+    scene.canvas.draw()
+    background = scene.canvas.copy_from_bbox(scene.figure.bbox)
+    axes = scene.figure.axes[0]
+    frames = []
+    for index, step in enumerate(steps):
+        if job is not None and index % 4 == 0:
+            job.step(0.05 + 0.85 * index / len(steps), f"rendering frame {index + 1} of {len(steps)}")
+        show_step(scene, int(step))
+        scene.canvas.restore_region(background)
+        for artist in moving:
+            axes.draw_artist(artist)
+        scene.figure.draw_artist(scene.angle_text)
+        frames.append(np.asarray(scene.canvas.buffer_rgba())[..., :3].copy())
+    return np.stack(frames)
+
+
 def gif_frames_bytes(mechanism: Mechanism, job=None, frames: int = GIF_FRAMES, size_px=GIF_SIZE) -> bytes:
-    """The page's GIF: one turn in ``frames`` frames, rendered a few at a time (progress, cancel between them)."""
+    """The page's GIF: one turn in ``frames`` frames (progress, and cancel, between frames)."""
     motion = simulate(mechanism, steps=EXPORT_STEPS)
     steps = frame_steps(motion.steps, frames)
-    chunks = np.array_split(steps, max(1, min(len(steps), 3)))
-    rendered = []
     with _RASTER:
-        for index, chunk in enumerate(chunks):
-            if job is not None:
-                job.step(0.05 + 0.85 * index / len(chunks), f"rendering frames {chunk[0] + 1}–{chunk[-1] + 1} "
-                                                            f"of {motion.steps}")
-            rendered.append(render_frames(mechanism, motion, chunk, size_px))
+        rendered = _blitted_frames(mechanism, motion, steps, size_px, job)
         if job is not None:
             job.step(0.92, "encoding the GIF")
-        return encode_gif(np.concatenate(rendered), len(steps) / GIF_SECONDS)
+        return encode_gif(rendered, len(steps) / GIF_SECONDS)
 
 
 def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings | None = None) -> None:
