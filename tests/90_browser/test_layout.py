@@ -1,10 +1,10 @@
-"""The page at 1280x800 and 1920x1080: every step laid out clearly, no control overlapping another."""
+"""The page from 1024x700 to 2560x1440: every step laid out clearly, no control overlapping another."""
 
 import itertools
 
 import pytest
 
-SIZES = [(1280, 800), (1920, 1080)]
+SIZES = [(1024, 700), (1280, 800), (1440, 900), (1920, 1080), (2560, 1440)]
 
 # groups of elements that sit side by side and must never overlap each other
 GROUPS = {

@@ -76,9 +76,11 @@ export function reached(doc) {
   return doc.root ? new Set(subtree(doc, doc.root)) : new Set();
 }
 
+/** A new part's name: the next number after every part so far (a renamed part-1 is not drawn again as part-1). */
 export function newId(doc, base = "part") {
   const used = new Set(doc.components.map((c) => c.id));
-  for (let i = 1; ; i++) { const id = `${base}-${i}`; if (!used.has(id)) return id; }
+  const numbers = doc.components.map((c) => new RegExp(`^${base}-(\\d+)$`).exec(c.id)).filter(Boolean).map((m) => Number(m[1]));
+  for (let i = Math.max(doc.components.length, ...numbers, 0) + 1; ; i++) { const id = `${base}-${i}`; if (!used.has(id)) return id; }
 }
 
 export function nextColor(doc) {

@@ -19,6 +19,10 @@ import { FALLBACK, checkOption } from "./options.js";
 import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
+const SESSION_KEY = "chacra.tab";
+/** JSON with the keys of every object in order: the same document, the same text. */
+const stable = (value) => JSON.stringify(value, (key, v) => (v && typeof v === "object" && !Array.isArray(v)
+  ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
 
 const HINTS = {
   "sketch:freehand": "<b>Freehand</b> — drag around the outline of a part and let go to close it. Right-drag pans, the wheel zooms.",
@@ -169,6 +173,11 @@ class App {
     node.dataset.kind = kind;
   }
 
+  /** Take an error off the status bar (what is said since then stays). */
+  clearError() {
+    if ($("#status").dataset.kind === "error" && !this.autosave.conflict) this.status("");
+  }
+
   conflict(message) {
     const node = $("#status");
     node.className = "status error";
@@ -201,6 +210,7 @@ class App {
     if (ui.gesture) return;
     if (ui.polygon) cancelPolygon(this);
     const changed = ui.stage !== stage;
+    if (changed) { this.clearError(); this.rememberSoon(); }
     ui.stage = stage;
     ui.connectFirst = null;
     if (changed) {
@@ -227,7 +237,7 @@ class App {
     this.render();
   }
 
-  setPose(which) { this.ui.pose = which; this.render(); }
+  setPose(which) { this.ui.pose = which; this.rememberSoon(); this.render(); }
 
   toggleSnap() { this.ui.snap = !this.ui.snap; this.status(this.ui.snap ? `Snapping to the grid (${this.viewport.gridStep()} mm)` : "Snapping off"); this.renderChrome(); }
 
@@ -477,10 +487,46 @@ class App {
     this.render();
   }
 
+  // ---------------------------------------------------------------- the tab's session (survives a reload)
+
+  /** Keep the step and the undo history in this tab's session storage, so that a reload finds them again. */
+  rememberSoon() {
+    clearTimeout(this.rememberTimer);
+    this.rememberTimer = setTimeout(() => this.remember(), 250);
+  }
+
+  remember() {
+    const { store, ui } = this;
+    if (!store.doc) return;
+    const entries = (stack) => stack.map((e) => ({ doc: e.doc, view: e.view, label: e.label }));
+    let keep = 100;
+    while (keep >= 0) {
+      const state = { project: this.project?.name || null, stage: ui.stage, pose: ui.pose, doc: store.doc, view: store.view,
+        source: store.source, undo: entries(store.undoStack.slice(-keep)), redo: entries(store.redoStack.slice(-keep)) };
+      try { sessionStorage.setItem(SESSION_KEY, JSON.stringify(state)); return; } catch { keep = keep > 10 ? Math.floor(keep / 2) : keep - 5; }
+    }
+  }
+
+  /** After a reload: the step and the history, when the tab still shows the document they belong to. */
+  restore() {
+    let state = null;
+    try { state = JSON.parse(sessionStorage.getItem(SESSION_KEY) || "null"); } catch { state = null; }
+    if (!state || (state.project || null) !== (this.project?.name || null)) return false;
+    if (stable(state.doc) !== stable(this.store.doc)) return false;
+    const { store, ui } = this;
+    store.undoStack = state.undo || []; store.redoStack = state.redo || [];
+    if (state.view) store.view = state.view;
+    ui.pose = state.pose === "a" ? "a" : "b";
+    if (state.stage && state.stage !== "sketch") this.setStage(state.stage);
+    else this.render();
+    return true;
+  }
+
   bindProject(project) {
     this.project = project;
     this.store.source = project.file || `${project.name}.chacra.json`;
     this.setHash();
+    this.rememberSoon();
   }
 
   unbindProject() { this.project = null; this.setHash(); this.autosave.show(); }
@@ -546,11 +592,13 @@ function wire(app) {
   store.on((type, detail) => {
     if (type === "error") { app.status(detail.message, "error"); app.render(); return; }
     if (type === "change") {
+      app.clearError(); // an edit that went through: the last error is old news
       ui.feedback = new Map();
       ui.feedbackFloor = app.live.seq + 1;
       if (ui.selected && !D.component(store.doc, ui.selected)) ui.selected = null;
       if (!app.mechanismCurrent()) app.player.clear();
       app.autosave.changed();
+      app.rememberSoon();
       if (detail.undo || detail.redo) ui.preview = null;
       app.render();
     }
@@ -733,6 +781,7 @@ async function boot() {
     app.openView(initial, { project: initial.project, source: initial.project?.file || `${initial.document.name}` });
     app.status(initial.project ? `Opened ${initial.project.file} from the projects folder.` : `Opened ${initial.document.name}. Draw, connect, pose and build.`);
   }
+  app.restore();
   document.body.dataset.ready = "true";
   let seen = false;
   try { seen = localStorage.getItem("chacra.help.seen") === "1"; } catch { seen = false; }

@@ -316,7 +316,7 @@ function polygonClick(app, screen, world) {
   if (first && ui.polygon.length >= 3 && g.distance(app.viewport.toScreen(first), screen) < 10) { closePolygon(app); return; }
   const last = ui.polygon[ui.polygon.length - 1];
   if (!last || g.distance(app.viewport.toScreen(last), app.viewport.toScreen(point)) > 2) ui.polygon.push(point);
-  app.hint();
+  app.renderChrome(); // the hint for drawing; the empty-state text goes away as soon as the first corner is down
   app.renderOverlaySoon();
 }
 
