@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from dataclasses import dataclass, field
@@ -14,6 +15,8 @@ from chacra.app.designer.documents import checked_draft
 from chacra.app.designer.drafts import EXTENSION
 from chacra.app.designer.options import defaults, design_keywords, read_options
 from chacra.errors import FormatError
+from chacra.fabrication.plan import plan_fabrication
+from chacra.fabrication.settings import FabricationSettings
 from chacra.formats import mechanism_to_json
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
@@ -24,6 +27,8 @@ from chacra.wording import OPTION_WORDS, phrase
 
 __all__ = ["BuildOptions", "build", "simulate_view", "report_view", "scene_view", "STEPS"]
 
+#: Options that both the design and the fabrication take (the hardware the arms are sized for).
+_BOTH = frozenset({"pin", "hole", "thickness"})
 #: Motor steps of the animation shown in the page.
 STEPS = 360
 #: Transmission angles below this (degrees) get a warning in the report.
@@ -104,20 +109,24 @@ def _problem_item(problem: Any, mechanism: Mechanism, pins_of: dict[str, tuple[s
     return _item("fabrication", text, dict.fromkeys(parts), dict.fromkeys(pins), severity)
 
 
-def fabrication_problems(mechanism: Mechanism) -> list[Any]:
-    """What the fabrication finds in the mechanism (:func:`chacra.fabrication.check.check_fabrication` when present)."""
+def fabrication_problems(mechanism: Mechanism, planned=None) -> list[Any]:
+    """What the fabrication finds in the mechanism.
+
+    :func:`chacra.fabrication.check.check_fabrication` when it is installed, else
+    the problems of the fabrication plan (``planned``, or laid out here).
+    """
     try:
         from chacra.fabrication.check import check_fabrication
     except ImportError:
         check_fabrication = None
     if check_fabrication is not None:
         return list(check_fabrication(mechanism))
-    from chacra.fabrication.plan import plan_fabrication
-
+    if planned is not None:
+        return list(planned)
     return list(plan_fabrication(mechanism).problems)
 
 
-def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 24,
+def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 12,
                     tolerance_mm2: float = 4.0) -> list[dict[str, Any]]:
     """Added bars that leave the character's outline somewhere in the cycle (they would show in front).
 
@@ -148,7 +157,7 @@ def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 24,
 
 
 def report_view(report: DesignReport, mechanism: Mechanism | None = None,
-                motion: Motion | None = None) -> dict[str, Any]:
+                motion: Motion | None = None, problems=None) -> dict[str, Any]:
     """The design report as the page's report panel lists it.
 
     Every warning the command line prints (``chacra design``: arms too short for
@@ -178,7 +187,8 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
     items += [_item("verification", problem, severity="problem") for problem in verification.problems]
     if mechanism is not None:
         pins_of = _pin_joints(mechanism)
-        items += [_problem_item(problem, mechanism, pins_of) for problem in fabrication_problems(mechanism)]
+        found = fabrication_problems(mechanism, problems)
+        items += [_problem_item(problem, mechanism, pins_of) for problem in found]
         if motion is not None:
             items += outside_outline(mechanism, motion)
     return {
@@ -275,7 +285,16 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
                           "connect each part to the character or delete it")
     if not draft.character.connections:
         raise FormatError(source, "connections", "nothing moves yet: draw a second part and connect it to the root")
-    mechanism, report = design_with_report(draft.character, **options.keywords())
+    keywords = options.keywords()
+    # the fabrication is laid out once: its plan gives the mechanism ready to cut (layers, physical outlines)
+    # and what it found, as chacra.app.design.design(fabricate=True) and the cut sheets lay it out
+    settings_fields = {f.name for f in dataclasses.fields(FabricationSettings)}
+    settings = FabricationSettings(**{k: v for k, v in keywords.items() if k in settings_fields})
+    design_keywords_only = {k: v for k, v in keywords.items() if k not in settings_fields or k in _BOTH}
+    mechanism, report = design_with_report(draft.character, fabricate=False, **design_keywords_only)
+    plan = plan_fabrication(mechanism, settings)
+    mechanism = plan.mechanism
     motion = simulate(mechanism, steps=STEPS)
-    return {"mechanism": json.loads(mechanism_to_json(mechanism)), "report": report_view(report, mechanism, motion),
+    return {"mechanism": json.loads(mechanism_to_json(mechanism)),
+            "report": report_view(report, mechanism, motion, problems=plan.problems),
             "scene": scene_view(mechanism, motion), "options": dict(options.values)}

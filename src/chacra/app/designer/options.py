@@ -12,6 +12,7 @@ one more line in :data:`OPTIONS`: it appears in the page as soon as
 from __future__ import annotations
 
 import dataclasses
+import functools
 import inspect
 import math
 from dataclasses import dataclass
@@ -102,7 +103,8 @@ OPTIONS: tuple[Option, ...] = (
 _BY_KEY = {option.key: option for option in OPTIONS}
 
 
-def accepted() -> set[str]:
+@functools.lru_cache(maxsize=1)
+def accepted() -> frozenset[str]:
     """The option keys :func:`chacra.app.design.design` accepts now (the others are not shown)."""
     from chacra.app.design import design
     from chacra.synthesis.design import DesignOptions
@@ -110,7 +112,7 @@ def accepted() -> set[str]:
     names = {name for name, parameter in inspect.signature(design).parameters.items()
              if parameter.kind is inspect.Parameter.KEYWORD_ONLY}
     names |= {field.name for field in dataclasses.fields(DesignOptions)}
-    return {option.key for option in OPTIONS if option.key in names}
+    return frozenset(option.key for option in OPTIONS if option.key in names)
 
 
 def defaults() -> dict[str, Any]:

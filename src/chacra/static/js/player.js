@@ -71,7 +71,8 @@ export class Player {
       title.textContent = `the motor (pin ${motor.pin.joint}), on ${motor.body.id}`;
       this.motorMark = [group, this.poses[motor.body.id]];
     }
-    this.drawTraces();
+    this.tracesDrawn = false;
+    if (this.tracesOn()) this.drawTraces();
     this.loaded = true;
     this.slider.max = String(this.steps - 1);
     this.marks.replaceChildren();
@@ -96,6 +97,7 @@ export class Player {
 
   /** The paths of every pin that moves over one turn (faint, dashed), under the parts. */
   drawTraces() {
+    this.tracesDrawn = true;
     this.traceGroup.replaceChildren();
     const seen = [];
     for (const body of this.scene.bodies) {
@@ -111,7 +113,11 @@ export class Player {
     }
   }
 
-  setTraces(on) { if (this.traceGroup) this.traceGroup.style.display = on ? "" : "none"; }
+  setTraces(on) {
+    if (!this.traceGroup) return;
+    if (on && !this.tracesDrawn) this.drawTraces(); // drawn the first time they are asked for
+    this.traceGroup.style.display = on ? "" : "none";
+  }
 
   /** Highlight parts and pins (a report row clicked): everything else is dimmed. */
   highlight(what) {
