@@ -134,7 +134,7 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
         connection = character.connections[0]
         raise DesignError(connection.parent, connection.child,
                           f"the mechanism built does not verify: {report.problems[0]}",
-                          "try another --seed or move pose b")
+                          "try another {seed} or move pose b")
     return mechanism, DesignReport(_connection_reports(character, structure, report), report,
                                    math.degrees(structure.motor_b))
 
