@@ -1,7 +1,6 @@
 """Issue 13, items 5 and 6: handles never drift out of reach (auto-pan, Fit with a margin, no text selected);
 pose B in the parent's terms, and Back to pose A keeps a part on its parent."""
 
-import json
 
 import pytest
 
@@ -16,7 +15,7 @@ def open_excavator_pose(tab):
 
 def relative_turn(doc, child, parent):
     b, a = doc["poses"]["b"], doc["poses"]["a"]
-    rot = lambda poses, part: poses.get(part, {"rotation_deg": 0})["rotation_deg"]  # noqa: E731
+    rot = lambda poses, part: poses.get(part, {"rotation_deg": 0})["rotation_deg"]
     turn = (rot(b, child) - rot(b, parent)) - (rot(a, child) - rot(a, parent))
     return (turn + 180) % 360 - 180
 
@@ -94,11 +93,17 @@ def test_fit_keeps_the_handles_inside_with_a_margin(tab):
     tab.page.locator("#canvas").focus()
     tab.page.keyboard.press("f")
     tab.page.mouse.click(*tab.part_point("bucket"))
+    tab.wait_idle()
+    tab.page.wait_for_timeout(200)
     canvas = tab.page.locator("#canvas").bounding_box()
     handle = tab.page.locator("[data-handle=rotate]").bounding_box()
     assert handle["x"] >= canvas["x"] + 10 and handle["y"] >= canvas["y"] + 10
     assert handle["x"] + handle["width"] <= canvas["x"] + canvas["width"] - 10
     assert handle["y"] + handle["height"] <= canvas["y"] + canvas["height"] - 10
+    # nothing is drawn over the handle (a joint's badge sat on it)
+    centre = (handle["x"] + handle["width"] / 2, handle["y"] + handle["height"] / 2)
+    on_top = tab.page.evaluate(f"document.elementFromPoint({centre[0]}, {centre[1]}).getAttribute('class')")
+    assert on_top in ("rotate-handle", "rotate-glyph")
     for badge in tab.page.locator("#badges .badge rect").all():
         b = badge.bounding_box()
         assert canvas["y"] <= b["y"] and b["y"] + b["height"] <= canvas["y"] + canvas["height"]

@@ -7,7 +7,6 @@ import logging
 import threading
 import time
 import uuid
-
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -190,7 +189,7 @@ class Job:
             state, error = "cancelled", None
         except ChacraError as failure:
             state, error = "failed", str(failure)
-        except Exception as failure:  # noqa: BLE001 - the page gets one line, the log the traceback
+        except Exception as failure:  # the page gets one line, the log the traceback
             logging.getLogger("chacra.jobs").error("job %s failed", self.id, exc_info=failure)
             state, error = "failed", f"internal error ({type(failure).__name__}: {failure})"
         with self._lock:

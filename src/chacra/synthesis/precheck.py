@@ -20,8 +20,16 @@ from chacra.errors import DesignError
 from chacra.model import Character, Connection
 from chacra.synthesis.feasibility import Feasibility, feasibility
 
-__all__ = ["JointCheck", "UNPOSED_MM", "blame", "check_joint", "check_joints", "is_unposed", "require_posed",
-           "unposed_error"]
+__all__ = [
+    "UNPOSED_MM",
+    "JointCheck",
+    "blame",
+    "check_joint",
+    "check_joints",
+    "is_unposed",
+    "require_posed",
+    "unposed_error",
+]
 
 #: A child that moves less than this (mm, and degrees) relative to its parent is not posed yet.
 UNPOSED_MM = 1e-3

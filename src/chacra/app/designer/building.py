@@ -25,7 +25,7 @@ from chacra.render.shapes import body_shapes, place, pose_rows
 from chacra.synthesis import DesignReport
 from chacra.wording import OPTION_WORDS, phrase
 
-__all__ = ["BuildOptions", "build", "simulate_view", "report_view", "scene_view", "STEPS"]
+__all__ = ["STEPS", "BuildOptions", "build", "report_view", "scene_view", "simulate_view"]
 
 #: Options that both the design and the fabrication take (the hardware the arms are sized for).
 _BOTH = frozenset({"pin", "hole", "thickness"})

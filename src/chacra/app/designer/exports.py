@@ -16,11 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from chacra.errors import ChacraError, FormatError
-from chacra.formats import mechanism_to_json, parse_mechanism
-from chacra.kinematics import simulate
-from chacra.model import Mechanism
 from chacra.app.jobs import Cancelled, JobOutput
+from chacra.errors import ChacraError, FormatError
 from chacra.fabrication.dxf import sheet_dxf
 from chacra.fabrication.outputs import slug
 from chacra.fabrication.pdf import assembly_guide
@@ -29,15 +26,30 @@ from chacra.fabrication.settings import FabricationSettings
 from chacra.fabrication.sheets import sheet_drawings
 from chacra.fabrication.stl import part_stl
 from chacra.fabrication.svg import sheet_svg
+from chacra.formats import mechanism_to_json, parse_mechanism
+from chacra.kinematics import simulate
+from chacra.model import Mechanism
 from chacra.render import animated_svg, gif_bytes
+
 # the raster module's scene builder and GIF encoder, shared so that the page's GIF looks like the command line's
 from chacra.render.raster import _encode_gif as encode_gif
 from chacra.render.raster import _scene as raster_scene
 from chacra.render.raster import _show_step as show_step
 from chacra.render.raster import frame_steps
 
-__all__ = ["ExportUnavailable", "parse_mechanism_document", "mechanism_file", "animation_svg", "animation_gif",
-           "cut_sheets", "file_stem", "export_work", "cut_sheet_outputs", "gif_frames_bytes", "EXPORT_NAMES"]
+__all__ = [
+    "EXPORT_NAMES",
+    "ExportUnavailable",
+    "animation_gif",
+    "animation_svg",
+    "cut_sheet_outputs",
+    "cut_sheets",
+    "export_work",
+    "file_stem",
+    "gif_frames_bytes",
+    "mechanism_file",
+    "parse_mechanism_document",
+]
 
 log = logging.getLogger(__name__)
 
@@ -137,7 +149,7 @@ def _make(job, name: str, filename: str, media_type: str, make) -> bytes | None:
         data = make()
     except Cancelled:
         raise
-    except Exception as error:  # noqa: BLE001 - one failing output never loses the others
+    except Exception as error:  # one failing output never loses the others
         job.add(JobOutput(name, filename, media_type, None, _failure(error)))
         return None
     job.add(JobOutput(name, filename, media_type, data))
@@ -223,7 +235,7 @@ def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings |
                 part_files = make()
         except Cancelled:
             raise
-        except Exception as error:  # noqa: BLE001 - one failing output never loses the others
+        except Exception as error:  # one failing output never loses the others
             job.add(JobOutput(label, "", "", None, _failure(error)))
             continue
         files.update(part_files)
@@ -273,7 +285,7 @@ def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any]
                     cut_sheet_outputs(mechanism, job, chosen)
                 except Cancelled:
                     raise
-                except Exception as error:  # noqa: BLE001 - the layout failed: no cut sheet can be made
+                except Exception as error:  # the layout failed: no cut sheet can be made
                     job.add(JobOutput("cut sheets", "", "", None, _failure(error)))
 
     return work

@@ -199,7 +199,9 @@ function itemsCard(app) {
         <span class="icon" aria-label="${word}">${icon}</span><span class="text">${h(item.text)}</span></li>`;
     }).join("");
   const problems = items.filter((i) => i.severity !== "note").length;
-  return `<div class="card" id="report-items"><h3>Warnings and problems <span class="count">${problems} of ${items.length}</span></h3>
+  const notes = items.length - problems;
+  const count = `${problems} to check${notes ? `, ${notes} note${notes === 1 ? "" : "s"}` : ""}`;
+  return `<div class="card" id="report-items"><h3>Warnings and problems <span class="count">${count}</span></h3>
     ${rows ? `<ul class="list report-rows">${rows}</ul>` : `<div class="body muted small">Nothing to warn about: every part can be cut and pinned as drawn.</div>`}</div>`;
 }
 

@@ -131,7 +131,18 @@ export function renderOverlay(app) {
 
   if (!building && (ui.stage === "connect" || ui.stage === "pose")) renderTree(app, doc, which, overlay);
 
-  // selection
+  // labels
+  if (!building) {
+    for (const part of doc.components) {
+      const outline = D.worldOutline(doc, part.id, which);
+      if (!outline.length) continue;
+      const [x, y] = toScreen(g.centroid(outline));
+      const text = el("text", { class: "label", x, y }, overlay);
+      text.textContent = (part.id === doc.root ? "★ " : "") + part.id;
+    }
+  }
+  if (ui.stage === "pose" && !building) renderBadges(app, doc, which, overlay);
+  // the selection and its handles above the labels and badges, so that a badge never hides a handle
   const selected = ui.selected && D.component(doc, ui.selected) && ui.stage !== "build" ? ui.selected : null;
   if (selected) {
     const outline = screenOutline(selected);
@@ -146,17 +157,6 @@ export function renderOverlay(app) {
     el("path", { class: "connect-first", d: g.pathData(screenOutline(ui.connectFirst)) }, overlay);
   }
 
-  // labels
-  if (!building) {
-    for (const part of doc.components) {
-      const outline = D.worldOutline(doc, part.id, which);
-      if (!outline.length) continue;
-      const [x, y] = toScreen(g.centroid(outline));
-      const text = el("text", { class: "label", x, y }, overlay);
-      text.textContent = (part.id === doc.root ? "★ " : "") + part.id;
-    }
-  }
-  if (ui.stage === "pose" && !building) renderBadges(app, doc, which, overlay);
   renderDrafts(app, overlay);
 }
 
