@@ -141,3 +141,17 @@ def test_a_joint_torn_off_is_the_one_build_names(client, one_line_error):
     assert hand["state"] == "fail"
     body = one_line_error(client.post("/api/build", json={"document": document}), 422, "connection fore -> hand: ")
     assert body["reason"] == hand["reason"] and body["hint"] == hand["hint"]
+
+
+def test_chacra_design_refuses_the_unposed_joint_with_exit_1(tmp_path, capsys):
+    from chacra.cli.main import main
+
+    path = tmp_path / "arm.chacra.json"
+    path.write_text(json.dumps(arm()))
+    code = main(["design", str(path), "-o", str(tmp_path / "arm.mechanism.json")])
+    out = capsys.readouterr()
+    assert code == 1
+    assert out.err.strip().endswith("connection fore -> hand: not posed yet: hand does not move relative to fore "
+                                    "between pose a and pose b; drag hand (or turn its handle) in pose B: every "
+                                    "joint must move")
+    assert not (tmp_path / "arm.mechanism.json").exists()

@@ -104,6 +104,13 @@ def test_an_unposed_joint_is_flagged_and_build_names_it(tab):
     assert "--" not in reason
     tab.shot("13-2-unposed-flagged")
 
+    # flagged before Build: the Build step names the joint and does not send a build that would fail
+    sent = builds(tab)
+    tab.page.click(".stage[data-stage=build]")
+    precheck = tab.page.wait_for_selector("#build-precheck")
+    assert "Build will refuse this joint: stick → bucket: not posed yet" in precheck.inner_text()
+    tab.page.wait_for_timeout(300)
+    assert sent == []
     with tab.page.expect_response("**/api/build") as response:
         tab.page.keyboard.press("Control+Enter")
     body = response.value.json()

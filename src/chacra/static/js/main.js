@@ -223,7 +223,9 @@ class App {
     this.render();
     if (stage === "build" && changed && !this.mechanismCurrent() && !ui.building) {
       const doc = this.store.doc;
-      if (doc.connections.length && !(this.store.view?.unconnected || []).length) this.build();
+      // a joint the shared check refuses is named in the panel instead of sent to a build that would fail
+      const refused = doc.connections.some((c) => ["fail", "unposed"].includes(this.feedbackFor(c.parent, c.child)?.state));
+      if (doc.connections.length && !(this.store.view?.unconnected || []).length && !refused) this.build();
     } else if (stage === "build" && this.mechanismCurrent()) {
       this.player.play();
     }
@@ -723,7 +725,7 @@ function wirePanel(app) {
       const value = target.value.trim();
       if (!value || value === id) { target.value = id; return; }
       if (D.component(app.store.doc, value)) { app.status(`There is already a part named ${value}.`, "error"); target.value = id; return; }
-      app.commit(`rename ${id} to ${value}`, (d) => D.rename(d, id, value)).then((ok) => { if (ok) { ui.selected = value; app.renderPanel(true); } });
+      app.commit(`rename ${id} to ${value}`, (d) => D.rename(d, id, value)).then((ok) => { if (ok) { ui.selected = value; app.renderPanel(true); app.status(`Renamed ${id} to ${value}.`); } });
     } else if (target.id === "part-color" && id) {
       app.commit(`recolour ${id}`, (d) => D.setColor(d, id, target.value));
     } else if (target.dataset.poseField && id) {

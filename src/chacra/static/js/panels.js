@@ -166,6 +166,15 @@ function optionsHtml(app) {
   return `<div class="options" id="build-options"><div class="options-title">Build options</div>${fields}</div>`;
 }
 
+/** Before a build: the joints the shared check refuses (Build would refuse them too), named with the reason. */
+function refusedJoints(app) {
+  const doc = app.store.doc;
+  const refused = doc.connections.map((c) => app.feedbackFor(c.parent, c.child)).filter((f) => f && (f.state === "fail" || f.state === "unposed"));
+  if (!refused.length) return "";
+  return `<div class="verdict fail" id="build-precheck"><span>⚠</span><span>Build will refuse ${refused.length === 1 ? "this joint" : "these joints"}:
+    ${refused.map((f) => `<b>${h(f.parent)} → ${h(f.child)}</b>: ${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`).join("")}</span></div>`;
+}
+
 function buildCard(app) {
   const ui = app.ui;
   const current = app.mechanismCurrent();
@@ -180,6 +189,7 @@ function buildCard(app) {
     verdict = v.ok ? `<div class="verdict ok" id="build-ok"><span>✓</span><span>Built and verified: one degree of freedom, pose B reached at motor ${h(ui.mechanism.result.report.motor_deg_at_pose_b)}° (off by ${millimetres(v.pose_b_error_mm)}), back in pose A after a full turn.</span></div>`
       : `<div class="verdict fail"><span>✕</span><span>${h(v.problems.join("; "))}</span></div>`;
   } else if (ui.mechanism) verdict = `<div class="verdict busy">The character changed since the last build: build again.</div>`;
+  else verdict = refusedJoints(app);
   return `<div class="card guide"><div class="body"><h2>${GUIDES.build[0]}</h2><p>${GUIDES.build[1]}</p>${optionsHtml(app)}
     <button class="btn primary big" data-action="build" ${ui.building ? "disabled" : ""}>${current ? "Build again" : "Build the mechanism"}</button></div>
     <div class="body" style="padding-top:0">${verdict}</div></div>`;
