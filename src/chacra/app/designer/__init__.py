@@ -8,6 +8,7 @@ comes from here, checked with the command line's readers:
 - :mod:`~chacra.app.designer.documents`: check a document and describe it for
   the page (default regions, live feasibility of every connection), open and
   write character files;
+- :mod:`~chacra.app.designer.options`: the Build options, one table of ranges and defaults;
 - :mod:`~chacra.app.designer.building`: design, simulate and draw the mechanism;
 - :mod:`~chacra.app.designer.exports`: mechanism file, animations, cut sheets;
 - :mod:`~chacra.app.designer.svg_import`: parts from an SVG drawing;
@@ -36,11 +37,14 @@ from chacra.app.designer.exports import (
     parse_mechanism_document,
 )
 from chacra.app.designer.gallery import example_view, gallery
+from chacra.app.designer.options import OPTIONS, Option, options_table, read_options
 from chacra.app.designer.svg_import import parts_from_svg
 
 __all__ = [
     "MAX_PARTS",
     "MAX_VERTICES",
+    "OPTIONS",
+    "Option",
     "BuildOptions",
     "Draft",
     "ExportUnavailable",
@@ -59,8 +63,10 @@ __all__ = [
     "gallery",
     "mechanism_file",
     "open_file",
+    "options_table",
     "parse_draft",
     "parse_mechanism_document",
     "parts_from_svg",
+    "read_options",
     "simulate_view",
 ]
