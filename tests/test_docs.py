@@ -15,8 +15,9 @@ KIND_OF_FORMAT = {"chacra-character": "character", "chacra-mechanism": "mechanis
 
 
 def examples() -> list[dict]:
+    """The examples of the three file formats (the analysis output, which has no ``format`` key, is not a file)."""
     blocks = re.findall(r"```json\n(.*?)```", FORMATS.read_text(encoding="utf-8"), re.S)
-    return [json.loads(block) for block in blocks]
+    return [example for example in map(json.loads, blocks) if example.get("format") in KIND_OF_FORMAT]
 
 
 def test_there_is_an_example_of_every_file():

@@ -6,19 +6,52 @@ checks it again with the command line's reader, :func:`chacra.formats.parse_mech
 
 from __future__ import annotations
 
+import io
 import json
+import logging
 import re
 import threading
+import zipfile
 from typing import Any
 
+import numpy as np
+
+from chacra.app.jobs import Cancelled, JobOutput
 from chacra.errors import ChacraError, FormatError
+from chacra.fabrication.dxf import sheet_dxf
+from chacra.fabrication.outputs import slug
+from chacra.fabrication.pdf import assembly_guide
+from chacra.fabrication.plan import plan_fabrication
+from chacra.fabrication.settings import FabricationSettings
+from chacra.fabrication.sheets import sheet_drawings
+from chacra.fabrication.stl import part_stl
+from chacra.fabrication.svg import sheet_svg
 from chacra.formats import mechanism_to_json, parse_mechanism
 from chacra.kinematics import simulate
 from chacra.model import Mechanism
 from chacra.render import animated_svg, gif_bytes
 
-__all__ = ["ExportUnavailable", "parse_mechanism_document", "mechanism_file", "animation_svg", "animation_gif",
-           "cut_sheets", "file_stem"]
+# the raster module's scene builder and GIF encoder, shared so that the page's GIF looks like the command line's
+from chacra.render.raster import _encode_gif as encode_gif
+from chacra.render.raster import _scene as raster_scene
+from chacra.render.raster import _show_step as show_step
+from chacra.render.raster import frame_steps
+
+__all__ = [
+    "EXPORT_NAMES",
+    "ExportUnavailable",
+    "animation_gif",
+    "animation_svg",
+    "cut_sheet_outputs",
+    "cut_sheets",
+    "export_work",
+    "file_stem",
+    "gif_frames_bytes",
+    "mechanism_file",
+    "parse_mechanism_document",
+]
+
+log = logging.getLogger(__name__)
 
 #: Motor steps of the exported animations.
 EXPORT_STEPS = 360
@@ -87,3 +120,172 @@ def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None) -> 
             raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
     with _RASTER:
         return export_archive(mechanism, chosen)
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Exports as jobs (progress, cancel): every output is made on its own, so that one failing loses no other.
+
+#: Frames and size of the page's GIF export: one turn in 36 frames of 600 x 400 (a second or two to render).
+GIF_FRAMES = 36
+GIF_SIZE = (600, 400)
+GIF_SECONDS = 6.0
+#: The names of the exports, for the person.
+EXPORT_NAMES = {"mechanism": "mechanism file", "svg": "SVG animation", "gif": "GIF animation",
+                "cutsheets": "cut sheets"}
+
+
+def _failure(error: BaseException) -> str:
+    """One line saying why an output failed (a chacra error's own words; else the error's type and text)."""
+    if isinstance(error, ChacraError):
+        return str(error)
+    log.error("export output failed", exc_info=error)
+    text = str(error).strip().splitlines()[0] if str(error).strip() else ""
+    return f"internal error ({type(error).__name__}{': ' + text if text else ''})"
+
+
+def _make(job, name: str, filename: str, media_type: str, make) -> bytes | None:
+    """Make one output and add it to the job, made or failed; returns its bytes (None when it failed)."""
+    try:
+        data = make()
+    except Cancelled:
+        raise
+    except Exception as error:  # one failing output never loses the others
+        job.add(JobOutput(name, filename, media_type, None, _failure(error)))
+        return None
+    job.add(JobOutput(name, filename, media_type, data))
+    return data
+
+
+def _blitted_frames(mechanism: Mechanism, motion, steps, size_px, job=None) -> np.ndarray:
+    """Frames drawn as :func:`chacra.render.raster.render_frames` draws them, with what does not move drawn once.
+
+    The title, legend and pin trails are drawn once and copied under every frame;
+    only the parts, the pins and the angle label are drawn again (blitting): half
+    the time of drawing every frame whole, the same picture but for the trails,
+    which lie under every part here.
+    """
+    scene = raster_scene(mechanism, motion, size_px)
+    moving = [*scene.polygons.values(), *(pin.rim for pin in scene.pins), *(pin.centre for pin in scene.pins)]
+    for artist in (*moving, scene.angle_text):
+        artist.set_animated(True)
+    scene.canvas.draw()
+    background = scene.canvas.copy_from_bbox(scene.figure.bbox)
+    axes = scene.figure.axes[0]
+    frames = []
+    for index, step in enumerate(steps):
+        if job is not None and index % 4 == 0:
+            job.step(0.05 + 0.85 * index / len(steps), f"rendering frame {index + 1} of {len(steps)}")
+        show_step(scene, int(step))
+        scene.canvas.restore_region(background)
+        for artist in moving:
+            axes.draw_artist(artist)
+        scene.figure.draw_artist(scene.angle_text)
+        frames.append(np.asarray(scene.canvas.buffer_rgba())[..., :3].copy())
+    return np.stack(frames)
+
+
+def gif_frames_bytes(mechanism: Mechanism, job=None, frames: int = GIF_FRAMES, size_px=GIF_SIZE) -> bytes:
+    """The page's GIF: one turn in ``frames`` frames (progress, and cancel, between frames)."""
+    motion = simulate(mechanism, steps=EXPORT_STEPS)
+    steps = frame_steps(motion.steps, frames)
+    with _RASTER:
+        rendered = _blitted_frames(mechanism, motion, steps, size_px, job)
+        if job is not None:
+            job.step(0.92, "encoding the GIF")
+        return encode_gif(rendered, len(steps) / GIF_SECONDS)
+
+
+def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings | None = None) -> None:
+    """The cut sheets, each kind of file on its own: SVG and DXF sheets, the assembly guide, STL parts.
+
+    The outputs that can be made are zipped (``NAME-cut-sheets.zip``); each one
+    that fails is added to the job with its reason.
+    """
+    settings = settings or FabricationSettings()
+    job.step(0.05, "laying out the parts and pins")
+    with _RASTER:
+        plan = plan_fabrication(mechanism, settings)
+        job.step(0.25, "nesting the parts on sheets")
+        sheets = sheet_drawings(plan)
+    name = slug(plan.mechanism.character)
+    files: dict[str, bytes] = {f"{name}.mechanism.json": plan.mechanism.to_json()}
+    made = []
+
+    def sheet_files(writer, suffix):
+        return {f"{name}-sheet-{drawing.index}.{suffix}": writer(drawing, settings.palette)
+                for drawing in sheets.drawings}
+
+    def stl_files():
+        width = max(2, len(str(len(plan.parts))))
+        out = {f"stl/{name}-part-{number:0{width}d}-{slug(part.body)}.stl": part_stl(part, settings)
+               for number, part in enumerate(plan.parts, start=1)}
+        if plan.spacers:
+            out[f"stl/{name}-spacer-ring.stl"] = part_stl(plan.spacers[0], settings)
+        return out
+
+    steps = [("cut sheets (SVG)", 0.35, "drawing the SVG sheets", lambda: sheet_files(sheet_svg, "svg")),
+             ("cut sheets (DXF)", 0.5, "drawing the DXF sheets", lambda: sheet_files(sheet_dxf, "dxf")),
+             ("assembly guide (PDF)", 0.6, "writing the assembly guide",
+              lambda: {f"{name}-assembly.pdf": assembly_guide(plan, sheets)}),
+             ("STL parts", 0.8, "making the STL parts", stl_files)]
+    for label, progress, message, make in steps:
+        job.step(progress, message)
+        try:
+            with _RASTER:
+                part_files = make()
+        except Cancelled:
+            raise
+        except Exception as error:  # one failing output never loses the others
+            job.add(JobOutput(label, "", "", None, _failure(error)))
+            continue
+        files.update(part_files)
+        made.append(label)
+    job.step(0.95, "packing the zip")
+    if made:
+        job.add(JobOutput(f"cut sheets: {', '.join(made)}", f"{file_stem(mechanism)}-cut-sheets.zip",
+                          "application/zip", _zip(f"{name}-fabrication", files)))
+
+
+def _zip(folder: str, files: dict[str, bytes]) -> bytes:
+    stream = io.BytesIO()
+    with zipfile.ZipFile(stream, "w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for path, data in files.items():
+            info = zipfile.ZipInfo(f"{folder}/{path}", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            archive.writestr(info, data)
+    return stream.getvalue()
+
+
+def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any] | None = None):
+    """The work of an export job: every output of ``kinds`` (``mechanism``, ``svg``, ``gif``, ``cutsheets``)."""
+    unknown = [kind for kind in kinds if kind not in EXPORT_NAMES]
+    if unknown or not kinds:
+        raise FormatError("request", "outputs", f"choose from {', '.join(EXPORT_NAMES)}")
+    chosen = None
+    if settings:
+        try:
+            chosen = FabricationSettings(**settings)
+        except (TypeError, ValueError) as error:
+            raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
+    stem = file_stem(mechanism)
+
+    def work(job) -> None:
+        for index, kind in enumerate(kinds):
+            job.step(index / len(kinds), f"preparing the {EXPORT_NAMES[kind]}")
+            if kind == "mechanism":
+                _make(job, "mechanism file", f"{stem}.mechanism.json", "application/json",
+                      lambda: mechanism_file(mechanism))
+            elif kind == "svg":
+                _make(job, "SVG animation", f"{stem}.svg", "image/svg+xml", lambda: animation_svg(mechanism))
+            elif kind == "gif":
+                _make(job, "GIF animation", f"{stem}.gif", "image/gif", lambda: gif_frames_bytes(mechanism, job))
+            else:
+                try:
+                    cut_sheet_outputs(mechanism, job, chosen)
+                except Cancelled:
+                    raise
+                except Exception as error:  # the layout failed: no cut sheet can be made
+                    job.add(JobOutput("cut sheets", "", "", None, _failure(error)))
+
+    return work

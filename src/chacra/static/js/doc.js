@@ -76,9 +76,11 @@ export function reached(doc) {
   return doc.root ? new Set(subtree(doc, doc.root)) : new Set();
 }
 
+/** A new part's name: the next number after every part so far (a renamed part-1 is not drawn again as part-1). */
 export function newId(doc, base = "part") {
   const used = new Set(doc.components.map((c) => c.id));
-  for (let i = 1; ; i++) { const id = `${base}-${i}`; if (!used.has(id)) return id; }
+  const numbers = doc.components.map((c) => new RegExp(`^${base}-(\\d+)$`).exec(c.id)).filter(Boolean).map((m) => Number(m[1]));
+  for (let i = Math.max(doc.components.length, ...numbers, 0) + 1; ; i++) { const id = `${base}-${i}`; if (!used.has(id)) return id; }
 }
 
 export function nextColor(doc) {
@@ -238,9 +240,29 @@ export function setPoseB(doc, id, t) {
   movePose(doc, id, "b", g.compose(t, g.inverse(pose(doc, id, "b"))));
 }
 
-/** Put a part (and its children) back where it is in pose a. */
+/**
+ * Put a part back in its pose-a place relative to its parent: it stays attached where its parent is in pose b,
+ * and its children follow it. The root (no parent) goes back to its pose a.
+ */
 export function resetPoseB(doc, id) {
-  movePose(doc, id, "b", g.compose(pose(doc, id, "a"), g.inverse(pose(doc, id, "b"))));
+  const up = parentConnection(doc, id);
+  const target = up
+    ? g.compose(pose(doc, up.parent, "b"), g.compose(g.inverse(pose(doc, up.parent, "a")), pose(doc, id, "a")))
+    : pose(doc, id, "a");
+  movePose(doc, id, "b", g.compose(target, g.inverse(pose(doc, id, "b"))));
+}
+
+/** A part's pose relative to its parent's (the world pose for the root or a loose part). */
+export function relativePose(doc, id, which) {
+  const up = parentConnection(doc, id);
+  const own = pose(doc, id, which);
+  return up ? g.compose(g.inverse(pose(doc, up.parent, which)), own) : own;
+}
+
+/** A part's pose-b turn relative to its parent, less that in pose a (0 when not posed), degrees. */
+export function relativeTurn(doc, id) {
+  const b = relativePose(doc, id, "b").rotation_deg, a = relativePose(doc, id, "a").rotation_deg;
+  return g.wrapDegrees(b - a);
 }
 
 export function hasPoseB(doc) {
@@ -250,4 +272,39 @@ export function hasPoseB(doc) {
 /** Every outline in a pose, for fitting the view. */
 export function allPoints(doc, which) {
   return doc.components.flatMap((c) => worldOutline(doc, c.id, which));
+}
+
+// ------------------------------------------------------------------ build options
+
+/** The document's Build options (kept under designer.options), every option of `table` at its default if unset. */
+export function options(doc, table) {
+  const kept = doc?.designer?.options || {};
+  const out = {};
+  for (const option of table) out[option.key] = kept[option.key] ?? option.default;
+  return out;
+}
+
+export function setOption(doc, key, value) {
+  doc.designer = { ...(doc.designer || {}) };
+  doc.designer.options = { ...(doc.designer.options || {}), [key]: value };
+}
+
+// ------------------------------------------------------------------ poses relative to the parent
+
+/**
+ * How a part moves from pose a to pose b as seen from its parent: R with Cb = Pb · R · Pa⁻¹ · Ca (identity when
+ * not posed). R's turn is the angle the joint turns through; its translation is in the parent's pose-a frame.
+ */
+export function relativeMotion(doc, id) {
+  const up = parentConnection(doc, id);
+  const Pa = up ? pose(doc, up.parent, "a") : g.identity(), Pb = up ? pose(doc, up.parent, "b") : g.identity();
+  return g.compose(g.inverse(Pb), g.compose(pose(doc, id, "b"), g.compose(g.inverse(pose(doc, id, "a")), Pa)));
+}
+
+/** Set a part's motion relative to its parent (see relativeMotion); its children follow it. */
+export function setRelativeMotion(doc, id, motion) {
+  const up = parentConnection(doc, id);
+  const Pa = up ? pose(doc, up.parent, "a") : g.identity(), Pb = up ? pose(doc, up.parent, "b") : g.identity();
+  const target = g.compose(Pb, g.compose(motion, g.compose(g.inverse(Pa), pose(doc, id, "a"))));
+  movePose(doc, id, "b", g.compose(target, g.inverse(pose(doc, id, "b"))));
 }

@@ -7,16 +7,22 @@ import * as g from "./geometry.js";
 import { Store } from "./store.js";
 import { Viewport } from "./viewport.js";
 import { Live } from "./live.js";
-import { Player } from "./player.js";
-import { renderScene, renderOverlay, refreshBadges, feedbackKey } from "./scene.js";
+import { Player, describeBody, place } from "./player.js";
+import { renderScene, renderOverlay, refreshBadges, feedbackKey, el } from "./scene.js";
 import { installPointer, cancelPolygon } from "./tools.js";
 import { panelHtml, updateChips } from "./panels.js";
 import { installKeys } from "./keys.js";
 import { Autosave } from "./projects.js";
 import * as dialogs from "./dialogs.js";
 import * as files from "./files.js";
+import { FALLBACK, checkOption } from "./options.js";
+import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
+const SESSION_KEY = "chacra.tab";
+/** JSON with the keys of every object in order: the same document, the same text. */
+const stable = (value) => JSON.stringify(value, (key, v) => (v && typeof v === "object" && !Array.isArray(v)
+  ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
 
 const HINTS = {
   "sketch:freehand": "<b>Freehand</b> — drag around the outline of a part and let go to close it. Right-drag pans, the wheel zooms.",
@@ -46,13 +52,15 @@ class App {
       stage: "sketch", tool: "freehand", pose: "b", selected: null, selectedConnection: null, vertex: null,
       connectFirst: null, preview: null, gesture: null, polygon: null, pointerWorld: null, feedback: new Map(),
       feedbackFloor: 0, snap: false, brushRadius: 6, brushErase: false, background: null, mechanism: null,
-      buildError: null, building: false, options: { alpha: 35, seed: 0, min_transmission: 25 },
+      buildError: null, building: false, optionErrors: {}, highlight: null,
     };
+    this.optionTable = FALLBACK;
     this.project = null;
     this.metrics = { feedback: [], pending: [], build: [], serverMs: [], roundTrip: [], toSend: [], render: [] };
     this.player = new Player(this);
     this.live = new Live((reply) => this.onLive(reply));
     this.autosave = new Autosave(this);
+    this.jobs = new Jobs(this);
     this.frame = null;
     this.overlayFrame = null;
   }
@@ -77,6 +85,11 @@ class App {
   }
 
   feedbackFor(parent, child) {
+    const refused = this.ui.buildError;
+    if (refused && refused.kind === "design" && refused.version === this.store.version && refused.body
+        && refused.body.parent === parent && refused.body.child === child) {
+      return { parent, child, state: "fail", reason: refused.body.reason, hint: refused.body.hint, message: refused.message };
+    }
     const key = feedbackKey(parent, child);
     if (this.ui.feedback.has(key)) return this.ui.feedback.get(key);
     return this.store.connectionView(parent, child)?.feasibility || null;
@@ -92,6 +105,7 @@ class App {
     renderScene(this);
     this.renderPanel();
     this.renderChrome();
+    this.placeBuildLabels();
   }
 
   renderSoon() {
@@ -159,6 +173,11 @@ class App {
     node.dataset.kind = kind;
   }
 
+  /** Take an error off the status bar (what is said since then stays). */
+  clearError() {
+    if ($("#status").dataset.kind === "error" && !this.autosave.conflict) this.status("");
+  }
+
   conflict(message) {
     const node = $("#status");
     node.className = "status error";
@@ -191,6 +210,7 @@ class App {
     if (ui.gesture) return;
     if (ui.polygon) cancelPolygon(this);
     const changed = ui.stage !== stage;
+    if (changed) { this.clearError(); this.rememberSoon(); }
     ui.stage = stage;
     ui.connectFirst = null;
     if (changed) {
@@ -203,7 +223,9 @@ class App {
     this.render();
     if (stage === "build" && changed && !this.mechanismCurrent() && !ui.building) {
       const doc = this.store.doc;
-      if (doc.connections.length && !(this.store.view?.unconnected || []).length) this.build();
+      // a joint the shared check refuses is named in the panel instead of sent to a build that would fail
+      const refused = doc.connections.some((c) => ["fail", "unposed"].includes(this.feedbackFor(c.parent, c.child)?.state));
+      if (doc.connections.length && !(this.store.view?.unconnected || []).length && !refused) this.build();
     } else if (stage === "build" && this.mechanismCurrent()) {
       this.player.play();
     }
@@ -217,7 +239,7 @@ class App {
     this.render();
   }
 
-  setPose(which) { this.ui.pose = which; this.render(); }
+  setPose(which) { this.ui.pose = which; this.rememberSoon(); this.render(); }
 
   toggleSnap() { this.ui.snap = !this.ui.snap; this.status(this.ui.snap ? `Snapping to the grid (${this.viewport.gridStep()} mm)` : "Snapping off"); this.renderChrome(); }
 
@@ -237,7 +259,8 @@ class App {
       const b = this.ui.background;
       points = [[b.x, b.y], [b.x + b.width, b.y - b.height]];
     }
-    this.viewport.fit(points);
+    // the margin holds the rotate handles (26 px beyond a part's far end, 9 px round) and the joint badges
+    this.viewport.fit(points, this.ui.stage === "build" ? 50 : 80);
     this.player.resizePins();
   }
 
@@ -338,9 +361,39 @@ class App {
 
   // ---------------------------------------------------------------- build and play
 
+  /** Take a Build option from its field: refused (with its range) when out of range, else an edit of the document. */
+  setOptionFromField(input) {
+    const option = this.optionTable.find((o) => o.key === input.dataset.option);
+    if (!option) return true;
+    const checked = checkOption(option, option.kind === "boolean" ? input.checked : input.value);
+    if (!checked.ok) {
+      this.ui.optionErrors[option.key] = { text: input.value, message: checked.message };
+      this.status(checked.message, "error");
+      this.renderPanel(true);
+      return false;
+    }
+    const had = this.ui.optionErrors[option.key];
+    delete this.ui.optionErrors[option.key];
+    const current = D.options(this.store.doc, this.optionTable)[option.key];
+    if (current !== checked.value) {
+      const shown = option.kind === "boolean" ? (checked.value ? "on" : "off") : `${checked.value}${option.unit === "°" ? "°" : option.unit ? ` ${option.unit}` : ""}`;
+      this.commit(`set ${option.label.toLowerCase()} to ${shown}`, (d) => D.setOption(d, option.key, checked.value))
+        .then((ok) => ok && this.status(`${option.label}: ${shown}. The next build uses it.`));
+    } else if (had) this.renderPanel(true);
+    return true;
+  }
+
   async build({ play = true } = {}) {
     const { ui, store } = this;
     if (ui.building) return false;
+    const active = document.activeElement;
+    if (active?.dataset?.option) this.setOptionFromField(active);
+    const wrong = Object.values(ui.optionErrors)[0];
+    if (wrong) {
+      if (ui.stage !== "build") this.setStage("build");
+      this.status(`${wrong.message}: correct it in Build options, then build.`, "error");
+      return false;
+    }
     await store.queue;
     if (ui.stage !== "build") { ui.stage = "build"; ui.tool = null; }
     ui.building = true;
@@ -349,7 +402,8 @@ class App {
     this.render();
     const started = performance.now();
     const version = store.version;
-    const result = await api.post("/api/build", { document: store.doc, options: this.readOptions(), source: store.source });
+    const options = D.options(store.doc, this.optionTable);
+    const result = await api.post("/api/build", { document: store.doc, options, source: store.source });
     ui.building = false;
     if (!result.ok) {
       ui.mechanism = null;
@@ -366,22 +420,50 @@ class App {
       return false;
     }
     ui.mechanism = { result: result.data, version };
+    ui.highlight = null;
     this.player.load(result.data.scene, result.data.report);
     this.render();
     this.fit();
     const shown = () => requestAnimationFrame(() => this.metrics.build.push(performance.now() - started));
     if (play) { this.player.onFirstFrame = shown; this.player.play(); } else shown();
-    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut.`, "ok");
+    const items = result.data.report.items || [];
+    const problems = items.filter((i) => i.severity !== "note").length;
+    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut`
+      + (problems ? `; ${problems} warning${problems === 1 ? "" : "s"} in the report.` : "."), problems ? "" : "ok");
     return true;
   }
 
-  readOptions() {
-    const number = (id, fallback) => { const v = Number($(id)?.value); return Number.isFinite(v) ? v : fallback; };
-    const o = this.ui.options;
-    o.alpha = number("#opt-alpha", o.alpha);
-    o.seed = Math.max(0, Math.round(number("#opt-seed", o.seed)));
-    o.min_transmission = number("#opt-min", o.min_transmission);
-    return { ...o };
+  /** Show the parts and pins a report row concerns (null: show everything again). */
+  highlight(what) {
+    this.ui.highlight = what;
+    this.player.highlight(what);
+    this.player.resizePins();
+    this.renderPanel(true);
+    if (what) {
+      const names = [...what.parts, ...what.pins.map((p) => `pin ${p}`)];
+      this.status(names.length ? `Showing ${names.join(", ")}.` : "This line names no part.");
+    }
+  }
+
+  /** Part labels over the built mechanism, following the parts as they move. */
+  placeBuildLabels(step) {
+    const group = document.getElementById("build-labels");
+    const scene = this.player.loaded ? this.player.scene : null;
+    if (!scene || this.ui.stage !== "build") { if (group.childNodes.length) group.replaceChildren(); this.buildLabels = null; return; }
+    if (!this.buildLabels || this.buildLabels.scene !== scene) {
+      group.replaceChildren();
+      const labels = scene.bodies.filter((b) => b.role === "component").map((body) => {
+        const text = el("text", { class: "label build-label", "data-label": body.id }, group);
+        text.textContent = (body.id === this.store.doc?.root ? "★ " : "") + body.id;
+        return { text, rows: scene.motion.poses[body.id], centre: g.centroid(body.shape) };
+      });
+      this.buildLabels = { scene, labels };
+    }
+    const at = step ?? this.player.step;
+    for (const label of this.buildLabels.labels) {
+      const [x, y] = this.viewport.toScreen(place(label.centre, label.rows[at]));
+      label.text.setAttribute("x", x.toFixed(1)); label.text.setAttribute("y", y.toFixed(1));
+    }
   }
 
   togglePlay() {
@@ -407,10 +489,46 @@ class App {
     this.render();
   }
 
+  // ---------------------------------------------------------------- the tab's session (survives a reload)
+
+  /** Keep the step and the undo history in this tab's session storage, so that a reload finds them again. */
+  rememberSoon() {
+    clearTimeout(this.rememberTimer);
+    this.rememberTimer = setTimeout(() => this.remember(), 250);
+  }
+
+  remember() {
+    const { store, ui } = this;
+    if (!store.doc) return;
+    const entries = (stack) => stack.map((e) => ({ doc: e.doc, view: e.view, label: e.label }));
+    let keep = 100;
+    while (keep >= 0) {
+      const state = { project: this.project?.name || null, stage: ui.stage, pose: ui.pose, doc: store.doc, view: store.view,
+        source: store.source, undo: entries(store.undoStack.slice(-keep)), redo: entries(store.redoStack.slice(-keep)) };
+      try { sessionStorage.setItem(SESSION_KEY, JSON.stringify(state)); return; } catch { keep = keep > 10 ? Math.floor(keep / 2) : keep - 5; }
+    }
+  }
+
+  /** After a reload: the step and the history, when the tab still shows the document they belong to. */
+  restore() {
+    let state = null;
+    try { state = JSON.parse(sessionStorage.getItem(SESSION_KEY) || "null"); } catch { state = null; }
+    if (!state || (state.project || null) !== (this.project?.name || null)) return false;
+    if (stable(state.doc) !== stable(this.store.doc)) return false;
+    const { store, ui } = this;
+    store.undoStack = state.undo || []; store.redoStack = state.redo || [];
+    if (state.view) store.view = state.view;
+    ui.pose = state.pose === "a" ? "a" : "b";
+    if (state.stage && state.stage !== "sketch") this.setStage(state.stage);
+    else this.render();
+    return true;
+  }
+
   bindProject(project) {
     this.project = project;
     this.store.source = project.file || `${project.name}.chacra.json`;
     this.setHash();
+    this.rememberSoon();
   }
 
   unbindProject() { this.project = null; this.setHash(); this.autosave.show(); }
@@ -476,17 +594,26 @@ function wire(app) {
   store.on((type, detail) => {
     if (type === "error") { app.status(detail.message, "error"); app.render(); return; }
     if (type === "change") {
+      app.clearError(); // an edit that went through: the last error is old news
       ui.feedback = new Map();
       ui.feedbackFloor = app.live.seq + 1;
       if (ui.selected && !D.component(store.doc, ui.selected)) ui.selected = null;
       if (!app.mechanismCurrent()) app.player.clear();
       app.autosave.changed();
+      app.rememberSoon();
       if (detail.undo || detail.redo) ui.preview = null;
       app.render();
     }
     if (type === "load") { ui.feedback = new Map(); }
   });
-  app.viewport.on(() => { renderOverlay(app); app.renderChrome(); });
+  app.viewport.on(() => { renderOverlay(app); app.renderChrome(); app.placeBuildLabels(); });
+  $("#traces").addEventListener("change", (event) => app.player.setTraces(event.target.checked));
+  app.layers.mechanism.addEventListener("pointerover", (event) => {
+    const group = event.target.closest?.("[data-body]");
+    const body = group && app.player.scene?.bodies.find((b) => b.id === group.dataset.body);
+    $("#hover-info").textContent = body ? describeBody(body) : "";
+  });
+  app.layers.mechanism.addEventListener("pointerout", () => { $("#hover-info").textContent = ""; });
   new ResizeObserver(() => app.viewport.apply()).observe(app.svg);
 
   document.querySelectorAll(".stage").forEach((b) => b.addEventListener("click", () => app.setStage(b.dataset.stage)));
@@ -577,6 +704,15 @@ function wirePanel(app) {
         default: return;
       }
     }
+    const row = event.target.closest("li[data-item], li[data-report]");
+    if (row && app.mechanismCurrent()) {
+      const report = app.ui.mechanism.result.report;
+      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}` : `conn-${row.dataset.report}`;
+      const chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
+        : report.connections.find((c) => `${c.parent}->${c.child}` === row.dataset.report);
+      app.highlight(ui.highlight?.source === source ? null : { source, parts: chosen.parts || [], pins: chosen.pins || [] });
+      return;
+    }
     const connection = event.target.closest("li[data-conn]");
     if (connection) { app.selectConnection({ parent: connection.dataset.parent, child: connection.dataset.child }); return; }
     const part = event.target.closest("li[data-part]");
@@ -589,7 +725,7 @@ function wirePanel(app) {
       const value = target.value.trim();
       if (!value || value === id) { target.value = id; return; }
       if (D.component(app.store.doc, value)) { app.status(`There is already a part named ${value}.`, "error"); target.value = id; return; }
-      app.commit(`rename ${id} to ${value}`, (d) => D.rename(d, id, value)).then((ok) => { if (ok) { ui.selected = value; app.renderPanel(true); } });
+      app.commit(`rename ${id} to ${value}`, (d) => D.rename(d, id, value)).then((ok) => { if (ok) { ui.selected = value; app.renderPanel(true); app.status(`Renamed ${id} to ${value}.`); } });
     } else if (target.id === "part-color" && id) {
       app.commit(`recolour ${id}`, (d) => D.setColor(d, id, target.value));
     } else if (target.dataset.poseField && id) {
@@ -597,7 +733,13 @@ function wirePanel(app) {
       if (!inputs.every(Number.isFinite)) return;
       const t = { rotation_deg: inputs[0], translation: [inputs[1], inputs[2]] };
       const which = ui.pose;
-      app.commit(`set pose ${which.toUpperCase()} of ${id}`, (d) => D.movePose(d, id, which, g.compose(t, g.inverse(D.pose(d, id, which)))));
+      if (target.closest(".triple")?.querySelector("[data-frame=parent]")) {
+        app.commit(`set pose B of ${id}`, (d) => D.setRelativeMotion(d, id, t));
+      } else {
+        app.commit(`set pose ${which.toUpperCase()} of ${id}`, (d) => D.movePose(d, id, which, g.compose(t, g.inverse(D.pose(d, id, which)))));
+      }
+    } else if (target.dataset.option) {
+      app.setOptionFromField(target);
     } else if (target.id === "brush-erase") {
       ui.brushErase = target.checked;
     } else if (target.id === "bg-width") {
@@ -633,12 +775,15 @@ async function boot() {
     return;
   }
   app.session = session.data;
+  const table = await api.get("/api/options");
+  if (table.ok) app.optionTable = table.data.options;
   const wanted = /#project=([^&]+)/.exec(location.hash);
   if (!(wanted && await app.openProject(decodeURIComponent(wanted[1])))) {
     const initial = session.data.initial;
     app.openView(initial, { project: initial.project, source: initial.project?.file || `${initial.document.name}` });
     app.status(initial.project ? `Opened ${initial.project.file} from the projects folder.` : `Opened ${initial.document.name}. Draw, connect, pose and build.`);
   }
+  app.restore();
   document.body.dataset.ready = "true";
   let seen = false;
   try { seen = localStorage.getItem("chacra.help.seen") === "1"; } catch { seen = false; }

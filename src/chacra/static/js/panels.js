@@ -4,6 +4,7 @@ import * as D from "./doc.js";
 import * as g from "./geometry.js";
 import { escapeHtml as h } from "./dialogs.js";
 import { feedbackKey, partColor } from "./scene.js";
+import { rangeText } from "./options.js";
 
 const GUIDES = {
   sketch: ["1 · Sketch the parts", "Draw each rigid part of the character: drag around its outline, or click its corners with <b>Polygon</b>. Parts may overlap where they will be joined. The first part is the <b>root</b>: it stays fixed and holds the motor."],
@@ -16,7 +17,7 @@ const NEXT = { sketch: ["connect", "Next: connect →"], connect: ["pose", "Next
 
 function stateChip(f) {
   const state = f?.state || "pending";
-  const text = state === "ok" ? `✓ ${h(f.connector)}` : state === "fail" ? "✕ cannot reach B" : state === "unposed" ? "not posed yet" : "checking…";
+  const text = state === "ok" ? `✓ ${h(f.connector)}` : state === "fail" ? "✕ cannot reach B" : state === "unposed" ? "⚠ not posed yet" : "checking…";
   return `<span class="chip ${state}" data-chip>${text}</span>`;
 }
 
@@ -101,7 +102,7 @@ function connectionsCard(app) {
       : c.parent_region && c.child_region ? "brushed regions on both parts"
         : `brushed region on ${h(c.parent_region ? c.parent : c.child)}, default on ${h(c.parent_region ? c.child : c.parent)}`;
     const empty = view && (!view.regions.parent.length || !view.regions.child.length) ? ` · <span class="conn-reason">a region is empty</span>` : "";
-    const reason = f?.state === "fail" ? `<div class="conn-reason" data-reason>${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span></div>`
+    const reason = f?.state === "fail" || f?.state === "unposed" ? `<div class="conn-reason" data-reason>${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span></div>`
       : f?.state === "ok" ? `<div class="conn-meta" data-reason>${okText(f)}</div>`
         : `<div data-reason></div>`;
     const tools = selected && stage === "connect" ? `<div class="conn-tools"><button class="btn" data-action="brush-regions">Brush regions</button>
@@ -130,23 +131,48 @@ function poseCard(app) {
   const id = app.ui.selected;
   if (!id || !D.component(doc, id)) return "";
   if (id === doc.root) return `<div class="card"><h3>${h(id)}</h3><div class="body small muted">The root stays fixed in both poses: it holds the motor. Move its children.</div></div>`;
-  const t = D.pose(doc, id, app.ui.pose);
+  const world = D.pose(doc, id, app.ui.pose);
+  const up = D.parentConnection(doc, id);
+  const relative = app.ui.pose === "b" && up;
+  const t = relative ? D.relativeMotion(doc, id) : world;
+  const worldText = `in the world: turned ${g.round(g.wrapDegrees(world.rotation_deg), 1)}°, at x ${g.round(world.translation[0], 1)}, y ${g.round(world.translation[1], 1)} mm`;
+  const caption = relative ? `relative to ${h(up.parent)}, from pose A` : "in the world";
   return `<div class="card" id="pose-inspector"><h3>Pose ${app.ui.pose.toUpperCase()} of ${h(id)}</h3><div class="body">
-    <div class="triple">
-      <label><span>turn (°)</span><input type="number" step="1" data-pose-field="r" value="${g.round(g.wrapDegrees(t.rotation_deg), 2)}"></label>
+    <div class="muted small" id="pose-frame">${caption}</div>
+    <div class="triple" title="${h(worldText)}">
+      <label><span>turn (°)</span><input type="number" step="1" data-pose-field="r" data-frame="${relative ? "parent" : "world"}" value="${g.round(g.wrapDegrees(t.rotation_deg), 2)}"></label>
       <label><span>x (mm)</span><input type="number" step="1" data-pose-field="x" value="${g.round(t.translation[0], 2)}"></label>
       <label><span>y (mm)</span><input type="number" step="1" data-pose-field="y" value="${g.round(t.translation[1], 2)}"></label>
     </div>
-    ${app.ui.pose === "b" ? `<div class="buttons"><button class="btn" data-action="reset-pose">Back to pose A</button></div>` : ""}</div></div>`;
+    ${relative ? `<div class="world small" id="pose-world">${h(worldText)}</div>` : ""}
+    ${app.ui.pose === "b" ? `<div class="buttons"><button class="btn" data-action="reset-pose" title="Put it back where it sits on ${h(up?.parent || "the root")} in pose A (its children follow)">Back to pose A</button></div>` : ""}</div></div>`;
 }
 
 function optionsHtml(app) {
-  const o = app.ui.options;
-  return `<div class="options">
-    <label title="Safety angle of the propagators (20–50° work well)">alpha (°)<input type="number" id="opt-alpha" min="1" max="89" step="1" value="${o.alpha}"></label>
-    <label title="Sampling seed: same seed, same mechanism">seed<input type="number" id="opt-seed" min="0" step="1" value="${o.seed}"></label>
-    <label title="Smallest transmission angle allowed anywhere in the cycle">min. angle (°)<input type="number" id="opt-min" min="0" max="89" step="1" value="${o.min_transmission}"></label>
-  </div>`;
+  const values = D.options(app.store.doc, app.optionTable);
+  const fields = app.optionTable.map((o) => {
+    const error = app.ui.optionErrors[o.key];
+    const tip = h(`${o.help ? `${o.help}. ` : ""}${o.kind === "boolean" ? "" : rangeText(o)}`);
+    if (o.kind === "boolean") {
+      return `<label class="option check" title="${tip}"><input type="checkbox" data-option="${h(o.key)}" ${values[o.key] ? "checked" : ""}>${h(o.label)}</label>`;
+    }
+    const step = o.kind === "integer" ? 1 : o.unit === "mm" ? 0.1 : 1;
+    const shown = error ? error.text : values[o.key];
+    return `<label class="option${error ? " invalid" : ""}" title="${tip}"><span>${h(o.label)}${o.unit ? ` (${h(o.unit)})` : ""}</span>
+      <input type="number" id="opt-${h(o.key)}" data-option="${h(o.key)}" min="${o.minimum}" max="${o.maximum}" step="${step}" value="${h(shown)}"
+        aria-invalid="${error ? "true" : "false"}">
+      ${error ? `<span class="field-error" data-option-error="${h(o.key)}">${h(error.message)}</span>` : ""}</label>`;
+  }).join("");
+  return `<div class="options" id="build-options"><div class="options-title">Build options</div>${fields}</div>`;
+}
+
+/** Before a build: the joints the shared check refuses (Build would refuse them too), named with the reason. */
+function refusedJoints(app) {
+  const doc = app.store.doc;
+  const refused = doc.connections.map((c) => app.feedbackFor(c.parent, c.child)).filter((f) => f && (f.state === "fail" || f.state === "unposed"));
+  if (!refused.length) return "";
+  return `<div class="verdict fail" id="build-precheck"><span>⚠</span><span>Build will refuse ${refused.length === 1 ? "this joint" : "these joints"}:
+    ${refused.map((f) => `<b>${h(f.parent)} → ${h(f.child)}</b>: ${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`).join("")}</span></div>`;
 }
 
 function buildCard(app) {
@@ -163,22 +189,47 @@ function buildCard(app) {
     verdict = v.ok ? `<div class="verdict ok" id="build-ok"><span>✓</span><span>Built and verified: one degree of freedom, pose B reached at motor ${h(ui.mechanism.result.report.motor_deg_at_pose_b)}° (off by ${millimetres(v.pose_b_error_mm)}), back in pose A after a full turn.</span></div>`
       : `<div class="verdict fail"><span>✕</span><span>${h(v.problems.join("; "))}</span></div>`;
   } else if (ui.mechanism) verdict = `<div class="verdict busy">The character changed since the last build: build again.</div>`;
+  else verdict = refusedJoints(app);
   return `<div class="card guide"><div class="body"><h2>${GUIDES.build[0]}</h2><p>${GUIDES.build[1]}</p>${optionsHtml(app)}
     <button class="btn primary big" data-action="build" ${ui.building ? "disabled" : ""}>${current ? "Build again" : "Build the mechanism"}</button></div>
     <div class="body" style="padding-top:0">${verdict}</div></div>`;
 }
 
+const SEVERITY = { problem: ["✕", "problem"], warning: ["⚠", "warning"], note: ["ℹ", "note"] };
+
+function itemsCard(app) {
+  const items = app.ui.mechanism.result.report.items || [];
+  const chosen = app.ui.highlight;
+  const order = { problem: 0, warning: 1, note: 2 };
+  const rows = items.map((item, index) => ({ item, index })).sort((a, b) => order[a.item.severity] - order[b.item.severity] || a.index - b.index)
+    .map(({ item, index }) => {
+      const [icon, word] = SEVERITY[item.severity] || SEVERITY.warning;
+      const selected = chosen?.source === `item-${index}` ? " selected" : "";
+      return `<li class="report-row ${h(item.severity)}${selected}" data-item="${index}" data-kind="${h(item.kind)}" title="Click to show the parts and pins concerned">
+        <span class="icon" aria-label="${word}">${icon}</span><span class="text">${h(item.text)}</span></li>`;
+    }).join("");
+  const problems = items.filter((i) => i.severity !== "note").length;
+  const notes = items.length - problems;
+  const count = `${problems} to check${notes ? `, ${notes} note${notes === 1 ? "" : "s"}` : ""}`;
+  return `<div class="card" id="report-items"><h3>Warnings and problems <span class="count">${count}</span></h3>
+    ${rows ? `<ul class="list report-rows">${rows}</ul>` : `<div class="body muted small">Nothing to warn about: every part can be cut and pinned as drawn.</div>`}</div>`;
+}
+
 function reportCard(app) {
   if (!app.mechanismCurrent()) return "";
   const { report, scene } = app.ui.mechanism.result;
-  const rows = report.connections.map((c) => `<li class="report-item" data-report="${h(c.parent)}->${h(c.child)}">
+  const chosen = app.ui.highlight;
+  const rows = report.connections.map((c) => {
+    const key = `${c.parent}->${c.child}`;
+    return `<li class="report-item${chosen?.source === `conn-${key}` ? " selected" : ""}" data-report="${h(key)}" title="Click to show its parts on the canvas">
       <div class="conn-head"><span class="name">${h(c.parent)} → ${h(c.child)}</span><span class="chip ok">${h(c.connector)}</span></div>
       <div class="report-figures"><span>moment arm <b>${c.moment_arm_mm == null ? "–" : `${c.moment_arm_mm} mm`}</b></span>
         <span>smallest transmission <b>${c.smallest_transmission_deg}°</b></span></div>
-      ${c.warnings.map((w) => `<div class="report-warning">⚠ ${h(w)}</div>`).join("")}</li>`).join("");
+      ${c.warnings.map((w) => `<div class="report-warning">⚠ ${h(w)}</div>`).join("")}</li>`;
+  }).join("");
   const findings = report.verification.findings.map((f) => `<li>${h(f)}</li>`).join("");
   const legend = scene.legend.map((e) => `<span><i class="${e.marker === "motor" ? "motor" : ""}" style="background:${h(e.fill)}"></i>${h(e.label)}</span>`).join("");
-  return `<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
+  return `${itemsCard(app)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
     <ul class="report-list">${rows}</ul>
     ${findings ? `<ul class="small">${findings}</ul>` : ""}
     <p class="muted small" style="margin-bottom:0">The moment arm is the propagator’s lever on the child (none at the end of a chain); the transmission angle is the smallest over the whole cycle.</p>
@@ -209,7 +260,7 @@ export function updateChips(app, panel) {
     if (chip) chip.outerHTML = stateChip(f);
     const reason = item.querySelector("[data-reason]");
     if (reason && app.ui.stage === "pose") {
-      if (f?.state === "fail") { reason.className = "conn-reason"; reason.innerHTML = `${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`; }
+      if (f?.state === "fail" || f?.state === "unposed") { reason.className = "conn-reason"; reason.innerHTML = `${h(f.reason)}<span class="hint-text">→ ${h(f.hint)}</span>`; }
       else if (f?.state === "ok") { reason.className = "conn-meta"; reason.textContent = okText(f); }
       else { reason.className = ""; reason.textContent = ""; }
     }
