@@ -13,7 +13,7 @@ from chacra.fabrication.outputs import export_files
 @pytest.fixture(scope="session")
 def designed():
     """Every built-in example designed with the defaults: name -> layered Mechanism."""
-    return {name: chacra.design(example(name)) for name in example_names()}
+    return {name: chacra.design(example(name), allow_unbuildable=True) for name in example_names()}
 
 
 @pytest.fixture(scope="session")

@@ -21,7 +21,7 @@ def test_design_is_layered_and_physical_unless_asked_not_to():
     raw = chacra.design(character, fabricate=False)
     assert all(b.layer is None for b in raw.bodies)
     assert any(b.outline is None for b in raw.bodies if b.role != "component")
-    ready = chacra.design(character)
+    ready = chacra.design(character, allow_unbuildable=True)
     assert all(b.layer is not None and b.outline is not None for b in ready.bodies)
     for mine, original in zip(ready.components, character.components):  # components keep their sketch
         assert (mine.outline == original.outline).all()
@@ -30,7 +30,7 @@ def test_design_is_layered_and_physical_unless_asked_not_to():
 def test_design_to_file_writes_layers_and_outlines(tmp_path):
     path = tmp_path / "bird.chacra.json"
     example("nodding-bird").save(path)
-    design_to_file(path, tmp_path / "bird.mechanism.json")
+    design_to_file(path, tmp_path / "bird.mechanism.json", allow_unbuildable=True)
     document = json.loads((tmp_path / "bird.mechanism.json").read_text())
     assert all("layer" in body and "outline" in body for body in document["bodies"])
     design_to_file(path, tmp_path / "raw.mechanism.json", fabricate=False)
@@ -53,7 +53,7 @@ def test_export_archive_holds_every_file(designed):
 def test_export_to_directory_writes_atomically_and_reports(tmp_path, designed):
     source = tmp_path / "bird.mechanism.json"
     designed["nodding-bird"].save(source)
-    report = export_to_directory(source, tmp_path / "out")
+    report = export_to_directory(source, tmp_path / "out", allow_unbuildable=True)
     assert all(path.exists() for path in report.files)
     assert not list((tmp_path / "out").glob("**/*.tmp*"))
     assert report.describe().startswith(f"{report.parts} parts in {report.layers} layers")

@@ -9,6 +9,7 @@ import shapely
 
 import chacra
 from chacra.fabrication import FabricationSettings, plan_fabrication
+from chacra.fabrication.check import check_plan
 from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows, sweep
 from chacra.fabrication.layers import assign_layers, layer_constraints, meshing_groups
 from chacra.fabrication.parts import physical_parts
@@ -68,7 +69,7 @@ def test_every_part_over_a_pin_is_reported(resimulated, plans):
     """A part in a layer that a pin passes through must never come over the pin, or the plan says so."""
     for name, (mechanism, motion, parts) in resimulated.items():
         plan = plans[name]
-        reported = " ".join(p.describe() for p in plan.problems if p.subject == "layers")
+        reported = [p for p in check_plan(plan).problems if p.kind in ("pin", "spacer")]
         rows = pose_rows(mechanism, motion)
         for pin in plan.pins:
             seat = pin.bodies[0]
@@ -81,7 +82,9 @@ def test_every_part_over_a_pin_is_reported(resimulated, plans):
                 distance = shapely.distance(_placed(collision_outline(parts[body.id].outline, body.role),
                                                     rows[body.id]), path)
                 if distance.min() < pin.diameter / 2:
-                    assert f"{body.id} in layer {body.layer} passes over {pin.id}" in reported, (name, pin.id)
+                    assert any(p.subject == f"part {body.id}" and p.pin == pin.id and p.motor_deg is not None
+                               and p.describe().startswith(f"part {body.id}: in layer {body.layer} passes over")
+                               for p in reported), (name, pin.id)
 
 
 def test_as_few_layers_as_the_search_can_prove_or_close(plans):
@@ -93,25 +96,33 @@ def test_as_few_layers_as_the_search_can_prove_or_close(plans):
         assert sorted(set(plan.layers.values())) == list(range(layering.count)), name
 
 
-def test_layering_the_ballerina_is_fast(designed):
-    """Layering the Ballerina's 37 bodies (collisions over the cycle and the search) takes at most ~100 ms."""
-    mechanism = designed["ballerina"]
-    settings = FabricationSettings()
-    groups = pin_groups(mechanism)
-    parts, _ = physical_parts(mechanism, groups, settings)
-    motion = chacra.simulate(mechanism, steps=settings.check_steps)
-    rows = pose_rows(mechanism, motion)
-    outlines = {part.body: collision_outline(part.outline, part.role) for part in parts}
-    gears = frozenset(part.body for part in parts if part.role == "gear")
-    times = []
-    for _ in range(3):
-        started = time.perf_counter()
+def test_the_repair_unblocks_pins_and_never_blocks_more(designed):
+    """Moving parts after the greedy search leaves no more blocked pins than it found (timing: benchmarks/)."""
+    from chacra.fabrication.layers import _Search
+
+    for name in ("ballerina", "dragon-neck"):
+        mechanism = designed[name]
+        settings = FabricationSettings()
+        groups = pin_groups(mechanism)
+        parts, _ = physical_parts(mechanism, groups, settings)
+        motion = chacra.simulate(mechanism, steps=settings.check_steps)
+        rows = pose_rows(mechanism, motion)
+        outlines = {part.body: collision_outline(part.outline, part.role) for part in parts}
+        gears = frozenset(part.body for part in parts if part.role == "gear")
         shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=10.0,
                                     round_bodies=gears)
-        layering = assign_layers(layer_constraints(mechanism, groups, shapes, settings))
-        times.append(time.perf_counter() - started)
-    print(f"ballerina: {len(mechanism.bodies)} bodies, {layering.count} layers in {min(times) * 1000:.0f} ms")
-    assert min(times) < 0.15  # measured about 75 ms; the margin is for a busy machine
+        constraints = layer_constraints(mechanism, groups, shapes, settings)
+        search = _Search(constraints)
+        greedy = search.run(next(search.orders(np.random.default_rng(0))))[0]
+        repaired = search.repair(greedy, 200)
+        assert search.score(repaired)[0] <= search.score(greedy)[0], name
+        assert sorted(set(repaired.values())) == list(range(len(set(repaired.values()))))
+        assert repaired[search.ground] == 0
+        for a, b in constraints.conflicts:  # never two conflicting parts in one layer
+            assert repaired[search.node_of[a]] != repaired[search.node_of[b]], (name, a, b)
+        final = assign_layers(constraints)
+        assert search.score({n: final.layers[search.members[n][0]] for n in search.nodes})[0] <= \
+            search.score(greedy)[0]
 
 
 def test_sound_layers_of_a_file_are_kept_and_unsound_ones_replaced(designed):

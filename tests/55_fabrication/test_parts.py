@@ -1,6 +1,8 @@
 import math
 
 import numpy as np
+
+from chacra.fabrication.check import part_problems
 import pytest
 from shapely.geometry import Point, Polygon
 
@@ -95,10 +97,11 @@ def test_holes_too_close_are_reported_with_the_distances():
     builder.motor(builder.pin("plate", "crank", [20, 20]))
     builder.add_bar("rod", "trimmer", [22.5, 20], [80, 30])
     builder.pin("crank", "rod", [22.5, 20])
-    _, problems = _parts(builder.build())
-    errors = [p.describe() for p in problems if p.severity == "error"]
-    assert errors == ["part crank: the holes of motor shaft and pin 1 are 2.5 mm apart, closer than the 5.1 mm that "
-                      "3 and 3.2 mm holes with 2 mm of wall between them need; the mechanism needs a longer arm "
+    parts, problems = _parts(builder.build())
+    assert not [p for p in problems if p.severity == "error"]  # the check reports them, not the parts
+    errors = [p.describe() for p in part_problems(parts.values(), FabricationSettings()) if p.kind == "wall"]
+    assert errors == ["part crank: the holes of motor shaft and pin 1 are 2.5 mm apart: they merge into one (3 and "
+                      "3.2 mm holes with 2 mm of wall between them need 5.1 mm); the mechanism needs a longer arm "
                       "there, or thinner pins (--pin, --hole)"]
 
 
@@ -112,4 +115,7 @@ def test_a_gear_keeps_its_teeth_and_reports_a_pin_too_near_them():
     builder.pin("gear", "rod", [13.5, 0])
     parts, problems = _parts(builder.build())
     assert np.array_equal(parts["gear"].outline.shape, teeth.shape)
-    assert any(p.describe().startswith("part gear: the hole of pin 1 leaves") for p in problems)
+    found = [p.describe() for p in part_problems(parts.values(), FabricationSettings()) if p.kind == "rim"]
+    assert found == ["part gear: the hole of pin 1 cuts 2.0 mm into the teeth (its edge is 15.1 mm from the centre, "
+                     "the tooth roots 13.1 mm); the crank pin must sit at most 10.0 mm from the gear's centre: use a "
+                     "larger gear or a shorter crank"]

@@ -39,7 +39,8 @@ def test_every_example_writes_all_four_outputs(exports):
         sheets = len(export.sheets.drawings)
         assert len(export.names(".svg")) == sheets == len(export.names(".dxf")) >= 1, name
         assert len(export.names("-assembly.pdf")) == 1
-        assert len([n for n in export.names(".stl") if "-part-" in n]) == len(export.plan.parts)
+        unmade = {p.parts[0] for p in export.problems if p.kind == "solid"}  # problems, not broken files
+        assert len([n for n in export.names(".stl") if "-part-" in n]) == len(export.plan.parts) - len(unmade)
         assert export.names(".mechanism.json")
 
 

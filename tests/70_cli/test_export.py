@@ -19,11 +19,17 @@ from chacra.model import MechanismBuilder
 
 @pytest.fixture(scope="module")
 def bird(tmp_path_factory):
-    """The nodding bird designed (layered) into a mechanism file."""
-    folder = tmp_path_factory.mktemp("bird")
-    path = folder / "bird.mechanism.json"
-    chacra.design(example("nodding-bird")).save(path)
+    """The excavator designed (layered) into a mechanism file: it passes the fabrication check."""
+    folder = tmp_path_factory.mktemp("excavator")
+    path = folder / "excavator.mechanism.json"
+    chacra.design(example("excavator")).save(path)
     return path
+
+
+def _pdf_text(path) -> str:
+    import pypdf
+
+    return " ".join(page.extract_text() for page in pypdf.PdfReader(str(path)).pages)
 
 
 def run(*arguments, cwd=None):
@@ -47,31 +53,31 @@ def test_export_writes_sheets_guide_parts_and_the_layered_mechanism(bird, tmp_pa
     assert "Traceback" not in result.stderr
     out = tmp_path / "out"
     names = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
-    assert "nodding-bird-sheet-1.svg" in names and "nodding-bird-sheet-1.dxf" in names
-    assert "nodding-bird-assembly.pdf" in names and "nodding-bird.mechanism.json" in names
+    assert "excavator-sheet-1.svg" in names and "excavator-sheet-1.dxf" in names
+    assert "excavator-assembly.pdf" in names and "excavator.mechanism.json" in names
     assert sum(n.startswith("stl/") for n in names) >= 8
     assert result.stdout.strip().endswith(f"into {out}")
-    assert chacra.load(out / "nodding-bird.mechanism.json").body("body").layer == 0
+    assert chacra.load(out / "excavator.mechanism.json").body("cab").layer == 0
 
 
 def test_export_options_reach_the_files(bird, tmp_path):
     code = main(["export", str(bird), "-o", str(tmp_path), "--sheet", "500x300", "--thickness", "3", "--kerf", "0.2",
                  "--pin", "2", "--clearance", "0.3", "--colours", "boxes", "--press-fit"])
     assert code == 0
-    root = ElementTree.fromstring((tmp_path / "nodding-bird-sheet-1.svg").read_bytes())
+    root = ElementTree.fromstring((tmp_path / "excavator-sheet-1.svg").read_bytes())
     assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("500mm", "300mm", "0 0 500 300")
     ns = "{http://www.w3.org/2000/svg}"
     assert root.find(f"{ns}g[@id='engrave']").get("stroke") == "#00ff00"
     radii = {round(float(c.get("r")), 3) for c in root.iter(f"{ns}circle")}
     assert round((2.3 - 0.2) / 2, 3) in radii  # running holes: pin + clearance, less the kerf
     assert round((1.9 - 0.2) / 2, 3) in radii  # the press fit of the part that holds each pin
-    document = ezdxf.read(io.StringIO((tmp_path / "nodding-bird-sheet-1.dxf").read_text()))
+    document = ezdxf.read(io.StringIO((tmp_path / "excavator-sheet-1.dxf").read_text()))
     assert document.header["$INSUNITS"] == 4
 
 
 def test_no_kerf(bird, tmp_path):
     assert main(["export", str(bird), "-o", str(tmp_path), "--no-kerf", "--hole", "3.4"]) == 0
-    root = ElementTree.fromstring((tmp_path / "nodding-bird-sheet-1.svg").read_bytes())
+    root = ElementTree.fromstring((tmp_path / "excavator-sheet-1.svg").read_bytes())
     radii = {float(c.get("r")) for c in root.iter("{http://www.w3.org/2000/svg}circle")}
     assert 1.7 in radii
 
@@ -114,7 +120,7 @@ def test_a_part_larger_than_the_sheet_exits_1(bird, tmp_path):
     result = run(bird, "-o", tmp_path / "out", "--sheet", "120x60")
     assert result.returncode == 1
     line = one_error_line(result)
-    assert line.startswith("error: part body: is ")
+    assert line.startswith("error: part cab: is ")
     assert line.endswith("does not fit on a 120 x 60 mm sheet with 5 mm margins; use a larger --sheet")
     assert not (tmp_path / "out").exists()
 
@@ -134,16 +140,27 @@ def _short_crank():
     return replace(mechanism, bodies=tuple(replace(b, pose_b=b.pose_a) for b in mechanism.bodies))
 
 
-def test_strict_refuses_parts_that_cannot_be_made(tmp_path, capsys):
+_MERGED = ("part crank: the holes of motor shaft and pin 1 are 2.5 mm apart: they merge into one (3 and 3.2 mm holes "
+           "with 2 mm of wall between them need 5.1 mm); the mechanism needs a longer arm there, or thinner pins "
+           "(--pin, --hole)")
+
+
+@pytest.mark.parametrize("flags", [[], ["--strict"]])
+def test_problems_refuse_the_export_by_default_and_with_strict(tmp_path, capsys, flags):
     path = tmp_path / "short.mechanism.json"
     _short_crank().save(path)
-    assert main(["export", str(path), "-o", str(tmp_path / "strict"), "--strict"]) == 1
-    assert capsys.readouterr().err.strip() == (
-        "error: part crank: the holes of motor shaft and pin 1 are 2.5 mm apart, closer than the 5.1 mm that 3 and "
-        "3.2 mm holes with 2 mm of wall between them need; the mechanism needs a longer arm there, or thinner pins "
-        "(--pin, --hole)")
-    assert not (tmp_path / "strict").exists()
-    assert main(["export", str(path), "-o", str(tmp_path / "lenient")]) == 0
+    assert main(["export", str(path), "-o", str(tmp_path / "refused"), *flags]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err == f"error: {_MERGED}; --allow-unbuildable writes the files with the problems listed"
+    assert not (tmp_path / "refused").exists()
+
+
+def test_allow_unbuildable_writes_the_files_and_lists_the_problems(tmp_path, capsys):
+    path = tmp_path / "short.mechanism.json"
+    _short_crank().save(path)
+    assert main(["export", str(path), "-o", str(tmp_path / "lenient"), "--allow-unbuildable"]) == 0
     err = capsys.readouterr().err
-    assert err.startswith("warning: part crank: the holes of motor shaft and pin 1 are 2.5 mm apart")
+    assert err.splitlines()[0] == f"warning: {_MERGED}"
     assert (tmp_path / "lenient" / "short-crank-sheet-1.svg").exists()
+    text = _pdf_text(tmp_path / "lenient" / "short-crank-assembly.pdf")
+    assert "Problems to fix before cutting" in text and "they merge into one" in text

@@ -1,4 +1,10 @@
-"""Export jobs: a mechanism's cut sheets, assembly guide and printable parts, to a folder or as a zip."""
+"""Export jobs: a mechanism's cut sheets, assembly guide and printable parts, to a folder or as a zip.
+
+The fabrication check (:mod:`chacra.fabrication.check`) runs first: a problem
+refuses the export, writing nothing, unless ``allow_unbuildable`` asks for the
+files anyway (the problems are then listed in the report and in the guide).
+An output that fails is reported by name; the others are still written.
+"""
 
 from __future__ import annotations
 
@@ -7,14 +13,20 @@ import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from chacra.fabrication import FabricationError, FabricationSettings, Problem
+from chacra.fabrication import FabricationSettings, Problem
+from chacra.fabrication.check import FabricationCheck, check_fabrication
+from chacra.fabrication.errors import UnbuildableError
 from chacra.fabrication.outputs import Export, export_files, slug
 from chacra.formats.files import load_mechanism, write_atomic
 from chacra.model import Mechanism
 
-__all__ = ["ExportReport", "export_archive", "export_mechanism", "export_to_directory"]
+__all__ = ["ExportReport", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory",
+           "PAPERS"]
 
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed, so that the same mechanism gives the same archive
+
+#: Paper sizes the assembly guide is laid out for.
+PAPERS = ("a4", "letter")
 
 
 @dataclass(frozen=True)
@@ -32,8 +44,12 @@ class ExportReport:
     parts : int
     pins : int
     problems : tuple of Problem
+        What makes the parts unbuildable (written only with ``allow_unbuildable``), then the notes.
     timings : dict of str to float
         Seconds per stage.
+    failures : tuple of Problem
+        Outputs that could not be made, by file name.
+    spacer_rings : int
     """
 
     directory: Path
@@ -45,50 +61,75 @@ class ExportReport:
     pins: int
     problems: tuple[Problem, ...]
     timings: dict[str, float]
+    failures: tuple[Problem, ...] = ()
+    spacer_rings: int = 0
+
+    @property
+    def ok(self) -> bool:
+        """Every output written and no problem found."""
+        return not self.failures and not any(p.severity == "error" for p in self.problems)
 
     def describe(self) -> str:
         stl = sum(1 for f in self.files if f.suffix == ".stl")
+        svg = sum(1 for f in self.files if f.suffix == ".svg")
+        dxf = sum(1 for f in self.files if f.suffix == ".dxf")
+        guide = "the assembly guide" if any(f.suffix == ".pdf" for f in self.files) else "no assembly guide"
         return (f"{self.parts} parts in {self.layers} layers (at least {self.lower_bound} needed), {self.pins} pins, "
-                f"{self.sheets} sheet(s): wrote {self.sheets} SVG and {self.sheets} DXF sheet(s), the assembly guide "
-                f"and {stl} STL part(s) into {self.directory}")
+                f"{self.spacer_rings} spacer rings, {self.sheets} sheet(s): wrote {svg} SVG and {dxf} DXF sheet(s), "
+                f"{guide} and {stl} STL part(s) into {self.directory}")
 
 
-def _checked(export: Export, strict: bool) -> None:
-    errors = export.plan.errors
-    if strict and errors:
-        first = errors[0]
-        more = f" (and {len(errors) - 1} more problem(s), listed without --strict)" if len(errors) > 1 else ""
-        raise FabricationError(first.subject, first.reason + more, first.hint)
+def _refuse(export: Export, allow_unbuildable: bool) -> None:
+    if export.problems and not allow_unbuildable:
+        raise UnbuildableError(export.problems)
 
 
 def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: FabricationSettings | None = None, *,
-                     strict: bool = False) -> ExportReport:
+                     strict: bool = True, allow_unbuildable: bool = False, paper: str = "a4") -> ExportReport:
     """Write every fabrication output of ``mechanism`` into ``output_dir`` (created when missing), atomically.
+
+    Parameters
+    ----------
+    strict : bool
+        Kept for the command line's ``--strict``: refusing problems is the default.
+    allow_unbuildable : bool
+        Write the files even when the check finds problems (listed in the report and the guide).
+    paper : str
+        ``"a4"`` or ``"letter"``: the assembly guide's pages.
 
     Raises
     ------
+    UnbuildableError
+        When the fabrication check finds problems and ``allow_unbuildable`` is False (nothing is written).
     FabricationError
-        When a part does not fit on a sheet, or with ``strict`` when a part cannot be made as drawn
-        (then nothing is written).
+        When a part does not fit on a sheet (nothing is written).
     """
     settings = settings or FabricationSettings()
-    export = export_files(mechanism, settings)
-    _checked(export, strict)
+    export = export_files(mechanism, settings, paper=paper)
+    _refuse(export, allow_unbuildable)
     directory = Path(output_dir)
     written = []
+    failures = list(export.failures)
     for name, data in export.files.items():
         path = directory / name
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, data)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            write_atomic(path, data)
+        except OSError as error:  # one file that cannot be written never loses the others
+            failures.append(Problem(f"file {name}", f"could not be written ({error.strerror or error})",
+                                    kind="output"))
+            continue
         written.append(path)
     plan = export.plan
+    rings = sum(spacer.rings for pin in plan.pins for spacer in pin.spacers)
     return ExportReport(directory, tuple(written), len(export.sheets.drawings), plan.layering.count,
-                        plan.layering.lower_bound, len(plan.parts), len(plan.pins), plan.problems,
-                        dict(export.timings))
+                        plan.layering.lower_bound, len(plan.parts), len(plan.pins),
+                        export.problems + export.notes, dict(export.timings), tuple(failures), rings)
 
 
 def export_to_directory(mechanism_path: str | Path, output_dir: str | Path,
-                        settings: FabricationSettings | None = None, *, strict: bool = False) -> ExportReport:
+                        settings: FabricationSettings | None = None, *, strict: bool = True,
+                        allow_unbuildable: bool = False, paper: str = "a4") -> ExportReport:
     """Read a mechanism file and write its cut sheets (SVG, DXF), assembly guide (PDF) and parts (STL).
 
     Raises
@@ -98,20 +139,27 @@ def export_to_directory(mechanism_path: str | Path, output_dir: str | Path,
     FabricationError
         See :func:`export_mechanism`.
     """
-    return export_mechanism(load_mechanism(mechanism_path), output_dir, settings, strict=strict)
+    return export_mechanism(load_mechanism(mechanism_path), output_dir, settings, strict=strict,
+                            allow_unbuildable=allow_unbuildable, paper=paper)
 
 
-def export_archive(mechanism: Mechanism, settings: FabricationSettings | None = None) -> bytes:
+def export_archive(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
+                   allow_unbuildable: bool = True, paper: str = "a4") -> bytes:
     """Every fabrication output of ``mechanism`` as the bytes of a zip archive.
 
     The files sit in one folder, ``NAME-fabrication/``, as :func:`export_to_directory` writes them.
+    The designer shows the check's problems itself, so by default they do not refuse the archive
+    (they are listed in its guide).
 
     Raises
     ------
+    UnbuildableError
+        When the check finds problems and ``allow_unbuildable`` is False.
     FabricationError
         When a part does not fit on a sheet.
     """
-    export = export_files(mechanism, settings or FabricationSettings())
+    export = export_files(mechanism, settings or FabricationSettings(), paper=paper)
+    _refuse(export, allow_unbuildable)
     folder = f"{slug(export.plan.mechanism.character)}-fabrication"
     stream = io.BytesIO()
     with zipfile.ZipFile(stream, "w", compression=zipfile.ZIP_DEFLATED) as archive:
@@ -121,3 +169,20 @@ def export_archive(mechanism: Mechanism, settings: FabricationSettings | None = 
             info.external_attr = 0o644 << 16
             archive.writestr(info, data)
     return stream.getvalue()
+
+
+def check_mechanism_file(mechanism_path: str | Path,
+                         settings: FabricationSettings | None = None) -> FabricationCheck | None:
+    """The fabrication check of a mechanism file with its layers as they are; None when it has no layers.
+
+    Raises
+    ------
+    FormatError
+        When the file is not a valid mechanism file.
+    chacra.KinematicsError
+        When the mechanism cannot be moved through its cycle.
+    """
+    mechanism = load_mechanism(mechanism_path)
+    if any(body.layer is None for body in mechanism.bodies):
+        return None
+    return check_fabrication(mechanism, settings)

@@ -79,21 +79,23 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True) -> DesignReport:
+                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True,
+                   allow_unbuildable: bool = False) -> DesignReport:
     """Design the character file's mechanism and write it; nothing is written when the design fails.
 
     With ``fabricate`` (the default) the file is ready to cut: every body has
     its ``layer`` and every added body the outline of its physical part
-    (:func:`chacra.fabrication.fabricate`).
+    (:func:`chacra.fabrication.fabricate`), and the fabrication check has
+    passed (unless ``allow_unbuildable``; :func:`chacra.app.design.fabricate_checked`).
     """
-    from chacra.fabrication import fabricate as fabricate_mechanism
+    from chacra.app.design import fabricate_checked
 
     character = load_character(character_path)
     options = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
                             out_of_phase=tuple(out_of_phase))
     mechanism, report = design_with_report(character, options)
     if fabricate:
-        mechanism = fabricate_mechanism(mechanism)
+        mechanism = fabricate_checked(mechanism, allow_unbuildable=allow_unbuildable)[0]
     mechanism.save(mechanism_path)
     return report
 

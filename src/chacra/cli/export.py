@@ -44,8 +44,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                         help="one part on each pin holds it tight (a 0.1 mm smaller hole); the others turn on it")
     export.add_argument("--colours", "--colors", dest="colours", choices=["default", "boxes"], default="default",
                         help="stroke colours: default (red cut, blue engrave) or boxes (as boxes.py)")
+    export.add_argument("--paper", choices=["a4", "letter"], default="a4",
+                        help="page size of the assembly guide: a4 (default) or letter")
     export.add_argument("--strict", action="store_true",
-                        help="fail, writing nothing, when a part cannot be made as drawn (holes too close, ...)")
+                        help="fail, writing nothing, when the fabrication check finds a problem (the default; "
+                             "kept for scripts)")
+    export.add_argument("--allow-unbuildable", action="store_true",
+                        help="write the files even when the fabrication check finds problems (holes too close, "
+                             "parts over pins, ...): they are listed here and in the assembly guide")
 
 
 def _sheet(text: str) -> tuple[float, float]:
@@ -102,9 +108,12 @@ def run(arguments: argparse.Namespace) -> int:
     from chacra.app.export import export_to_directory
 
     settings = settings_from_arguments(arguments)
-    report = export_to_directory(arguments.mechanism, arguments.output, settings, strict=arguments.strict)
+    report = export_to_directory(arguments.mechanism, arguments.output, settings,
+                                 allow_unbuildable=arguments.allow_unbuildable, paper=arguments.paper)
     for problem in report.problems:
         if problem.severity == "error":
             print(f"warning: {problem.describe()}", file=sys.stderr)
+    for failure in report.failures:
+        print(f"error: {failure.describe()}", file=sys.stderr)
     print(report.describe())
-    return 0
+    return 1 if report.failures else 0

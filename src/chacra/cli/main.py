@@ -53,6 +53,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="a limb the mechanism runs half a turn out of phase (as given to design)")
     verify.add_argument("--dynamics", action="store_true",
                         help="also drive it in a physics engine (MuJoCo) and check it still reaches pose B")
+    verify.add_argument("--allow-unbuildable", action="store_true",
+                        help="pass a file with layers whose parts fail the fabrication check (the problems are "
+                             "still listed)")
 
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
@@ -113,6 +116,13 @@ def _verify(arguments) -> int:
                           out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
     ok = report.ok
+    if ok:  # a file with layers is meant to be cut: its parts must pass the fabrication check too
+        from chacra.app.export import check_mechanism_file
+
+        check = check_mechanism_file(arguments.mechanism)
+        if check is not None:
+            print(check.describe())
+            ok = check.ok or arguments.allow_unbuildable
     if arguments.dynamics and ok:
         from chacra.app import verify_dynamics_files
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from chacra.errors import ChacraError
 
-__all__ = ["FabricationError"]
+__all__ = ["FabricationError", "UnbuildableError"]
 
 
 class FabricationError(ChacraError):
@@ -32,3 +32,34 @@ class FabricationError(ChacraError):
     def __str__(self) -> str:
         hint = f"; {self.hint}" if self.hint else ""
         return f"{self.subject}: {self.reason}{hint}"
+
+
+class UnbuildableError(FabricationError):
+    """The fabrication check found problems: the parts, as cut, cannot be assembled or will not move.
+
+    The message is the first problem, with how many more there are.
+
+    Parameters
+    ----------
+    problems : tuple of Problem
+        Every problem found (errors only), in the check's order.
+    """
+
+    def __init__(self, problems) -> None:
+        self.problems = tuple(problems)
+        first = self.problems[0]
+        super().__init__(first.subject, first.reason, first.hint)
+
+    def in_terms(self, audience: str) -> str:
+        """The message with its advice named for ``audience`` (``"cli"`` or ``"page"``)."""
+        from chacra.wording import phrase
+
+        first = self.problems[0].describe(audience)
+        more = len(self.problems) - 1
+        tail = f" (and {more} more problem(s))" if more else ""
+        return f"{first}{tail}; {phrase('{allow_unbuildable}', audience)} writes the files with the problems listed"
+
+    def __str__(self) -> str:
+        if not hasattr(self, "problems"):
+            return super().__str__()
+        return self.in_terms("cli")

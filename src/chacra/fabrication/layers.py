@@ -30,6 +30,8 @@ __all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "lay
 _ORDERS = 24  # greedy orders tried at most: a count, not a time, so that the result is reproducible
 _LARGE = 60  # bodies: above this each greedy order is costly (its checks grow with the square), so ...
 _LARGE_ORDERS = 4  # ... only this many are tried
+_REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
+_REPAIRED = 6  # the best greedy runs that are repaired
 
 
 @dataclass(frozen=True, eq=False)
@@ -246,6 +248,91 @@ class _Search:
             span += max(values) - min(values)
         return layer_of, len(classes), span, blocked_total
 
+    # -- repair ----------------------------------------------------------------------------------------------------
+
+    def _pin_violations(self, pin: str, position: dict[str, float]) -> int:
+        """Obstacles of ``pin`` inside the layers it crosses (not sharing a layer with one of its parts)."""
+        seats = [position[s] for s in self.pin_seats[pin]]
+        low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
+        taken = set(seats)
+        return sum(1 for o in self.pin_obstacles[pin] if low <= position[o] <= high and position[o] not in taken)
+
+    def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
+        found = []
+        for pin, obstacles in self.pin_obstacles.items():
+            if not obstacles:
+                continue
+            seats = [position[s] for s in self.pin_seats[pin]]
+            low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
+            taken = set(seats)
+            found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
+        return found
+
+    def repair(self, layer_of: dict[str, int], moves: int) -> dict[str, int]:
+        """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
+
+        Each move takes a part of a blocked pin (the obstacle, or the pin's back or
+        front part, which moves the pin's end to the other side) to the place
+        that leaves the fewest blocked pins, then the fewest layers; moves that
+        leave as many blocked pins are not taken, so the repair always ends.
+        """
+        position = {node: float(layer) for node, layer in layer_of.items()}
+        occupants: dict[float, set[str]] = {}
+        for node, value in position.items():
+            occupants.setdefault(value, set()).add(node)
+        ground = position[self.ground]
+        for _ in range(moves):
+            violations = self._violations(position)
+            if not violations:
+                break
+            total = len(violations)
+            levels = sorted(occupants)
+            slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
+            best = None
+            tried = set()
+            for pin, obstacle in violations:
+                seats = sorted(self.pin_seats[pin], key=lambda n: position[n])
+                for node in (obstacle, seats[0], seats[-1]):
+                    if node == self.ground or node in tried:
+                        continue
+                    tried.add(node)
+                    here = position[node]
+                    affected = self.pins_of[node]
+                    before = sum(self._pin_violations(p, position) for p in affected)
+                    alone = len(occupants[here]) == 1
+                    for value in levels + slots:
+                        if value == here or value < ground:
+                            continue
+                        existing = value in occupants
+                        if existing and occupants[value] & self.neighbours[node]:
+                            continue
+                        position[node] = value
+                        after = sum(self._pin_violations(p, position) for p in affected)
+                        position[node] = here
+                        count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
+                        cost = (total - before + after, count, abs(value - here))
+                        if best is None or cost < best[0]:
+                            best = (cost, node, value)
+                if best is not None and best[0][0] < total:
+                    break  # a move that unblocks a pin: take it
+            if best is None or best[0][0] >= total:
+                break
+            _, node, value = best
+            occupants[position[node]].discard(node)
+            if not occupants[position[node]]:
+                del occupants[position[node]]
+            position[node] = value
+            occupants.setdefault(value, set()).add(node)
+        levels = {value: index for index, value in enumerate(sorted(occupants))}
+        return {node: levels[value] for node, value in position.items()}
+
+    def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
+        """Pins blocked, layers and pin span of layers by node."""
+        blocked = len(self._violations({n: float(v) for n, v in layer_of.items()}))
+        span = sum(max(layer_of[s] for s in seats) - min(layer_of[s] for s in seats)
+                   for seats in self.pin_seats.values())
+        return blocked, len(set(layer_of.values())), span
+
     # -- orders ----------------------------------------------------------------------------------------------------
 
     def orders(self, rng: np.random.Generator):
@@ -325,14 +412,22 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     search = _Search(constraints)
     rng = np.random.default_rng(seed)
     lower = max(largest_clique(search.nodes, search.neighbours), 1)
-    best, tried = None, 0
+    results, tried = [], 0
     for order in search.orders(rng):
         layer_of, count, span, blocked = search.run(order)
         tried += 1
-        if best is None or (blocked, count, span) < best[0]:
-            best = ((blocked, count, span), layer_of)
-        if tried >= orders or (best[0][:2] == (0, lower) and tried >= 4):
+        results.append(((blocked, count, span), tried, layer_of))
+        if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
             break
+    results.sort(key=lambda item: item[:2])
+    best = results[0][0], results[0][2]
+    for score, _, layer_of in results[:_REPAIRED]:
+        if score[0] == 0:
+            break
+        repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
+        found = search.score(repaired)
+        if found < best[0]:
+            best = found, repaired
     (blocked, count, span), layer_of = best
     layers = {body: layer_of[search.node_of[body]] for body in constraints.bodies}
     return Layering(layers, count, lower, span, tried, time.perf_counter() - started,

@@ -7,7 +7,8 @@ its hub to every pin, joined and rounded. Gears keep their teeth. Every hole
 gets ``min_wall`` of material around it: where a sketched outline is too thin
 there, it is widened by a round boss (and a bridge to the outline when the pin
 lies outside it); a gear is never widened (its teeth must mesh), nor are two
-holes too close together pulled apart: those are reported as problems.
+holes too close together pulled apart: the fabrication check reports those
+(:mod:`chacra.fabrication.check`).
 """
 
 from __future__ import annotations
@@ -94,12 +95,22 @@ def ring(centre, radius: float, segments: int) -> np.ndarray:
 def polygon_of(geometry) -> np.ndarray:
     """The counter-clockwise exterior of a polygon, closing vertex dropped, shape (n, 2).
 
-    A geometry of several pieces (or with holes) gives the exterior of its largest piece.
+    A geometry of several pieces (or with holes, or a collection that also
+    holds the lines and points a degenerate union leaves) gives the exterior
+    of its largest polygon.
+
+    Raises
+    ------
+    ValueError
+        When the geometry holds no area at all (it collapsed to lines or points).
     """
-    if geometry.geom_type == "MultiPolygon":
-        geometry = max(geometry.geoms, key=lambda piece: piece.area)
-    geometry = orient(Polygon(geometry.exterior), 1.0)
-    return np.asarray(geometry.exterior.coords, dtype=float)[:-1]
+    pieces = [piece for piece in shapely.get_parts(geometry) if piece.geom_type in ("Polygon", "MultiPolygon")]
+    pieces = [part for piece in pieces for part in shapely.get_parts(piece) if part.area > 0]
+    if not pieces:
+        raise ValueError("the outline has no area (it collapses to a line or a point)")
+    largest = max(pieces, key=lambda piece: piece.area)
+    largest = orient(Polygon(largest.exterior), 1.0)
+    return np.asarray(largest.exterior.coords, dtype=float)[:-1]
 
 
 def _hub(points: np.ndarray) -> int:
@@ -170,6 +181,18 @@ def _widen(outline: Polygon, centre: np.ndarray, radius: float, quarter: int):
     return shapely.union_all(pieces)
 
 
+def _valid(outline: Polygon, subject: str) -> Polygon:
+    """A valid counter-clockwise polygon of ``outline`` (its largest piece when it crosses itself)."""
+    from chacra.fabrication.errors import FabricationError
+
+    try:
+        if not outline.is_valid:
+            outline = shapely.make_valid(outline)
+        return Polygon(polygon_of(outline))
+    except ValueError as error:
+        raise FabricationError(subject, str(error), "draw the part with some area") from None
+
+
 def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mechanism,
           settings: FabricationSettings, problems: list[Problem]) -> Part:
     holes = []
@@ -177,39 +200,24 @@ def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mecha
         diameter, kind = _hole_diameter(group, body.id, driven_body(mechanism), settings)
         holes.append(Hole(np.asarray(point, dtype=float), diameter, group.id, kind))
     points = np.array([hole.centre for hole in holes]).reshape(-1, 2)
+    subject = f"part {body.id}"
     if body.outline is not None and len(body.outline) >= 3:
-        outline = orient(Polygon(np.asarray(body.outline, dtype=float)), 1.0)
+        outline = _valid(Polygon(np.asarray(body.outline, dtype=float)), subject)
     else:
-        outline = Polygon(generated_outline(points, settings))
+        outline = _valid(Polygon(generated_outline(points, settings)), subject)
     quarter = settings.arc_segments(settings.boss_radius)
     widened = []
-    subject = f"part {body.id}"
     for hole in holes:
+        if body.role == "gear":  # a gear is never widened (its teeth must mesh): the check reports it
+            continue
         needed = Point(hole.centre).buffer(hole.diameter / 2 + settings.min_wall, quad_segs=quarter)
         if needed.difference(outline).area <= _WALL_SLACK:
             continue
-        wall = outline.exterior.distance(Point(hole.centre)) - hole.diameter / 2
-        if body.role == "gear":
-            problems.append(Problem(subject, f"the hole of {hole.pin} leaves {max(wall, 0.0):.1f} mm of wall to the "
-                                             f"teeth, less than the {settings.min_wall:g} mm asked",
-                                    "move the crank pin toward the gear's centre or use a larger gear"))
-            continue
-        outline = _widen(outline, hole.centre, hole.diameter / 2 + settings.min_wall, quarter)
+        outline = _valid(_widen(outline, hole.centre, hole.diameter / 2 + settings.min_wall, quarter), subject)
         widened.append(hole.pin)
     if widened:
         problems.append(Problem(subject, f"widened around {', '.join(widened)} to keep {settings.min_wall:g} mm of "
-                                         "wall around the holes", severity="note"))
-    for i in range(len(holes)):
-        for j in range(i + 1, len(holes)):
-            first, second = holes[i], holes[j]
-            distance = float(np.hypot(*(first.centre - second.centre)))
-            need = (first.diameter + second.diameter) / 2 + settings.min_wall
-            if distance < need - 1e-9:
-                problems.append(Problem(
-                    subject, f"the holes of {first.pin} and {second.pin} are {distance:.1f} mm apart, closer than "
-                             f"the {need:.1f} mm that {first.diameter:g} and {second.diameter:g} mm holes with "
-                             f"{settings.min_wall:g} mm of wall between them need",
-                    "the mechanism needs a longer arm there, or thinner pins (--pin, --hole)"))
+                                         "wall around the holes", severity="note", parts=(body.id,)))
     return Part(body.id, body.role, polygon_of(outline), tuple(holes), tuple(widened))
 
 
@@ -228,7 +236,7 @@ def physical_parts(mechanism: Mechanism, groups: tuple[PinGroup, ...],
     -------
     parts : tuple of Part
     problems : tuple of Problem
-        Holes too close together, gears too thin around a pin (errors), and widened parts (notes).
+        Widened parts (notes); what cannot be made is found by :func:`chacra.fabrication.check.check_plan`.
     """
     seats: dict[str, list[tuple[PinGroup, np.ndarray]]] = {body.id: [] for body in mechanism.bodies}
     for group in groups:

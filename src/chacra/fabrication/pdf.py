@@ -31,7 +31,7 @@ def _size(outline: np.ndarray) -> str:
     return f"{extent[0]:.0f} x {extent[1]:.0f}"
 
 
-def guide_lines(plan: FabricationPlan, sheets: Sheets) -> list[str]:
+def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None) -> list[str]:
     """The guide's text, line by line (lines starting with ``#`` are headings, ``\\f`` starts a page)."""
     settings, mechanism = plan.settings, plan.mechanism
     lines = [f"# {mechanism.character}: assembly guide", ""]
@@ -45,7 +45,7 @@ def guide_lines(plan: FabricationPlan, sheets: Sheets) -> list[str]:
               + (f"; the part marked 'holds it' presses onto its pin ({settings.held_hole:g} mm hole)"
                  if settings.press_fit else "") + f"; kerf {settings.kerf:g} mm "
               + ("compensated." if settings.compensate_kerf else "not compensated."), ""]
-    errors = plan.errors
+    errors = [p for p in (plan.errors if problems is None else problems) if p.severity == "error"]
     notes = [p for p in plan.problems if p.severity != "error"]
     if errors:
         lines += ["# Problems to fix before cutting", ""]
@@ -224,15 +224,15 @@ def _sheet_pages(pdf: PdfPages, plan: FabricationPlan, sheets: Sheets) -> None:
         pdf.savefig(figure)
 
 
-def assembly_guide(plan: FabricationPlan, sheets: Sheets) -> bytes:
-    """The assembly guide of a plan as PDF bytes."""
+def assembly_guide(plan: FabricationPlan, sheets: Sheets, problems=None, paper: str = "a4") -> bytes:
+    """The assembly guide of a plan as PDF bytes, listing ``problems`` (the plan's errors when None)."""
     import matplotlib
 
     stream = io.BytesIO()
     with matplotlib.rc_context({"pdf.fonttype": 3, "pdf.compression": 6}):
         with PdfPages(stream, metadata={"Title": f"{plan.mechanism.character}: assembly guide",
                                         "Creator": "chacra", "CreationDate": None}) as pdf:
-            _text_pages(pdf, guide_lines(plan, sheets))
+            _text_pages(pdf, guide_lines(plan, sheets, problems))
             _pose_page(pdf, plan)
             _sheet_pages(pdf, plan, sheets)
     return stream.getvalue()

@@ -106,7 +106,7 @@ def _spacer_parts(pins: tuple[Pin, ...], settings: FabricationSettings) -> tuple
 
 
 def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
-                     motion: Motion | None = None, keep_layers: bool = True, seed: int = 0) -> FabricationPlan:
+                     motion: Motion | None = None, keep_layers: bool | str = True, seed: int = 0) -> FabricationPlan:
     """Parts, layers, pins and spacers of a mechanism.
 
     Parameters
@@ -116,9 +116,10 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     motion : Motion, optional
         A motion of ``mechanism`` to check the layers against; simulated at
         ``settings.check_steps`` steps when not given.
-    keep_layers : bool
+    keep_layers : bool or "always"
         Keep the layers the mechanism already has when they are sound for
-        these settings (else, or when False, layers are assigned anew).
+        these settings (else, or when False, layers are assigned anew);
+        ``"always"`` keeps them as they are, sound or not (to check a file's layers).
     seed : int
         Seed of the layer search.
 
@@ -159,7 +160,7 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     existing = _existing_layers(mechanism) if keep_layers else None
     layering = None
     if existing is not None:
-        found = layering_problems(existing, constraints)
+        found = [] if keep_layers == "always" else layering_problems(existing, constraints)
         if not found:
             count = len(set(existing.values()))
             search_nodes = list(constraints.bodies)
@@ -175,9 +176,7 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
             notes.append(Problem("layers", f"the mechanism's layers do not fit these settings ({found[0]}); "
                                            "assigned new ones", severity="note"))
     if layering is None:
-        layering = assign_layers(constraints, seed=seed)
-        notes += [Problem("layers", found, "the mechanism needs longer arms there so that its pins stand apart")
-                  for found in layering.problems]
+        layering = assign_layers(constraints, seed=seed)  # what it cannot avoid, the check reports
     timings["layers"] = time.perf_counter() - mark
 
     layers = layering.layers

@@ -18,6 +18,7 @@ from chacra.fabrication.labels import Label, label_texts, place_label
 from chacra.fabrication.nesting import REFERENCE_LENGTH, Layout, nest
 from chacra.fabrication.parts import Hole, Part, polygon_of
 from chacra.fabrication.plan import FabricationPlan
+from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
 
 __all__ = ["CutHole", "PartDrawing", "SheetDrawing", "Sheets", "cut_outline", "cut_hole", "sheet_drawings"]
@@ -83,12 +84,16 @@ class SheetDrawing:
 
 @dataclass(frozen=True, eq=False)
 class Sheets:
-    """The sheet drawings, the layout they come from, the labels and the sheet of every part (by name)."""
+    """The sheet drawings, the layout they come from, the labels and the sheet of every part (by name).
+
+    ``problems`` lists the parts that found no room for a label of ``min_label_height``.
+    """
 
     drawings: tuple[SheetDrawing, ...]
     layout: Layout
     labels: dict[str, Label | None]
     sheets: dict[str, int]
+    problems: tuple[Problem, ...] = ()
 
     def sheet_of(self, name: str) -> int:
         """The sheet (from 1) that a part or spacer ring is cut from."""

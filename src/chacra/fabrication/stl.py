@@ -15,7 +15,11 @@ from chacra.fabrication.parts import Part, ring
 from chacra.fabrication.settings import FabricationSettings
 from chacra.fabrication.sheets import cut_hole
 
-__all__ = ["part_solid", "part_stl", "stl_bytes"]
+__all__ = ["part_solid", "part_stl", "stl_bytes", "closed_manifold", "SolidError"]
+
+
+class SolidError(ValueError):
+    """A part whose extrusion is not one closed, 2-manifold solid (the reason says why)."""
 
 
 def _section(points: np.ndarray) -> manifold3d.CrossSection:
@@ -43,11 +47,35 @@ def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, n
         else:
             points = np.asarray(cut.points, dtype=float)
         section = section - _section(points)
+    if section.is_empty() or section.area() <= 0:
+        raise SolidError("nothing is left of it once its holes are cut")
+    pieces = len(section.decompose())
+    if pieces > 1:
+        raise SolidError(f"falls apart into {pieces} pieces once its holes are cut")
     solid = manifold3d.Manifold.extrude(section, settings.thickness)
+    if solid.status() != manifold3d.Error.NoError:
+        raise SolidError(f"its solid could not be built ({solid.status()})")
     mesh = solid.to_mesh()
     vertices = np.asarray(mesh.vert_properties, dtype=float)[:, :3]
     triangles = np.asarray(mesh.tri_verts, dtype=np.int64)
     return vertices, triangles
+
+
+def closed_manifold(triangles: np.ndarray) -> bool:
+    """Whether a triangle mesh (m, 3) is closed and 2-manifold with consistent faces.
+
+    Every edge must be used by exactly two triangles, once in each direction.
+    """
+    triangles = np.asarray(triangles, dtype=np.int64)
+    if len(triangles) == 0:
+        return False
+    directed = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+    unique, counts = np.unique(directed, axis=0, return_counts=True)
+    if np.any(counts != 1):
+        return False  # an edge used twice in one direction: faces flipped or more than two on an edge
+    reverse = unique[:, ::-1]
+    found = np.unique(np.concatenate([unique, reverse]), axis=0, return_counts=True)[1]
+    return bool(np.all(found == 2))
 
 
 def stl_bytes(vertices: np.ndarray, triangles: np.ndarray, name: str = "chacra part") -> bytes:
@@ -65,6 +93,14 @@ def stl_bytes(vertices: np.ndarray, triangles: np.ndarray, name: str = "chacra p
 
 
 def part_stl(part: Part, settings: FabricationSettings) -> bytes:
-    """The part as a binary STL, extruded to ``settings.thickness`` (mm)."""
+    """The part as a binary STL, extruded to ``settings.thickness`` (mm).
+
+    Raises
+    ------
+    SolidError
+        When the part cannot be made as one closed, 2-manifold solid.
+    """
     vertices, triangles = part_solid(part, settings)
+    if not closed_manifold(triangles):
+        raise SolidError("its solid is not closed and 2-manifold")
     return stl_bytes(vertices, triangles, f"chacra {part.body}")

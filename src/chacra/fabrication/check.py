@@ -1,0 +1,377 @@
+"""The fabrication check: can the parts, as they will be cut, be assembled and moved through the cycle?
+
+One check, run by ``chacra design``, ``chacra export``, ``chacra verify`` (when
+the file has layers) and the designer. It reads the parts as cut (outlines
+with their bosses, levers and teeth; holes at their sizes; the kerf left after
+compensation) and the motion, and finds:
+
+- ``wall``: two holes of a part with less than ``min_wall`` of material between them;
+- ``rim``: a hole with less than ``rim`` of material to the part's outline, or,
+  on a gear, to its tooth roots (a crank pin on a gear must sit inside its root
+  circle less the rim and half the hole);
+- ``solid``: a part that falls apart, or vanishes, once its holes are cut;
+- ``pin``: a part in a layer that a pin crosses (between its back and front
+  parts, or where its ends stand out) and that passes over the pin at some motor angle;
+- ``spacer``: a part that passes over a spacer ring of its layer, or two
+  spacer rings (or a ring and a pin end) of one layer that meet;
+- ``layer``: two parts of one layer that come closer than ``motion_clearance``
+  (meshing gears excepted).
+
+Every motion problem names the parts, the pin and the first motor angle where
+it happens (at the ``check_steps`` steps of the plan's motion).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+
+from chacra.fabrication.collisions import pose_rows, sweep
+from chacra.fabrication.layers import meshing_groups
+from chacra.fabrication.parts import Part
+from chacra.fabrication.pins import Pin, layers_crossed
+from chacra.fabrication.plan import FabricationPlan, plan_fabrication
+from chacra.fabrication.problems import PROBLEM_KINDS, Problem
+from chacra.fabrication.settings import FabricationSettings
+from chacra.model import Mechanism, Motion
+
+__all__ = ["FabricationCheck", "check_fabrication", "check_plan", "part_problems", "motion_problems"]
+
+_EPSILON = 1e-6  # mm: figures this close to their limit pass
+_ARC = 16  # segments per quarter of the circles that stand for holes
+
+
+@dataclass(frozen=True, eq=False)
+class FabricationCheck:
+    """What the fabrication check found.
+
+    Attributes
+    ----------
+    problems : tuple of Problem
+        Every problem, errors only, by kind (in the order of :data:`PROBLEM_KINDS`) then by part.
+    plan : FabricationPlan
+        The parts, layers, pins and motion that were checked.
+    seconds : float
+    """
+
+    problems: tuple[Problem, ...]
+    plan: FabricationPlan
+    seconds: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+    def counts(self) -> dict[str, int]:
+        """Problems by kind, every kind of :data:`PROBLEM_KINDS` with a problem."""
+        found: dict[str, int] = {}
+        for problem in self.problems:
+            found[problem.kind] = found.get(problem.kind, 0) + 1
+        return {kind: found[kind] for kind in PROBLEM_KINDS if kind in found}
+
+    def figures(self) -> dict[str, int]:
+        """Layers, their lower bound, parts, pins and spacer rings of the plan."""
+        plan = self.plan
+        rings = sum(spacer.rings for pin in plan.pins for spacer in pin.spacers)
+        return {"layers": plan.layering.count, "lower_bound": plan.layering.lower_bound, "parts": len(plan.parts),
+                "pins": len(plan.pins), "spacer_rings": rings}
+
+    def describe(self, audience: str = "cli") -> str:
+        """``"fabrication: buildable (...)"`` or the count and one line per problem."""
+        figures = self.figures()
+        summary = (f"{figures['parts']} parts in {figures['layers']} layers (at least {figures['lower_bound']} "
+                   f"needed), {figures['pins']} pins, {figures['spacer_rings']} spacer rings")
+        if self.ok:
+            return f"  fabrication: buildable: {summary}"
+        counts = ", ".join(f"{count} {kind}" for kind, count in self.counts().items())
+        lines = [f"  fabrication: {len(self.problems)} problem(s) ({counts}): {summary}"]
+        lines += [f"    {problem.describe(audience)}" for problem in self.problems]
+        return "\n".join(lines)
+
+
+def _loss(settings: FabricationSettings) -> float:
+    """Material the laser takes from every edge beyond what the kerf compensation gives back (mm)."""
+    return max(settings.kerf / 2 - settings.kerf_offset, 0.0)
+
+
+def _wall_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
+    found = []
+    loss = _loss(settings)
+    holes = part.holes
+    subject = f"part {part.body}"
+    for i in range(len(holes)):
+        for j in range(i + 1, len(holes)):
+            first, second = holes[i], holes[j]
+            distance = float(np.hypot(*(np.asarray(first.centre) - np.asarray(second.centre))))
+            radii = (first.diameter + second.diameter) / 2
+            need = radii + settings.min_wall + 2 * loss
+            if distance >= need - _EPSILON:
+                continue
+            wall = distance - radii - 2 * loss
+            sizes = f"{first.diameter:g} and {second.diameter:g} mm holes with {settings.min_wall:g} mm of wall"
+            if wall <= 0:
+                reason = (f"the holes of {first.pin} and {second.pin} are {distance:.1f} mm apart: they merge into "
+                          f"one ({sizes} between them need {need:.1f} mm)")
+            else:
+                reason = (f"the holes of {first.pin} and {second.pin} are {distance:.1f} mm apart, leaving "
+                          f"{wall:.1f} mm of wall ({sizes} between them need {need:.1f} mm)")
+            found.append(Problem(subject, reason, "the mechanism needs a longer arm there, or thinner pins "
+                                                  "({pin}, {hole})", kind="wall", parts=(part.body,),
+                                 pin=first.pin))
+    return found
+
+
+def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
+    found = []
+    loss = _loss(settings)
+    subject = f"part {part.body}"
+    outline = np.asarray(part.outline, dtype=float)
+    if part.role == "gear":
+        root = float(np.min(np.hypot(outline[:, 0], outline[:, 1])))
+        for hole in part.holes:
+            offset = float(np.hypot(*hole.centre))
+            radius = hole.diameter / 2
+            rim = root - offset - radius - loss
+            if offset < _EPSILON or rim >= settings.rim - _EPSILON:
+                continue
+            furthest = root - settings.rim - radius - loss
+            if rim < 0:
+                what = f"cuts {-rim:.1f} mm into the teeth (its edge is {offset + radius:.1f} mm from the centre, " \
+                       f"the tooth roots {root:.1f} mm)"
+            else:
+                what = f"leaves {rim:.1f} mm of material to the tooth roots, less than the {settings.rim:g} mm rim"
+            found.append(Problem(subject, f"the hole of {hole.pin} {what}",
+                                 f"the crank pin must sit at most {max(furthest, 0.0):.1f} mm from the gear's centre: "
+                                 "use a larger gear or a shorter crank", kind="rim", parts=(part.body,), pin=hole.pin))
+        return found
+    polygon = Polygon(outline)
+    boundary = polygon.exterior
+    for hole in part.holes:
+        centre = Point(hole.centre)
+        radius = hole.diameter / 2
+        distance = float(boundary.distance(centre))
+        rim = (distance if polygon.contains(centre) else -distance) - radius - loss
+        if rim >= settings.rim - _EPSILON:
+            continue
+        if rim < 0:
+            what = f"breaks through the outline by {-rim:.1f} mm"
+        else:
+            what = f"leaves {rim:.1f} mm of material to the outline, less than the {settings.rim:g} mm rim"
+        found.append(Problem(subject, f"the hole of {hole.pin} {what}", "draw the part wider around the pin",
+                             kind="rim", parts=(part.body,), pin=hole.pin))
+    return found
+
+
+def _solid_problems(part: Part) -> list[Problem]:
+    """A part that falls apart or vanishes once its holes are cut."""
+    outline = Polygon(np.asarray(part.outline, dtype=float))
+    holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
+    material = outline.difference(shapely.union_all(holes)) if holes else outline
+    pieces = [piece for piece in shapely.get_parts(material) if piece.geom_type == "Polygon" and piece.area > 1e-6]
+    subject = f"part {part.body}"
+    if not pieces:
+        return [Problem(subject, "nothing is left of it once its holes are cut", "draw the part larger than its holes",
+                        kind="solid", parts=(part.body,))]
+    if len(pieces) > 1:
+        return [Problem(subject, f"falls apart into {len(pieces)} pieces once its holes are cut",
+                        "the mechanism needs a longer arm there, or thinner pins ({pin}, {hole})", kind="solid",
+                        parts=(part.body,))]
+    return []
+
+
+def part_problems(parts, settings: FabricationSettings) -> list[Problem]:
+    """Walls between holes, rims around them and solid parts, for every part.
+
+    Parameters
+    ----------
+    parts : iterable of Part
+    settings : FabricationSettings
+    """
+    walls, rims, solids = [], [], []
+    for part in parts:
+        walls += _wall_problems(part, settings)
+        found = _rim_problems(part, settings)
+        rims += found
+        if not found:  # a hole through the edge explains the pieces it cuts off
+            solids += _solid_problems(part)
+    return walls + rims + solids
+
+
+# -- the motion ----------------------------------------------------------------------------------------------------
+
+
+def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """World points (S, 2) seen in the frame of a body at pose rows (S, 3): shape (S, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
+
+
+@dataclass(frozen=True, eq=False)
+class _Occupant:
+    """What a pin puts into a layer where it has no part: a spacer ring, or (beyond its stack) its end."""
+
+    pin: Pin
+    layer: int
+    radius: float
+    spacer: bool
+    path: np.ndarray  # (S, 2) world
+
+
+def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    paths = {}
+    for pin in plan.pins:
+        body = pin.bodies[0]
+        hole = next(h for h in plan.part(body).holes if h.pin == pin.id)
+        paths[pin.id] = sweep(np.asarray(hole.centre, dtype=float).reshape(1, 2), rows[body])[:, 0, :]
+    return paths
+
+
+def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
+    settings = plan.settings
+    by_layer: dict[int, list[_Occupant]] = {}
+    for pin in plan.pins:
+        taken = {entry.layer for entry in pin.stack if entry.body is not None}
+        shank = (settings.motor_shaft if pin.motor else settings.pin) / 2
+        for layer in layers_crossed(pin.back, pin.front, settings):
+            if layer in taken:
+                continue
+            inside = pin.back < layer < pin.front
+            radius = settings.spacer_diameter / 2 if inside else shank
+            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, inside, paths[pin.id]))
+    return by_layer
+
+
+def _first(mask: np.ndarray) -> int | None:
+    hits = np.flatnonzero(mask)
+    return int(hits[0]) if len(hits) else None
+
+
+def motion_problems(plan: FabricationPlan) -> list[Problem]:
+    """Parts over pins and spacers, spacer rings that meet, and parts of one layer that collide, over the motion."""
+    settings, motion = plan.settings, plan.motion
+    clearance = settings.motion_clearance
+    rows = pose_rows(plan.mechanism, motion)
+    degrees = np.asarray(motion.motor_deg, dtype=float)
+    paths = _pin_paths(plan, rows)
+    occupants = _occupants(plan, paths)
+    layers = plan.layers
+    polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float)) for part in plan.parts}
+    reach = {part.body: float(np.max(np.hypot(part.outline[:, 0], part.outline[:, 1]))) for part in plan.parts}
+    in_layer: dict[int, list[str]] = {}
+    for part in plan.parts:
+        in_layer.setdefault(layers[part.body], []).append(part.body)
+    pins_found, spacers_found, layers_found = [], [], []
+
+    for layer, items in sorted(occupants.items()):
+        for occupant in items:
+            pin = occupant.pin
+            for body in in_layer.get(layer, ()):
+                if body in pin.bodies:
+                    continue
+                origin = rows[body][:, 1:3]
+                gap = np.hypot(*(occupant.path - origin).T) - reach[body] - occupant.radius
+                if np.min(gap) >= clearance:
+                    continue
+                local = _local(occupant.path, rows[body])
+                distance = shapely.distance(polygons[body], shapely.points(local))
+                step = _first(distance < occupant.radius + clearance - _EPSILON)
+                if step is None:
+                    continue
+                where = f"at motor angle {degrees[step]:.1f} degrees"
+                span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
+                if occupant.spacer:
+                    problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
+                                                      f"{where} ({span})",
+                                      "the mechanism needs longer arms there so that its pins stand apart",
+                                      kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
+                                      motor_deg=float(degrees[step]))
+                    spacers_found.append(problem)
+                else:
+                    problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
+                                      "the mechanism needs longer arms there so that its pins stand apart",
+                                      kind="pin", parts=(body,) + pin.bodies, pin=pin.id,
+                                      motor_deg=float(degrees[step]))
+                    pins_found.append(problem)
+        for i in range(len(items)):  # rings (and pin ends) of one layer against each other
+            for j in range(i + 1, len(items)):
+                first, second = items[i], items[j]
+                if not (first.spacer or second.spacer):
+                    continue
+                apart = np.hypot(*(first.path - second.path).T)
+                need = first.radius + second.radius + clearance
+                step = _first(apart < need - _EPSILON)
+                if step is None:
+                    continue
+                what = (f"the spacer rings of {first.pin.id} and {second.pin.id}" if first.spacer and second.spacer
+                        else f"{(second if first.spacer else first).pin.id} and the spacer ring of "
+                             f"{(first if first.spacer else second).pin.id}")
+                spacers_found.append(Problem(
+                    f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
+                                      f"{apart[step]:.1f} mm apart, {need:.1f} mm needed)",
+                    "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
+                    parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id, motor_deg=float(degrees[step])))
+
+    meshing = {frozenset(pair) for group in meshing_groups(plan.mechanism) for pair in
+               ((a, b) for a in group for b in group if a != b)}
+    for (first, second) in plan.constraints.conflicts:
+        if layers[first] != layers[second] or frozenset((first, second)) in meshing:
+            continue
+        a = sweep(np.asarray(plan.part(first).outline, dtype=float), rows[first])
+        b = sweep(np.asarray(plan.part(second).outline, dtype=float), rows[second])
+        distance = shapely.distance(shapely.polygons(a), shapely.polygons(b))
+        step = _first(distance < clearance - _EPSILON)
+        if step is None:
+            continue
+        touching = "overlap" if distance[step] <= 0 else f"come {distance[step]:.1f} mm apart"
+        layers_found.append(Problem(
+            f"parts {first} and {second}", f"in layer {layers[first]} {touching} at motor angle "
+                                           f"{degrees[step]:.1f} degrees ({clearance:g} mm of clearance needed)",
+            "put them in different layers (design again, or export without the file's layers)", kind="layer",
+            parts=(first, second), motor_deg=float(degrees[step])))
+    return pins_found + spacers_found + layers_found
+
+
+def _ordered(problems: list[Problem]) -> tuple[Problem, ...]:
+    rank = {kind: index for index, kind in enumerate(PROBLEM_KINDS)}
+    return tuple(sorted(problems, key=lambda p: rank.get(p.kind, len(rank))))
+
+
+def check_plan(plan: FabricationPlan) -> FabricationCheck:
+    """The fabrication check of a plan's parts, layers, pins and motion."""
+    started = time.perf_counter()
+    problems = part_problems(plan.parts, plan.settings) + motion_problems(plan)
+    return FabricationCheck(_ordered(problems), plan, time.perf_counter() - started)
+
+
+def check_fabrication(mechanism: Mechanism, settings: FabricationSettings | None = None,
+                      motion: Motion | None = None) -> FabricationCheck:
+    """Whether ``mechanism`` can be cut, assembled and moved through its cycle.
+
+    A mechanism with layers is checked with its layers as they are; one
+    without gets the layers :func:`chacra.fabrication.plan_fabrication` assigns.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    settings : FabricationSettings, optional
+        Material, pins and clearances (the defaults of :mod:`chacra.hardware`).
+    motion : Motion, optional
+        A motion of the mechanism to check against; simulated at ``settings.check_steps`` steps when not given.
+
+    Returns
+    -------
+    FabricationCheck
+
+    Raises
+    ------
+    chacra.KinematicsError
+        When the mechanism cannot be moved through its cycle.
+    """
+    plan = plan_fabrication(mechanism, settings, motion=motion, keep_layers="always")
+    return check_plan(plan)
