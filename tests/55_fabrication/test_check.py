@@ -1,0 +1,150 @@
+"""The fabrication check on hand-made mechanisms, one problem each, with its full message and the exit codes."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from chacra.cli.main import main
+from chacra.fabrication import FabricationSettings
+from chacra.fabrication.check import check_fabrication
+from chacra.geometry import Transform, spur_gear_outline
+from chacra.model import MechanismBuilder
+
+_PLATE = [[-30, -30], [90, -30], [90, 40], [-30, 40]]
+
+
+def _still(mechanism, layers=None):
+    """Pose B as pose A (the check needs only the motion), and the layers given by body."""
+    bodies = []
+    for body in mechanism.bodies:
+        body = replace(body, pose_b=body.pose_a)
+        if layers is not None:
+            body = replace(body, layer=layers[body.id])
+        bodies.append(body)
+    return replace(mechanism, bodies=tuple(bodies))
+
+
+def four_bar(crank=(6.0, 0.0), pivot=(53.0, 0.0), top=(59.43, 2.77), gear=None):
+    """Plate, crank (or a gear turned by the motor), rod and lever: a crank-rocker."""
+    builder = MechanismBuilder("hand-made", ground="plate")
+    builder.add_body("plate", "component", Transform(), outline=_PLATE)
+    if gear is None:
+        builder.add_bar("crank", "crank", [0, 0], list(crank))
+    else:
+        builder.add_body("crank", "gear", Transform(), outline=gear)
+    builder.motor(builder.pin("plate", "crank", [0, 0]))
+    builder.add_bar("rod", "trimmer", list(crank), list(top))
+    builder.add_bar("lever", "rocker", list(pivot), list(top))
+    builder.pin("crank", "rod", list(crank))
+    builder.pin("rod", "lever", list(top))
+    builder.pin("plate", "lever", list(pivot))
+    return builder.build()
+
+
+def messages(check):
+    return [problem.describe() for problem in check.problems]
+
+
+def test_a_sound_four_bar_passes():
+    check = check_fabrication(_still(four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))))
+    assert check.ok and check.problems == ()
+    assert check.figures()["layers"] == check.plan.layering.count >= 2
+
+
+def test_two_merged_holes():
+    check = check_fabrication(_still(four_bar(crank=(2.5, 0.0), pivot=(60, -20), top=(60, 10))))
+    assert messages(check) == [
+        "part crank: the holes of motor shaft and pin 1 are 2.5 mm apart: they merge into one (3 and 3.2 mm holes "
+        "with 2 mm of wall between them need 5.1 mm); the mechanism needs a longer arm there, or thinner pins "
+        "(--pin, --hole)"]
+    problem = check.problems[0]
+    assert (problem.kind, problem.parts, problem.pin, problem.motor_deg) == ("wall", ("crank",), "motor shaft", None)
+
+
+def test_a_crank_pin_on_the_teeth_of_a_gear():
+    teeth = spur_gear_outline(20, 1.5)  # tooth roots 13.1 mm from the centre
+    check = check_fabrication(_still(four_bar(crank=(12.0, 0.0), pivot=(60, -20), top=(60, 10), gear=teeth)))
+    assert messages(check) == [
+        "part crank: the hole of pin 1 cuts 0.5 mm into the teeth (its edge is 13.6 mm from the centre, the tooth "
+        "roots 13.1 mm); the crank pin must sit at most 10.0 mm from the gear's centre: use a larger gear or a "
+        "shorter crank"]
+    assert check.problems[0].kind == "rim" and check.problems[0].pin == "pin 1"
+
+
+def test_a_part_sweeping_over_a_pin():
+    # the rod (layer 1) passes over the motor's shaft, which runs from the plate (0) to the crank (2)
+    mechanism = four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))
+    check = check_fabrication(_still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3}))
+    assert messages(check) == [
+        "part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 130.0 degrees (motor shaft "
+        "runs through layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart"]
+    problem = check.problems[0]
+    assert (problem.kind, problem.pin, problem.motor_deg) == ("spacer", "motor shaft", 130.0)
+    assert problem.parts[0] == "rod"
+
+
+def test_two_overlapping_spacer_rings():
+    # the lever's pins stand 7 mm apart: rings of 7.2 mm on both, in layer 2, meet
+    check = check_fabrication(_still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3}))
+    found = [p for p in check.problems if p.subject == "layer 2"]
+    assert [p.describe() for p in found] == [
+        "layer 2: the spacer rings of motor shaft and pin 1 meet at motor angle 0.0 degrees (the pins come 6.0 mm "
+        "apart, 8.2 mm needed); the mechanism needs longer arms there so that its pins stand apart",
+        "layer 2: the spacer rings of pin 2 and pin 3 meet at motor angle 0.0 degrees (the pins come 7.0 mm apart, "
+        "8.2 mm needed); the mechanism needs longer arms there so that its pins stand apart"]
+    assert found[0].kind == "spacer"
+
+
+def test_parts_of_one_layer_that_collide():
+    mechanism = four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))
+    check = check_fabrication(_still(mechanism, {"plate": 0, "crank": 1, "rod": 2, "lever": 2}))
+    assert [p.kind for p in check.problems] == ["layer"]
+    assert messages(check)[0].startswith("parts rod and lever: in layer 2 overlap at motor angle 0.0 degrees (1 mm "
+                                         "of clearance needed); put them in different layers")
+
+
+def test_verify_and_export_refuse_a_file_with_problems(tmp_path, capsys):
+    mechanism = four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))
+    path = tmp_path / "m.mechanism.json"
+    _still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3}).save(path)
+    assert main(["verify", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "  fabrication: 1 problem(s) (1 spacer): 4 parts in 4 layers" in out
+    assert "    part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 130.0 degrees" in out
+    assert main(["verify", str(path), "--allow-unbuildable"]) == 0
+    capsys.readouterr()
+    # export keeps sound layers only: it lays the parts out anew, and they pass
+    assert main(["export", str(path), "-o", str(tmp_path / "out")]) == 0
+    assert "assigned new ones" not in capsys.readouterr().err
+
+
+def test_the_check_takes_the_hardware_of_the_settings():
+    mechanism = _still(four_bar(crank=(5.5, 0.0), pivot=(60, -20), top=(60, 10)))
+    assert check_fabrication(mechanism).ok  # 5.5 mm >= 3 / 2 + 3.2 / 2 + 2
+    thick = check_fabrication(mechanism, FabricationSettings(pin=4.0, hole=4.2))
+    assert [p.kind for p in thick.problems][:1] == ["wall"]
+
+
+def test_degenerate_geometry_is_a_problem_never_a_crash(tmp_path, capsys):
+    from pathlib import Path
+
+    from chacra.fabrication.parts import generated_outline, polygon_of
+    from shapely.geometry import GeometryCollection, LineString, Point
+
+    settings = FabricationSettings()
+    for points in ([[0, 0], [2.4, 0], [-1.2, 7e-15]], [[0, 0], [0, 0]], [[0, 0], [0, 0], [0, 0]], [[1, 1]]):
+        outline = generated_outline(np.array(points, dtype=float), settings)
+        assert len(outline) >= 8  # a slot or a disc, never an error
+    collection = GeometryCollection([Point(0, 0).buffer(2), LineString([(0, 0), (5, 0)])])
+    assert len(polygon_of(collection)) > 8
+    with pytest.raises(ValueError, match="the outline has no area"):
+        polygon_of(LineString([(0, 0), (5, 0)]))
+    # the repro of issue 14: collinear pins on one part
+    source = Path(__file__).parent / "data" / "collinear-pins.chacra.json"
+    code = main(["design", str(source), "-o", str(tmp_path / "x.mechanism.json")])
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    if code:  # what synthesis builds there may change; it is refused in one line naming the parts, or it passes
+        assert code == 1 and len(err.strip().splitlines()) == 1
+        assert err.startswith(("error: part ", "error: parts ", "error: layer ", "error: connection "))
