@@ -18,14 +18,11 @@ def test_the_guide_opens_and_lists_every_pin(exports):
     for name, export in exports.items():
         text, pages = _text(export.files[f"{name}-assembly.pdf"])
         assert pages >= 5, name
-        for heading in ("Bill of materials", "Pins", "Spacers and washers", "Motor", "pose A", "pose B"):
+        for heading in ("Bill of materials", "Pins", "Spacers and washers", "Motor", "Pin stacks", "pose A", "pose B"):
             assert heading in text, (name, heading)
-        for pin in export.plan.pins:
-            assert f"{pin.id} ({'motor shaft' if pin.motor else f'pin {pin.diameter:g} x {pin.length:.1f} mm'})" \
+        for pin in export.plan.pins:  # the stacks are a table (test_guide_prints); the pins' places listed
+            assert f"{pin.id} ({'motor shaft' if pin.motor else f'pin {pin.diameter:g} x {pin.length:.1f} mm'}) at (" \
                    in text, (name, pin.id)
-            for entry in pin.stack:
-                if entry.body is not None:
-                    assert f"layer {entry.layer:>2}: part {export.plan.number(entry.body)} {entry.body}" in text
         for part in export.plan.parts:
             assert part.body in text
 

@@ -39,8 +39,10 @@ def test_every_example_writes_all_four_outputs(exports):
         sheets = len(export.sheets.drawings)
         assert len(export.names(".svg")) == sheets == len(export.names(".dxf")) >= 1, name
         assert len(export.names("-assembly.pdf")) == 1
-        unmade = {p.parts[0] for p in export.problems if p.kind == "solid"}  # problems, not broken files
-        assert len([n for n in export.names(".stl") if "-part-" in n]) == len(export.plan.parts) - len(unmade)
+        explained = {p.parts[0] for p in export.problems if p.kind in ("solid", "rim")}  # problems, not broken files
+        stl = [n for n in export.names(".stl") if "-part-" in n]
+        for number, part in enumerate(export.plan.parts, start=1):
+            assert any(f"-part-{number:02d}-" in n for n in stl) or part.body in explained, (name, part.body)
         assert export.names(".mechanism.json")
 
 

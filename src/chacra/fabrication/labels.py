@@ -19,7 +19,7 @@ from chacra.fabrication.font import CAP_HEIGHT, text_strokes, text_width
 from chacra.fabrication.parts import Part
 from chacra.fabrication.settings import FabricationSettings
 
-__all__ = ["Label", "label_texts", "place_label"]
+__all__ = ["Label", "label_texts", "place_label", "place_beside"]
 
 _MARGIN = 0.8  # mm of material kept between the letters and any cut line
 _SHRINK = 0.85  # each try is this much smaller than the last
@@ -36,12 +36,16 @@ class Label:
     height : float
         Cap height (mm).
     strokes : tuple of ndarray of shape (k, 2)
-        Polylines in the part's body frame (mm).
+        Polylines in the part's body frame (mm); for a label ``beside`` the
+        part, in the sheet's frame, the leader line to the part included.
+    beside : bool
+        Whether the label is engraved on the sheet next to the part (too small to hold it), with a leader.
     """
 
     text: str
     height: float
     strokes: tuple[np.ndarray, ...]
+    beside: bool = False
 
 
 def label_texts(part: Part, number: int, layer: int | None) -> list[str]:
@@ -116,5 +120,60 @@ def place_label(part: Part, texts: list[str], settings: FabricationSettings, tur
                 offset = np.array([-width / 2, -height / 2 + 0.5 * height / CAP_HEIGHT])
                 strokes = tuple((stroke + offset) @ rotation.T + at for stroke in text_strokes(text, height))
                 return Label(text, height, strokes)
+            height *= _SHRINK
+    return None
+
+
+def place_beside(outline: np.ndarray, texts: list[str], settings: FabricationSettings, obstacles,
+                 bounds: tuple[float, float, float, float]) -> Label | None:
+    """A label engraved on the sheet next to a part too small to hold it, with a leader line to the part.
+
+    Parameters
+    ----------
+    outline : ndarray, shape (n, 2)
+        The part's cut line on the sheet (mm).
+    texts : list of str
+        Tried longest first, each from ``label_height`` down to ``min_label_height``.
+    obstacles : shapely geometry
+        What the label may not touch: the cut lines of every part on the sheet, grown by a margin, and other labels.
+    bounds : (x0, y0, x1, y1)
+        Where the label must stay (the sheet less its margin).
+
+    Returns
+    -------
+    Label or None
+        In the sheet's frame; None when there is no room.
+    """
+    part = Polygon(outline)
+    x0, y0, x1, y1 = part.bounds
+    centre = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+    size = max(x1 - x0, y1 - y0) / 2
+    shapely.prepare(obstacles)
+    angles = np.radians(np.arange(0, 360, 22.5))
+    for text in texts:
+        height = settings.label_height
+        while height >= settings.min_label_height - 1e-9:
+            width = text_width(text, height) + 0.2 * height
+            tall = height * (1 + 1.5 / CAP_HEIGHT)
+            for distance in size + np.array([1.0, 2.0, 4.0, 7.0, 11.0]) + max(width, tall) / 2:
+                centres = centre + distance * np.column_stack([np.cos(angles), np.sin(angles)])
+                boxes = _boxes(centres, width, tall, 0.0)
+                for at, box in zip(centres, boxes):
+                    low_x, low_y, high_x, high_y = box.bounds
+                    if low_x < bounds[0] or low_y < bounds[1] or high_x > bounds[2] or high_y > bounds[3]:
+                        continue
+                    if obstacles.intersects(box):
+                        continue
+                    offset = np.array([-(width - 0.2 * height) / 2, -height / 2 + 0.5 * height / CAP_HEIGHT])
+                    strokes = [stroke + offset + at for stroke in text_strokes(text, height)]
+                    near_part, near_box = shapely.ops.nearest_points(part, box)
+                    start = np.array([near_box.x, near_box.y])
+                    end = np.array([near_part.x, near_part.y])
+                    direction = start - end
+                    length = float(np.hypot(*direction))
+                    if length > 1.0:  # the leader stops short of the cut line, on the sheet's scrap
+                        end = end + direction / length * 0.5
+                        strokes.append(np.array([start, end]))
+                    return Label(text, height, tuple(strokes), beside=True)
             height *= _SHRINK
     return None

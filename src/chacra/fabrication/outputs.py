@@ -120,7 +120,7 @@ def export_files(mechanism: Mechanism, settings: FabricationSettings | None = No
                    for number, part in enumerate(plan.parts, start=1)]
     if plan.spacers:
         solid_parts.append((f"stl/{name}-spacer-ring.stl", plan.spacers[0]))
-    known = {p.parts[0] for p in check.problems if p.kind == "solid" and p.parts}
+    known = {p.parts[0] for p in check.problems if p.kind in ("solid", "rim") and p.parts}
     for file, part in solid_parts:
         try:
             stl[file] = part_stl(part, settings)

@@ -101,6 +101,7 @@ class FabricationSettings:
     label_height : float
         Largest height of the engraved letters; labels shrink to fit a part, down to ``min_label_height``.
     min_label_height : float
+        Smallest engraved letters (mm); a part too small for them gets its label beside it, with a leader.
     nesting_resolution : float
         Cell size of the grid on which parts are laid on the sheets.
     arc_tolerance : float
@@ -130,7 +131,7 @@ class FabricationSettings:
     cut_spacers: bool = True
     colours: str = "default"
     label_height: float = 5.0
-    min_label_height: float = 1.2
+    min_label_height: float = 2.0
     nesting_resolution: float = 1.0
     arc_tolerance: float = 0.02
 

@@ -8,13 +8,14 @@ writers only translate these drawings into their formats.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+import shapely
 from shapely.geometry import MultiPolygon, Point, Polygon, box
 
 from chacra.fabrication.font import text_strokes
-from chacra.fabrication.labels import Label, label_texts, place_label
+from chacra.fabrication.labels import Label, label_texts, place_beside, place_label
 from chacra.fabrication.nesting import REFERENCE_LENGTH, Layout, nest
 from chacra.fabrication.parts import Hole, Part, polygon_of
 from chacra.fabrication.plan import FabricationPlan
@@ -201,6 +202,31 @@ def sheet_drawings(plan: FabricationPlan) -> Sheets:
                 engrave = tuple(placement.apply(stroke) for stroke in label.strokes) if label is not None else ()
                 drawings_by_sheet[sheet.index].append(PartDrawing(part.body, number, layer, outline, tuple(holes),
                                                                   engrave, label.text if label else None))
+    problems = []
+    for sheet in layout.sheets:  # parts too small for their label get it beside them, on the sheet
+        placed = drawings_by_sheet[sheet.index]
+        if all(d.number is None or d.label is not None for d in placed):
+            continue
+        reference = _reference(sheet.reference) if sheet.reference is not None else ()
+        taken = [Polygon(d.outline).buffer(settings.part_spacing / 2) for d in placed]
+        taken += [shapely.LineString(stroke).buffer(1.0) for stroke in reference if len(stroke) > 1]
+        margin = settings.sheet_margin
+        bounds = (margin, margin, sheet.width - margin, sheet.height - margin)
+        for index, drawing in enumerate(placed):
+            if drawing.number is None or drawing.label is not None:
+                continue
+            obstacles = shapely.union_all(taken)
+            texts = label_texts(plan.part(drawing.name), drawing.number, drawing.layer)[1:]
+            label = place_beside(drawing.outline, texts, settings, obstacles, bounds)
+            labels[drawing.name] = label
+            if label is None:
+                problems.append(Problem(
+                    f"part {drawing.name}", f"has no room for a label of at least {settings.min_label_height:g} mm, "
+                                            f"inside it or beside it on sheet {sheet.index}",
+                    "use a larger sheet, or larger parts", kind="label", parts=(drawing.name,)))
+                continue
+            taken.append(shapely.MultiLineString([s for s in label.strokes if len(s) > 1]).buffer(1.0))
+            placed[index] = replace(drawing, engrave=label.strokes, label=label.text)
     count = len(layout.sheets)
     drawings = []
     for sheet in layout.sheets:
@@ -208,4 +234,4 @@ def sheet_drawings(plan: FabricationPlan) -> Sheets:
         title = f"{plan.mechanism.character}: sheet {sheet.index} of {count}"
         parts = sorted(drawings_by_sheet[sheet.index], key=lambda d: (d.number is None, d.number or 0, d.name))
         drawings.append(SheetDrawing(sheet.index, count, sheet.width, sheet.height, tuple(parts), reference, title))
-    return Sheets(tuple(drawings), layout, labels, where)
+    return Sheets(tuple(drawings), layout, labels, where, tuple(problems))
