@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from chacra.fabrication.outputs import export_files
-from chacra.fabrication.pdf import MARGIN_MM, PAPERS
+from chacra.fabrication.pdf import PAPERS
 
 pytestmark = pytest.mark.skipif(shutil.which("pdftotext") is None or shutil.which("pdftoppm") is None,
                                 reason="poppler-utils (pdftotext, pdftoppm) is not installed")

@@ -1,6 +1,5 @@
 """The layers, checked independently: re-simulate the layered mechanism and test every pair with shapely."""
 
-import time
 from dataclasses import replace
 
 import numpy as np
