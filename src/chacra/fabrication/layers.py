@@ -210,11 +210,13 @@ class _Search:
                     break
         return blocked, span
 
-    def run(self, order: list[str]) -> tuple[dict[str, int], int, int, int]:
+    def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
         A node goes where it blocks the fewest pins, then into an existing
-        layer rather than a new one, then where the pins stay shortest.
+        layer rather than a new one, then where the pins stay shortest; with
+        ``compact``, into an existing layer first (fewer layers, and a search
+        that stays fast on large mechanisms, whose blocked pins the repair then moves).
         """
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
@@ -230,7 +232,7 @@ class _Search:
                     if not insert and classes[layer] & self.neighbours[node]:
                         continue
                     blocked, span = self._evaluate(layer_of, node, layer, insert)
-                    cost = (blocked, insert, span, layer)
+                    cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
                     if best is None or cost < best[0]:
                         best = (cost, layer, insert)
             cost, layer, insert = best
@@ -268,20 +270,25 @@ class _Search:
             found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
         return found
 
-    def repair(self, layer_of: dict[str, int], moves: int) -> dict[str, int]:
+    def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
 
         Each move takes a part of a blocked pin (the obstacle, or the pin's back or
         front part, which moves the pin's end to the other side) to the place
         that leaves the fewest blocked pins, then the fewest layers; moves that
         leave as many blocked pins are not taken, so the repair always ends.
+        ``budget`` bounds the places tried in all (a count, not a time: the same
+        input gives the same layers).
         """
         position = {node: float(layer) for node, layer in layer_of.items()}
         occupants: dict[float, set[str]] = {}
         for node, value in position.items():
             occupants.setdefault(value, set()).add(node)
         ground = position[self.ground]
+        tried_places = 0
         for _ in range(moves):
+            if tried_places >= budget:
+                break
             violations = self._violations(position)
             if not violations:
                 break
@@ -303,6 +310,7 @@ class _Search:
                     for value in levels + slots:
                         if value == here or value < ground:
                             continue
+                        tried_places += 1
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
@@ -315,6 +323,8 @@ class _Search:
                             best = (cost, node, value)
                 if best is not None and best[0][0] < total:
                     break  # a move that unblocks a pin: take it
+                if tried_places >= budget:
+                    break
             if best is None or best[0][0] >= total:
                 break
             _, node, value = best
@@ -413,15 +423,16 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     rng = np.random.default_rng(seed)
     lower = max(largest_clique(search.nodes, search.neighbours), 1)
     results, tried = [], 0
+    large = len(constraints.bodies) > _LARGE
     for order in search.orders(rng):
-        layer_of, count, span, blocked = search.run(order)
+        layer_of, count, span, blocked = search.run(order, compact=large)
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
             break
     results.sort(key=lambda item: item[:2])
     best = results[0][0], results[0][2]
-    for score, _, layer_of in results[:_REPAIRED]:
+    for score, _, layer_of in results[:_REPAIRED if len(constraints.bodies) <= _LARGE else 1]:
         if score[0] == 0:
             break
         repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))

@@ -1,0 +1,98 @@
+"""Benchmark: design + fabrication layout + the fabrication check, for the built-in examples and serial chains.
+
+Run ``python benchmarks/fabrication.py`` (``--help`` for options). For every
+case it times, in one process, :func:`chacra.synthesis.design` (the bare
+mechanism), then :func:`chacra.fabrication.plan_fabrication` (physical parts,
+collisions over the cycle, layers and pins; "layout") and
+:func:`chacra.fabrication.check.check_plan` (the fabrication check), and
+prints the median of a few runs after a warm-up, the stages of the layout,
+and the figures of the result: layers against their lower bound, pins,
+spacer rings, and the check's problems by kind.
+
+Targets (issue 11), printed next to the figures:
+
+- Dragon neck: design + layout (+ check) at most 150 ms;
+- chain of 100 parts: design + layout (+ check) at most 2 s.
+
+This is a script, not a test: timings depend on the machine and its load
+(the load average is printed with the figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+from chacra.examples import chain_character, example, example_names
+from chacra.fabrication import plan_fabrication
+from chacra.fabrication.check import check_plan
+from chacra.synthesis import design as synthesis_design
+
+__all__ = ["main", "time_case"]
+
+#: Design + layout + check targets in milliseconds.
+TARGETS_MS = {"dragon-neck": 150.0, "chain-100": 2000.0}
+
+
+def _ms(function):
+    start = time.perf_counter()
+    result = function()
+    return (time.perf_counter() - start) * 1e3, result
+
+
+def time_case(name: str, character, repeats: int, budget_s: float) -> dict:
+    """Medians (ms) of design, layout and check, the layout's stages, and the figures of the last run."""
+    first, mechanism = _ms(lambda: synthesis_design(character))
+    layout_first, plan = _ms(lambda: plan_fabrication(mechanism))
+    count = max(1, min(repeats, int(budget_s * 1e3 // max(first + layout_first, 1e-3))))
+    designs, layouts, checks, stages = [], [], [], []
+    check = None
+    for _ in range(count):
+        elapsed, mechanism = _ms(lambda: synthesis_design(character))
+        designs.append(elapsed)
+        elapsed, plan = _ms(lambda: plan_fabrication(mechanism))
+        layouts.append(elapsed)
+        stages.append(plan.timings)
+        elapsed, check = _ms(lambda: check_plan(plan))
+        checks.append(elapsed)
+    stage = {key: statistics.median(s[key] for s in stages) * 1e3 for key in ("parts", "collisions", "layers")}
+    return {"name": name, "bodies": len(mechanism.bodies), "design": statistics.median(designs),
+            "layout": statistics.median(layouts), "check": statistics.median(checks), "stages": stage,
+            "figures": check.figures(), "problems": check.counts(), "runs": count}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs per case (default 3)")
+    parser.add_argument("--budget", type=float, default=20.0, help="seconds of timed runs per case at most")
+    parser.add_argument("--chains", type=int, nargs="*", default=[30, 100], help="chain sizes (default 30 100)")
+    parser.add_argument("--examples", nargs="*", default=None, help="example names (default: all)")
+    arguments = parser.parse_args(argv)
+    names = example_names() if arguments.examples is None else arguments.examples
+    cases = [(name, example(name)) for name in names]
+    cases += [(f"chain-{n}", chain_character(n)) for n in arguments.chains]
+    results = [time_case(name, character, arguments.repeats, arguments.budget) for name, character in cases]
+    load = os.getloadavg()
+    print("design (chacra.synthesis.design) + layout (plan_fabrication) + check (check_plan), ms, median")
+    print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
+    header = (f"{'case':<15}{'bodies':>7}{'design':>9}{'layout':>9}{'check':>8}{'total':>9}  "
+              f"{'parts':>7}{'collide':>8}{'layers':>8}  {'layers/lb':>9}{'pins':>6}{'rings':>6}  problems; target")
+    print(header)
+    print("-" * len(header))
+    for r in results:
+        total = r["design"] + r["layout"] + r["check"]
+        target = TARGETS_MS.get(r["name"])
+        verdict = "" if target is None else f"{'PASS' if total <= target else 'FAIL'} (<= {target:g})"
+        figures, stages = r["figures"], r["stages"]
+        problems = ", ".join(f"{k} {v}" for k, v in r["problems"].items()) or "none"
+        print(f"{r['name']:<15}{r['bodies']:>7}{r['design']:>9.1f}{r['layout']:>9.1f}{r['check']:>8.1f}"
+              f"{total:>9.1f}  {stages['parts']:>7.1f}{stages['collisions']:>8.1f}{stages['layers']:>8.1f}  "
+              f"{figures['layers']:>4}/{figures['lower_bound']:<4}{figures['pins']:>6}{figures['spacer_rings']:>6}  "
+              f"{problems}; {verdict}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
