@@ -269,14 +269,19 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     pins_found, spacers_found, layers_found = [], [], []
 
     for layer, items in sorted(occupants.items()):
+        bodies = [body for body in in_layer.get(layer, ())]
+        if bodies:
+            origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
+            reaches = np.array([reach[body] for body in bodies])
         for occupant in items:
             pin = occupant.pin
-            for body in in_layer.get(layer, ()):
+            if not bodies:
+                break
+            # bodies whose outline (a disc of its reach about its origin) ever comes near: the exact test for those
+            gap = np.hypot(*(occupant.path[None, :, :] - origins).transpose(2, 0, 1)).min(axis=1) - reaches
+            for index in np.flatnonzero(gap - occupant.radius < clearance):
+                body = bodies[index]
                 if body in pin.bodies:
-                    continue
-                origin = rows[body][:, 1:3]
-                gap = np.hypot(*(occupant.path - origin).T) - reach[body] - occupant.radius
-                if np.min(gap) >= clearance:
                     continue
                 local = _local(occupant.path, rows[body])
                 distance = shapely.distance(polygons[body], shapely.points(local))
@@ -298,24 +303,27 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                                       kind="pin", parts=(body,) + pin.bodies, pin=pin.id,
                                       motor_deg=float(degrees[step]))
                     pins_found.append(problem)
-        for i in range(len(items)):  # rings (and pin ends) of one layer against each other
-            for j in range(i + 1, len(items)):
-                first, second = items[i], items[j]
-                if not (first.spacer or second.spacer):
-                    continue
-                apart = np.hypot(*(first.path - second.path).T)
-                need = first.radius + second.radius + clearance
-                step = _first(apart < need - _EPSILON)
-                if step is None:
-                    continue
-                what = (f"the spacer rings of {first.pin.id} and {second.pin.id}" if first.spacer and second.spacer
-                        else f"{(second if first.spacer else first).pin.id} and the spacer ring of "
-                             f"{(first if first.spacer else second).pin.id}")
-                spacers_found.append(Problem(
-                    f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
-                                      f"{apart[step]:.1f} mm apart, {need:.1f} mm needed)",
-                    "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
-                    parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id, motor_deg=float(degrees[step])))
+        if len(items) > 1:  # rings (and pin ends) of one layer against each other, all pairs at once
+            paths = np.stack([item.path for item in items])  # (K, S, 2)
+            radii = np.array([item.radius for item in items])
+            spacer = np.array([item.spacer for item in items])
+            for i in range(len(items) - 1):
+                apart = np.hypot(*(paths[i + 1:] - paths[i][None]).transpose(2, 0, 1))  # (K - i - 1, S)
+                need = radii[i] + radii[i + 1:] + clearance
+                close = apart < need[:, None] - _EPSILON
+                for j in np.flatnonzero(close.any(axis=1) & (spacer[i] | spacer[i + 1:])):
+                    first, second = items[i], items[i + 1 + j]
+                    step = int(np.argmax(close[j]))
+                    what = (f"the spacer rings of {first.pin.id} and {second.pin.id}"
+                            if first.spacer and second.spacer
+                            else f"{(second if first.spacer else first).pin.id} and the spacer ring of "
+                                 f"{(first if first.spacer else second).pin.id}")
+                    spacers_found.append(Problem(
+                        f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
+                                          f"{apart[j, step]:.1f} mm apart, {need[j]:.1f} mm needed)",
+                        "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
+                        parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id,
+                        motor_deg=float(degrees[step])))
 
     meshing = {frozenset(pair) for group in meshing_groups(plan.mechanism) for pair in
                ((a, b) for a in group for b in group if a != b)}
