@@ -148,3 +148,36 @@ def test_degenerate_geometry_is_a_problem_never_a_crash(tmp_path, capsys):
     if code:  # what synthesis builds there may change; it is refused in one line naming the parts, or it passes
         assert code == 1 and len(err.strip().splitlines()) == 1
         assert err.startswith(("error: part ", "error: parts ", "error: layer ", "error: connection "))
+
+
+def test_a_label_without_room_refuses_the_export(tmp_path):
+    from chacra.app.export import export_mechanism
+    from chacra.fabrication.errors import UnbuildableError
+
+    mechanism = _still(four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10)))
+    settings = FabricationSettings(sheet_width=200, sheet_height=120, label_height=40.0, min_label_height=40.0)
+    with pytest.raises(UnbuildableError) as caught:
+        export_mechanism(mechanism, tmp_path / "out", settings)
+    labels = [p for p in caught.value.problems if p.kind == "label"]
+    assert labels and labels[0].describe() == (
+        f"part {labels[0].parts[0]}: has no room for a label of at least 40 mm, inside it or beside it on sheet 1; "
+        "use a larger sheet, or larger parts")
+    assert not (tmp_path / "out").exists()
+    report = export_mechanism(mechanism, tmp_path / "anyway", settings, allow_unbuildable=True)
+    assert any(p.kind == "label" for p in report.problems) and not report.ok
+
+
+def test_small_parts_get_their_label_beside_them_with_a_leader():
+    from chacra.fabrication.outputs import export_files
+
+    export = export_files(_still(four_bar(crank=(6.0, 0.0), pivot=(60, -20), top=(60, 10))))
+    crank = export.sheets.labels["crank"]
+    assert crank is not None and crank.beside and crank.height >= 2.0
+    drawing = next(d for sheet in export.sheets.drawings for d in sheet.parts if d.name == "crank")
+    from shapely.geometry import LineString, Polygon
+
+    part = Polygon(drawing.outline)
+    letters = [LineString(s) for s in drawing.engrave[:-1] if len(s) > 1]
+    assert all(not part.intersects(letter) for letter in letters)  # on the sheet, not on the part
+    leader = LineString(drawing.engrave[-1])
+    assert 0.3 < leader.distance(part) < 1.0  # it points at the part, stopping short of its cut line

@@ -164,3 +164,46 @@ def test_allow_unbuildable_writes_the_files_and_lists_the_problems(tmp_path, cap
     assert (tmp_path / "lenient" / "short-crank-sheet-1.svg").exists()
     text = _pdf_text(tmp_path / "lenient" / "short-crank-assembly.pdf")
     assert "Problems to fix before cutting" in text and "they merge into one" in text
+
+
+def test_one_failing_output_never_loses_the_others(bird, tmp_path, capsys, monkeypatch):
+    import chacra.fabrication.outputs as outputs
+
+    def broken(drawing, colours):
+        raise RuntimeError("the SVG writer broke")
+
+    monkeypatch.setattr(outputs, "sheet_svg", broken)
+    assert main(["export", str(bird), "-o", str(tmp_path / "out")]) == 1
+    captured = capsys.readouterr()
+    assert captured.err.strip() == ("error: file excavator-sheet-1.svg: could not be made (RuntimeError: the SVG "
+                                    "writer broke)")
+    out = tmp_path / "out"
+    assert not (out / "excavator-sheet-1.svg").exists()
+    for name in ("excavator-sheet-1.dxf", "excavator-assembly.pdf", "excavator.mechanism.json"):
+        assert (out / name).exists(), name
+    assert len(list((out / "stl").glob("*.stl"))) >= 12
+    assert "wrote 0 SVG and 1 DXF sheet(s)" in captured.out
+
+
+def test_every_example_stl_is_watertight_and_2_manifold(tmp_path):
+    import struct
+
+    import numpy as np
+
+    from chacra.examples import example_names
+    from chacra.fabrication.stl import closed_manifold
+
+    for name in example_names():
+        path = tmp_path / f"{name}.mechanism.json"
+        chacra.design(example(name), allow_unbuildable=True).save(path)
+        assert main(["export", str(path), "-o", str(tmp_path / name), "--allow-unbuildable"]) == 0
+        files = sorted((tmp_path / name / "stl").glob("*.stl"))
+        assert files, name
+        for file in files:
+            data = file.read_bytes()
+            count = struct.unpack("<I", data[80:84])[0]
+            record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+            corners = np.frombuffer(data[84:], dtype=record)["corners"].reshape(-1, 3)
+            assert len(corners) == 3 * count
+            _, index = np.unique(np.round(corners, 4), axis=0, return_inverse=True)
+            assert closed_manifold(index.reshape(-1, 3)), file.name  # every edge in two triangles, once each way
