@@ -201,14 +201,17 @@ def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mecha
         holes.append(Hole(np.asarray(point, dtype=float), diameter, group.id, kind))
     points = np.array([hole.centre for hole in holes]).reshape(-1, 2)
     subject = f"part {body.id}"
-    if body.outline is not None and len(body.outline) >= 3:
+    sketched = body.outline is not None and len(body.outline) >= 3
+    if sketched:
         outline = _valid(Polygon(np.asarray(body.outline, dtype=float)), subject)
     else:
         outline = _valid(Polygon(generated_outline(points, settings)), subject)
+    # a generated slot or plate is at least a slot's radius wide around every one of its pins
+    roomy = not sketched and all(h.diameter / 2 + settings.min_wall <= settings.slot_width / 2 for h in holes)
     quarter = settings.arc_segments(settings.boss_radius)
     widened = []
     for hole in holes:
-        if body.role == "gear":  # a gear is never widened (its teeth must mesh): the check reports it
+        if body.role == "gear" or roomy:  # a gear is never widened (its teeth must mesh): the check reports it
             continue
         needed = Point(hole.centre).buffer(hole.diameter / 2 + settings.min_wall, quad_segs=quarter)
         if needed.difference(outline).area <= _WALL_SLACK:
