@@ -10,10 +10,9 @@ actuator's force is the torque the mechanism needs against gravity.
 
 import math
 
+import mujoco  # a test dependency: never skipped
 import numpy as np
 import pytest
-
-mujoco = pytest.importorskip("mujoco")
 
 import chacra
 from chacra.analysis.dynamics import _spanning_tree

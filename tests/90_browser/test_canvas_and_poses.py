@@ -15,7 +15,9 @@ def open_excavator_pose(tab):
 
 def relative_turn(doc, child, parent):
     b, a = doc["poses"]["b"], doc["poses"]["a"]
-    rot = lambda poses, part: poses.get(part, {"rotation_deg": 0})["rotation_deg"]
+    def rot(poses, part):
+        return poses.get(part, {"rotation_deg": 0})["rotation_deg"]
+
     turn = (rot(b, child) - rot(b, parent)) - (rot(a, child) - rot(a, parent))
     return (turn + 180) % 360 - 180
 

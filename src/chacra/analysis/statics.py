@@ -363,7 +363,9 @@ class _Structure:
         self.columns = np.concatenate(columns).astype(int)
         self.values = np.concatenate(values, axis=1)
         self.shape = (system.n_equations, system.n_variables)
-        join = lambda parts, kind: np.concatenate(parts).astype(kind) if parts else np.zeros(0, dtype=kind)
+        def join(parts, kind):
+            return np.concatenate(parts).astype(kind) if parts else np.zeros(0, dtype=kind)
+
         self.theta_joints, self.theta_signs = join(self.theta_joints, int), join(self.theta_signs, float)
         self.theta_x, self.theta_y = join(self.theta_x, int), join(self.theta_y, int)
 

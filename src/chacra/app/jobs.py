@@ -82,19 +82,22 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True) -> DesignReport:
+                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True,
+                   allow_unbuildable: bool = False) -> DesignReport:
     """Design the character file's mechanism and write it; nothing is written when the design fails.
 
     With ``fabricate`` (the default) the file is ready to cut: every body has
     its ``layer`` and every added body the outline of its physical part
-    (:func:`chacra.fabrication.fabricate`).
+    (:func:`chacra.fabrication.fabricate`), and the fabrication check has
+    passed (unless ``allow_unbuildable``; :func:`chacra.app.design.fabricate_checked`).
     """
     from chacra.app.design import design_with_report as design_ready_to_cut
 
     character = load_character(character_path)
-    # the page's Build and this command share one path: the same pre-check, the same messages
+    # the page's Build and this command share one path: the same pre-check, the same checks, the same messages
     mechanism, report = design_ready_to_cut(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
-                                            out_of_phase=tuple(out_of_phase), fabricate=fabricate)
+                                            out_of_phase=tuple(out_of_phase), fabricate=fabricate,
+                                            allow_unbuildable=allow_unbuildable)
     mechanism.save(mechanism_path)
     return report
 

@@ -30,6 +30,8 @@ __all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "lay
 _ORDERS = 24  # greedy orders tried at most: a count, not a time, so that the result is reproducible
 _LARGE = 60  # bodies: above this each greedy order is costly (its checks grow with the square), so ...
 _LARGE_ORDERS = 4  # ... only this many are tried
+_REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
+_REPAIRED = 6  # the best greedy runs that are repaired
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,11 +210,13 @@ class _Search:
                     break
         return blocked, span
 
-    def run(self, order: list[str]) -> tuple[dict[str, int], int, int, int]:
+    def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
         A node goes where it blocks the fewest pins, then into an existing
-        layer rather than a new one, then where the pins stay shortest.
+        layer rather than a new one, then where the pins stay shortest; with
+        ``compact``, into an existing layer first (fewer layers, and a search
+        that stays fast on large mechanisms, whose blocked pins the repair then moves).
         """
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
@@ -228,7 +232,7 @@ class _Search:
                     if not insert and classes[layer] & self.neighbours[node]:
                         continue
                     blocked, span = self._evaluate(layer_of, node, layer, insert)
-                    cost = (blocked, insert, span, layer)
+                    cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
                     if best is None or cost < best[0]:
                         best = (cost, layer, insert)
             cost, layer, insert = best
@@ -245,6 +249,99 @@ class _Search:
             values = [layer_of[s] for s in seats]
             span += max(values) - min(values)
         return layer_of, len(classes), span, blocked_total
+
+    # -- repair ----------------------------------------------------------------------------------------------------
+
+    def _pin_violations(self, pin: str, position: dict[str, float]) -> int:
+        """Obstacles of ``pin`` inside the layers it crosses (not sharing a layer with one of its parts)."""
+        seats = [position[s] for s in self.pin_seats[pin]]
+        low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
+        taken = set(seats)
+        return sum(1 for o in self.pin_obstacles[pin] if low <= position[o] <= high and position[o] not in taken)
+
+    def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
+        found = []
+        for pin, obstacles in self.pin_obstacles.items():
+            if not obstacles:
+                continue
+            seats = [position[s] for s in self.pin_seats[pin]]
+            low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
+            taken = set(seats)
+            found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
+        return found
+
+    def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
+        """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
+
+        Each move takes a part of a blocked pin (the obstacle, or the pin's back or
+        front part, which moves the pin's end to the other side) to the place
+        that leaves the fewest blocked pins, then the fewest layers; moves that
+        leave as many blocked pins are not taken, so the repair always ends.
+        ``budget`` bounds the places tried in all (a count, not a time: the same
+        input gives the same layers).
+        """
+        position = {node: float(layer) for node, layer in layer_of.items()}
+        occupants: dict[float, set[str]] = {}
+        for node, value in position.items():
+            occupants.setdefault(value, set()).add(node)
+        ground = position[self.ground]
+        tried_places = 0
+        for _ in range(moves):
+            if tried_places >= budget:
+                break
+            violations = self._violations(position)
+            if not violations:
+                break
+            total = len(violations)
+            levels = sorted(occupants)
+            slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
+            best = None
+            tried = set()
+            for pin, obstacle in violations:
+                seats = sorted(self.pin_seats[pin], key=lambda n: position[n])
+                for node in (obstacle, seats[0], seats[-1]):
+                    if node == self.ground or node in tried:
+                        continue
+                    tried.add(node)
+                    here = position[node]
+                    affected = self.pins_of[node]
+                    before = sum(self._pin_violations(p, position) for p in affected)
+                    alone = len(occupants[here]) == 1
+                    for value in levels + slots:
+                        if value == here or value < ground:
+                            continue
+                        tried_places += 1
+                        existing = value in occupants
+                        if existing and occupants[value] & self.neighbours[node]:
+                            continue
+                        position[node] = value
+                        after = sum(self._pin_violations(p, position) for p in affected)
+                        position[node] = here
+                        count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
+                        cost = (total - before + after, count, abs(value - here))
+                        if best is None or cost < best[0]:
+                            best = (cost, node, value)
+                if best is not None and best[0][0] < total:
+                    break  # a move that unblocks a pin: take it
+                if tried_places >= budget:
+                    break
+            if best is None or best[0][0] >= total:
+                break
+            _, node, value = best
+            occupants[position[node]].discard(node)
+            if not occupants[position[node]]:
+                del occupants[position[node]]
+            position[node] = value
+            occupants.setdefault(value, set()).add(node)
+        levels = {value: index for index, value in enumerate(sorted(occupants))}
+        return {node: levels[value] for node, value in position.items()}
+
+    def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
+        """Pins blocked, layers and pin span of layers by node."""
+        blocked = len(self._violations({n: float(v) for n, v in layer_of.items()}))
+        span = sum(max(layer_of[s] for s in seats) - min(layer_of[s] for s in seats)
+                   for seats in self.pin_seats.values())
+        return blocked, len(set(layer_of.values())), span
 
     # -- orders ----------------------------------------------------------------------------------------------------
 
@@ -325,14 +422,23 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     search = _Search(constraints)
     rng = np.random.default_rng(seed)
     lower = max(largest_clique(search.nodes, search.neighbours), 1)
-    best, tried = None, 0
+    results, tried = [], 0
+    large = len(constraints.bodies) > _LARGE
     for order in search.orders(rng):
-        layer_of, count, span, blocked = search.run(order)
+        layer_of, count, span, blocked = search.run(order, compact=large)
         tried += 1
-        if best is None or (blocked, count, span) < best[0]:
-            best = ((blocked, count, span), layer_of)
-        if tried >= orders or (best[0][:2] == (0, lower) and tried >= 4):
+        results.append(((blocked, count, span), tried, layer_of))
+        if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
             break
+    results.sort(key=lambda item: item[:2])
+    best = results[0][0], results[0][2]
+    for score, _, layer_of in results[:_REPAIRED if len(constraints.bodies) <= _LARGE else 1]:
+        if score[0] == 0:
+            break
+        repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
+        found = search.score(repaired)
+        if found < best[0]:
+            best = found, repaired
     (blocked, count, span), layer_of = best
     layers = {body: layer_of[search.node_of[body]] for body in constraints.bodies}
     return Layering(layers, count, lower, span, tried, time.perf_counter() - started,
