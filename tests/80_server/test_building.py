@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from chacra.app.designer.options import OPTIONS, read_options
+from chacra.app.designer.options import OPTIONS, defaults, read_options
 from chacra.errors import DesignError, FormatError
 
 
@@ -61,7 +61,7 @@ def test_every_option_is_checked_against_its_range():
     assert str(error.value) == "options: seed: expected a whole number"
     with pytest.raises(FormatError) as error:
         read_options({"colour": 1})
-    assert str(error.value) == "options: colour: not a Build option; choose from alpha, min_transmission, seed"
+    assert str(error.value) == f"options: colour: not a Build option; choose from {', '.join(defaults())}"
     assert {option.key for option in OPTIONS} >= {"alpha", "seed", "min_transmission", "pin", "hole", "thickness"}
 
 
@@ -75,9 +75,9 @@ def test_the_build_uses_the_documents_options(client):
     document = client.get("/api/examples/nodding-bird").json()["document"]
     document["designer"] = {"options": {"alpha": 30, "seed": 3}}
     checked = client.post("/api/check", json={"document": document}).json()
-    assert checked["document"]["designer"]["options"] == {"alpha": 30.0, "min_transmission": 25.0, "seed": 3}
+    assert checked["document"]["designer"]["options"] == {**defaults(), "alpha": 30.0, "seed": 3}
     result = client.post("/api/build", json={"document": checked["document"]}).json()
-    assert result["options"] == {"alpha": 30.0, "min_transmission": 25.0, "seed": 3}
+    assert result["options"] == {**defaults(), "alpha": 30.0, "seed": 3}
     # the options sent with the request win over the document's
     result = client.post("/api/build", json={"document": checked["document"], "options": {"alpha": 40}}).json()
     assert result["options"]["alpha"] == 40.0

@@ -99,7 +99,7 @@ def _problem_item(problem: Any, mechanism: Mechanism, pins_of: dict[str, tuple[s
     subject = str(getattr(problem, "subject", ""))
     if subject.startswith("part ") and subject[5:] in bodies:
         parts.append(subject[5:])
-    text = problem.describe() if hasattr(problem, "describe") else str(problem)
+    text = problem.describe("page") if hasattr(problem, "describe") else str(problem)
     named += re.findall(r"\b(pin \d+|motor shaft)\b", text)
     pins = []
     for name in named:
@@ -110,20 +110,16 @@ def _problem_item(problem: Any, mechanism: Mechanism, pins_of: dict[str, tuple[s
 
 
 def fabrication_problems(mechanism: Mechanism, planned=None) -> list[Any]:
-    """What the fabrication finds in the mechanism.
+    """What the one fabrication check (:func:`chacra.fabrication.check.check_fabrication`) finds in the mechanism.
 
-    :func:`chacra.fabrication.check.check_fabrication` when it is installed, else
-    the problems of the fabrication plan (``planned``, or laid out here).
+    With ``planned`` (a :class:`chacra.fabrication.plan.FabricationPlan` already laid out) the plan is checked
+    as it is, without laying it out again.
     """
-    try:
-        from chacra.fabrication.check import check_fabrication
-    except ImportError:
-        check_fabrication = None
-    if check_fabrication is not None:
-        return list(check_fabrication(mechanism))
-    if planned is not None:
-        return list(planned)
-    return list(plan_fabrication(mechanism).problems)
+    from chacra.fabrication.check import check_fabrication, check_plan
+
+    if planned is not None and hasattr(planned, "parts"):
+        return list(check_plan(planned).problems)
+    return list(check_fabrication(mechanism).problems)
 
 
 def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 12,
@@ -296,5 +292,5 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
     mechanism = plan.mechanism
     motion = simulate(mechanism, steps=STEPS)
     return {"mechanism": json.loads(mechanism_to_json(mechanism)),
-            "report": report_view(report, mechanism, motion, problems=plan.problems),
+            "report": report_view(report, mechanism, motion, problems=plan),
             "scene": scene_view(mechanism, motion), "options": dict(options.values)}
