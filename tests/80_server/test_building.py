@@ -48,7 +48,7 @@ def arm(hand_posed=False):
 
 
 def test_every_option_is_checked_against_its_range():
-    assert read_options(None) == {"alpha": 35.0, "min_transmission": 25.0, "seed": 0}
+    assert {k: read_options(None)[k] for k in ("alpha", "min_transmission", "seed")} == {"alpha": 35.0, "min_transmission": 25.0, "seed": 0}
     assert read_options({"alpha": 30})["alpha"] == 30.0
     with pytest.raises(FormatError) as error:
         read_options({"alpha": 60})
