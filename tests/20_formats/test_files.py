@@ -193,3 +193,45 @@ def test_model_save_writes_atomically(tmp_path, shared_examples):
     character.save(path)
     assert path.read_bytes() == (shared_examples / "two-links.chacra.json").read_bytes()
     assert leftovers(tmp_path) == []
+
+
+# ------------------------------------------------------------ issue 14: stale temporaries, errors naming the target
+
+
+def test_stale_temporaries_of_killed_saves_are_removed_on_the_next_save(tmp_path):
+    old = time.time() - files.STALE_TEMPORARY_SECONDS - 60
+    stale = tmp_path / ".bird.chacra.json.0123456789ab.tmp"
+    fresh = tmp_path / ".bird.chacra.json.ba9876543210.tmp"  # a save that may be in progress
+    foreign = [tmp_path / ".notes.tmp", tmp_path / "bird.0123456789ab.tmp", tmp_path / ".x.0123456789AB.tmp"]
+    for path in [stale, fresh, *foreign]:
+        path.write_bytes(b"x" * 100)
+        os.utime(path, (old, old))
+    os.utime(fresh, None)
+    write_atomic(tmp_path / "other.json", b"{}")
+    assert not stale.exists()
+    assert fresh.exists() and all(path.exists() for path in foreign)
+
+
+def test_an_unwritable_target_is_named_not_the_temporary(tmp_path):
+    missing = tmp_path / "no-such-folder" / "out.mechanism.json"
+    with pytest.raises(OSError) as caught:
+        write_atomic(missing, b"{}")
+    assert caught.value.filename == str(missing)
+    target = tmp_path / "a-folder"
+    target.mkdir()
+    with pytest.raises(OSError) as caught:
+        write_atomic(target, b"{}")
+    assert caught.value.filename == str(target)
+    assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
+
+
+def test_a_full_disk_names_the_target(tmp_path, monkeypatch):
+    def full(descriptor):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(files.os, "fsync", full)
+    target = tmp_path / "out.json"
+    with pytest.raises(OSError) as caught:
+        write_atomic(target, b"{}")
+    assert caught.value.filename == str(target) and caught.value.strerror == "No space left on device"
+    assert list(tmp_path.iterdir()) == []

@@ -787,3 +787,111 @@ def test_simulate_gear_on_a_coupler(folder, capsys, monkeypatch):
     # the gear turns twice the motor relative to the coupler that carries it
     relative = motion.poses["gear"][:, 0] - motion.poses["coupler"][:, 0]
     assert np.allclose(relative - relative[0], 2.0 * motion.motor_deg, atol=1e-6)
+
+
+# ------------------------------------------------------------ issue 14: limits, the top-level guard, files
+
+REPRO = Path(__file__).resolve().parent.parent / "data" / "repro"
+
+
+@pytest.mark.parametrize(("name", "reason"), [
+    ("huge-coordinates.chacra.json", "components[1].outline[0][0]: a coordinate (mm) must be from -1e+06 to 1e+06, got 1e+308"),
+    ("lone-surrogate-name.chacra.json", "name: text is not valid Unicode (a lone surrogate \\ud800 at character 0)"),
+])
+def test_repro_files_are_refused_by_every_command(tmp_path, name, reason):
+    shutil.copyfile(REPRO / name, tmp_path / name)
+    for arguments in (["validate", name], ["design", name, "-o", "x.mechanism.json"],
+                      ["design", name, "--no-fabricate", "-o", "x.mechanism.json"]):
+        result = run(tmp_path, *arguments)
+        assert result.returncode == 2, result.stderr
+        assert result.stderr == f"error: {name}: {reason}\n"
+    assert not (tmp_path / "x.mechanism.json").exists()
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["design", CHARACTER, "-o", "x.json", "--seed", "-1"], "argument --seed: must be a whole number from 0 to 4294967295, got -1"),
+    (["design", CHARACTER, "-o", "x.json", "--seed", str(2**32)], "argument --seed: must be a whole number from 0 to 4294967295"),
+    (["verify", MECHANISM, "--steps", "1000000000000"], "argument --steps: must be a whole number from 1 to 100,000, got 1000000000000"),
+    (["simulate", MECHANISM, "-o", "x", "--steps", "100001"], "argument --steps: must be a whole number from 1 to 100,000"),
+    (["design", CHARACTER, "-o", ""], "error: -o: the output name is empty"),
+    (["simulate", MECHANISM, "-o", " "], "error: -o: the output name is empty"),
+    (["examples", "dragon-neck", "-o", ""], "error: -o: the output name is empty"),
+])
+def test_options_out_of_range_are_usage_errors(folder, capsys, monkeypatch, arguments, message):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(arguments, capsys)
+    assert code == 2 and "Traceback" not in err
+    assert message in err.splitlines()[-1]
+    assert not (folder / "x.json").exists()
+
+
+def test_seed_minus_one_as_a_process(folder):
+    result = run(folder, "design", CHARACTER, "-o", "x.json", "--seed", "-1")
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert result.stderr.splitlines()[-1] == "error: argument --seed: must be a whole number from 0 to 4294967295, got -1"
+
+
+def test_the_output_may_not_replace_the_input(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    before = (folder / CHARACTER).read_bytes()
+    for output in (CHARACTER, f"./{CHARACTER}", str(folder / CHARACTER)):
+        code, out, err = cli(["design", CHARACTER, "-o", output], capsys)
+        assert code == 2
+        assert err == f"error: {output}: the output would replace the input file {CHARACTER}; choose another -o\n"
+    os.link(folder / CHARACTER, folder / "hard-link.json")
+    assert cli(["design", CHARACTER, "-o", "hard-link.json"], capsys)[0] == 2
+    assert (folder / CHARACTER).read_bytes() == before
+    # simulate writes PREFIX.motion.json and friends: a prefix that would overwrite its input is refused
+    shutil.copyfile(folder / MECHANISM, folder / "m.motion.json")
+    code, out, err = cli(["simulate", "m.motion.json", "-o", "m"], capsys)
+    assert code == 2 and "would replace the input file m.motion.json" in err
+
+
+def test_an_unexpected_error_is_one_line_exit_3(folder, capsys, monkeypatch):
+    import chacra.fabrication as fabrication
+
+    def broken(mechanism, settings=None):  # as the collinear-pins crash of issue 14 did
+        raise AttributeError("'GeometryCollection' object has no attribute 'exterior'")
+
+    monkeypatch.chdir(folder)
+    monkeypatch.delenv("CHACRA_DEBUG", raising=False)
+    monkeypatch.setattr(fabrication, "fabricate", broken)
+    code, out, err = cli(["design", CHARACTER, "-o", "x.mechanism.json"], capsys)
+    assert code == 3
+    assert err == "error: internal error in design (app.jobs): AttributeError; please report\n"
+    assert not (folder / "x.mechanism.json").exists()
+    monkeypatch.setenv("CHACRA_DEBUG", "1")  # for a developer: the traceback
+    with pytest.raises(AttributeError):
+        main(["design", CHARACTER, "-o", "x.mechanism.json"])
+
+
+def test_internal_error_as_a_process_has_no_traceback(folder, tmp_path):
+    # a sitecustomize that breaks the solver: the process must still print one line and exit 3
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(
+        "import chacra.kinematics as k\n"
+        "def broken(*a, **o):\n    raise ZeroDivisionError('boom')\n"
+        "import chacra.app.jobs as jobs\njobs.simulate = broken\n")
+    environment = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=f"{hook}{os.pathsep}{os.environ.get('PYTHONPATH', '')}")
+    environment.pop("CHACRA_DEBUG", None)
+    result = subprocess.run([sys.executable, "-m", "chacra", "simulate", MECHANISM, "-o", "x", "--steps", "6"],
+                            cwd=folder, capture_output=True, text=True, timeout=120, env=environment)
+    assert result.returncode == 3, result.stderr
+    assert result.stderr == "error: internal error in simulate (app.jobs): ZeroDivisionError; please report\n"
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="named pipes")
+def test_a_named_pipe_as_input_does_not_hang(folder):
+    os.mkfifo(folder / "pipe.chacra.json")
+    result = run(folder, "design", "pipe.chacra.json", "-o", "x.json", timeout=60)
+    assert result.returncode == 2
+    assert result.stderr == "error: pipe.chacra.json: is a named pipe, not a regular file\n"
+
+
+def test_an_unwritable_output_names_the_target(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["examples", "dragon-neck", "-o", "no-such-folder/x.chacra.json"], capsys)
+    assert code == 1
+    assert err == "error: no-such-folder/x.chacra.json: No such file or directory\n"
+    assert ".tmp" not in err

@@ -1,13 +1,16 @@
 """``chacra``: the command line. Thin: it parses arguments, calls the app layer and maps errors to exit codes.
 
 Exit codes: 0 success, 1 a valid input that fails (an invalid mechanism, an
-infeasible design), 2 invalid input or usage. User errors print one line and
-never a traceback.
+infeasible design), 2 invalid input or usage, 3 an internal error (a bug:
+``error: internal error in STEP: TYPE; please report``). User errors print one
+line and never a traceback; ``CHACRA_DEBUG=1`` shows the traceback of an
+internal error.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 from pathlib import Path
@@ -15,10 +18,11 @@ from pathlib import Path
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
+from chacra.limits import MAX_SEED, MAX_STEPS
 
 __all__ = ["main", "build_parser"]
 
-EXIT_OK, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,6 +38,22 @@ def _positive(text: str) -> int:
     return value
 
 
+def _steps(text: str) -> int:
+    """Motor steps: a whole number from 1 to ``MAX_STEPS`` (chacra.limits)."""
+    value = int(text)
+    if not 1 <= value <= MAX_STEPS:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 1 to {MAX_STEPS:,}, got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    """A sampling seed: a whole number from 0 to ``MAX_SEED`` (chacra.limits)."""
+    value = int(text)
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be a whole number from 0 to {MAX_SEED}, got {value}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="chacra", description="Design moving planar characters driven by one motor.")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -41,14 +61,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     simulate = commands.add_parser("simulate", help="simulate one motor revolution and write its animation")
     simulate.add_argument("mechanism", help="a .mechanism.json file")
-    simulate.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+    simulate.add_argument("--steps", type=_steps, default=360, help="motor steps per revolution (default 360)")
     simulate.add_argument("-o", "--output", required=True,
                           help="output prefix: writes OUT.motion.json, OUT.svg, OUT.gif and OUT.mp4")
 
     verify = commands.add_parser("verify", help="check that a mechanism is valid and report its margins")
     verify.add_argument("mechanism", help="a .mechanism.json file")
     verify.add_argument("--character", help="the .chacra.json file it was built for")
-    verify.add_argument("--steps", type=_positive, default=360, help="motor steps per revolution (default 360)")
+    verify.add_argument("--steps", type=_steps, default=360, help="motor steps per revolution (default 360)")
     verify.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
                         help="a limb the mechanism runs half a turn out of phase (as given to design)")
     verify.add_argument("--dynamics", action="store_true",
@@ -59,7 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     design.add_argument("-o", "--output", required=True, help="the .mechanism.json file to write")
     design.add_argument("--alpha", type=float, default=35.0,
                         help="safety angle of the propagators in degrees (default 35; 20 to 50 work well)")
-    design.add_argument("--seed", type=int, default=0, help="sampling seed (default 0): same seed, same mechanism")
+    design.add_argument("--seed", type=_seed, default=0, help="sampling seed (default 0): same seed, same mechanism")
     design.add_argument("--min-transmission", type=float, default=25.0,
                         help="smallest transmission angle allowed anywhere in the cycle, degrees (default 25)")
     design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
@@ -190,13 +210,67 @@ _MODULE_COMMANDS = {"export": export_command, "serve": serve_command}
 _COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examples": _examples, "schema": _schema, "validate": _validate, "demo": _demo}
 
 
+#: Which input and output files of each command must differ (an output over its input would lose it).
+def _outputs(arguments) -> list[str]:
+    if arguments.command == "design":
+        return [arguments.output]
+    if arguments.command == "simulate":
+        return [arguments.output + suffix for suffix in (".motion.json", ".svg", ".gif", ".mp4")]
+    return []
+
+
+def _inputs(arguments) -> list[str]:
+    names = [getattr(arguments, key, None) for key in ("character", "mechanism", "file")]
+    return [name for name in names if name]
+
+
+def _same_file(first: str, second: str) -> bool:
+    try:
+        return os.path.samefile(first, second)
+    except (OSError, ValueError):
+        try:
+            return Path(first).resolve() == Path(second).resolve()
+        except (OSError, ValueError, RuntimeError):
+            return False
+
+
+def _check_files(arguments) -> None:
+    """Refuse an empty output name, and an output that would replace an input file."""
+    output = getattr(arguments, "output", None)
+    if output is not None and not output.strip():
+        raise FormatError("-o", "", "the output name is empty")
+    for written in _outputs(arguments):
+        for read in _inputs(arguments):
+            if _same_file(written, read):
+                raise FormatError(written, "", f"the output would replace the input file {read}; "
+                                               "choose another -o")
+
+
+def _internal(error: BaseException, command: str) -> str:
+    """``internal error in STEP: TYPE; please report``, STEP the command and the module that failed."""
+    module = None
+    trace = error.__traceback__
+    while trace is not None:  # the innermost frame of chacra's own code
+        name = trace.tb_frame.f_globals.get("__name__", "")
+        if name.startswith("chacra.") and not name.startswith("chacra.cli"):
+            module = name.removeprefix("chacra.")
+        trace = trace.tb_next
+    step = f"{command} ({module})" if module else command
+    return f"internal error in {step}: {type(error).__name__}; please report"
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    arguments = build_parser().parse_args(argv)
-    from threadpoolctl import threadpool_limits
-
-    threadpool_limits(1, user_api="blas")  # this process is ours: small matrices, one thread (chacra.threads)
+    with contextlib.suppress(AttributeError, ValueError):  # a name that is not UTF-8 is shown escaped, not fatal
+        sys.stdout.reconfigure(errors="backslashreplace")
+    command = "chacra"
     try:
+        arguments = build_parser().parse_args(argv)
+        command = arguments.command
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(1, user_api="blas")  # this process is ours: small matrices, one thread (chacra.threads)
+        _check_files(arguments)
         if arguments.command in _MODULE_COMMANDS:
             return _MODULE_COMMANDS[arguments.command].run(arguments)
         return _COMMANDS[arguments.command](arguments)
@@ -215,6 +289,11 @@ def main(argv: list[str] | None = None) -> int:
         name = f"{error.filename}: " if error.filename else ""
         print(f"error: {name}{error.strerror or error}", file=sys.stderr)
         return EXIT_FAILED
+    except Exception as error:  # noqa: BLE001 - a bug: one line to report, the traceback with CHACRA_DEBUG
+        if os.environ.get("CHACRA_DEBUG"):
+            raise
+        print(f"error: {_internal(error, command)}", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

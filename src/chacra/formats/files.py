@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import secrets
 import stat
+import time
 from pathlib import Path
 
 from chacra.errors import FormatError
@@ -25,7 +27,14 @@ from chacra.formats.reading import (
 from chacra.model import Character, Mechanism, Motion
 from chacra.tolerances import MAX_FILE_BYTES
 
-__all__ = ["read_bytes", "load", "load_any", "load_character", "load_mechanism", "load_motion", "write_atomic"]
+__all__ = ["read_bytes", "load", "load_any", "load_character", "load_mechanism", "load_motion", "write_atomic",
+           "STALE_TEMPORARY_SECONDS"]
+
+#: A temporary file of :func:`write_atomic` older than this (seconds) was left by a killed save: the next save
+#: in its folder removes it. A save in progress is far younger (it writes at most a few MB, then renames).
+STALE_TEMPORARY_SECONDS = 15 * 60
+#: The names of :func:`write_atomic`'s temporary files: ``.NAME.XXXXXXXXXXXX.tmp`` (12 hexadecimal digits).
+_TEMPORARY = re.compile(r"\..+\.[0-9a-f]{12}\.tmp", re.DOTALL)
 
 #: The size limit as people read it, e.g. ``"20 MB"``.
 _LIMIT_TEXT = f"{MAX_FILE_BYTES // (1024 * 1024)} MB"
@@ -49,12 +58,21 @@ def read_bytes(path: str | os.PathLike) -> bytes:
     FormatError
         With source ``str(path)`` and an empty JSON path: ``"no such file"``,
         ``"is a directory, not a file"``, ``"permission denied"``,
+        ``"is a named pipe, not a regular file"`` (or a device, a socket: such
+        files are refused before anything is read, so a pipe never hangs),
         ``"file is larger than 20 MB"`` or ``"cannot read the file (...)"``.
     """
     source = str(path)
     try:
-        with open(path, "rb") as stream:
-            if os.fstat(stream.fileno()).st_size > MAX_FILE_BYTES:
+        # not blocking: a named pipe with no writer must be refused, not waited on
+        descriptor = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+        with os.fdopen(descriptor, "rb") as stream:
+            status = os.fstat(stream.fileno())
+            if stat.S_ISDIR(status.st_mode):
+                raise IsADirectoryError
+            if not stat.S_ISREG(status.st_mode):
+                raise FormatError(source, "", f"is {_kind_of(status.st_mode)}, not a regular file")
+            if status.st_size > MAX_FILE_BYTES:
                 raise FormatError(source, "", f"file is larger than {_LIMIT_TEXT}")
             data = stream.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
@@ -66,9 +84,22 @@ def read_bytes(path: str | os.PathLike) -> bytes:
     except OSError as error:
         reason = (error.strerror or str(error)).lower()
         raise FormatError(source, "", f"cannot read the file ({reason})") from None
+    except ValueError:  # a path with a NUL character
+        raise FormatError(source, "", "not a valid file name") from None
     if len(data) > MAX_FILE_BYTES:
         raise FormatError(source, "", f"file is larger than {_LIMIT_TEXT}")
     return data
+
+
+def _kind_of(mode: int) -> str:
+    """What a file that is not a regular file is, for a message."""
+    if stat.S_ISFIFO(mode):
+        return "a named pipe"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "a special file"
 
 
 def load(path: str | os.PathLike) -> Character | Mechanism:
@@ -182,13 +213,22 @@ def write_atomic(path: str | os.PathLike, data: bytes) -> None:
     data : bytes
         The complete new content.
 
+    Before writing, temporary files of this pattern (``.NAME.XXXXXXXXXXXX.tmp``)
+    older than :data:`STALE_TEMPORARY_SECONDS` in the same directory are removed:
+    they are what a killed save leaves behind.
+
     Raises
     ------
     OSError
-        When the directory is missing or not writable, or the disk is full.
+        When the directory is missing or not writable, or the disk is full; its
+        ``filename`` is always ``path`` (never the temporary file).
     """
     target = Path(path)
-    temporary, descriptor = _create_temporary(target)
+    _remove_stale_temporaries(target.parent)
+    try:
+        temporary, descriptor = _create_temporary(target)
+    except OSError as error:
+        raise _naming(error, target) from None
     try:
         with os.fdopen(descriptor, "wb") as stream:
             stream.write(data)
@@ -196,11 +236,32 @@ def write_atomic(path: str | os.PathLike, data: bytes) -> None:
             os.fsync(stream.fileno())
         _copy_mode(target, temporary)
         os.replace(temporary, target)
-    except BaseException:
+    except BaseException as error:
         with contextlib.suppress(OSError):
             os.unlink(temporary)
+        if isinstance(error, OSError):
+            raise _naming(error, target) from None
         raise
     _sync_directory(target.parent)
+
+
+def _naming(error: OSError, target: Path) -> OSError:
+    """The same error, naming ``target`` (what the person asked for) instead of the temporary file."""
+    renamed = type(error)(error.errno, error.strerror or str(error), str(target))
+    return renamed if isinstance(renamed, OSError) else error
+
+
+def _remove_stale_temporaries(directory: Path) -> None:
+    """Remove the temporary files that killed saves left in ``directory`` (ours only, old ones only)."""
+    deadline = time.time() - STALE_TEMPORARY_SECONDS
+    with contextlib.suppress(OSError):
+        with os.scandir(directory) as entries:
+            for entry in entries:
+                if not entry.name.startswith(".") or _TEMPORARY.fullmatch(entry.name) is None:
+                    continue
+                with contextlib.suppress(OSError):
+                    if entry.is_file(follow_symlinks=False) and entry.stat(follow_symlinks=False).st_mtime < deadline:
+                        os.unlink(entry.path)
 
 
 def _create_temporary(target: Path) -> tuple[Path, int]:

@@ -6,10 +6,12 @@ the JSON path of the offending value (``components[2].outline``,
 reason. Only the first problem found is reported.
 
 Checks run in this order: JSON syntax, top-level object, ``format`` and
-``version``, non-finite numbers anywhere, keys and types (the pydantic models
-of :mod:`chacra.formats.documents`), then the checks that need the whole
-document: ids, polygons, references, the character's tree and root pose,
-the motor, the motion's row counts.
+``version``, the sizes of :mod:`chacra.limits` (parts, vertices, steps),
+non-finite numbers and text that is not valid Unicode anywhere, keys and
+types (the pydantic models of :mod:`chacra.formats.documents`), the range of
+every coordinate and angle (:mod:`chacra.limits`), then the checks that need
+the whole document: ids, polygons, references, the character's tree and root
+pose, the motor, the motion's row counts.
 
 Defaults
 --------
@@ -46,6 +48,21 @@ from chacra.formats.documents import (
     describe_value,
 )
 from chacra.geometry import Transform, polygon_problem
+from chacra.limits import (
+    MAX_ANGLE_DEG,
+    MAX_BODIES,
+    MAX_COMPONENTS,
+    MAX_CONNECTIONS,
+    MAX_COORDINATE,
+    MAX_GEAR_RATIO,
+    MAX_GEARS,
+    MAX_JOINTS,
+    MAX_POLYGON_VERTICES,
+    MAX_STEPS,
+    MAX_TOTAL_VERTICES,
+    check_count,
+    text_problem,
+)
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 from chacra.tolerances import ROOT_POSE_TOLERANCE
 
@@ -230,8 +247,8 @@ def _check_header(document: dict[str, Any], expected_format: str, source: str) -
         raise FormatError(source, "version", f"only version {VERSION} is supported, got {_show(version)}")
 
 
-def _check_finite(document: Any, source: str) -> None:
-    """Refuse NaN, infinities and integers too large for a float, anywhere in the document."""
+def _check_values(document: Any, source: str) -> None:
+    """Refuse NaN, infinities, integers too large for a float and text that is not UTF-8, anywhere."""
     pending: list[tuple[str, Any]] = [("", document)]
     while pending:
         path, value = pending.pop()
@@ -239,21 +256,129 @@ def _check_finite(document: Any, source: str) -> None:
             raise FormatError(source, path, "NaN and infinite numbers are not allowed")
         if isinstance(value, int) and not isinstance(value, bool) and abs(value) > sys.float_info.max:
             raise FormatError(source, path, "number is too large")
-        if isinstance(value, dict):
+        if isinstance(value, str):
+            _check_text(value, path, source)
+        elif isinstance(value, dict):
+            for key in value:
+                _check_text(key, path, source, key=True)
             pending.extend((_join(path, key), item) for key, item in reversed(value.items()))
         elif isinstance(value, list):
             pending.extend((_join(path, index), item) for index, item in reversed(list(enumerate(value))))
 
 
+def _check_text(text: str, path: str, source: str, key: bool = False) -> None:
+    """Refuse a string (or a key of the object at ``path``) that cannot be written as UTF-8, or is too long."""
+    problem = text_problem(text)
+    if problem is not None:
+        shown = text.encode("utf-8", "backslashreplace").decode("utf-8")
+        shown = shown if len(shown) <= _SHOWN_LENGTH else shown[: _SHOWN_LENGTH - 3] + "..."
+        raise FormatError(source, path, f"key '{shown}': {problem}" if key else problem)
+
+
+#: The keys holding polygons in each list of a document: what the vertex limits count.
+_POLYGON_KEYS = {"components": ("outline",), "connections": ("parent_region", "child_region"),
+                 "bodies": ("outline",)}
+#: The most items of each list of a document.
+_LIST_LIMITS = {"components": MAX_COMPONENTS, "connections": MAX_CONNECTIONS, "bodies": MAX_BODIES,
+                "joints": MAX_JOINTS, "gears": MAX_GEARS}
+
+
+def _check_sizes(document: dict[str, Any], source: str) -> None:
+    """Refuse a document larger than :mod:`chacra.limits` allows, before its values are read one by one."""
+    total = 0
+    for list_key, limit in _LIST_LIMITS.items():
+        items = document.get(list_key)
+        if not isinstance(items, list):
+            continue
+        check_count(len(items), limit, list_key, source, list_key)
+        for index, item in enumerate(items):
+            if not isinstance(item, dict):
+                continue
+            for key in _POLYGON_KEYS.get(list_key, ()):
+                polygon = item.get(key)
+                if isinstance(polygon, list):
+                    path = f"{list_key}[{index}].{key}"
+                    check_count(len(polygon), MAX_POLYGON_VERTICES, "vertices", source, path)
+                    total += len(polygon)
+                    check_count(total, MAX_TOTAL_VERTICES, "vertices in all", source, path)
+    if document.get("format") == MOTION_FORMAT:
+        steps = document.get("steps")
+        if isinstance(steps, int) and not isinstance(steps, bool):
+            check_count(steps, MAX_STEPS, "steps", source, "steps")
+        for key in ("motor_deg", "poses"):
+            if isinstance(document.get(key), (list, dict)):
+                limit, what = (MAX_STEPS, "steps") if key == "motor_deg" else (MAX_BODIES, "bodies")
+                check_count(len(document[key]), limit, what, source, key)
+
+
 def _validated(document: dict[str, Any], model: type[BaseModel], expected_format: str, source: str):
-    """Check the header, the numbers and the shape; return the validated model."""
+    """Check the header, the sizes, the values and the shape; return the validated model."""
     _check_header(document, expected_format, source)
-    _check_finite(document, source)
+    _check_sizes(document, source)
+    _check_values(document, source)
     try:
         return model.model_validate(document)
     except ValidationError as error:
         path, reason = _translate(error.errors()[0])
         raise FormatError(source, path, reason) from None
+
+
+def _check_range(values: Any, limit: float, path: str, what: str, source: str) -> None:
+    """Refuse a number (or a point, a polygon, rows) whose magnitude passes ``limit``."""
+    if values is None:
+        return
+    array = np.asarray(values, dtype=float)
+    if array.size == 0 or float(np.max(np.abs(array))) <= limit:
+        return
+    where = np.unravel_index(int(np.argmax(np.abs(array) > limit)), array.shape)
+    index = "".join(f"[{int(i)}]" for i in where)
+    raise FormatError(source, f"{path}{index}",
+                      f"{what} must be from -{limit:g} to {limit:g}, got {float(array[where]):g}")
+
+
+def _check_transform_range(document: TransformDocument | None, path: str, source: str) -> None:
+    """Refuse a transform that turns or moves farther than the limits."""
+    if document is None:
+        return
+    _check_range(document.rotation_deg, MAX_ANGLE_DEG, f"{path}.rotation_deg", "an angle (degrees)", source)
+    _check_range(document.translation, MAX_COORDINATE, f"{path}.translation", "a coordinate (mm)", source)
+
+
+def _check_character_ranges(document: CharacterDocument, source: str) -> None:
+    """Refuse coordinates and angles outside the limits of :mod:`chacra.limits`."""
+    for index, component in enumerate(document.components):
+        _check_range(component.outline, MAX_COORDINATE, f"components[{index}].outline", "a coordinate (mm)", source)
+    for index, connection in enumerate(document.connections):
+        for key in ("parent_region", "child_region"):
+            _check_range(getattr(connection, key), MAX_COORDINATE, f"connections[{index}].{key}",
+                         "a coordinate (mm)", source)
+    for pose in ("a", "b"):
+        for identifier, transform in getattr(document.poses, pose).items():
+            _check_transform_range(transform, f"poses.{pose}.{identifier}", source)
+
+
+def _check_mechanism_ranges(document: MechanismDocument, source: str) -> None:
+    """Refuse coordinates, angles and gear ratios outside the limits of :mod:`chacra.limits`."""
+    for index, body in enumerate(document.bodies):
+        path = f"bodies[{index}]"
+        _check_range(body.outline, MAX_COORDINATE, f"{path}.outline", "a coordinate (mm)", source)
+        _check_transform_range(body.pose_a, f"{path}.pose_a", source)
+        _check_transform_range(body.pose_b, f"{path}.pose_b", source)
+    for index, joint in enumerate(document.joints):
+        for key in ("point_a", "point_b"):
+            _check_range(getattr(joint, key), MAX_COORDINATE, f"joints[{index}].{key}", "a coordinate (mm)", source)
+    for index, gear in enumerate(document.gears):
+        _check_range(gear.ratio, MAX_GEAR_RATIO, f"gears[{index}].ratio", "a gear ratio", source)
+
+
+def _check_motion_ranges(document: MotionDocument, source: str) -> None:
+    """Refuse motor angles, rotations and translations outside the limits of :mod:`chacra.limits`."""
+    _check_range(document.motor_deg, MAX_ANGLE_DEG, "motor_deg", "an angle (degrees)", source)
+    for body, rows in document.poses.items():
+        if rows:
+            array = np.asarray(rows, dtype=float)
+            _check_range(array[:, :1], MAX_ANGLE_DEG, f"poses.{body}", "an angle (degrees)", source)
+            _check_range(array[:, 1:], MAX_COORDINATE, f"poses.{body}", "a coordinate (mm)", source)
 
 
 def _join(path: str, key: str | int) -> str:
@@ -379,6 +504,7 @@ def _array(points: list | tuple | None) -> np.ndarray | None:
 def _character_from_object(document: dict[str, Any], source: str) -> Character:
     """Validate and check a decoded character document; build the model."""
     character = _validated(document, CharacterDocument, CHARACTER_FORMAT, source)
+    _check_character_ranges(character, source)
     _check_character(character, source)
     return _character(character)
 
@@ -532,6 +658,7 @@ def _connection(document: ConnectionDocument) -> Connection:
 def _mechanism_from_object(document: dict[str, Any], source: str) -> Mechanism:
     """Validate and check a decoded mechanism document; build the model."""
     mechanism = _validated(document, MechanismDocument, MECHANISM_FORMAT, source)
+    _check_mechanism_ranges(mechanism, source)
     _check_mechanism(mechanism, source)
     return _mechanism(mechanism)
 
@@ -618,6 +745,7 @@ def _motion_from_object(document: dict[str, Any], source: str) -> Motion:
     """Validate and check a decoded motion document; build the model."""
     motion = _validated(document, MotionDocument, MOTION_FORMAT, source)
     _check_motion(motion, source)
+    _check_motion_ranges(motion, source)
     return Motion(
         mechanism=motion.mechanism,
         motor_deg=np.array(motion.motor_deg, dtype=float),
