@@ -10,7 +10,13 @@ import pytest
 
 from chacra import limits
 from chacra.errors import FormatError
-from chacra.formats import load_character, parse_character, parse_mechanism, parse_motion, read_bytes
+from chacra.formats import (
+    load_character,
+    parse_character,
+    parse_mechanism,
+    parse_motion,
+    read_bytes,
+)
 from chacra.limits import check_seed, check_steps, text_problem
 
 REPRO = Path(__file__).resolve().parent.parent / "data" / "repro"

@@ -126,5 +126,6 @@ def test_an_unexpected_error_is_named_not_shown(client, monkeypatch, bird, one_l
         raise RuntimeError("secret internals at /home/someone")
 
     monkeypatch.setattr(documents, "check_document", broken)
-    body = one_line_error(client.post("/api/check", json={"document": bird}), 500, "internal error (RuntimeError)")
-    assert "secret" not in body["error"]
+    body = one_line_error(client.post("/api/check", json={"document": bird}), 500,
+                          "internal error in check: RuntimeError; please report")
+    assert "secret" not in body["error"] and body["kind"] == "internal"

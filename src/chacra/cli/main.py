@@ -289,7 +289,7 @@ def main(argv: list[str] | None = None) -> int:
         name = f"{error.filename}: " if error.filename else ""
         print(f"error: {name}{error.strerror or error}", file=sys.stderr)
         return EXIT_FAILED
-    except Exception as error:  # noqa: BLE001 - a bug: one line to report, the traceback with CHACRA_DEBUG
+    except Exception as error:  # a bug: one line to report, the traceback with CHACRA_DEBUG
         if os.environ.get("CHACRA_DEBUG"):
             raise
         print(f"error: {_internal(error, command)}", file=sys.stderr)

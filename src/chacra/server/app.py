@@ -21,7 +21,7 @@ from chacra.app.designer import MAX_PARTS, MAX_VERTICES, example_view
 from chacra.server import building, documents, project_routes, websocket
 from chacra.server.limits import MAX_JSON_BYTES, MAX_UPLOAD_BYTES, MAX_WS_MESSAGE_BYTES
 from chacra.server.projects import ProjectStore
-from chacra.server.responses import NotFound, api, json_response
+from chacra.server.responses import Guard, NotFound, api, json_response
 from chacra.server.security import LOOPBACK_HOSTS, LocalOnly
 
 __all__ = ["create_app", "Initial", "STATIC"]
@@ -102,7 +102,8 @@ def create_app(projects: str | os.PathLike = "chacra-projects", *, initial: Init
         Mount("/static", app=StaticFiles(directory=STATIC), name="static"),
         Route("/api/{rest:path}", not_found, methods=["GET", "POST", "PUT", "DELETE"]),
     ]
-    app = Starlette(routes=routes, middleware=[Middleware(LocalOnly, hosts=hosts)])
+    # Guard outermost: whatever escapes (a route, the static files, a middleware) is a JSON 500, not a text page
+    app = Starlette(routes=routes, middleware=[Middleware(Guard), Middleware(LocalOnly, hosts=hosts)])
     app.state.projects = store
     app.state.initial = initial
     return app

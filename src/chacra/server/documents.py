@@ -25,6 +25,7 @@ def source_name(value: Any, default: str = "<document>") -> str:
     """A name to use in messages (never as a path): printable, at most 120 characters."""
     if not isinstance(value, str) or not value.strip():
         return default
+    value = value.encode("utf-8", "replace").decode("utf-8")  # a lone surrogate becomes '?'
     return _CONTROL.sub("", value).strip()[:120] or default
 
 

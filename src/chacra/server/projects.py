@@ -8,6 +8,12 @@ to disk, then renamed over the old one), so killing the server mid-write
 leaves the previous save whole. Each save names the revision it replaces; a
 save over a file changed since (by another tab, or another program) is refused
 as a conflict instead of silently losing that change.
+
+Creating and saving take the same lock, one per project name, and both look
+at the file under it: a create never replaces a file, and of a create and a
+save with no base racing for one name exactly one gets the name. The list of
+projects keeps what it read of each file until the file's modification time
+or size changes, so listing a large folder does not re-read every file.
 """
 
 from __future__ import annotations
@@ -61,6 +67,8 @@ class ProjectStore:
         self.folder = Path(folder).expanduser().resolve()
         self._locks: dict[str, threading.Lock] = {}
         self._guard = threading.Lock()
+        #: What the list read of each file: name -> ((modification time, size), title, parts).
+        self._listed: dict[str, tuple[tuple[int, int], str, int | None]] = {}
 
     # ------------------------------------------------------------ paths
 
@@ -84,8 +92,9 @@ class ProjectStore:
         return name if valid_name(name) else None
 
     def _lock(self, name: str) -> threading.Lock:
+        """The lock of one project name (the same for names that differ only in case, as some disks do)."""
         with self._guard:
-            return self._locks.setdefault(name, threading.Lock())
+            return self._locks.setdefault(name.casefold(), threading.Lock())
 
     # ------------------------------------------------------------ reading
 
@@ -98,23 +107,41 @@ class ProjectStore:
             if not path.name.endswith(SUFFIX) or path.name.startswith("."):
                 continue
             name = path.name[: -len(SUFFIX)]
-            if not valid_name(name) or path.resolve().parent != self.folder or not path.is_file():
-                continue
-            found.append((path.stat().st_mtime, name, path))
-        found.sort(reverse=True)
-        projects = []
-        for modified, name, path in found[:MAX_LISTED]:
-            entry = {"name": name, "file": path.name, "modified": modified, "size": path.stat().st_size,
-                     "title": name, "parts": None}
             try:
-                document = json.loads(read_bytes(path))
-                entry["title"] = str(document.get("name", name))[:80]
-                loose = (document.get("designer") or {}).get("unconnected") or {}
-                entry["parts"] = len(document.get("components", [])) + len(loose.get("components", []))
-            except (FormatError, ValueError, AttributeError, TypeError):
-                entry["title"] = f"{name} (unreadable)"
-            projects.append(entry)
+                if not valid_name(name) or path.resolve().parent != self.folder or not path.is_file():
+                    continue
+                status = path.stat()
+            except OSError:  # removed meanwhile
+                continue
+            found.append((status.st_mtime, name, path, status))
+        found.sort(key=lambda item: (item[0], item[1]), reverse=True)
+        projects = []
+        for modified, name, path, status in found[:MAX_LISTED]:
+            title, parts = self._summary(name, path, (status.st_mtime_ns, status.st_size))
+            projects.append({"name": name, "file": path.name, "modified": modified, "size": status.st_size,
+                             "title": title, "parts": parts})
+        with self._guard:  # forget the files that are gone
+            for gone in set(self._listed) - {name for _, name, _, _ in found}:
+                del self._listed[gone]
         return projects
+
+    def _summary(self, name: str, path: Path, stamp: tuple[int, int]) -> tuple[str, int | None]:
+        """The title and part count of a project file, read again only when the file changed."""
+        with self._guard:
+            cached = self._listed.get(name)
+        if cached is not None and cached[0] == stamp:
+            return cached[1], cached[2]
+        title, parts = name, None
+        try:
+            document = json.loads(read_bytes(path))
+            title = str(document.get("name", name))[:80]
+            loose = (document.get("designer") or {}).get("unconnected") or {}
+            parts = len(document.get("components", [])) + len(loose.get("components", []))
+        except (FormatError, ValueError, AttributeError, TypeError, RecursionError):
+            title = f"{name} (unreadable)"
+        with self._guard:
+            self._listed[name] = (stamp, title, parts)
+        return title, parts
 
     def read(self, name: str) -> tuple[bytes, str]:
         """The content and revision of project ``name``."""
@@ -140,9 +167,12 @@ class ProjectStore:
         ------
         Conflict
             When the file's revision is not ``base`` (changed elsewhere, or created meanwhile), unless ``force``.
+        FormatError
+            When something other than a file (a folder) has the project's name.
         """
         path = self.path(name)
         with self._lock(name):
+            self._refuse_non_file(name, path)
             current = self.revision(name)
             if not force and current != base:
                 if current is None:
@@ -155,16 +185,27 @@ class ProjectStore:
             write_atomic(path, data)
         return Saved(name, revision_of(data))
 
+    def _refuse_non_file(self, name: str, path: Path) -> None:
+        if path.exists() and not path.is_file():
+            raise FormatError("project", "name", f"'{path.name}' in the projects folder is a folder or another "
+                                                 f"kind of file, not a project: rename or remove it, or save as "
+                                                 f"another name than '{name}'")
+
     def create(self, wanted: str, data: bytes) -> Saved:
-        """Save ``data`` as a new project named ``wanted``, or ``wanted-2``, ``wanted-3``... when taken."""
+        """Save ``data`` as a new project named ``wanted``, or ``wanted-2``, ``wanted-3``... when taken.
+
+        Each name is tried under its own lock (the one :meth:`write` takes), so a create never replaces a file.
+        """
         stem = wanted if valid_name(wanted) else slug(wanted)
-        with self._guard:
-            for number in range(1, 10000):
-                name = stem if number == 1 else f"{stem[:74]}-{number}"
-                if not self.path(name).exists():
-                    self.folder.mkdir(parents=True, exist_ok=True)
-                    write_atomic(self.path(name), data)
-                    return Saved(name, revision_of(data))
+        for number in range(1, 10000):
+            name = stem if number == 1 else f"{stem[:74]}-{number}"
+            path = self.path(name)
+            with self._lock(name):
+                if os.path.lexists(path):
+                    continue
+                self.folder.mkdir(parents=True, exist_ok=True)
+                write_atomic(path, data)
+                return Saved(name, revision_of(data))
         raise FormatError("project", "name", f"too many projects named '{stem}'")
 
     def delete(self, name: str) -> None:
