@@ -76,3 +76,12 @@ def two_parts():
 def one_line_error():
     """``one_line_error(response, status, *fragments)``: the JSON error is one line containing the fragments."""
     return _assert_one_line_error
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _stop_live_workers():
+    """The live checks' worker processes end with the tests."""
+    yield
+    from chacra.server.websocket import stop_workers
+
+    stop_workers()

@@ -129,3 +129,112 @@ def test_an_unexpected_error_is_named_not_shown(client, monkeypatch, bird, one_l
     body = one_line_error(client.post("/api/check", json={"document": bird}), 500,
                           "internal error in check: RuntimeError; please report")
     assert "secret" not in body["error"] and body["kind"] == "internal"
+
+
+# ------------------------------------------------------------------ issue 14: strict Host, Origin, slow clients
+
+
+@pytest.mark.parametrize("host", ["127.0.0.1:8822@evil.com", "evil.com@127.0.0.1", "127.0.0.1:99999", "127.0.0.1:",
+                                  "127.0.0.1 evil.com", "127.0.0.1/x", "[::1]x", "localhost.:8765", ""])
+def test_the_host_header_is_parsed_strictly(client, host):
+    response = client.get("/api/session", headers={"host": host})
+    assert response.status_code == 421 and response.json()["kind"] == "refused"
+
+
+def test_host_names_that_are_ours(client):
+    from chacra.server.security import host_name
+
+    assert host_name("127.0.0.1:8765") == "127.0.0.1" and host_name("[::1]:8765") == "::1"
+    assert host_name("LOCALHOST") == "localhost" and host_name("127.0.0.1:8822@evil.com") is None
+
+
+@pytest.mark.parametrize(("headers", "status"), [
+    ({}, 200),
+    ({"origin": f"http://{HOST}"}, 200),
+    ({"origin": "http://attacker.example"}, 403),
+    ({"origin": "null"}, 403),
+    ({"origin": f"http://{HOST}.attacker.example"}, 403),
+    ({"origin": "http://127.0.0.1:9999"}, 403),
+    ({"sec-fetch-site": "cross-site"}, 403),
+    ({"sec-fetch-site": "same-origin", "origin": f"http://{HOST}"}, 200),
+])
+def test_changes_from_other_origins_are_refused(client, bird, projects, headers, status):
+    response = client.post("/api/projects", json={"document": bird}, headers=headers)
+    assert response.status_code in ((201,) if status == 200 else (status,)), response.text
+    if status == 403:
+        assert response.json()["error"].startswith("cross-origin request refused")
+        for method, url in (("put", "/api/projects/x"), ("delete", "/api/projects/x"), ("post", "/api/check")):
+            assert client.request(method, url, json={"document": bird, "base": None}, headers=headers).status_code == 403
+        assert list(projects.iterdir()) == []
+
+
+def test_reading_from_another_origin_is_left_to_the_browser(client):
+    assert client.get("/api/session", headers={"origin": "http://attacker.example"}).status_code == 200
+
+
+def test_a_body_that_trickles_in_is_timed_out(monkeypatch):
+    import anyio
+    from starlette.requests import Request
+
+    from chacra.server import timeouts
+    from chacra.server.limits import TooSlow, read_json
+    from chacra.server.responses import error_body
+
+    monkeypatch.setattr(timeouts, "BODY_TIMEOUT_SECONDS", 0.3)
+    chunks = [b'{"document": ', None, b"{}}"]
+
+    async def receive():
+        chunk = chunks.pop(0)
+        if chunk is None:  # the client stalls
+            await anyio.sleep(5)
+            chunk = chunks.pop(0)
+        return {"type": "http.request", "body": chunk, "more_body": bool(chunks)}
+
+    scope = {"type": "http", "method": "POST", "path": "/api/check", "headers": [(b"content-type", b"application/json")]}
+
+    async def run():
+        with pytest.raises(TooSlow) as caught:
+            await read_json(Request(scope, receive))
+        return caught.value
+
+    error = anyio.run(run)
+    assert error_body(error) == (408, {"error": "the request body did not arrive within 0.3 seconds", "kind": "too-slow"})
+
+
+def test_slow_request_headers_are_timed_out():
+    """A real uvicorn server with the designer's options: a client that never finishes its headers is cut off."""
+    import socket
+    import threading
+    import time as clock
+
+    import uvicorn
+
+    from chacra.server import timeouts
+
+    options = timeouts.uvicorn_options(1024 * 1024)
+    options["http"].header_timeout = 0.5
+    app = create_app("unused-projects")
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    port = listener.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(app, **options))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [listener]}, daemon=True)
+    thread.start()
+    try:
+        while not server.started:
+            clock.sleep(0.02)
+        with socket.create_connection(("127.0.0.1", port), timeout=10) as slow:
+            slow.sendall(b"GET /api/session HTTP/1.1\r\nHost: 127.0.0.1\r\n")  # and nothing more
+            started = clock.monotonic()
+            assert slow.recv(100) == b""  # closed by the server
+            assert clock.monotonic() - started < 5
+        with socket.create_connection(("127.0.0.1", port), timeout=10) as quick:
+            quick.sendall(f"GET /api/session HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n\r\n".encode())
+            assert quick.recv(12) == b"HTTP/1.1 200"
+        assert options["timeout_keep_alive"] == timeouts.KEEP_ALIVE_SECONDS
+        assert options["limit_concurrency"] == timeouts.MAX_CONNECTIONS
+        assert options["h11_max_incomplete_event_size"] == timeouts.MAX_HEADER_BYTES
+    finally:
+        server.should_exit = True
+        thread.join(timeout=10)
+        listener.close()

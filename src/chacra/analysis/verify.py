@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
 from scipy.optimize import minimize_scalar
 
 from chacra.kinematics import Kinematics, joint_gaps, motor_angles
@@ -107,8 +108,28 @@ def pose_b_tolerance(extent_mm: float) -> float:
     return max(POSE_B_ABSOLUTE, POSE_B_RELATIVE * extent_mm)
 
 
+#: Most (step, vertex) pairs whose distances are held in memory at once (complex numbers: 16 MB).
+_ERROR_BLOCK = 1 << 20
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    """The vertices of the convex hull of ``points`` (n, 2), shape (h, 2), h <= n.
+
+    The distance between a point moved by one rigid transform and the same
+    point moved by another is a convex function of the point, so its largest
+    value over an outline is reached at a vertex of the outline's convex hull:
+    the hull gives the same pose errors as the whole outline, with far fewer
+    vertices for a finely drawn one.
+    """
+    hull = shapely.MultiPoint(np.asarray(points, dtype=float)).convex_hull
+    coordinates = shapely.get_coordinates(hull)
+    if len(coordinates) > 1 and np.array_equal(coordinates[0], coordinates[-1]):
+        coordinates = coordinates[:-1]
+    return coordinates if len(coordinates) else np.asarray(points, dtype=float)[:1]
+
+
 class _Targets:
-    """Outline vertices of the components, in their body frames and at their target poses."""
+    """Outline vertices of the components (their convex hulls), in their body frames and at their target poses."""
 
     def __init__(self, mechanism: Mechanism, kinematics: Kinematics, character: Character | None) -> None:
         index = {body_id: i for i, body_id in enumerate(kinematics.compiled.body_ids)}
@@ -119,10 +140,11 @@ class _Targets:
             target_b = character.transform(body.id, "b") if character is not None else body.pose_b
             if target_b is None:
                 continue
+            hull = _hull(body.outline)
             self.bodies.append(index[body.id])
-            self.local.append(body.outline)
-            self.pose_a.append(body.pose_a.apply(body.outline))
-            self.pose_b.append(target_b.apply(body.outline))
+            self.local.append(hull)
+            self.pose_a.append(body.pose_a.apply(hull))
+            self.pose_b.append(target_b.apply(hull))
         extent_points = np.vstack(self.pose_a) if self.pose_a else np.zeros((1, 2))
         self.extent = float(np.max(extent_points.max(axis=0) - extent_points.min(axis=0)))
 
@@ -130,11 +152,15 @@ class _Targets:
         """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,)."""
         worst = np.zeros(angles.shape[0])
         for body, local, target in zip(self.bodies, self.local, goal):
-            rotation = np.exp(1j * angles[:, body])[:, None]
-            placed = positions[:, body, 0][:, None] + 1j * positions[:, body, 1][:, None] + rotation * (
-                local[:, 0] + 1j * local[:, 1])[None, :]
-            distance = np.abs(placed - (target[:, 0] + 1j * target[:, 1])[None, :]).max(axis=1)
-            worst = np.maximum(worst, distance)
+            points = local[:, 0] + 1j * local[:, 1]
+            goal_points = target[:, 0] + 1j * target[:, 1]
+            block = max(1, _ERROR_BLOCK // len(points))  # steps at a time: memory bounded, not steps x vertices
+            for start in range(0, angles.shape[0], block):
+                steps = slice(start, start + block)
+                rotation = np.exp(1j * angles[steps, body])[:, None]
+                placed = (positions[steps, body, 0] + 1j * positions[steps, body, 1])[:, None] + rotation * points
+                distance = np.abs(placed - goal_points).max(axis=1)
+                worst[steps] = np.maximum(worst[steps], distance)
         return worst
 
 

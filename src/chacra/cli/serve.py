@@ -101,6 +101,8 @@ def serve(file: str | Path | None = None, *, host: str = "127.0.0.1", port: int 
     from chacra.server.limits import MAX_WS_MESSAGE_BYTES
     from chacra.server.projects import ProjectStore
     from chacra.server.security import LOOPBACK_HOSTS
+    from chacra.server.timeouts import uvicorn_options
+    from chacra.server.websocket import start_workers, stop_workers
 
     initial = Initial(example=example)
     if file is not None:
@@ -121,9 +123,9 @@ def serve(file: str | Path | None = None, *, host: str = "127.0.0.1", port: int 
     bound_port = sock.getsockname()[1]
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{shown}:{bound_port}/"
-    config = uvicorn.Config(app, log_level="warning", ws_max_size=MAX_WS_MESSAGE_BYTES + 1024,
-                            ws_per_message_deflate=False, lifespan="off", access_log=False)
+    config = uvicorn.Config(app, **uvicorn_options(MAX_WS_MESSAGE_BYTES + 1024))
     server = uvicorn.Server(config)
+    start_workers()  # the live checks' worker processes start while the browser opens
     print(f"chacra designer: {url}  (projects in {folder.resolve()}; press Ctrl+C to stop)", flush=True)
     if hosts is None:
         print("warning: listening on a public address: anyone on your network can open the designer",
@@ -136,5 +138,6 @@ def serve(file: str | Path | None = None, *, host: str = "127.0.0.1", port: int 
         pass
     finally:
         sock.close()
+        stop_workers()
     print("chacra designer stopped", flush=True)
     return 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,7 @@ from starlette.staticfiles import StaticFiles
 
 import chacra
 from chacra.app.designer import MAX_PARTS, MAX_VERTICES, example_view
+from chacra.errors import FormatError
 from chacra.server import building, documents, project_routes, websocket
 from chacra.server.limits import MAX_JSON_BYTES, MAX_UPLOAD_BYTES, MAX_WS_MESSAGE_BYTES
 from chacra.server.projects import ProjectStore
@@ -49,17 +51,55 @@ class Initial:
     view: dict[str, Any] | None = field(default=None)
 
 
-def _session(store: ProjectStore, initial: Initial) -> dict[str, Any]:
+class _Views:
+    """What new tabs open, computed once per example and once per version of a project file.
+
+    Checking and describing a document (its regions, the feasibility of every
+    connection) takes milliseconds to seconds; every new tab asks for it, so the
+    answer is kept until the project file's modification time or size changes.
+    """
+
+    def __init__(self) -> None:
+        self._examples: dict[str, dict[str, Any]] = {}
+        self._projects: dict[str, tuple[tuple[int, int], dict[str, Any]]] = {}
+        self._lock = threading.Lock()
+
+    def example(self, name: str) -> dict[str, Any]:
+        with self._lock:
+            view = self._examples.get(name)
+        if view is None:
+            view = dict(example_view(name), project=None)
+            with self._lock:
+                self._examples[name] = view
+        return view
+
+    def project(self, store: ProjectStore, name: str) -> dict[str, Any] | None:
+        try:
+            status = store.path(name).stat()
+        except (OSError, FormatError):
+            return None
+        stamp = (status.st_mtime_ns, status.st_size)
+        with self._lock:
+            cached = self._projects.get(name)
+        if cached is not None and cached[0] == stamp:
+            return cached[1]
+        try:
+            view = project_routes.project_view(store, name)
+        except NotFound:
+            return None
+        with self._lock:
+            self._projects[name] = (stamp, view)
+        return view
+
+
+def _session(store: ProjectStore, initial: Initial, views: _Views) -> dict[str, Any]:
     opened: dict[str, Any] | None = None
     if initial.project is not None:
-        try:
-            opened = project_routes.project_view(store, initial.project)
-        except NotFound:
-            opened = None
+        opened = views.project(store, initial.project)
     if opened is None and initial.view is not None:
         opened = dict(initial.view, project=None)
     if opened is None:
-        opened = dict(example_view(initial.example), project=None)
+        opened = views.example(initial.example)
     return {"initial": opened, "projects_folder": str(store.folder), "version": chacra.__version__,
             "limits": {"json_bytes": MAX_JSON_BYTES, "upload_bytes": MAX_UPLOAD_BYTES,
                        "ws_message_bytes": MAX_WS_MESSAGE_BYTES, "parts": MAX_PARTS, "vertices": MAX_VERTICES}}
@@ -81,10 +121,11 @@ def create_app(projects: str | os.PathLike = "chacra-projects", *, initial: Init
     """
     store = ProjectStore(projects)
     initial = initial or Initial()
+    views = _Views()
 
     @api
     async def session(request: Request) -> Response:
-        return json_response(await run_in_threadpool(_session, store, initial))
+        return json_response(await run_in_threadpool(_session, store, initial, views))
 
     async def index(request: Request) -> Response:
         return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-cache"})

@@ -5,11 +5,12 @@ from __future__ import annotations
 import json
 from typing import Any
 
+import anyio
 from starlette.requests import Request
 
 from chacra.errors import FormatError
 
-__all__ = ["MAX_JSON_BYTES", "MAX_UPLOAD_BYTES", "MAX_WS_MESSAGE_BYTES", "TooLarge", "UnsupportedType",
+__all__ = ["MAX_JSON_BYTES", "MAX_UPLOAD_BYTES", "MAX_WS_MESSAGE_BYTES", "TooLarge", "TooSlow", "UnsupportedType",
            "read_body", "read_json", "parse_json_object", "JSON_TYPES", "UPLOAD_TYPES"]
 
 #: Largest JSON request (a document, a mechanism, a brush stroke).
@@ -33,6 +34,14 @@ class TooLarge(Exception):
         super().__init__(f"the request is larger than {_size(limit)}")
 
 
+class TooSlow(Exception):
+    """A request body that did not arrive in time (answered with 408)."""
+
+    def __init__(self, seconds: float) -> None:
+        self.seconds = seconds
+        super().__init__(f"the request body did not arrive within {seconds:g} seconds")
+
+
 class UnsupportedType(Exception):
     """A request body of a content type the endpoint does not take (answered with 415)."""
 
@@ -51,7 +60,11 @@ def _check_type(request: Request, allowed: tuple[str, ...]) -> None:
 
 
 async def read_body(request: Request, limit: int, allowed: tuple[str, ...] = UPLOAD_TYPES) -> bytes:
-    """The request's body, refused (:class:`TooLarge`) as soon as it passes ``limit`` bytes."""
+    """The request's body, refused (:class:`TooLarge`) as soon as it passes ``limit`` bytes.
+
+    A body that has not arrived whole within ``BODY_TIMEOUT_SECONDS`` (:mod:`chacra.server.timeouts`) is
+    refused too (:class:`TooSlow`).
+    """
     _check_type(request, allowed)
     declared = request.headers.get("content-length")
     if declared is not None:
@@ -60,12 +73,18 @@ async def read_body(request: Request, limit: int, allowed: tuple[str, ...] = UPL
                 raise TooLarge(limit)
         except ValueError:
             raise FormatError("request", "", "invalid Content-Length") from None
+    from chacra.server import timeouts  # read at call time: tests shorten it
+
     chunks, size = [], 0
-    async for chunk in request.stream():
-        size += len(chunk)
-        if size > limit:
-            raise TooLarge(limit)
-        chunks.append(chunk)
+    try:
+        with anyio.fail_after(timeouts.BODY_TIMEOUT_SECONDS):
+            async for chunk in request.stream():
+                size += len(chunk)
+                if size > limit:
+                    raise TooLarge(limit)
+                chunks.append(chunk)
+    except TimeoutError:
+        raise TooSlow(timeouts.BODY_TIMEOUT_SECONDS) from None
     return b"".join(chunks)
 
 

@@ -16,7 +16,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from chacra.app.designer import ExportUnavailable
 from chacra.errors import ChacraError, DesignError, FormatError
 from chacra.wording import phrase
-from chacra.server.limits import TooLarge, UnsupportedType
+from chacra.server.limits import TooLarge, TooSlow, UnsupportedType
 
 __all__ = ["api", "error_body", "error_response", "json_response", "NotFound", "Conflict", "download", "Guard",
            "internal_message", "JSONAnswer"]
@@ -74,6 +74,8 @@ def error_body(error: BaseException, step: str = "the server") -> tuple[int, dic
         return 422, {"error": str(error), "kind": "failed"}
     if isinstance(error, TooLarge):
         return 413, {"error": str(error), "kind": "too-large"}
+    if isinstance(error, TooSlow):
+        return 408, {"error": str(error), "kind": "too-slow"}
     if isinstance(error, UnsupportedType):
         return 415, {"error": str(error), "kind": "unsupported-type"}
     if isinstance(error, NotFound):

@@ -7,19 +7,34 @@ Protocol (JSON text messages)::
     server -> {"seq": 12, "error": "SOURCE: PATH: REASON"}   when the document is invalid
 
 The page keeps at most one message in flight and sends the newest state when
-the answer comes, so the server never falls behind the mouse. Each tab has its
-own connection and nothing is shared between them.
+the answer comes. The server does not trust it to: each connection keeps only
+the newest message that waits for an answer (a flood of drags is coalesced:
+the older ones are dropped unanswered and the answer says how many in
+``skipped``), and the checks run in :data:`LIVE_WORKERS` worker processes,
+never on the event loop, at most one at a time per connection. A check of a
+large document holds Python's lock for hundreds of milliseconds; in a worker
+process it cannot hold up the event loop, so one tab that floods cannot hold
+up the other tabs nor the HTTP routes. Where no process can be started the
+checks run in worker threads. Each tab has its own connection and nothing is
+shared between them.
 """
 
 from __future__ import annotations
 
+import asyncio
+import atexit
+import concurrent.futures
 import json
+import logging
+import multiprocessing
+import threading
 import time
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from starlette.concurrency import run_in_threadpool
+import anyio
 from starlette.routing import WebSocketRoute
-from starlette.websockets import WebSocket, WebSocketDisconnect
+from starlette.websockets import WebSocket, WebSocketDisconnect, WebSocketState
 
 from chacra.app.designer import connection_feedback
 from chacra.app.designer.documents import checked_draft
@@ -27,10 +42,14 @@ from chacra.errors import FormatError
 from chacra.server.limits import MAX_WS_MESSAGE_BYTES, parse_json_object
 from chacra.server.responses import error_body
 
-__all__ = ["routes", "answer"]
+__all__ = ["routes", "answer", "answer_text", "LIVE_WORKERS", "start_workers", "stop_workers"]
 
-#: Messages up to this size are answered on the event loop (a few milliseconds), larger ones in a worker thread.
-_INLINE_BYTES = 64 * 1024
+log = logging.getLogger("chacra.server")
+
+#: Worker processes of the live checks: most checks running at once, over every connection.
+LIVE_WORKERS = 2
+_pool: concurrent.futures.Executor | None = None
+_pool_lock = threading.Lock()
 
 
 def answer(text: str | bytes) -> dict[str, Any]:
@@ -57,22 +76,155 @@ def answer(text: str | bytes) -> dict[str, Any]:
     return reply
 
 
-async def live(websocket: WebSocket) -> None:
-    await websocket.accept()
+def answer_text(text: str | bytes, skipped: int = 0) -> str:
+    """The answer to one message as JSON text (made in the worker thread too: large answers take time)."""
+    reply = answer(text)
+    if skipped:
+        reply["skipped"] = skipped
+    return json.dumps(reply)
+
+
+_watching = False
+
+
+def _warm() -> None:
+    """Import what a check needs, once per worker process, before the first message comes.
+
+    The worker also watches the server: when the server process ends, however it ends (killed
+    included), the worker ends too instead of living on, orphaned.
+    """
+    global _watching
+    import chacra.app.designer  # noqa: F401
+
+    parent = multiprocessing.parent_process()
+    if parent is not None and not _watching:
+        _watching = True
+        threading.Thread(target=_exit_with, args=(parent.sentinel,), daemon=True, name="chacra-parent").start()
+
+
+def _exit_with(sentinel: int) -> None:
+    import multiprocessing.connection
+    import os
+
+    multiprocessing.connection.wait([sentinel])
+    os._exit(0)
+
+
+def start_workers() -> concurrent.futures.Executor:
+    """The pool of live checks, started when first needed (``chacra serve`` starts it before serving)."""
+    global _pool
+    with _pool_lock:
+        if _pool is None:
+            try:
+                _pool = concurrent.futures.ProcessPoolExecutor(
+                    LIVE_WORKERS, mp_context=multiprocessing.get_context("spawn"), initializer=_warm)
+                for _ in range(LIVE_WORKERS):
+                    _pool.submit(_warm)
+            except (OSError, ImportError, NotImplementedError, ValueError):  # no processes here: threads
+                log.warning("live checks run in threads: no worker process could be started", exc_info=True)
+                _pool = concurrent.futures.ThreadPoolExecutor(LIVE_WORKERS, thread_name_prefix="chacra-live")
+        return _pool
+
+
+@atexit.register
+def stop_workers() -> None:
+    """Stop the worker processes (the next check starts them again); also run at exit."""
+    global _pool
+    with _pool_lock:
+        pool, _pool = _pool, None
+    if pool is not None:  # waits for the checks running (a fraction of a second), so that no worker outlives us
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _broken(pool: concurrent.futures.Executor) -> None:
+    """Forget a pool whose worker died (killed, out of memory): the next check starts a new one."""
+    global _pool
+    with _pool_lock:
+        if _pool is pool:
+            _pool = None
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+async def _check(text: str | bytes, dropped: int) -> str:
+    """The answer text, made in a worker process."""
+    pool = start_workers()
+    try:
+        return await asyncio.get_running_loop().run_in_executor(pool, answer_text, text, dropped)
+    except BrokenProcessPool:
+        log.error("a live check worker died; starting new ones")
+        _broken(pool)
+        return json.dumps({"seq": None, "error": "internal error in live check: the worker stopped; please report",
+                           "kind": "internal"})
+
+
+class _Mailbox:
+    """The newest message of one connection that waits for an answer (older ones are dropped)."""
+
+    def __init__(self) -> None:
+        self.message: str | bytes | None = None
+        self.dropped = 0
+        self.arrived = anyio.Event()
+        self.closed = False
+
+    def put(self, message: str | bytes) -> None:
+        if self.message is not None:
+            self.dropped += 1
+        self.message = message
+        self.arrived.set()
+
+    def close(self) -> None:
+        self.closed = True
+        self.arrived.set()
+
+    async def take(self) -> tuple[str | bytes, int] | None:
+        while self.message is None:
+            if self.closed:
+                return None
+            await self.arrived.wait()
+            self.arrived = anyio.Event()
+        message, dropped = self.message, self.dropped
+        self.message, self.dropped = None, 0
+        return message, dropped
+
+
+async def _receive(websocket: WebSocket, mailbox: _Mailbox) -> None:
     try:
         while True:
             message = await websocket.receive()
             if message["type"] == "websocket.disconnect":
                 return
             text = message.get("text")
-            if text is None:
-                text = message.get("bytes") or b""
-            # a drag's document is small and answered in a few milliseconds: answering it right here saves
-            # the hop to a worker thread; a large one goes to a worker so that it never holds up other tabs
-            reply = answer(text) if len(text) <= _INLINE_BYTES else await run_in_threadpool(answer, text)
-            await websocket.send_text(json.dumps(reply))
-    except WebSocketDisconnect:
+            mailbox.put(text if text is not None else message.get("bytes") or b"")
+    except (WebSocketDisconnect, RuntimeError):
         return
+    finally:
+        mailbox.close()
+
+
+async def _answer(websocket: WebSocket, mailbox: _Mailbox) -> None:
+    while (taken := await mailbox.take()) is not None:
+        text, dropped = taken
+        reply = await _check(text, dropped)
+        if websocket.client_state != WebSocketState.CONNECTED:
+            return
+        try:
+            await websocket.send_text(reply)
+        except (WebSocketDisconnect, RuntimeError, OSError):  # the page went away meanwhile
+            return
+
+
+async def live(websocket: WebSocket) -> None:
+    await websocket.accept()
+    mailbox = _Mailbox()
+    try:
+        async with anyio.create_task_group() as tasks:
+            tasks.start_soon(_answer, websocket, mailbox)
+            await _receive(websocket, mailbox)
+            tasks.cancel_scope.cancel()  # the page has gone: its pending check is not needed
+    except (WebSocketDisconnect, RuntimeError, OSError):
+        return
+    except Exception:  # the socket's task must end quietly; the log keeps the details
+        log.exception("live feedback failed")
 
 
 routes = [WebSocketRoute("/api/live", live)]
