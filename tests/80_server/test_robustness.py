@@ -174,3 +174,23 @@ def test_static_and_page_errors_are_json(client, monkeypatch):
     monkeypatch.setattr(app_module, "FileResponse", broken)
     response = client.get("/", headers={"host": "127.0.0.1:8765"})
     assert response.status_code == 500 and response.json()["error"] == "internal error in GET /: OSError; please report"
+
+
+def _svg(*paths):
+    shapes = "".join(f'<path id="p{i}" d="{d}"/>' for i, d in enumerate(paths))
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="100mm" viewBox="0 0 100 100">{shapes}'
+            '<rect id="ok" x="10" y="10" width="20" height="30"/></svg>').encode()
+
+
+def test_an_svg_coordinate_like_1e400_is_skipped_with_a_note(client, one_line_error):
+    response = client.post("/api/import/svg?name=x.svg", content=_svg("M0 0 L1e400 0 L0 10 Z", "M0 0 L1e300 0 L0 10 Z"),
+                           headers={"content-type": "image/svg+xml"})
+    assert response.status_code == 200, response.text
+    body = response.json()
+    assert [c["id"] for c in body["components"]] == ["ok"]
+    assert body["components"][0]["outline"] == [[10.0, 30.0], [30.0, 30.0], [30.0, 0.0], [10.0, 0.0]]
+    assert body["notes"] == ["skipped p0: a coordinate is out of range (at most 1e+06 mm)",
+                             "skipped p1: a coordinate is out of range (at most 1e+06 mm)"]
+    only_bad = b'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><path id="b" d="M0 0 L1e400 0 L0 1 Z"/></svg>'
+    response = client.post("/api/import/svg?name=x.svg", content=only_bad, headers={"content-type": "image/svg+xml"})
+    one_line_error(response, 400, "x.svg: no usable closed shape: skipped b: a coordinate is out of range")

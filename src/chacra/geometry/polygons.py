@@ -67,15 +67,22 @@ def _covered_area(polygon: Polygon) -> float:
         return 0.0
 
 
+#: Most grid points per sample asked for (a polygon that fills less than 1/64 of its bounding box gets fewer samples).
+_GRID_FACTOR = 64
+
+
 def regular_samples(points, count: int) -> np.ndarray:
     """About ``count`` regularly spaced points inside a polygon, shape (m, 2), m >= 1.
 
     A square grid is laid over the bounding box and the points inside are kept;
     the vertices' centroid is returned when the polygon is too thin for the grid.
+    The grid has at most ``_GRID_FACTOR * count`` points, so a thin polygon
+    across a large box (a sliver) costs no more memory than a square one.
     """
     polygon = Polygon(np.asarray(points, dtype=float))
     min_x, min_y, max_x, max_y = polygon.bounds
-    spacing = max(np.sqrt(polygon.area / max(count, 1)), 1e-6)
+    box_area = max((max_x - min_x) * (max_y - min_y), 0.0)
+    spacing = max(np.sqrt(polygon.area / max(count, 1)), np.sqrt(box_area / (_GRID_FACTOR * max(count, 1))), 1e-6)
     xs = np.arange(min_x + spacing / 2, max_x, spacing)
     ys = np.arange(min_y + spacing / 2, max_y, spacing)
     grid = np.array(np.meshgrid(xs, ys)).reshape(2, -1).T

@@ -20,6 +20,7 @@ from shapely.geometry import Polygon
 from chacra.app.designer.documents import MAX_PARTS, MAX_VERTICES
 from chacra.errors import FormatError
 from chacra.geometry import polygon_problem
+from chacra.limits import MAX_COORDINATE
 
 __all__ = ["parts_from_svg", "MAX_SVG_BYTES"]
 
@@ -73,6 +74,11 @@ def _flatten(segments) -> np.ndarray:
     if len(array) > 1 and np.allclose(array[0], array[-1]):
         array = array[:-1]
     return array
+
+
+def _in_range(points: np.ndarray) -> bool:
+    """Whether every coordinate is finite and within the readers' limit (chacra.limits)."""
+    return bool(np.all(np.isfinite(points)) and np.max(np.abs(points), initial=0.0) <= MAX_COORDINATE)
 
 
 def _simplified(points: np.ndarray) -> np.ndarray:
@@ -145,12 +151,16 @@ def parts_from_svg(data: bytes, source: str = "drawing.svg") -> dict[str, Any]:
         notes.append(f"skipped {skipped_open} open path{'s' if skipped_open > 1 else ''} (only closed shapes become parts)")
     if not found:
         raise FormatError(source, "", "no closed shape found: draw each part as a closed path")
-    top = max(float(points[:, 1].max()) for _, _, points in found if len(points))
+    usable = [points for _, _, points in found if len(points) and _in_range(points)]
+    top = max((float(points[:, 1].max()) for points in usable), default=0.0)
     components, used = [], set()
     for number, (name, colour, points) in enumerate(found, start=1):
         label = name or f"shape {number}"
         if len(points) < 3:
             notes.append(f"skipped {label}: too few points")
+            continue
+        if not _in_range(points):  # e.g. L1e400: infinite, or far beyond any sheet
+            notes.append(f"skipped {label}: a coordinate is out of range (at most {MAX_COORDINATE:g} mm)")
             continue
         outline = np.column_stack([points[:, 0], top - points[:, 1]])  # y up
         outline = _simplified(outline)
