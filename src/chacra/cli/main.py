@@ -261,8 +261,9 @@ def _internal(error: BaseException, command: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
-    with contextlib.suppress(AttributeError, ValueError):  # a name that is not UTF-8 is shown escaped, not fatal
-        sys.stdout.reconfigure(errors="backslashreplace")
+    for stream in (sys.stdout, sys.stderr):  # a name that is not UTF-8 is shown escaped, not fatal
+        with contextlib.suppress(AttributeError, ValueError, TypeError):
+            stream.reconfigure(errors="backslashreplace")
     command = "chacra"
     try:
         arguments = build_parser().parse_args(argv)
