@@ -24,6 +24,7 @@ synthesis (see the format specification).
 from __future__ import annotations
 
 import json
+import math
 import sys
 from collections.abc import Iterable
 from typing import Any
@@ -59,6 +60,7 @@ from chacra.limits import (
     MAX_JOINTS,
     MAX_POLYGON_VERTICES,
     MAX_STEPS,
+    MAX_TEXT_LENGTH,
     MAX_TOTAL_VERTICES,
     check_count,
     text_problem,
@@ -248,22 +250,58 @@ def _check_header(document: dict[str, Any], expected_format: str, source: str) -
 
 
 def _check_values(document: Any, source: str) -> None:
-    """Refuse NaN, infinities, integers too large for a float and text that is not UTF-8, anywhere."""
-    pending: list[tuple[str, Any]] = [("", document)]
-    while pending:
-        path, value = pending.pop()
-        if isinstance(value, float) and not np.isfinite(value):
-            raise FormatError(source, path, "NaN and infinite numbers are not allowed")
-        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > sys.float_info.max:
-            raise FormatError(source, path, "number is too large")
-        if isinstance(value, str):
-            _check_text(value, path, source)
-        elif isinstance(value, dict):
-            for key in value:
-                _check_text(key, path, source, key=True)
-            pending.extend((_join(path, key), item) for key, item in reversed(value.items()))
-        elif isinstance(value, list):
-            pending.extend((_join(path, index), item) for index, item in reversed(list(enumerate(value))))
+    """Refuse NaN, infinities, integers too large for a float and text that is not UTF-8, anywhere.
+
+    The walk goes depth first in document order, so the first problem of the
+    file is the one named; a value's JSON path is only worked out for the
+    message (a file may hold a million numbers).
+    """
+    if isinstance(document, dict):
+        for key in document:
+            _check_text(key, "", source, key=True)
+    stack: list[tuple[Any, Iterable]] = [(None, _children(document))]
+    while stack:
+        location, children = stack[-1]
+        for key, item in children:
+            kind = type(item)
+            if kind is float:
+                if not math.isfinite(item):
+                    raise FormatError(source, _render((location, key)), "NaN and infinite numbers are not allowed")
+            elif kind is int:
+                if abs(item) > sys.float_info.max:
+                    raise FormatError(source, _render((location, key)), "number is too large")
+            elif kind is str:
+                if not item.isascii():
+                    _check_text(item, _render((location, key)), source)
+                elif len(item) > MAX_TEXT_LENGTH:
+                    _check_text(item, _render((location, key)), source)
+            elif kind is dict or kind is list:
+                if kind is dict:
+                    for name in item:
+                        if not name.isascii() or len(name) > MAX_TEXT_LENGTH:
+                            _check_text(name, _render((location, key)), source, key=True)
+                stack.append(((location, key), _children(item)))
+                break
+        else:
+            stack.pop()
+
+
+def _children(value: Any) -> Iterable:
+    """(key, item) of an object or (index, item) of a list; nothing for any other value."""
+    if isinstance(value, dict):
+        return iter(value.items())
+    if isinstance(value, list):
+        return enumerate(value)
+    return iter(())
+
+
+def _render(location: Any) -> str:
+    """The JSON path of a location of :func:`_check_values`: nested (parent, key) pairs."""
+    keys = []
+    while location is not None:
+        location, key = location
+        keys.append(key)
+    return _path(reversed(keys))
 
 
 def _check_text(text: str, path: str, source: str, key: bool = False) -> None:
