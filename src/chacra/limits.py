@@ -21,6 +21,8 @@ section "Limits"):
 
 from __future__ import annotations
 
+import numbers
+
 from chacra.errors import FormatError
 from chacra.tolerances import MAX_FILE_BYTES
 
@@ -93,9 +95,9 @@ def check_steps(steps: object, source: str = "--steps") -> int:
     FormatError
         ``--steps: must be a whole number from 1 to 100,000, got 0``.
     """
-    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_STEPS:
+    if isinstance(steps, bool) or not isinstance(steps, numbers.Integral) or not 1 <= steps <= MAX_STEPS:
         raise FormatError(source, "", f"must be a whole number from 1 to {MAX_STEPS:,}, got {_shown(steps)}")
-    return steps
+    return int(steps)
 
 
 def check_seed(seed: object, source: str = "--seed") -> int:
@@ -106,9 +108,9 @@ def check_seed(seed: object, source: str = "--seed") -> int:
     FormatError
         ``--seed: must be a whole number from 0 to 4294967295, got -1``.
     """
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= seed <= MAX_SEED:
         raise FormatError(source, "", f"must be a whole number from 0 to {MAX_SEED}, got {_shown(seed)}")
-    return seed
+    return int(seed)
 
 
 def text_problem(text: str) -> str | None:

@@ -205,3 +205,16 @@ def test_a_device_is_refused():
 def test_a_name_with_a_nul_is_refused():
     with pytest.raises(FormatError, match="not a valid file name"):
         read_bytes("a\x00b.json")
+
+
+def test_the_python_api_refuses_too_many_steps():
+    """simulate and verify allocate in proportion to the steps: 10**12 of them is refused, not attempted."""
+    import numpy as np
+
+    from chacra.examples.linkages import four_bar
+    from chacra.kinematics import motor_angles, simulate
+
+    assert len(motor_angles(np.int64(12))) == 12
+    for steps in (10**12, 100_001):
+        with pytest.raises(FormatError, match="^steps: must be a whole number from 1 to 100,000"):
+            simulate(four_bar(20.0, 40.0, 30.0, 50.0), steps=steps)

@@ -14,6 +14,7 @@ from chacra.kinematics.newton import trace_newton
 from chacra.kinematics.plan import Plan, make_plan
 from chacra.kinematics.trace import Trace
 from chacra.kinematics.workspace import take
+from chacra.limits import check_steps
 from chacra.model import Mechanism, Motion
 from chacra.tolerances import RANK_RELATIVE
 
@@ -98,7 +99,15 @@ class Kinematics:
 
 
 def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:
-    """Motor angles in degrees: ``steps`` equal steps of one revolution from 0 (and 360 too when ``full_turn``)."""
+    """Motor angles in degrees: ``steps`` equal steps of one revolution from 0 (and 360 too when ``full_turn``).
+
+    Raises
+    ------
+    FormatError
+        When ``steps`` is not a whole number from 1 to ``chacra.limits.MAX_STEPS`` (memory and time are
+        proportional to the steps: 10**12 of them would need terabytes).
+    """
+    steps = check_steps(steps, "steps")
     count = steps + 1 if full_turn else steps
     return np.arange(count) * (360.0 / steps)
 
