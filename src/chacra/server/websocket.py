@@ -50,6 +50,8 @@ log = logging.getLogger("chacra.server")
 LIVE_WORKERS = 2
 _pool: concurrent.futures.Executor | None = None
 _pool_lock = threading.Lock()
+#: The warm-up of each worker process: until they are done, checks run in threads (no wait for the start).
+_warming: list[concurrent.futures.Future] = []
 
 
 def answer(text: str | bytes) -> dict[str, Any]:
@@ -118,8 +120,7 @@ def start_workers() -> concurrent.futures.Executor:
             try:
                 _pool = concurrent.futures.ProcessPoolExecutor(
                     LIVE_WORKERS, mp_context=multiprocessing.get_context("spawn"), initializer=_warm)
-                for _ in range(LIVE_WORKERS):
-                    _pool.submit(_warm)
+                _warming[:] = [_pool.submit(_warm) for _ in range(LIVE_WORKERS)]
             except (OSError, ImportError, NotImplementedError, ValueError):  # no processes here: threads
                 log.warning("live checks run in threads: no worker process could be started", exc_info=True)
                 _pool = concurrent.futures.ThreadPoolExecutor(LIVE_WORKERS, thread_name_prefix="chacra-live")
@@ -146,8 +147,10 @@ def _broken(pool: concurrent.futures.Executor) -> None:
 
 
 async def _check(text: str | bytes, dropped: int) -> str:
-    """The answer text, made in a worker process."""
+    """The answer text, made in a worker process (in a thread while the processes start)."""
     pool = start_workers()
+    if not all(future.done() for future in list(_warming)):
+        return await anyio.to_thread.run_sync(answer_text, text, dropped, abandon_on_cancel=True)
     try:
         return await asyncio.get_running_loop().run_in_executor(pool, answer_text, text, dropped)
     except BrokenProcessPool:
@@ -214,6 +217,7 @@ async def _answer(websocket: WebSocket, mailbox: _Mailbox) -> None:
 
 
 async def live(websocket: WebSocket) -> None:
+    start_workers()  # a page opens its socket on load: the workers are ready by its first drag
     await websocket.accept()
     mailbox = _Mailbox()
     try:
