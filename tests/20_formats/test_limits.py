@@ -218,3 +218,11 @@ def test_the_python_api_refuses_too_many_steps():
     for steps in (10**12, 100_001):
         with pytest.raises(FormatError, match="^steps: must be a whole number from 1 to 100,000"):
             simulate(four_bar(20.0, 40.0, 30.0, 50.0), steps=steps)
+
+
+def test_the_python_api_refuses_a_negative_seed():
+    import chacra
+    from chacra.examples import example
+
+    with pytest.raises(FormatError, match="^seed: must be a whole number from 0 to 4294967295, got -1$"):
+        chacra.design(example("nodding-bird"), seed=-1)

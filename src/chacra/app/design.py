@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from chacra.fabrication import FabricationSettings
 from chacra.fabrication import fabricate as fabricate_mechanism
+from chacra.limits import check_seed
 from chacra.model import Character, Mechanism
 from chacra.synthesis import design as synthesize_design
 
@@ -36,7 +37,10 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
     ------
     DesignError
         When a connection cannot be built.
+    FormatError
+        When ``seed`` is not a whole number from 0 to ``chacra.limits.MAX_SEED``.
     """
+    seed = check_seed(seed, "seed")  # numpy takes no negative seed: a one-line refusal, not its traceback
     mechanism = synthesize_design(character, alpha=alpha, seed=seed, min_transmission=min_transmission, **options)
     if not fabricate:
         return mechanism
