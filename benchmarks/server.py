@@ -144,26 +144,46 @@ def _probe(base: str, seconds: float) -> tuple[list[float], list[float]]:
     return probers[0].latencies, probers[1].latencies
 
 
-def _flood(base: str, drags: int, parts: int) -> tuple[list[float], list[float], float, int]:
-    """A floods; returns B's and C's latencies meanwhile, A's time to its last answer and its answer count."""
+def _flooder(base: str, drags: int, parts: int, results) -> None:
+    """Client A, in a process of its own (its JSON and framing work must not slow the probes' measurements)."""
     document = _chain_document(parts)
     last = document["components"][-1]["id"]
-    probers = [_Prober(base, "live"), _Prober(base, "session")]
-    for prober in probers:
-        prober.start()
-    time.sleep(0.5)
+    messages = []
+    for seq in range(drags):
+        pose = document["poses"]["b"].setdefault(last, {"rotation_deg": 0.0, "translation": [0.0, 0.0]})
+        pose["rotation_deg"] = 5.0 + 10.0 * (seq % 100) / 100
+        messages.append(json.dumps({"seq": seq, "document": document}))
+    results.put("ready")
+    results.get()  # the probes run: go
     answers = 0
     with _connect(base) as socket:
         started = time.perf_counter()
-        for seq in range(drags):
-            pose = document["poses"]["b"].setdefault(last, {"rotation_deg": 0.0, "translation": [0.0, 0.0]})
-            pose["rotation_deg"] = 5.0 + 10.0 * (seq % 100) / 100
-            socket.send(json.dumps({"seq": seq, "document": document}))
+        for message in messages:
+            socket.send(message)
         while True:
             answers += 1
             if json.loads(socket.recv(timeout=600)).get("seq") == drags - 1:
                 break
-        flood_seconds = time.perf_counter() - started
+        results.put((time.perf_counter() - started, answers))
+
+
+def _flood(base: str, drags: int, parts: int) -> tuple[list[float], list[float], float, int]:
+    """A floods; returns B's and C's latencies meanwhile, A's time to its last answer and its answer count."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+    results = context.Queue()
+    flooder = context.Process(target=_flooder, args=(base, drags, parts, results))
+    flooder.start()
+    assert results.get(timeout=300) == "ready"
+    probers = [_Prober(base, "live"), _Prober(base, "session")]
+    for prober in probers:
+        prober.start()
+    time.sleep(0.5)
+    results.put("go")
+    time.sleep(0.1)
+    flood_seconds, answers = results.get(timeout=900)
+    flooder.join(timeout=60)
     time.sleep(0.3)
     for prober in probers:
         prober.stop.set()

@@ -24,6 +24,8 @@ from __future__ import annotations
 import asyncio
 import atexit
 import concurrent.futures
+import contextlib
+import os
 import json
 import logging
 import multiprocessing
@@ -48,6 +50,8 @@ log = logging.getLogger("chacra.server")
 
 #: Worker processes of the live checks: most checks running at once, over every connection.
 LIVE_WORKERS = 2
+#: How much lower the workers' scheduling priority is than the server's (``os.nice``).
+WORKER_NICENESS = 5
 _pool: concurrent.futures.Executor | None = None
 _pool_lock = threading.Lock()
 #: The warm-up of each worker process: until they are done, checks run in threads (no wait for the start).
@@ -93,7 +97,8 @@ def _warm() -> None:
     """Import what a check needs, once per worker process, before the first message comes.
 
     The worker also watches the server: when the server process ends, however it ends (killed
-    included), the worker ends too instead of living on, orphaned.
+    included), the worker ends too instead of living on, orphaned. It runs at a lower priority
+    than the server, so that the event loop gets the CPU first when checks keep the cores busy.
     """
     global _watching
     import chacra.app.designer  # noqa: F401
@@ -101,12 +106,13 @@ def _warm() -> None:
     parent = multiprocessing.parent_process()
     if parent is not None and not _watching:
         _watching = True
+        with contextlib.suppress(OSError, AttributeError):
+            os.nice(WORKER_NICENESS)  # the server's own process answers first: a flood cannot starve it of CPU
         threading.Thread(target=_exit_with, args=(parent.sentinel,), daemon=True, name="chacra-parent").start()
 
 
 def _exit_with(sentinel: int) -> None:
     import multiprocessing.connection
-    import os
 
     multiprocessing.connection.wait([sentinel])
     os._exit(0)
