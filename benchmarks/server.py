@@ -105,6 +105,7 @@ class _Prober(threading.Thread):
         self.base, self.kind, self.limit = base, kind, limit
         self.stop = threading.Event()
         self.latencies: list[float] = []
+        self.started: list[float] = []  # when each probe was sent (time.perf_counter)
 
     def run(self) -> None:
         if self.kind == "live":
@@ -118,6 +119,7 @@ class _Prober(threading.Thread):
                     while json.loads(socket.recv(timeout=60)).get("seq") != seq:
                         pass
                     self.latencies.append((time.perf_counter() - started) * 1000)
+                    self.started.append(started)
                     time.sleep(0.01)
         else:
             import httpx
@@ -129,6 +131,7 @@ class _Prober(threading.Thread):
                     started = time.perf_counter()
                     client.get("/api/session").raise_for_status()
                     self.latencies.append((time.perf_counter() - started) * 1000)
+                    self.started.append(started)
                     time.sleep(0.01)
 
 
@@ -180,15 +183,17 @@ def _flood(base: str, drags: int, parts: int) -> tuple[list[float], list[float],
     for prober in probers:
         prober.start()
     time.sleep(0.5)
+    went = time.perf_counter()
     results.put("go")
-    time.sleep(0.1)
     flood_seconds, answers = results.get(timeout=900)
+    ended = time.perf_counter()
     flooder.join(timeout=60)
-    time.sleep(0.3)
     for prober in probers:
         prober.stop.set()
         prober.join(timeout=60)
-    return probers[0].latencies, probers[1].latencies, flood_seconds, answers
+    # only the probes sent while A was sending or waiting for its last answer
+    during = [[ms for ms, at in zip(p.latencies, p.started) if went <= at <= ended] for p in probers]
+    return during[0], during[1], flood_seconds, answers
 
 
 def _concurrent(base: str, clients: int, requests: int) -> tuple[float, list[float]]:
