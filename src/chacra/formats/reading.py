@@ -271,9 +271,7 @@ def _check_values(document: Any, source: str) -> None:
                 if abs(item) > sys.float_info.max:
                     raise FormatError(source, _render((location, key)), "number is too large")
             elif kind is str:
-                if not item.isascii():
-                    _check_text(item, _render((location, key)), source)
-                elif len(item) > MAX_TEXT_LENGTH:
+                if not item.isascii() or len(item) > MAX_TEXT_LENGTH:
                     _check_text(item, _render((location, key)), source)
             elif kind is dict or kind is list:
                 if kind is dict:

@@ -95,7 +95,7 @@ def error_response(error: BaseException, step: str = "the server") -> Response:
     try:
         status, body = error_body(error, step)
         return json_response(body, status)
-    except Exception:  # noqa: BLE001 - the error handler itself must not fail
+    except Exception:  # the error handler itself must not fail
         log.exception("cannot describe an error in %s", step)
         return Response(_LAST_RESORT, status_code=500, media_type="application/json")
 
@@ -138,7 +138,7 @@ class Guard:
 
         try:
             await self.app(scope, receive, watched)
-        except Exception as error:  # noqa: BLE001 - the last line of defence
+        except Exception as error:  # the last line of defence
             log.error("unexpected error in %s %s", scope.get("method"), scope.get("path"), exc_info=error)
             if started:
                 return
