@@ -9,6 +9,7 @@ from chacra.fabrication import FabricationSettings
 from chacra.fabrication.check import FabricationCheck, check_plan
 from chacra.fabrication.errors import UnbuildableError
 from chacra.fabrication.plan import plan_fabrication
+from chacra.limits import check_seed
 from chacra.model import Character, Mechanism
 from chacra.synthesis import DesignReport
 from chacra.synthesis import design_with_report as synthesize_with_report
@@ -73,6 +74,8 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
         first joint the shared check (:mod:`chacra.synthesis.precheck`) refuses.
     UnbuildableError
         When the fabrication check finds problems and ``allow_unbuildable`` is False.
+    FormatError
+        When ``seed`` is not a whole number from 0 to ``chacra.limits.MAX_SEED``.
     """
     return design_with_report(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
                               fabricate=fabricate, fabrication=fabrication, allow_unbuildable=allow_unbuildable,
@@ -94,6 +97,7 @@ def design_checked(character: Character, *, alpha: float = 35.0, seed: int = 0, 
                    allow_unbuildable: bool = False,
                    **options) -> tuple[Mechanism, DesignReport, FabricationCheck | None]:
     """:func:`design_with_report`, with the fabrication check (None without ``fabricate``)."""
+    seed = check_seed(seed, "seed")  # numpy takes no negative seed: a one-line refusal, not its traceback
     require_posed(character)
     if "out_of_phase" in options:
         options["out_of_phase"] = tuple(options["out_of_phase"])
