@@ -76,7 +76,8 @@ def _link_outline(start, end, width: float, shape: int) -> np.ndarray:
     return np.array(points)
 
 
-def random_chain(seed: int, count: int | None = None, turn_range=(10.0, 25.0), region: float = 14.0,
+def random_chain(seed: int, count: int | None = None, turn_range=(15.0, 40.0), region: float = 14.0,
+                 length_range=(45.0, 90.0),
                  sketched: bool = False) -> Character:
     """A random serial character: a pentagonal root and ``count - 1`` links of random shape and length.
 
@@ -91,7 +92,7 @@ def random_chain(seed: int, count: int | None = None, turn_range=(10.0, 25.0), r
     connections, pins, turns, parents, drawn = [], {}, {}, {}, {}
     start, direction, previous = np.array([110.0, 50.0]), rng.uniform(0, math.pi), "root"
     for i in range(1, count):
-        length, width = rng.uniform(45, 90), rng.uniform(8, 16)
+        length, width = rng.uniform(*length_range), rng.uniform(8, 16)
         end = start + length * np.array([math.cos(direction), math.sin(direction)])
         part = f"part{i}"
         drawn[part] = (_link_outline(start, end, width, int(rng.integers(0, 3))), square(start, region),

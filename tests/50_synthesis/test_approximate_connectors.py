@@ -16,11 +16,19 @@ import shapely
 import chacra
 from chacra.analysis.verify import pose_b_tolerance
 from chacra.geometry import Transform
+from chacra.hardware import Hardware
+from chacra.synthesis import DesignOptions
 from chacra.model import Character, Component, Connection
 from chacra.synthesis.connectors import (bar_tip_path, carried_points, connector_frames, coupling_frames,
                                          find_connectors, pose_b_error, relative_frames)
 from chacra.synthesis.frames import apply
 from chacra.synthesis.regions import connection_regions
+
+
+#: The regions below are a few millimetres across: only thin pins fit two holes in them (2.2 mm apart).
+THIN_PINS = Hardware(pin=1.0, hole=1.2, wall=1.0)
+MIN_BAR = 4.0  # the sampling tests keep the bars at least this long ...
+SPACING = (1e-3, 6.0)  # ... and their pivots and their tips this far apart (the algorithm, not the hardware)
 
 
 def approximate_cases(make_two_parts, turn_about, make_square):
@@ -40,7 +48,7 @@ def approximate(make_two_parts, turn_about, make_square):
     results = {}
     for name, character in approximate_cases(make_two_parts, turn_about, make_square).items():
         connection = character.connections[0]
-        found, pole = find_connectors(character, connection, rng=np.random.default_rng(0))
+        found, pole = find_connectors(character, connection, rng=np.random.default_rng(0), min_bar=MIN_BAR, spacing=SPACING)
         results[name] = (character, connection, found, pole)
     return results
 
@@ -171,7 +179,7 @@ def test_the_error_counts_the_parts_the_child_carries(approximate):
     frame_a, frame_b = relative_frames(carrying, connection)
     points = carried_points(carrying, "arm")
     assert np.abs(points).max() > 590.0  # the hand's far end is among them
-    longer, _ = find_connectors(carrying, connection, rng=np.random.default_rng(0))
+    longer, _ = find_connectors(carrying, connection, rng=np.random.default_rng(0), min_bar=MIN_BAR, spacing=SPACING)
     assert longer
     for connector in longer:
         arrival = connector_frames(connector, frame_a, np.array(connector.sweep))
@@ -181,7 +189,7 @@ def test_the_error_counts_the_parts_the_child_carries(approximate):
 
 def test_sampling_is_reproducible(approximate):
     character, connection, found, _ = approximate["cross"]
-    again, _ = find_connectors(character, connection, rng=np.random.default_rng(0))
+    again, _ = find_connectors(character, connection, rng=np.random.default_rng(0), min_bar=MIN_BAR, spacing=SPACING)
     assert again == found
 
 
@@ -200,7 +208,14 @@ def test_nothing_when_even_the_best_approximation_misses_by_more_than_the_tolera
 @pytest.mark.parametrize("name", ["parallel", "cross"])
 def test_approximate_connectors_flow_through_the_design(make_two_parts, turn_about, make_square, name):
     character = approximate_cases(make_two_parts, turn_about, make_square)[name]
-    mechanism, report = chacra.synthesis.design_with_report(character)
+    # a turn of 2 to 8 degrees between regions a few millimetres across: even 1 mm pins get no long enough
+    # crank, so the design is refused; allowed anyway, it is built and the report says why it cannot be made
+    with pytest.raises(chacra.DesignError) as refused:
+        chacra.synthesis.design_with_report(character, DesignOptions(hardware=THIN_PINS))
+    assert "no arm reaches the 2.2 mm two holes need" in str(refused.value)
+    mechanism, report = chacra.synthesis.design_with_report(character, DesignOptions(hardware=THIN_PINS,
+                                                                                     allow_unbuildable=True))
+    assert not report.buildable and report.problems
     assert report.connections[0].connector in ("parallel", "cross")
     verification = chacra.verify(mechanism, character)
     assert verification.ok, verification.problems

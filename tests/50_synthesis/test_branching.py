@@ -38,7 +38,7 @@ def _link(start, end, width: float) -> np.ndarray:
 def random_tree(seed: int) -> Character:
     """A 220 x 150 mm torso with 2-3 limbs around it; limbs are chains of 1-3 links, some forking in two.
 
-    In pose b every link turns by 12-25 degrees (random sign) about its pin, carrying its children.
+    In pose b every link turns by 15-40 degrees (random sign) about its pin, carrying its children.
     """
     rng = np.random.default_rng(seed)
     width, height = 220.0, 150.0
@@ -51,7 +51,7 @@ def random_tree(seed: int) -> Character:
         part = f"p{len(pins) + 1}"
         components.append(Component(part, _link(start, end, thickness)))
         pins[part], parents[part] = complex(*start), parent
-        turns[part] = math.radians(rng.uniform(12, 25) * rng.choice([-1, 1]))
+        turns[part] = math.radians(rng.uniform(15, 40) * rng.choice([-1, 1]))
         regions[part] = (_square(start, 12), _square(start, 12))
         if depth > 1:
             chain(part, end, direction + rng.uniform(-0.5, 0.5), depth - 1)

@@ -181,17 +181,20 @@ def test_two_part_pin_character(make_two_parts, turn_about):
 @pytest.mark.parametrize("alpha, min_transmission", [(20.0, 15.0), (30.0, 25.0), (45.0, 25.0)])
 def test_alpha_option_reaches_the_propagators(alpha, min_transmission):
     character = example("fish-tail")
-    structure = synthesize(character, DesignOptions(alpha_deg=alpha, min_transmission_deg=min_transmission))
+    # the range pinned to one value: every rocker gets that safety angle
+    structure = synthesize(character, DesignOptions(alpha_deg=alpha, min_transmission_deg=min_transmission,
+                                                    alpha_min_deg=alpha, alpha_max_deg=alpha))
     for rocker in structure.rockers.values():
         assert rocker.propagator.moment_arm == pytest.approx(
             rocker.propagator.length_m * math.sin(math.radians(alpha)), rel=1e-12)
-    mechanism = chacra.design(character, alpha=alpha, min_transmission=min_transmission)
+    mechanism = chacra.design(character, alpha=alpha, min_transmission=min_transmission, alpha_min=alpha,
+                              alpha_max=alpha)
     assert_designs_and_verifies(character, mechanism, min_transmission=min_transmission)
 
 
 def test_a_small_alpha_under_the_minimum_transmission_says_what_to_change():
     with pytest.raises(DesignError) as raised:
-        chacra.design(example("fish-tail"), alpha=20.0)
+        chacra.design(example("fish-tail"), alpha=20.0, alpha_min=20.0, alpha_max=20.0)
     assert str(raised.value) == (
         "connection body -> tail1: the best propagator to its children keeps a transmission angle of only "
         "19 degrees, below the minimum of 25; raise --alpha (now 20) or lower --min-transmission")

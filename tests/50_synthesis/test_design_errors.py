@@ -83,14 +83,29 @@ def test_no_crank_trimmer_for_a_half_turn(make_two_parts, turn_about):
         "turn the child less between the poses, or move pose b")
 
 
-def test_no_crank_trimmer_with_a_demanding_minimum_transmission():
+def test_a_demanding_minimum_transmission_leaves_only_short_cranks():
+    # the cranks that keep 75 degrees of transmission are all too short for two holes: say so, with numbers
     error = design_error(example("fish-tail"), min_transmission=75.0)
+    assert str(error) == (
+        "connection body -> tail1: it turns 20 degrees, and with 3 mm pins in 3.2 mm holes no arm reaches the "
+        "5.2 mm two holes need (2.0 mm at best); it needs at least 52 degrees or a part about 2.6 times longer")
+
+
+def test_no_crank_trimmer(monkeypatch):
+    design_module = sys.modules["chacra.synthesis.design"]
+    monkeypatch.setattr(design_module._Designer, "evaluate_crank", lambda *arguments, **keywords: [])
+    error = design_error(example("fish-tail"))
     assert str(error) == (
         "connection body -> tail1: no trimmer makes the motion monotonic between the poses with enough margin; "
         "turn the child less between the poses, or move pose b")
 
 
-def test_no_trimmer_on_the_parents_rocker(turn_about):
+def test_no_trimmer_on_the_parents_rocker(turn_about, monkeypatch):
+    # a first link turning 120 degrees and a second 60 more: designed now (the rocker turns on a pin of its
+    # own); no arm at all on the rocker gives the message
+    assert chacra.design(three_parts(120.0, 60.0, turn_about), fabricate=False)
+    design_module = sys.modules["chacra.synthesis.design"]
+    monkeypatch.setattr(design_module._Designer, "evaluate_arms", lambda *arguments, **keywords: [])
     error = design_error(three_parts(120.0, 60.0, turn_about))
     assert str(error) == (
         "connection a -> b: no trimmer driven by the parent's rocker keeps the motion monotonic with enough "

@@ -65,14 +65,17 @@ def test_rocker_trimmers_have_l_equal_in_both_poses(structure):
 
 def test_propagators(structure):
     character, built = structure
-    alpha = math.radians(DesignOptions().alpha_deg)
+    options = DesignOptions()
     index = built.pose_b_index
     for component, rocker in built.rockers.items():
+        # each rocker's safety angle is chosen within the range, the default first
+        assert options.alpha_min_deg <= rocker.alpha_deg <= options.alpha_max_deg
+        alpha = math.radians(rocker.alpha_deg)
         placement = built.placements[component]
         rotation, translation = placement.frames
         p_a = complex(translation[0] + rotation[0] * placement.rocker_pivot)
         p_b = complex(translation[index] + rotation[index] * placement.rocker_pivot)
-        r = placement.driver_pivot
+        r = rocker.anchor  # bar N's pivot on the parent: the driving arm's pivot, or a hole of its own
         bars = rocker.propagator
         d_a, d_b = abs(r - p_a), abs(r - p_b)
         size = scale(d_a, d_b, bars.length_m, bars.length_n)

@@ -37,14 +37,18 @@ def slide_away() -> Character:
                      (Connection("base", "arm", region, region),), {}, {"arm": Transform(0.0, (400.0, 0.0))})
 
 
-def rocker_cannot_drive() -> Character:
-    """Three parts: the first link turns 120 degrees, too far for a rocker to drive the second 60 more."""
+def barely_turning() -> Character:
+    """Three parts: the first link turns 30 degrees, the second only 3 more: too little for any 3 mm pin's arm."""
     square = lambda x: rect(x - 14, -14, x + 14, 14)  # noqa: E731
-    pose_b = turn_about((40.0, 0.0), 120.0)
+    pose_b = turn_about((40.0, 0.0), 30.0)
     return Character("three", "base", (Component("base", rect(-40, -30, 40, 30)), Component("a", rect(30, -8, 110, 8)),
                                        Component("b", rect(100, -8, 180, 8))),
                      (Connection("base", "a", square(40), square(40)), Connection("a", "b", square(110), square(110))),
-                     {}, {"a": pose_b, "b": pose_b.compose(turn_about((110.0, 0.0), 60.0))})
+                     {}, {"a": pose_b, "b": pose_b.compose(turn_about((110.0, 0.0), 3.0))})
+
+
+SHORT_ARM = ("error: connection a -> b: it turns 3 degrees, and with 3 mm pins in 3.2 mm holes no arm reaches the "
+             "5.2 mm two holes need (1.2 mm at best); it needs at least 13 degrees or a part about 4.1 times longer")
 
 
 def run(folder, *arguments, timeout=180):
@@ -87,13 +91,84 @@ def test_a_failing_design_keeps_an_existing_output(tmp_path, capsys, monkeypatch
 
 def test_the_failing_connection_further_down_is_named(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    rocker_cannot_drive().save("three.chacra.json")
+    barely_turning().save("three.chacra.json")
     code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json"], capsys)
     assert code == 1
-    assert err.splitlines() == [
-        "error: connection a -> b: no trimmer driven by the parent's rocker keeps the motion monotonic with enough "
-        "margin; turn the child less between the poses, or lower --alpha"]
+    assert err.splitlines() == [SHORT_ARM]
     assert not (tmp_path / "three.mechanism.json").exists()
+
+
+def test_without_levers_the_message_offers_them(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    barely_turning().save("three.chacra.json")
+    code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--no-levers"], capsys)
+    assert code == 1
+    assert err.splitlines() == [SHORT_ARM[:-len(" or a part about 4.1 times longer")]
+                                + ", a part about 4.1 times longer, or levers (drop --no-levers)"]
+    assert not (tmp_path / "three.mechanism.json").exists()
+
+
+def test_allow_unbuildable_writes_the_best_design_with_its_problems(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    barely_turning().save("three.chacra.json")
+    code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--allow-unbuildable"],
+                         capsys)
+    assert code == 0, err
+    warnings = err.splitlines()
+    assert warnings and all(line.startswith("warning: part ") for line in warnings)
+    assert all("less than the 5.2 mm that 3 mm pins in 3.2 mm holes need" in line for line in warnings)
+    problems = [line.strip() for line in out.splitlines() if line.strip().startswith("problem: ")]
+    assert [p.removeprefix("problem: ") for p in problems] == [w.removeprefix("warning: ") for w in warnings]
+    assert out.splitlines()[-1] == "wrote three.mechanism.json"
+    assert isinstance(load(tmp_path / "three.mechanism.json"), Mechanism)
+
+
+def test_thinner_pins_make_a_short_arm_enough(tmp_path, capsys, monkeypatch):
+    # 1 mm pins in 1.2 mm holes with 2 mm of wall need only 3.2 mm: the 3 degree turn can be built with them
+    monkeypatch.chdir(tmp_path)
+    barely_turning().save("three.chacra.json")
+    code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--pin", "1",
+                          "--clearance", "0.2"], capsys)
+    assert code == 0, err
+    assert err == ""
+    assert "(1 mm pins in 1.2 mm holes need 3.2 mm)" in out
+    assert "problem:" not in out
+
+
+def test_design_takes_the_hardware_of_export_and_the_file_exports_with_it(tmp_path):
+    assert run(tmp_path, "examples", "nodding-bird", "-o", "bird.chacra.json").returncode == 0
+    result = run(tmp_path, "design", "bird.chacra.json", "-o", "bird.mechanism.json", "--pin", "2", "--hole", "2.2",
+                 "--thickness", "3")
+    assert result.returncode == 0, result.stderr
+    assert "2 mm pins in 2.2 mm holes need 4.2 mm" in result.stdout
+    exported = run(tmp_path, "export", "bird.mechanism.json", "-o", "cut", "--pin", "2", "--hole", "2.2",
+                   "--thickness", "3")
+    assert exported.returncode == 0, exported.stderr
+    assert "closer than" not in exported.stderr
+
+
+@pytest.mark.parametrize("options, message", [
+    (["--pin", "-1"], "error: --pin: must be more than 0 mm, got -1"),
+    (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.9"),
+    (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
+    (["--thickness", "0"], "error: --thickness: must be more than 0 mm, got 0"),
+    (["--alpha-max", "95"], "error: --alpha-max: must be between 0 and 90 degrees, got 95"),
+    (["--alpha-min", "40", "--alpha-max", "30"], "error: --alpha-min: must not exceed --alpha-max (30), got 40"),
+])
+def test_out_of_range_hardware_and_alpha_range_exit_2(tmp_path, capsys, monkeypatch, options, message):
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "nodding-bird", "-o", "bird.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["design", "bird.chacra.json", "-o", "out.mechanism.json", *options], capsys)
+    assert code == 2
+    assert err.splitlines() == [message]
+    assert not (tmp_path / "out.mechanism.json").exists()
+
+
+def test_hole_and_clearance_are_exclusive(tmp_path, capsys):
+    code, out, err = cli(["design", "x.chacra.json", "-o", "x.mechanism.json", "--hole", "3.2", "--clearance", "0.2"],
+                         capsys)
+    assert code == 2
+    assert "not allowed with argument" in err
 
 
 def test_design_writes_a_mechanism_that_verifies(tmp_path):

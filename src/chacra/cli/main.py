@@ -8,6 +8,7 @@ never a traceback.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from pathlib import Path
@@ -15,6 +16,7 @@ from pathlib import Path
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
+from chacra.hardware import DEFAULT_HARDWARE
 
 __all__ = ["main", "build_parser"]
 
@@ -67,6 +69,24 @@ def build_parser() -> argparse.ArgumentParser:
                              "pose b and is in pose a when the others reach pose b (repeat for several)")
     design.add_argument("--no-fabricate", action="store_true",
                         help="write the bare mechanism: no layers and no physical outlines for the added parts")
+    design.add_argument("--alpha-min", type=float, default=20.0,
+                        help="smallest safety angle a rocker may be given, degrees (default 20)")
+    design.add_argument("--alpha-max", type=float, default=50.0,
+                        help="largest safety angle a rocker may be given, degrees (default 50)")
+    design.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
+                        help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); every part keeps its holes "
+                             "a hole and a wall apart")
+    holes = design.add_mutually_exclusive_group()
+    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
+    holes.add_argument("--clearance", type=float, metavar="MM",
+                       help="hole diameter minus pin diameter in mm (default 0.2)")
+    design.add_argument("--thickness", type=float, default=DEFAULT_HARDWARE.thickness, metavar="MM",
+                        help=f"material thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+    design.add_argument("--no-levers", action="store_true",
+                        help="never carry an attachment point beyond a part's outline on a tab (a lever)")
+    design.add_argument("--allow-unbuildable", action="store_true",
+                        help="when no design keeps every part's holes far enough apart, write the best one anyway "
+                             "and list the problems")
 
     examples = commands.add_parser("examples", help="list the built-in characters, or write one")
     examples.add_argument("name", nargs="?", help="the example to write")
@@ -122,17 +142,50 @@ def _verify(arguments) -> int:
     return EXIT_OK if ok else EXIT_FAILED
 
 
-def _design(arguments) -> int:
-    from chacra.app import design_to_file
+def hardware_from_arguments(arguments):
+    """The :class:`~chacra.hardware.Hardware` of ``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``.
 
-    if not 0 < arguments.alpha < 90:
-        raise FormatError("--alpha", "", f"must be between 0 and 90 degrees, got {arguments.alpha:g}")
+    Raises
+    ------
+    FormatError
+        Naming the option at fault.
+    """
+    from chacra.hardware import Hardware, HardwareError
+
+    for option, value in (("--pin", arguments.pin), ("--hole", arguments.hole), ("--clearance", arguments.clearance),
+                          ("--thickness", arguments.thickness)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise FormatError(option, "", f"must be more than 0 mm, got {value:g}")
+    try:
+        if arguments.clearance is not None:
+            return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)
+        hole = arguments.hole if arguments.hole is not None else arguments.pin + 0.2
+        return Hardware(pin=arguments.pin, hole=hole, thickness=arguments.thickness)
+    except HardwareError as error:
+        raise FormatError(f"--{error.field}", "", error.reason) from None
+
+
+def _design(arguments) -> int:
+    from chacra.app.design import design_file
+
+    for option, value in (("--alpha", arguments.alpha), ("--alpha-min", arguments.alpha_min),
+                          ("--alpha-max", arguments.alpha_max)):
+        if not 0 < value < 90:
+            raise FormatError(option, "", f"must be between 0 and 90 degrees, got {value:g}")
+    if arguments.alpha_min > arguments.alpha_max:
+        raise FormatError("--alpha-min", "", f"must not exceed --alpha-max ({arguments.alpha_max:g}), "
+                                             f"got {arguments.alpha_min:g}")
     if not 0 <= arguments.min_transmission < 90:
         raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
-    report = design_to_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
-                            min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase,
-                            fabricate=not arguments.no_fabricate)
+    hardware = hardware_from_arguments(arguments)
+    report = design_file(arguments.character, arguments.output, alpha=arguments.alpha, seed=arguments.seed,
+                         min_transmission=arguments.min_transmission, out_of_phase=arguments.out_of_phase,
+                         fabricate=not arguments.no_fabricate, hardware=hardware, alpha_min=arguments.alpha_min,
+                         alpha_max=arguments.alpha_max, levers=not arguments.no_levers,
+                         allow_unbuildable=arguments.allow_unbuildable)
     print(report.describe())
+    for problem in report.problems:  # written anyway (--allow-unbuildable): say so where errors go
+        print(f"warning: {problem}", file=sys.stderr)
     print(f"wrote {arguments.output}")
     return EXIT_OK
 

@@ -120,7 +120,7 @@ class _Assembler:
         frame_b = self.world.relative_b[component]
         pivot = self.pair(parent, apply(frame_a, placement.rocker_pivot), apply(frame_b, placement.rocker_pivot))
         joint = self.pair(parent, rocker.propagator.joint_a, rocker.propagator.joint_b)
-        anchor = self.pair(parent, placement.driver_pivot, placement.driver_pivot)
+        anchor = self.pair(parent, rocker.anchor, rocker.anchor)
         self.bar(ids["rocker"], "rocker", pivot, joint)
         self.bar(ids["propagator"], "propagator", anchor, joint)
         self.builder.pin(component, ids["rocker"], pivot[0])

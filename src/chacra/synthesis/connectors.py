@@ -39,6 +39,7 @@ import shapely
 
 from chacra.analysis.verify import pose_b_tolerance
 from chacra.geometry import regular_samples
+from chacra.hardware import DEFAULT_HARDWARE
 from chacra.model import Character, Connection
 from chacra.synthesis.frames import Frame, apply, compose, frame_of, invert, to_complex
 from chacra.synthesis.regions import ConnectionRegions, connection_regions
@@ -49,8 +50,7 @@ __all__ = ["Connector", "relative_frames", "find_connectors", "connector_frames"
 _TRANSLATION_SWEEP = math.radians(0.05)  # below this relative rotation the motion is a translation
 _REGION_SAMPLES = 36  # sample points per region for two-bar couplings
 _PATH_SAMPLES = 24  # configurations checked between the poses
-_MIN_BAR = 4.0  # mm: shorter bars cannot carry two pin holes
-_MIN_SPACING = 6.0  # mm between the two bars' ends
+_MIN_BAR = DEFAULT_HARDWARE.min_hole_distance  # mm: shorter bars cannot carry two pin holes (by default)
 _EDGES = 12  # best-ranked edges combined two by two into approximate couplings (66 pairs, both orders)
 _SWEEP_GRID = 9  # first-bar turns tried around the best one in each refinement ...
 _SWEEP_ROUNDS = 5  # ... each a quarter as wide: 4^-5 of a quarter of the turn, a few micro-radians
@@ -144,7 +144,7 @@ def _region_samples(child_wkb: bytes, parent_wkb: bytes) -> tuple[np.ndarray, np
     return to_complex(_samples(child, _REGION_SAMPLES)), to_complex(_samples(parent, 4 * _REGION_SAMPLES))
 
 
-def _bars(regions: ConnectionRegions, frame_a: Frame, frame_b: Frame):
+def _bars(regions: ConnectionRegions, frame_a: Frame, frame_b: Frame, min_bar: float = _MIN_BAR):
     """Exact bars: child points with a parent pivot on their bisector, inside the parent region.
 
     Returns arrays (n,) of pivots (parent frame), tips (child frame), tip positions in poses a and b
@@ -167,7 +167,7 @@ def _bars(regions: ConnectionRegions, frame_a: Frame, frame_b: Frame):
     keep = _covers(regions.parent, pivots) if len(pivots) else np.zeros(0, dtype=bool)
     rows, pivots = rows[keep], pivots[keep]
     reach = np.abs(pivots - at_a[rows])
-    keep = reach >= _MIN_BAR
+    keep = reach >= min_bar
     rows, pivots = rows[keep], pivots[keep]
     return pivots, child_points[rows], at_a[rows], at_b[rows]
 
@@ -308,14 +308,18 @@ def _coupling_paths(pivot, tip_a, second_pivot, second_tip_a, sweep, branch, min
 
 
 def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, frame_a: Frame, frame_b: Frame,
-                        rng: np.random.Generator, pairs: int, min_transmission_deg: float) -> list[Connector]:
-    pivots, tips, at_a, at_b = _bars(regions, frame_a, frame_b)
+                        rng: np.random.Generator, pairs: int, min_transmission_deg: float,
+                        min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None) -> list[Connector]:
+    pivots, tips, at_a, at_b = _bars(regions, frame_a, frame_b, min_bar)
+    pivot_spacing, tip_spacing = spacing or (min_bar, min_bar)
     count = len(pivots)
     if count < 2:
         return []
     first = rng.integers(0, count, size=pairs)
     second = rng.integers(0, count, size=pairs)
-    keep = (np.abs(tips[first] - tips[second]) >= _MIN_SPACING) & (np.abs(pivots[first] - pivots[second]) >= 1e-3)
+    # the two tips are holes of the child, the two pivots holes of the parent
+    keep = ((np.abs(tips[first] - tips[second]) >= tip_spacing)
+            & (np.abs(pivots[first] - pivots[second]) >= pivot_spacing))
     first, second = first[keep], second[keep]
     if not len(first):
         return []
@@ -381,7 +385,8 @@ def _best_turns(pivot, tip_a, second_pivot, second_tip_a, branch, child_tip, chi
 
 def _approximate_two_bars(connection: Connection, regions: ConnectionRegions, frame_a: Frame, frame_b: Frame,
                           rng: np.random.Generator, pairs: int, min_transmission_deg: float, points: np.ndarray,
-                          budget: float) -> list[Connector]:
+                          budget: float, min_bar: float = _MIN_BAR,
+                          spacing: tuple[float, float] | None = None) -> list[Connector]:
     """The paper's sampling: random edges ranked by distance variation, the best combined two by two."""
     child_points, parent_points = _region_samples(shapely.to_wkb(regions.child), shapely.to_wkb(regions.parent))
     if not len(child_points) or not len(parent_points):
@@ -391,7 +396,7 @@ def _approximate_two_bars(connection: Connection, regions: ConnectionRegions, fr
     tips, pivots = child_points[child_index], parent_points[parent_index]
     at_a, at_b = apply(frame_a, tips), apply(frame_b, tips)
     length_a, length_b = np.abs(at_a - pivots), np.abs(at_b - pivots)
-    usable = np.nonzero(np.minimum(length_a, length_b) >= _MIN_BAR)[0]
+    usable = np.nonzero(np.minimum(length_a, length_b) >= min_bar)[0]
     if len(usable) < 2:
         return []
     variation = np.abs(np.log(length_a[usable] / length_b[usable]))
@@ -401,7 +406,9 @@ def _approximate_two_bars(connection: Connection, regions: ConnectionRegions, fr
     edges = ranked[np.sort(first_seen)][:_EDGES]
     upper, lower = np.triu_indices(len(edges), 1)
     first, second = edges[np.concatenate([upper, lower])], edges[np.concatenate([lower, upper])]
-    keep = (np.abs(tips[first] - tips[second]) >= _MIN_SPACING) & (np.abs(pivots[first] - pivots[second]) >= 1e-3)
+    pivot_spacing, tip_spacing = spacing or (min_bar, min_bar)
+    keep = ((np.abs(tips[first] - tips[second]) >= tip_spacing)
+            & (np.abs(pivots[first] - pivots[second]) >= pivot_spacing))
     first, second = first[keep], second[keep]
     if not len(first):
         return []
@@ -432,7 +439,7 @@ def _two_bar_rank(connector: Connector) -> float:
 
 def find_connectors(character: Character, connection: Connection, *, rng: np.random.Generator | None = None,
                     pairs: int = 400, min_transmission_deg: float = 20.0, regions: ConnectionRegions | None = None,
-                    two_bars: bool = True):
+                    two_bars: bool = True, min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None):
     """Candidate connectors for one connection, best first, with what was found about the motion.
 
     Parameters
@@ -447,6 +454,11 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
         The connection's regions (default: :func:`connection_regions`).
     two_bars : bool
         Whether to look for exact two-bar couplings when the exact pin exists too.
+    min_bar : float
+        The shortest bar, and the least distance between the two bars' pivots and between their tips (mm):
+        two holes of one part (:attr:`chacra.hardware.Hardware.min_hole_distance`).
+    spacing : (float, float), optional
+        The least distance between the two bars' pivots and between their tips, when not ``min_bar``.
 
     Returns
     -------
@@ -463,12 +475,13 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
     pin, pole = _pin(connection, regions, frame_a, frame_b)
     found = [pin] if pin is not None else []
     if two_bars or pin is None:
-        found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg)
+        found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg,
+                                     min_bar, spacing)
     if not found:
         budget = pose_b_tolerance(character.largest_extent())
         points = carried_points(character, connection.child)
         approximate = _approximate_two_bars(connection, regions, frame_a, frame_b, rng, pairs,
-                                            min_transmission_deg, points, budget)
+                                            min_transmission_deg, points, budget, min_bar, spacing)
         found = sorted(approximate, key=lambda c: (c.error_mm, -c.margin_deg))
     return found, pole
 

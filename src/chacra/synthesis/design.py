@@ -13,6 +13,7 @@ the largest margins is kept; the result is verified before it is returned.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -21,10 +22,12 @@ import shapely
 
 from chacra.errors import DesignError
 from chacra.geometry import regular_samples
+from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Connection
+from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
 from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
-from chacra.synthesis.frames import Frame, apply, to_complex
+from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import connection_regions
@@ -32,14 +35,20 @@ from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
-_MIN_ARM = 1.0  # mm: a crank or arm shorter than this cannot be built
-BUILDABLE_ARM_MM = 6.0  # mm: shorter, the two pin holes of a bar (3.2 mm) leave little wall between them
-_GOOD_ARM = 8.0  # mm: arms at least this long are easy to cut and pin
+_RELAXED_ARM = 1.0  # mm: with allow_unbuildable, the shortest arm the search still keeps
+_COMFORTABLE = 2.0  # arms this many times the hardware's minimum are long enough: margins count more beyond
+_SATISFIED = 1.1  # once an option's arms are all this many times the minimum, no further options are tried
+_LEVER_COST = 0.3  # mm of arm a lever must win for each mm it sticks out of its part
+_ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
+_LEVER_DIRECTIONS = 16
+_LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
+_LEVER_LONGEST = (15.0, 0.3)  # a lever sticks out at most the larger of 15 mm and 0.3 times its part's size
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
 _ARM_ANGLES = 36  # offsets tried all around when no interval of offsets works whole
 _ARM_FRACTIONS = (0.5, 0.25, 0.75)  # where in the interval of offsets (low to high) arm K is tried
 _TWO_BAR_CANDIDATES = 3
+_SMALL_GEARS = GearSpec(1.25, 20)  # the gears of a crowded root
 
 
 @dataclass(frozen=True)
@@ -64,6 +73,20 @@ class DesignOptions:
         :func:`chacra.synthesis.report.design_with_report`).
     gears : GearSpec
         Module and crank-gear teeth of the gear train of a root with several children.
+    hardware : Hardware
+        Pins and holes: every arm, bar and part keeps its holes at least
+        ``hardware.min_hole_distance`` apart.
+    alpha_min_deg, alpha_max_deg : float
+        The range within which each rocker's safety angle is chosen (``alpha_deg`` is tried first).
+    levers : bool
+        Whether a part too short for a long enough arm may get a lever: an attachment point beyond
+        its outline, on a tab of its physical part.
+    allow_unbuildable : bool
+        When no design keeps every hole far enough apart, return the best one anyway (with the
+        problems listed in the report) instead of raising :class:`DesignError`.
+    rocker_pivots : bool
+        Whether a part's rocker may turn on its own pin, away from where bar L holds the part
+        (False: always on bar L's pin).
     """
 
     alpha_deg: float = 35.0
@@ -73,6 +96,20 @@ class DesignOptions:
     breadth: int = 3
     out_of_phase: tuple[str, ...] = ()
     gears: GearSpec = field(default_factory=GearSpec)
+    hardware: Hardware = DEFAULT_HARDWARE
+    alpha_min_deg: float = 20.0
+    alpha_max_deg: float = 50.0
+    levers: bool = True
+    allow_unbuildable: bool = False
+    rocker_pivots: bool = True
+
+    def alphas(self) -> list[float]:
+        """The safety angles tried for a rocker, degrees: ``alpha_deg`` first, then across the range."""
+        low, high = min(self.alpha_min_deg, self.alpha_deg), max(self.alpha_max_deg, self.alpha_deg)
+        tried = [self.alpha_deg, high, 0.5 * (self.alpha_deg + high), low]
+        # a propagator keeps about alpha as its transmission angle: below the minimum it is refused anyway
+        usable = [a for a in tried if low <= a <= high and (a >= self.min_transmission_deg or a == self.alpha_deg)]
+        return list(dict.fromkeys(round(a, 6) for a in usable))
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +161,9 @@ class Placement:
     progress: np.ndarray
     score: float
     arm_turn: float = 1.0
+    shortest_arm: float = math.inf
+    lever_mm: float = 0.0
+    attach_child: complex | None = None  # where bar L holds the child, child frame (None: on a connector bar)
 
 
 @dataclass(frozen=True, eq=False)
@@ -134,6 +174,9 @@ class Rocker:
     propagator: Propagator
     direction: np.ndarray  # (S+1,) complex, unit, in the component's frame
     margin_deg: float
+    alpha_deg: float = 35.0
+    anchor: complex = 0j  # bar N's pivot on the parent (parent frame)
+    levers: tuple[float, float] = (0.0, 0.0)  # how far M's pivot and N's pivot lie beyond their parts' outlines
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,29 +222,92 @@ def _half_turn_samples(motor_b: np.ndarray, samples: int) -> np.ndarray:
 _LEVERS = (1.0, 0.6, 1.4, 1.8)  # where L may hold a connector's first bar, as fractions of its length
 
 
-def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame):
-    """Candidate points for bar L, in the parent frame in poses a and b, and the child's rocker pivot.
+@dataclass(frozen=True, eq=False)
+class AttachPoints:
+    """Candidate points for bar L on the rotor, in the parent frame in poses a and b.
 
-    Anywhere on the child for a pin; for two bars, along the first bar (at its tip or as a lever).
-
-    Returns
-    -------
+    Attributes
+    ----------
     attach_a, attach_b : complex arrays (n,)
-    rocker_pivots : complex array (n,), child frame
+    rocker_pivots : complex array (n,)
+        The child's rocker pivot for each (child frame).
+    clearance : array (n,)
+        Distance from each point to the rotor's other holes (mm).
+    lever : array (n,)
+        How far each point lies beyond the child's outline (0 on the part).
+    """
+
+    attach_a: np.ndarray
+    attach_b: np.ndarray
+    rocker_pivots: np.ndarray
+    clearance: np.ndarray
+    lever: np.ndarray
+
+    def take(self, which) -> AttachPoints:
+        return AttachPoints(*(v[which] for v in (self.attach_a, self.attach_b, self.rocker_pivots, self.clearance,
+                                                  self.lever)))
+
+
+def _nearest(points: np.ndarray, holes) -> np.ndarray:
+    """Distance from each point (n,) to the nearest of ``holes`` (complex), inf when there are none."""
+    holes = np.asarray(list(holes), dtype=complex)
+    if not len(holes):
+        return np.full(len(points), np.inf)
+    return np.abs(points[:, None] - holes[None, :]).min(axis=1)
+
+
+def _outside(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """How far each point (complex, (n,)) lies outside the polygon ``outline`` (0 inside)."""
+    return shapely.distance(shapely.Polygon(outline), shapely.points(points.real, points.imag))
+
+
+def _longest_lever(outline: np.ndarray) -> float:
+    """How far a lever may stick out of a part: a tab, not a second part (see ``_LEVER_LONGEST``)."""
+    size = float(np.ptp(np.asarray(outline, dtype=float), axis=0).max())
+    return max(_LEVER_LONGEST[0], _LEVER_LONGEST[1] * size)
+
+
+def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray:
+    """Points at ``reach`` (and a third further) from the joint, all around it: the ends of levers.
+
+    Which direction works depends on where the driving arm can sit, so every direction is offered;
+    the caller keeps those beyond the outline.
+    """
+    directions = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))
+    return np.concatenate([tip + directions * reach * factor for factor in _LEVER_REACH])
+
+
+def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
+                   holes: list[complex], lever_reach: float | None = None) -> AttachPoints:
+    """Candidate points for bar L, each with how far it is from the rotor's other holes.
+
+    Anywhere on the child for a pin (its other holes: the pin and the pins to its own children,
+    ``holes``, child frame); with ``lever_reach``, only points beyond its outline at about that
+    distance from the pin (a lever). For two bars, along the first bar (at its tip or as a lever).
     """
     if connector.kind == "pin":
         outline = character.component(connector.child).outline
-        points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
-        points = points[np.abs(points - connector.tip) > _MIN_ARM]
-        return apply(frame_a, points), apply(frame_b, points), points
+        if lever_reach is None:
+            points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
+            lever = np.zeros(len(points))
+        else:
+            points = _lever_points(outline, connector.tip, lever_reach)
+            lever = _outside(outline, points)
+            usable = (lever > 0) & (lever <= _longest_lever(outline))
+            points, lever = points[usable], lever[usable]
+        clearance = np.minimum(np.abs(points - connector.tip), _nearest(points, holes))
+        return AttachPoints(apply(frame_a, points), apply(frame_b, points), points, clearance, lever)
     tip_a = apply(frame_a, connector.tip)
-    levers = connector.pivot + np.array(_LEVERS) * (tip_a - connector.pivot)
-    levers = levers[np.abs(levers - connector.pivot) > _MIN_ARM]
+    fractions = np.array(_LEVERS)
+    levers = connector.pivot + fractions * (tip_a - connector.pivot)
+    clearance = np.abs(levers - connector.pivot)
+    clearance = np.where(fractions == 1.0, clearance, np.minimum(clearance, np.abs(levers - tip_a)))
     turned = connector.pivot + np.exp(1j * connector.sweep) * (levers - connector.pivot)
-    return levers, turned, np.full(len(levers), connector.tip)
+    return AttachPoints(levers, turned, np.full(len(levers), connector.tip), clearance, np.zeros(len(levers)))
 
 
-_SIMULATED = 400  # candidates per connector that are simulated over the whole turn
+_SIMULATED = 400  # crank candidates per connector that are simulated over the whole turn
+_SIMULATED_ARMS = 96  # arm candidates per call, ranked first by their arms and transmission at the poses
 
 
 def _largest(values: np.ndarray, count: int) -> np.ndarray:
@@ -228,6 +334,28 @@ def _spread_top(ok: np.ndarray, scores: np.ndarray, pivots: np.ndarray, count: i
             if len(chosen) == count:
                 break
     return np.array(chosen, dtype=int)
+
+
+def _preselect(keep: np.ndarray, shortest: np.ndarray, rank: np.ndarray, minimum: float,
+               count: int = _SIMULATED) -> np.ndarray:
+    """The candidates worth simulating: the ``count`` best by ``rank`` among those whose arms are long
+    enough; when none is, the ones with the longest arms (to tell the person how short they fall)."""
+    long_enough = keep & (shortest >= minimum)
+    if long_enough.any():
+        return long_enough & _largest(np.where(long_enough, rank, -np.inf), count)
+    return keep & _largest(np.where(keep, shortest, -np.inf), count)
+
+
+def _turn(frame_a: Frame, frame_b: Frame) -> float:
+    """The child's turn relative to its parent from pose a to pose b (radians, in (-pi, pi])."""
+    return float(np.angle(frame_b[0] / frame_a[0]))
+
+
+def _either(ways: list[str]) -> str:
+    """``"a"``, ``"a or b"``, ``"a, b, or c"``."""
+    if len(ways) <= 2:
+        return " or ".join(ways)
+    return ", ".join(ways[:-1]) + ", or " + ways[-1]
 
 
 def _sine(first, second) -> np.ndarray:
@@ -273,31 +401,67 @@ def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarr
     return pivots[inside], which[inside], turn[inside]
 
 
-def _score(margin_deg, arm, coupler, extent, exact, compact: float = 0.0) -> np.ndarray:
-    """Larger transmission margins and longer arms (stronger moment arms) score higher; so do exact pins.
+def _score(margin_deg, shortest, minimum, coupler, extent, exact, compact: float = 0.0) -> np.ndarray:
+    """Longer shortest arms score highest, then larger transmission margins; exact pins a little more.
 
-    ``compact`` > 0 also prefers short bars L: a geared limb whose crank sits near the joint it
-    drives leaves room on the root for the gear train.
+    Every arm counts up to ``_COMFORTABLE`` times the hardware's minimum (a stronger moment arm,
+    less play); beyond that the margins decide. ``compact`` > 0 also prefers short bars L: a geared
+    limb whose crank sits near the joint it drives leaves room on the root for the gear train.
     """
-    size = np.minimum(arm / _GOOD_ARM, 1.0) - 1.5 * (arm < BUILDABLE_ARM_MM)
+    comfortable = _COMFORTABLE * minimum
+    size = 4.0 * np.minimum(shortest, comfortable) / comfortable
     length = compact * coupler / extent + np.maximum(coupler / (2.0 * extent) - 1.0, 0.0)
-    return np.minimum(margin_deg, 50.0) / 50.0 + size - length + (0.25 if exact else 0.0)
+    return size + np.minimum(margin_deg, 50.0) / 50.0 - length + (0.25 if exact else 0.0)
+
+
+def _poles(character: Character) -> dict[str, list[complex]]:
+    """Where each part's pins would be (the poles of its connections), in the part's own frame.
+
+    Holes that an attachment point or a crank axle must keep clear of; two-bar connectors put
+    their pins elsewhere, and the assembled mechanism is checked hole by hole in the end.
+    """
+    holes: dict[str, list[complex]] = {c.id: [] for c in character.components}
+    for connection in character.connections:
+        frame_a, frame_b = relative_frames(character, connection)
+        rotation, translation = compose(frame_b, invert(frame_a))
+        if abs(1 - rotation) < 1e-9:
+            continue
+        pole = translation / (1 - rotation)
+        holes[connection.parent].append(complex(pole))
+        holes[connection.child].append(complex(apply(invert(frame_a), pole)))
+    return holes
+
+
+@dataclass
+class _Shortfall:
+    """The longest arm any otherwise working candidate of a connection reached, when too short."""
+
+    longest: float = 0.0
+    what: str = "arm"
 
 
 class _Designer:
-    def __init__(self, character: Character, options: DesignOptions) -> None:
+    def __init__(self, character: Character, options: DesignOptions, relaxed: bool = False,
+                 crank_gear: GearSpec | None = None) -> None:
         self.character = character
+        self.crank_gear = crank_gear or options.gears  # the gear each crank of a geared root must fit on
         self.options = options
         self.rng = np.random.default_rng(options.seed)
         self.extent = character.largest_extent()
-        self.alpha = math.radians(options.alpha_deg)
+        self.hardware = options.hardware
+        # the hard constraint: two holes of one part at least this far apart (relaxed: allow_unbuildable)
+        self.minimum = _RELAXED_ARM if relaxed else options.hardware.min_hole_distance
         self.failures: dict[str, DesignError] = {}
         # a root with several children must leave room for the gear train between their cranks
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
+        self.short: dict[str, _Shortfall] = {}  # child id -> the longest arm found below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
         self.connectors: dict[str, list[Connector]] = {}
+        self.holes = _poles(character)
+        self.active: dict[str, Placement] = {}  # the placement being tried for each part on the current path
+        self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
 
     # -- connectors ------------------------------------------------------
     def connectors_for(self, connection: Connection, stage: int) -> list[Connector]:
@@ -307,7 +471,7 @@ class _Designer:
             regions = connection_regions(self.character, connection)
             found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
                                           min_transmission_deg=self.options.min_transmission_deg,
-                                          two_bars=stage == 1)
+                                          two_bars=stage == 1, min_bar=self.minimum)
             self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
                                     else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
             if stage == 1 and not self.connectors[(connection.child, 0)] and not self.connectors[key]:
@@ -316,6 +480,35 @@ class _Designer:
 
     def fail(self, connection: Connection, reason: str, hint: str) -> None:
         self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
+
+    def note_short(self, connection: Connection, shortest: np.ndarray, valid: np.ndarray) -> None:
+        """Remember the longest shortest-arm of the working candidates, for the message when all are too short."""
+        if valid.any():
+            best = float(shortest[valid].max())
+            entry = self.short.setdefault(connection.child, _Shortfall())
+            entry.longest = max(entry.longest, best)
+
+    def short_arm_failure(self, connection: Connection) -> None:
+        """Fail a connection whose arms all came out shorter than the hardware allows, with the cheapest fix."""
+        shortfall = self.short.get(connection.child)
+        if shortfall is None or shortfall.longest <= 0 or shortfall.longest >= self.minimum:
+            return
+        frame_a, frame_b = relative_frames(self.character, connection)
+        turn = _turn(frame_a, frame_b)
+        hardware = self.hardware
+        fix = cheapest_fix(shortfall.longest, turn, hardware)
+        ways = []
+        if fix.turn_deg is not None:
+            ways.append(f"at least {math.ceil(fix.turn_deg):.0f} degrees")
+        ways.append(f"a part about {math.ceil(fix.scale * 10.0) / 10.0:.1f} times longer")
+        if fix.pin is not None and fix.pin < hardware.pin:
+            ways.append(f"{{pin}} {fix.pin:g}")
+        if not self.options.levers:
+            ways.append("{levers}")
+        best = math.floor(shortfall.longest * 10.0) / 10.0  # never "5.2 at best" for 5.19
+        reason = (f"it turns {abs(math.degrees(turn)):.0f} degrees, and with {hardware.describe()} no arm reaches "
+                  f"the {hardware.min_hole_distance:g} mm two holes need ({best:.1f} mm at best)")
+        self.fail(connection, reason, "it needs " + _either(ways))
 
     # -- trimmers driven by the crank -----------------------------------
     def crank_placements(self, connection: Connection, motor: np.ndarray | None = None,
@@ -328,38 +521,72 @@ class _Designer:
         root = self.character.component(connection.parent)
         frame_a, frame_b = relative_frames(self.character, connection)
         results = []
-        for stage in (0, 1):
-            for connector in self.connectors_for(connection, stage):
-                attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
-                if motor_b is None:
-                    pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
-                    picks = (np.repeat(pivots, len(attach_a)), np.tile(np.arange(len(attach_a)), len(pivots)),
-                             np.ones(len(pivots) * len(attach_a)))
-                else:
-                    picks = _geared_pivots(root.outline, attach_a, attach_b, motor_b, motor_pivot,
-                                           2 * GearSpec(1.0, 18).crank_radius + 4.0)
-                o, which, turn = picks
-                results += self.evaluate_crank(connection, connector, o, attach_a[which], attach_b[which],
-                                               rocker_pivots[which], frame_a, turn, motor,
-                                               limit or self.options.breadth)
+        for reach in self.lever_reaches(connection, math.pi):
+            for stage in (0, 1):
+                for connector in self.connectors_for(connection, stage):
+                    points = _attach_points(self.character, connector, frame_a, frame_b,
+                                            self.holes[connection.child], reach)
+                    if not len(points.attach_a):
+                        continue
+                    if motor_b is None:
+                        pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
+                        picks = (np.repeat(pivots, len(points.attach_a)),
+                                 np.tile(np.arange(len(points.attach_a)), len(pivots)),
+                                 np.ones(len(pivots) * len(points.attach_a)))
+                    else:
+                        picks = _geared_pivots(root.outline, points.attach_a, points.attach_b, motor_b, motor_pivot,
+                                               2 * GearSpec(1.0, 18).crank_radius + 4.0)
+                    o, which, turn = picks
+                    results += self.evaluate_crank(connection, connector, o, points.take(which), frame_a, turn,
+                                                   motor, limit or self.options.breadth)
+                if results:
+                    break
             if results:
                 break
         results.sort(key=lambda r: -r[0].score)
         if not results:
+            self.short_arm_failure(connection)
             self.fail(connection, "no trimmer makes the motion monotonic between the poses with enough margin",
                       "turn the child less between the poses, or move pose b")
         return results[: limit or self.options.breadth]
 
-    def evaluate_crank(self, connection, connector, o, x_a, x_b, points, frame_a, turn, motor=None, limit=3):
+    def lever_reaches(self, connection: Connection, swing: float) -> list[float | None]:
+        """None (points on the part), then, when levers are allowed, the radius a long enough arm needs.
+
+        The lever pass is only run when no point of the part gives a long enough arm.
+        """
+        reaches: list[float | None] = [None]
+        if not self.options.levers:
+            return reaches
+        frame_a, frame_b = relative_frames(self.character, connection)
+        turn = abs(_turn(frame_a, frame_b))
+        if turn < 1e-3:
+            return reaches
+        # arm_length_bound solved for the radius: rho = K sin(beta/2) / sin(theta/2), with some room
+        need = 1.25 * self.minimum * abs(math.sin(swing / 2.0)) / math.sin(turn / 2.0)
+        if need <= 1.5 * self.extent:
+            reaches.append(need)
+        return reaches
+
+    def evaluate_crank(self, connection, connector, o, points: AttachPoints, frame_a, turn, motor=None, limit=3):
+        x_a, x_b = points.attach_a, points.attach_b
         crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
         direction_a, direction_b = crank_directions(o, x_a, x_b)
         motor_b = np.mod(turn * np.angle(direction_b * np.conj(direction_a)), 2 * math.pi)  # unit vectors
-        keep = (crank >= _MIN_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
-        keep &= _largest(np.where(keep, crank, -np.inf), _SIMULATED)
+        root_holes = list(self.holes[connection.parent]) + [connector.pivot] + self.root_busy
+        if connector.second_pivot is not None:
+            root_holes.append(connector.second_pivot)
+        shortest = np.minimum.reduce([crank, coupler, points.clearance, _nearest(o, root_holes)])
+        keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
+        if self.compact:  # the crank is a gear: its pin must keep a wall to the teeth
+            spec = self.crank_gear
+            keep &= crank <= spec.crank_radius - 1.25 * spec.module - self.hardware.hole / 2 - self.hardware.wall
+        keep = _preselect(keep, shortest, shortest, self.minimum)
         if not keep.any():
             return []
-        o, points, x_a, x_b, crank, coupler, direction_a, motor_b, turn = (
-            v[keep] for v in (o, points, x_a, x_b, crank, coupler, direction_a, motor_b, turn))
+        o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
+            v[keep] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest))
+        points = points.take(keep)
         if motor is None:
             motor = _half_turn_samples(motor_b, self.options.samples)
         else:
@@ -367,27 +594,42 @@ class _Designer:
         arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * turn[:, None] * motor)
         pivot = np.full(len(o), connector.pivot)
         motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, self.options.samples // 2)
-        ok = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
-        scores = _score(motion.margin_deg, crank, coupler, self.extent, connector.kind == "pin",
-                        compact=self.compact)
+        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        self.note_short(connection, shortest, valid)
+        ok = valid & (shortest >= self.minimum)
+        scores = _score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
+                        connector.kind == "pin", compact=self.compact) - 2.0 * (points.lever > 0)
         progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
         results = []
         for k in _spread_top(ok, scores, o, limit):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
-            placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]), complex(points[k]),
-                                  complex(o[k]), float(crank[k]),
+            placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
+                                  complex(points.rocker_pivots[k]), complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
-                                  float(motion.margin_deg[k]), progress[k], float(scores[k]), float(turn[k]))
+                                  float(motion.margin_deg[k]), progress[k], float(scores[k]), float(turn[k]),
+                                  float(shortest[k]), float(points.lever[k]),
+                                  complex(points.rocker_pivots[k]) if connector.kind == "pin" else None)
             results.append((placement, np.array(motor[k])))
         return results
 
     # -- rockers and the trimmers they drive -------------------------------
-    def rocker(self, placement: Placement, side: float, pose_b_index: int) -> Rocker | None:
+    def rocker(self, placement: Placement, side: float, pose_b_index: int, alpha_deg: float,
+               anchor: complex | None = None, levers: tuple[float, float] = (0.0, 0.0)) -> Rocker | None:
+        """The propagator that turns the child's rocker about ``placement.rocker_pivot`` (None when none fits).
+
+        Bar N turns on the parent about ``anchor`` (default: the driving arm's pivot, one hole for both).
+        """
         rotation, translation = placement.frames
         p = translation + rotation * placement.rocker_pivot  # the child's rocker pivot, parent frame
-        r = placement.driver_pivot
-        found = propagator(r, complex(p[0]), complex(p[pose_b_index]), self.alpha, side)
+        r = placement.driver_pivot if anchor is None else anchor
+        found = propagator(r, complex(p[0]), complex(p[pose_b_index]), math.radians(alpha_deg), side)
         if found is None:
+            return None
+        child = placement.connection.child
+        bars = min(found.length_m, found.length_n)
+        if bars < self.minimum:
+            entry = self.short.setdefault(child, _Shortfall(what="propagator"))
+            entry.longest = max(entry.longest, bars)
             return None
         branch = side_of(p[0], r, found.joint_a)
         q, height_squared, sine = circle_meet(p, found.length_m, r, found.length_n, branch)
@@ -396,46 +638,62 @@ class _Designer:
             return None
         # the propagator meets its safety angle exactly at the poses: a user who asks for a
         # smaller alpha than the minimum transmission angle accepts that margin for it
-        if margin < min(self.options.min_transmission_deg, self.options.alpha_deg) - 1e-6:
-            child = placement.connection.child
+        if margin < min(self.options.min_transmission_deg, alpha_deg) - 1e-6:
             self.thin_rockers[child] = max(margin, self.thin_rockers.get(child, 0.0))
             return None
         direction = (q - p) / (found.length_m * rotation)
-        return Rocker(placement.connection.child, found, direction, margin)
+        return Rocker(child, found, direction, margin, alpha_deg, complex(r), levers)
 
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
         frame_a, frame_b = relative_frames(self.character, connection)
-        offsets = np.arange(_ARM_ANGLES) * (2 * math.pi / _ARM_ANGLES)
+        # half a step off bar M's direction: an arm never lies exactly along M or against it (a rocker whose
+        # three holes are in line is a degenerate plate)
+        offsets = (np.arange(_ARM_ANGLES) + 0.5) * (2 * math.pi / _ARM_ANGLES)
         o = parent.rocker_pivot  # in the frame of the part that carries the rocker
+        swing = float(np.angle(rocker.direction[pose_b_index] / rocker.direction[0]))
         results = []
-        for stage in (0, 1):
-            for connector in self.connectors_for(connection, stage):
-                attach_a, attach_b, rocker_pivots = _attach_points(self.character, connector, frame_a, frame_b)
-                # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
-                # the middle, and a quarter either side of it gives the search two alternatives
-                bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], attach_a, attach_b)
-                gamma = (bounds.low + np.array(_ARM_FRACTIONS)[:, None] * (bounds.high - bounds.low)).ravel()
-                usable = np.tile(bounds.finite, len(_ARM_FRACTIONS))  # else K passes through infinity
-                tile = tuple(np.tile(v, len(_ARM_FRACTIONS))[usable] for v in (attach_a, attach_b, rocker_pivots))
-                found = self.evaluate_arms(connection, connector, o, gamma[usable], *tile, rocker, frame_a,
-                                           pose_b_index, parent.progress)
-                if max((p.arm_length for p in found), default=0.0) < BUILDABLE_ARM_MM:
-                    # no interval gives a buildable arm K: also try offsets all around
-                    tile = (np.tile(attach_a, len(offsets)), np.tile(attach_b, len(offsets)),
-                            np.tile(rocker_pivots, len(offsets)))
-                    found += self.evaluate_arms(connection, connector, o, np.repeat(offsets, len(attach_a)), *tile,
-                                                rocker, frame_a, pose_b_index, parent.progress)
-                results += found
+        above = self.active.get(connection.parent)
+        taken = [o] + ([above.attach_child] if above is not None and above.attach_child is not None else [])
+        for reach in self.lever_reaches(connection, swing):
+            for stage in (0, 1):
+                for connector in self.connectors_for(connection, stage):
+                    if connector.kind != "pin" and _nearest(np.array([connector.pivot, connector.second_pivot]),
+                                                            taken).min() < self.minimum:
+                        continue  # its bars would pivot too close to the parent's own holes
+                    points = _attach_points(self.character, connector, frame_a, frame_b,
+                                            self.holes[connection.child], reach)
+                    if not len(points.attach_a):
+                        continue
+                    # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
+                    # the middle, and a quarter either side of it gives the search two alternatives
+                    bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], points.attach_a,
+                                         points.attach_b)
+                    gamma = (bounds.low + np.array(_ARM_FRACTIONS)[:, None] * (bounds.high - bounds.low)).ravel()
+                    usable = np.tile(bounds.finite, len(_ARM_FRACTIONS))  # else K passes through infinity
+                    tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(_ARM_FRACTIONS))[usable])
+                    found = self.evaluate_arms(connection, connector, o, gamma[usable], tiled, rocker, frame_a,
+                                               pose_b_index, parent.progress)
+                    if max((p.shortest_arm for p in found), default=0.0) < _SATISFIED * self.minimum:
+                        # no interval gives a comfortable arm K: also try offsets all around
+                        tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(offsets)))
+                        found += self.evaluate_arms(connection, connector, o,
+                                                    np.repeat(offsets, len(points.attach_a)), tiled, rocker,
+                                                    frame_a, pose_b_index, parent.progress)
+                    results += found
+                if results:
+                    break
             if results:
                 break
         results.sort(key=lambda p: -p.score)
         if not results:
+            self.short_arm_failure(connection)
             self.fail(connection, "no trimmer driven by the parent's rocker keeps the motion monotonic "
                                   "with enough margin", "turn the child less between the poses, or lower {alpha}")
         return results[: self.options.breadth]
 
-    def evaluate_arms(self, connection, connector, o, gamma, x_a, x_b, points, rocker, frame_a, pose_b_index,
+    def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
                       parent_progress):
+        x_a, x_b = points.attach_a, points.attach_b
         turn = np.exp(1j * gamma)
         direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
         arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
@@ -444,46 +702,213 @@ class _Designer:
         turn = np.where(flip, -turn, turn)
         arm = np.abs(arm)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
-        keep = np.isfinite(arm) & (arm >= _MIN_ARM) & (arm <= 2 * self.extent) & (coupler > _MIN_ARM)
+        keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent) & (coupler > _RELAXED_ARM)
         end_a, end_b = o + arm * direction_a * np.where(flip, -1, 1), o + arm * direction_b * np.where(flip, -1, 1)
+        joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
+        shortest = np.minimum.reduce([np.nan_to_num(arm), coupler, points.clearance, np.abs(end_a - joint_a)])
         at_poses = np.minimum(_sine(x_a - end_a, x_a - connector.pivot), _sine(x_b - end_b, x_b - connector.pivot))
-        keep &= _largest(np.where(keep, at_poses, -np.inf), _SIMULATED)
+        comfortable = _COMFORTABLE * self.hardware.min_hole_distance
+        rank = np.minimum(shortest, comfortable) / comfortable + at_poses  # arms first, then transmission
+        keep = _preselect(keep, shortest, rank, self.minimum, _SIMULATED_ARMS)
         if not keep.any():
             return []
-        gamma, turn, points, x_a, x_b, arm, coupler = (v[keep] for v in (gamma, turn, points, x_a, x_b, arm, coupler))
+        gamma, turn, x_a, x_b, arm, coupler, shortest = (v[keep] for v in (gamma, turn, x_a, x_b, arm, coupler,
+                                                                            shortest))
+        points = points.take(keep)
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
-        pivot = np.full(len(points), connector.pivot)
+        pivot = np.full(len(x_a), connector.pivot)
         motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index)
-        ok = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        self.note_short(connection, shortest, valid)
+        ok = valid & (shortest >= self.minimum)
         progress = motion.sweep / motion.sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
-        scores = _score(motion.margin_deg, arm, coupler, self.extent, connector.kind == "pin") - 4.0 * lag
+        scores = (_score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
+                         connector.kind == "pin") - 4.0 * lag - 2.0 * (points.lever > 0))
         results = []
         for k in _top(ok, scores, self.options.breadth):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
-            results.append(Placement(connection, connector, complex(x_a[k]), complex(x_b[k]), complex(points[k]),
-                                     complex(o), float(arm[k]),
+            results.append(Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
+                                     complex(points.rocker_pivots[k]), complex(o), float(arm[k]),
                                      complex(rocker.direction[0] * turn[k]), float(gamma[k]), float(coupler[k]),
-                                     frames, float(motion.margin_deg[k]), progress[k], float(scores[k])))
+                                     frames, float(motion.margin_deg[k]), progress[k], float(scores[k]),
+                                     shortest_arm=float(shortest[k]), lever_mm=float(points.lever[k]),
+                                     attach_child=(complex(points.rocker_pivots[k]) if connector.kind == "pin"
+                                                   else None)))
         return results
 
     # -- the search over the tree ---------------------------------------------
-    def subtree(self, component: str, placement: Placement, structure: Structure) -> bool:
-        """Place every connection below ``component`` (reached through ``placement``); True on success."""
+    def propagator_pivots(self, component: str, placement: Placement, pose_b_index: int, alpha_deg: float):
+        """Pivots for bar M (on the part) and bar N (on its parent) worth trying, most promising first.
+
+        M's length is ``|d_a - d_b| / (2 cos alpha)`` for the distances ``d`` between the two pivots;
+        as the part turns by ``theta`` about its pin ``c``, ``d`` changes by about ``theta`` times the
+        distance from ``c`` to the line through both pivots, so a narrow straight chain needs one
+        pivot off to the side. The arms the rocker carries for the part's children grow with how far
+        M's pivot is from the children's pins. Candidates: bar L's pin and samples of the part for M,
+        the driving arm's pivot and samples of the parent for N, and, when levers are allowed, points
+        around the pin at the distance a long enough M needs, beyond the outlines (levers). Each pair
+        is ranked by the shorter of M's length and the children's expected arm, less a little per mm
+        of lever.
+
+        Returns
+        -------
+        list of (pivot, anchor, (pivot lever, anchor lever))
+            Pivot in the part's frame, anchor in the parent's.
+        """
+        held, driver = placement.rocker_pivot, placement.driver_pivot
+        if not self.options.rocker_pivots:
+            return [(held, None, (0.0, 0.0))]
+        character = self.character
+        parent = placement.connection.parent
+        rotation, translation = placement.frames
+        alpha = math.radians(alpha_deg)
+        frame_a, frame_b = relative_frames(character, placement.connection)
+        theta = max(abs(_turn(frame_a, frame_b)), 1e-3)
+        pole = self.pole(placement.connection)
+        pin = complex(apply(frame_a, pole))  # the part's pin, parent frame, pose a
+        comfortable = _COMFORTABLE * self.hardware.min_hole_distance
+        distance = _SATISFIED * self.minimum * 2.0 * math.cos(alpha) / theta  # from the pin to the pivots' line
+        around = pin + np.concatenate([distance * f * np.exp(1j * np.linspace(0, 2 * math.pi, 12, endpoint=False))
+                                       for f in (0.75, 1.0)])
+        # M's pivot: on the part (child frame)
+        child_outline = character.component(component).outline
+        child_holes = list(self.holes[component]) + [placement.connector.tip]
+        if placement.connector.kind != "pin":
+            child_holes.append(placement.connector.second_tip)
+        pivots = to_complex(regular_samples(child_outline, _ATTACH_SAMPLES))
+        pivot_levers = np.zeros(len(pivots))
+        if self.options.levers:
+            extra = apply(invert(frame_a), around)
+            outside = _outside(child_outline, extra)
+            extra, outside = extra[outside <= _longest_lever(child_outline)], outside[outside <= _longest_lever(child_outline)]
+            pivots = np.concatenate([pivots, extra])
+            pivot_levers = np.concatenate([pivot_levers, outside])
+        ok = (_nearest(pivots, child_holes) >= self.minimum) & (np.abs(pivots - held) >= self.minimum)
+        pivots, pivot_levers = np.concatenate([[held], pivots[ok]]), np.concatenate([[0.0], pivot_levers[ok]])
+        # N's pivot: on the parent (parent frame)
+        parent_outline = character.component(parent).outline
+        parent_holes = list(self.holes[parent]) + [driver, placement.connector.pivot]
+        if parent == character.root:
+            parent_holes += self.root_busy
+        above = self.active.get(parent)
+        if above is not None:  # the parent's own holes: where bar L holds it, where its rocker turns
+            parent_holes += [h for h in (above.attach_child, above.rocker_pivot) if h is not None]
+        if placement.connector.second_pivot is not None:
+            parent_holes.append(placement.connector.second_pivot)
+        anchors = to_complex(regular_samples(parent_outline, _ATTACH_SAMPLES))
+        anchor_levers = np.zeros(len(anchors))
+        if self.options.levers:
+            outside = _outside(parent_outline, around)
+            fits = outside <= _longest_lever(parent_outline)
+            anchors = np.concatenate([anchors, around[fits]])
+            anchor_levers = np.concatenate([anchor_levers, outside[fits]])
+        ok = _nearest(anchors, parent_holes) >= self.minimum
+        anchors, anchor_levers = np.concatenate([[driver], anchors[ok]]), np.concatenate([[0.0], anchor_levers[ok]])
+        p_a = translation[0] + rotation[0] * pivots
+        p_b = translation[pose_b_index] + rotation[pose_b_index] * pivots
+        d_a = np.abs(anchors[None, :] - p_a[:, None])
+        d_b = np.abs(anchors[None, :] - p_b[:, None])
+        bar_m = np.abs(d_a - d_b) / (2.0 * math.cos(alpha))
+        bar_n = np.minimum(d_a, d_b) - bar_m  # N is about as long as the pivots are apart, less M
+        children = [self.pole(c) for c in character.children(component)]
+        swing = math.sin(math.pi / 2 - alpha)
+        turns = [abs(_turn(*relative_frames(character, c))) for c in character.children(component)]
+        reach = np.min([np.abs(pivots - c) * math.sin(max(t, 1e-3) / 2) / swing
+                        for c, t in zip(children, turns)], axis=0) if children else np.full(len(pivots), np.inf)
+        value = np.minimum(np.minimum(bar_m, bar_n), reach[:, None])
+        value = np.minimum(value, comfortable) - _LEVER_COST * (pivot_levers[:, None] + anchor_levers[None, :])
+        value = np.where((bar_m >= self.minimum) & (bar_n >= self.minimum), value, -np.inf)
+        value[0, 0] = max(value[0, 0], -1e9)  # the old way, one hole for both, is always tried
+        order = np.argsort(-value, axis=None, kind="stable")
+        chosen, seen = [], set()
+        for flat in order:
+            i, j = divmod(int(flat), len(anchors))
+            if not np.isfinite(value[i, j]) or len(chosen) >= _ROCKER_PIVOTS + 1:
+                break
+            key = (round(pivots[i].real), round(pivots[i].imag))
+            if key in seen:
+                continue
+            seen.add(key)
+            chosen.append((complex(pivots[i]), None if j == 0 else complex(anchors[j]),
+                           (float(pivot_levers[i]), float(anchor_levers[j]))))
+        return chosen or [(held, None, (0.0, 0.0))]
+
+    def pole(self, connection: Connection) -> complex:
+        """The pole of a connection's displacement, in the child's frame (its pin, for a pin connector)."""
+        frame_a, frame_b = relative_frames(self.character, connection)
+        rotation, translation = compose(frame_b, invert(frame_a))
+        if abs(1 - rotation) < 1e-9:
+            return complex(np.mean(to_complex(self.character.component(connection.child).outline)))
+        return complex(apply(invert(frame_a), translation / (1 - rotation)))
+
+    def rocker_options(self, component: str, placement: Placement, pose_b_index: int):
+        """The rockers worth trying on ``component`` with their children's candidates, best first.
+
+        For each safety angle (``alpha_deg`` first), pair of propagator pivots and side, the
+        children's best candidates; ranked by the shortest arm of the worst child (up to a comfortable
+        length), then by the moment arm. Further angles and pivots are tried only while no option is
+        comfortable.
+
+        Yields
+        ------
+        (Placement, Rocker, list of candidate lists)
+            The placement carries the rocker's pivot. Options are evaluated lazily: as soon as one
+            is good enough, the ones found so far are yielded best first, and the search goes on
+            only if the caller asks for more (when the children's own subtrees fail).
+        """
+        children = self.character.children(component)
+        batch = []
+        comfortable = _COMFORTABLE * self.hardware.min_hole_distance
+        satisfied = _SATISFIED * self.hardware.min_hole_distance
+
+        def ranked(options):
+            options.sort(key=lambda option: (-option[0][0], -option[0][1], option[1]))
+            return [(pivoted, rocker, candidates) for _, _, pivoted, rocker, candidates in options]
+
+        for alpha in self.options.alphas():
+            for pivot, anchor, levers in self.propagator_pivots(component, placement, pose_b_index, alpha):
+                pivoted = dataclasses.replace(placement, rocker_pivot=pivot)
+                for side in (1.0, -1.0):
+                    rocker = self.rocker(pivoted, side, pose_b_index, alpha, anchor, levers)
+                    if rocker is None:
+                        continue
+                    candidates = [self.arm_placements(c, pivoted, rocker, pose_b_index) for c in children]
+                    if not all(candidates):
+                        continue
+                    worst = min(min(c[0].shortest_arm for c in candidates), rocker.propagator.length_m,
+                                rocker.propagator.length_n)
+                    value = min(worst, comfortable) - _LEVER_COST * sum(levers)
+                    batch.append(((value, rocker.propagator.moment_arm), len(batch), pivoted, rocker, candidates))
+                    if value >= satisfied:  # good enough: try these before looking further
+                        yield from ranked(batch)
+                        batch = []
+        yield from ranked(batch)
+
+    def subtree(self, component: str, placement: Placement, structure: Structure) -> Placement | None:
+        """Place every connection below ``component`` (reached through ``placement``).
+
+        Returns the placement, with the pivot chosen for the part's rocker, or None when no way is found.
+        """
         children = self.character.children(component)
         if not children:
-            return True
-        for side in (1.0, -1.0):
-            rocker = self.rocker(placement, side, structure.pose_b_index)
-            if rocker is None:
-                continue
+            return placement
+        self.active[component] = placement
+        for pivoted, rocker, candidates in self.rocker_options(component, placement, structure.pose_b_index):
+            self.active[component] = pivoted
             chosen: dict[str, Placement] = {}
-            for connection in children:
-                for candidate in self.arm_placements(connection, placement, rocker, structure.pose_b_index):
+            ends: list[complex] = []  # the ends of the arms already on this rocker (pose a, parent frame)
+            for connection, found in zip(children, candidates):
+                for candidate in found:
+                    end = candidate.driver_pivot + candidate.arm_length * candidate.arm_direction_a
+                    if any(abs(end - other) < self.minimum for other in ends):
+                        continue  # two arms of one rocker would put their holes too close
                     trial = structure.copy()
-                    if self.subtree(connection.child, candidate, trial):
-                        chosen[connection.child] = candidate
+                    placed = self.subtree(connection.child, candidate, trial)
+                    if placed is not None:
+                        chosen[connection.child] = placed
+                        ends.append(end)
                         structure.placements.update(trial.placements)
                         structure.rockers.update(trial.rockers)
                         break
@@ -492,11 +917,18 @@ class _Designer:
             if len(chosen) == len(children):
                 structure.placements.update(chosen)
                 structure.rockers[component] = rocker
-                return True
+                return pivoted
         if not any(c.child in self.failures for c in children):
             connection = self.character.parent_connection(component) or children[0]
             thin = self.thin_rockers.get(component)
-            if thin is not None:
+            shortfall = self.short.get(component)
+            if shortfall is not None and shortfall.what == "propagator":
+                hardware = self.hardware
+                self.fail(connection, f"the propagator to its children would have bars of "
+                                      f"{shortfall.longest:.1f} mm at best, less than the "
+                                      f"{hardware.min_hole_distance:g} mm two holes need with {hardware.describe()}",
+                          "turn the part more between the poses, draw it larger, or use thinner pins ({pin})")
+            elif thin is not None:
                 self.fail(connection, f"the best propagator to its children keeps a transmission angle of only "
                                       f"{thin:.0f} degrees, below the minimum of "
                                       f"{self.options.min_transmission_deg:g}",
@@ -504,7 +936,7 @@ class _Designer:
             else:
                 self.fail(connection, "no propagator carries the motion on to its children with the safety angle",
                           "turn the parts less between the poses, or lower {alpha}")
-        return False
+        return None
 
     def run(self) -> Structure:
         root = self.character.root
@@ -514,8 +946,10 @@ class _Designer:
                               "connect a part to the root")
         first, others = children[0], children[1:]
         for placement, motor in self.crank_placements(first):
+            self.root_busy = []
             structure = Structure(motor, self.options.samples // 2)
-            if not self.subtree(first.child, placement, structure):
+            placement = self.subtree(first.child, placement, structure)
+            if placement is None:
                 continue
             structure.placements[first.child] = placement
             if not others:
@@ -533,15 +967,21 @@ class _Designer:
         """
         motor_b, limbs, train = structure.motor_b, [], None
         for connection in others:
+            self.root_busy = self.root_holes(structure) + ([g.centre for g in train.gears] if train else [])
             for candidate, _ in self.crank_placements(connection, structure.motor, motor_b,
                                                       motor_placement.driver_pivot, limit=24):
                 limb = (connection.child, candidate.driver_pivot, candidate.arm_turn)
-                train = self.gear_train(motor_placement, limbs + [limb])
+                cranks = [motor_placement.arm_length] + [structure.placements[c].arm_length for c, _, _ in limbs]
+                train = self.gear_train(motor_placement, limbs + [limb], cranks + [candidate.arm_length],
+                                        self.root_holes(structure) + [candidate.connector.pivot])
                 if train is None:
                     continue
                 trial = structure.copy()
-                if self.subtree(connection.child, candidate, trial):
-                    trial.placements[connection.child] = candidate
+                self.root_busy = self.root_holes(structure) + [g.centre for g in train.gears] + [
+                    candidate.driver_pivot]
+                placed = self.subtree(connection.child, candidate, trial)
+                if placed is not None:
+                    trial.placements[connection.child] = placed
                     structure, limbs = trial, limbs + [limb]
                     break
             else:
@@ -550,14 +990,40 @@ class _Designer:
                 return None
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
-    def on_root(self, centre: complex) -> bool:
-        """True where the root can carry a gear's axle (inside its outline, root frame)."""
-        return bool(shapely.contains_xy(self.root_outline, centre.real, centre.imag))
+    def on_root(self, centre: complex, holes=()) -> bool:
+        """True where the root can carry a gear's axle: inside its outline (root frame), clear of its other holes."""
+        if not shapely.contains_xy(self.root_outline, centre.real, centre.imag):
+            return False
+        gaps = [abs(centre - hole) for hole in holes]
+        return all(gap < 1e-6 or gap >= self.minimum for gap in gaps)
 
-    def gear_train(self, motor_placement: Placement, limbs) -> GearTrain | None:
-        for spec in (self.options.gears, GearSpec(1.25, 20), GearSpec(1.0, 18)):
+    def root_holes(self, structure: Structure) -> list[complex]:
+        """The holes of the root so far: its pins, the cranks' axles, the propagators' pivots on it."""
+        root = self.character.root
+        holes = list(self.holes[root])
+        for placement in structure.placements.values():
+            if placement.connection.parent == root:
+                holes += [placement.driver_pivot, placement.connector.pivot]
+                if placement.connector.second_pivot is not None:
+                    holes.append(placement.connector.second_pivot)
+                rocker = structure.rockers.get(placement.connection.child)
+                if rocker is not None:
+                    holes.append(rocker.anchor)
+        return holes
+
+    def gear_train(self, motor_placement: Placement, limbs, cranks=(), holes=()) -> GearTrain | None:
+        """The gear train from the motor to every limb's crank: gears whose crank pins keep a wall to the teeth.
+
+        ``cranks`` are the cranks' lengths (the motor's first): each crank pin sits on its gear,
+        inside the root circle less half the hole and the wall.
+        """
+        hardware = self.hardware
+        for spec in (self.options.gears, _SMALL_GEARS, GearSpec(1.0, 18), GearSpec(2.0, 24)):
+            root_radius = spec.crank_radius - 1.25 * spec.module
+            if cranks and max(cranks) > root_radius - hardware.hole / 2 - hardware.wall:
+                continue
             train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec,
-                                    on_root=self.on_root)
+                                    on_root=lambda centre: self.on_root(centre, holes))
             if train is not None:
                 return train
         return None
@@ -574,9 +1040,32 @@ class _Designer:
 def synthesize(character: Character, options: DesignOptions | None = None) -> Structure:
     """Decide every building block of the character's mechanism.
 
+    Every arm, bar and part it adds keeps its holes at least ``options.hardware.min_hole_distance``
+    apart. With ``options.allow_unbuildable``, when no such design exists, the best design with
+    shorter arms is returned instead (down to 1 mm).
+
     Raises
     ------
     DesignError
         Naming the first connection that cannot be built, why, and what to change.
     """
-    return _Designer(character, options or DesignOptions()).run()
+    options = options or DesignOptions()
+    try:
+        return _designed(character, options)
+    except DesignError:
+        if not options.allow_unbuildable:
+            raise
+        return _designed(character, options, relaxed=True)
+
+
+def _designed(character: Character, options: DesignOptions, relaxed: bool = False) -> Structure:
+    """Design; a root whose gears clash is tried again with shorter cranks, which fit on smaller gears."""
+    try:
+        return _Designer(character, options, relaxed).run()
+    except DesignError as error:
+        if len(character.children(character.root)) < 2 or "gears clashing" not in error.reason:
+            raise
+        try:
+            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS).run()
+        except DesignError:
+            raise error from None

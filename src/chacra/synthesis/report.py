@@ -7,12 +7,14 @@ from dataclasses import dataclass
 
 from chacra.analysis import VerifyReport, verify
 from chacra.errors import DesignError, FormatError
+from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
 from chacra.synthesis.assembly import assemble, body_ids
+from chacra.synthesis.buildable import HoleGap, hole_gaps, short_gaps
+from chacra.synthesis.design import DesignOptions, Structure, synthesize
 from chacra.threads import single_threaded
-from chacra.synthesis.design import BUILDABLE_ARM_MM, DesignOptions, Structure, synthesize
 
-__all__ = ["ConnectionReport", "DesignReport", "design", "design_with_report"]
+__all__ = ["ConnectionReport", "DesignReport", "design", "design_options", "design_with_report", "gap_sentence"]
 
 
 @dataclass(frozen=True)
@@ -31,7 +33,18 @@ class ConnectionReport:
     smallest_transmission_deg : float
         Smallest transmission angle over the cycle of the dyads built for this connection.
     warnings : tuple of str
-        What will be hard to build, as sentences (empty when nothing is).
+        What cannot be built as designed, as sentences (empty when nothing; only a design made with
+        ``allow_unbuildable`` has any).
+    shortest_arm_mm : float
+        The shortest distance between two holes that this connection's parts put on one body (mm).
+    alpha_deg : float or None
+        The safety angle of the child's rocker, when it has one.
+    lever_mm : float
+        How far beyond the child's outline bar L holds it (a lever: a tab of the child's physical
+        part); 0 when bar L holds the child on its outline.
+    propagator_levers_mm : tuple of float
+        How far beyond their parts' outlines the child's rocker turns (on the child) and its bar N
+        (on the parent): levers for the propagator; zeros when on the parts.
     """
 
     parent: str
@@ -41,6 +54,24 @@ class ConnectionReport:
     moment_arm_mm: float | None
     smallest_transmission_deg: float
     warnings: tuple[str, ...] = ()
+    shortest_arm_mm: float = math.inf
+    alpha_deg: float | None = None
+    lever_mm: float = 0.0
+    propagator_levers_mm: tuple[float, float] = (0.0, 0.0)
+
+    @property
+    def levers(self) -> tuple[str, ...]:
+        """Sentences saying where this connection put levers (tabs beyond a part's outline)."""
+        found = []
+        if self.lever_mm > 0:
+            found.append(f"bar L holds {self.child} {self.lever_mm:.1f} mm beyond its outline")
+        pivot, anchor = self.propagator_levers_mm
+        if pivot > 0:
+            found.append(f"the rocker of {self.child} turns {pivot:.1f} mm beyond its outline")
+        if anchor > 0:
+            found.append(f"bar N of {self.child}'s propagator turns {anchor:.1f} mm beyond the outline of "
+                         f"{self.parent}")
+        return tuple(found)
 
 
 @dataclass(frozen=True)
@@ -50,34 +81,69 @@ class DesignReport:
     connections: tuple[ConnectionReport, ...]
     verification: VerifyReport
     motor_deg_at_pose_b: float
+    hardware: Hardware = DEFAULT_HARDWARE
+    shortest_gap: HoleGap | None = None
+    problems: tuple[str, ...] = ()
+
+    @property
+    def shortest_arm_mm(self) -> float:
+        """The two closest holes of any one part of the mechanism (mm)."""
+        return self.shortest_gap.distance if self.shortest_gap is not None else math.inf
+
+    @property
+    def levers(self) -> tuple[str, ...]:
+        """Where levers were added (a tab of a part's physical outline carrying a pin beyond the drawing)."""
+        return tuple(sentence for c in self.connections for sentence in c.levers)
+
+    @property
+    def buildable(self) -> bool:
+        """Whether every part keeps its holes as far apart as the hardware needs."""
+        return not self.problems
 
     def describe(self) -> str:
         lines = [f"pose B at motor angle {self.motor_deg_at_pose_b:.1f} degrees"]
         for c in self.connections:
             arm = f", moment arm {c.moment_arm_mm:.1f} mm" if c.moment_arm_mm is not None else ""
+            alpha = f", safety angle {c.alpha_deg:g} degrees" if c.alpha_deg is not None else ""
             lines.append(f"  {c.parent} -> {c.child}: {c.connector}, trimmer {c.trimmer_mm[0]:.1f} + "
-                         f"{c.trimmer_mm[1]:.1f} mm{arm}, smallest transmission angle "
+                         f"{c.trimmer_mm[1]:.1f} mm{arm}{alpha}, smallest transmission angle "
                          f"{c.smallest_transmission_deg:.1f} degrees")
+            lines += [f"    lever: {sentence}, on a tab of the part" for sentence in c.levers]
             lines += [f"    warning: {warning}" for warning in c.warnings]
+        gap = self.shortest_gap
+        if gap is not None:
+            lines.append(f"  shortest arm: {gap.distance:.1f} mm between two holes of {gap.body} "
+                         f"({self.hardware.describe()} need {self.hardware.min_hole_distance:g} mm)")
+        lines.append(f"  levers: {len(self.levers) if self.levers else 'none'}")
         sigma = self.verification.smallest_singular_value
         if sigma is not None:
             lines.append(f"  smallest singular value of the constraint Jacobian: {sigma:.3g}")
+        lines += [f"  problem: {problem}" for problem in self.problems]
         return "\n".join(lines)
 
 
-def _warnings(placement) -> tuple[str, ...]:
-    """Sentences on what will be hard to cut and pin: arms too short for two pin holes."""
-    found = []
-    for name, length in (("the driving arm K", placement.arm_length), ("bar L", placement.coupler_length)):
-        if length < BUILDABLE_ARM_MM:
-            found.append(f"{name} is {length:.1f} mm long, less than the {BUILDABLE_ARM_MM:g} mm two 3 mm pins "
-                         "need; turn the part more between the poses, or draw the character larger")
-    return tuple(found)
+def _owner(character: Character, body: str) -> str:
+    """The child whose connection added (or is) ``body``: ``P/C:crank`` -> C, ``C:rocker`` -> C, a part -> itself."""
+    if ":" in body:
+        stem = body.rsplit(":", 1)[0]
+        return stem.split("/")[-1]
+    if character.parent_connection(body) is not None:
+        return body
+    return character.children(character.root)[0].child if body == character.root else body
 
 
-def _connection_reports(character: Character, structure: Structure,
-                        report: VerifyReport) -> tuple[ConnectionReport, ...]:
+def gap_sentence(gap: HoleGap, hardware: Hardware) -> str:
+    """``"part neck3:rocker: two of its holes are 1.6 mm apart, less than the 5.2 mm that ... need"``."""
+    return (f"part {gap.body}: two of its holes are {gap.distance:.1f} mm apart, less than the "
+            f"{hardware.min_hole_distance:g} mm that {hardware.describe()} need")
+
+
+def _connection_reports(character: Character, structure: Structure, report: VerifyReport,
+                        gaps: list[HoleGap], hardware: Hardware) -> tuple[ConnectionReport, ...]:
     reports = []
+    by_child: dict[str, list[HoleGap]] = {}
+    for gap in gaps:
+        by_child.setdefault(_owner(character, gap.body), []).append(gap)
     for connection in character.connections:
         child = connection.child
         placement = structure.placements[child]
@@ -85,10 +151,15 @@ def _connection_reports(character: Character, structure: Structure,
         ids = set(body_ids(parent, child).values()) | {child}
         margins = [m.smallest_angle_deg for m in report.margins if set(m.bodies) & ids]
         rocker = structure.rockers.get(child)
+        mine = [g for g in by_child.get(child, []) if g.distance < hardware.min_hole_distance - 1e-6]
+        shortest = min([placement.shortest_arm] + [g.distance for g in by_child.get(child, [])])
         reports.append(ConnectionReport(parent, child, placement.connector.kind,
                                         (placement.arm_length, placement.coupler_length),
                                         rocker.propagator.moment_arm if rocker else None,
-                                        min(margins, default=placement.margin_deg), _warnings(placement)))
+                                        min(margins, default=placement.margin_deg),
+                                        tuple(gap_sentence(g, hardware) for g in mine), shortest,
+                                        rocker.alpha_deg if rocker else None, placement.lever_mm,
+                                        rocker.levers if rocker else (0.0, 0.0)))
     return tuple(reports)
 
 
@@ -126,21 +197,47 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
         When a connection cannot be built, or the built mechanism does not verify.
     """
     options = options or DesignOptions()
+    hardware = options.hardware
     character = out_of_phase_character(character, options.out_of_phase)
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
+    gaps = hole_gaps(mechanism)
+    short = short_gaps(mechanism, hardware)
+    if short and not options.allow_unbuildable:
+        gap = short[0]
+        connection = character.parent_connection(_owner(character, gap.body)) or character.connections[0]
+        raise DesignError(connection.parent, connection.child,
+                          f"two holes of {gap.body} would be {gap.distance:.1f} mm apart, less than the "
+                          f"{hardware.min_hole_distance:g} mm that {hardware.describe()} need",
+                          "move the joints of the part apart, draw it larger, or use thinner pins ({pin}); "
+                          "{allow_unbuildable} writes it anyway")
     report = verify(mechanism, character)
     if not report.ok:
         connection = character.connections[0]
         raise DesignError(connection.parent, connection.child,
                           f"the mechanism built does not verify: {report.problems[0]}",
-                          "try another --seed or move pose b")
-    return mechanism, DesignReport(_connection_reports(character, structure, report), report,
-                                   math.degrees(structure.motor_b))
+                          "try another {seed} or move pose b")
+    shortest = min(gaps, key=lambda g: g.distance) if gaps else None
+    return mechanism, DesignReport(_connection_reports(character, structure, report, gaps, hardware), report,
+                                   math.degrees(structure.motor_b), hardware, shortest,
+                                   tuple(gap_sentence(g, hardware) for g in short))
+
+
+def design_options(*, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+                   out_of_phase: tuple[str, ...] | list[str] = (), hardware: Hardware | None = None,
+                   alpha_min: float = 20.0, alpha_max: float = 50.0, levers: bool = True,
+                   allow_unbuildable: bool = False, **options) -> DesignOptions:
+    """The :class:`DesignOptions` for the keywords of :func:`design` (further ones passed on as they are)."""
+    return DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
+                         out_of_phase=tuple(out_of_phase), hardware=hardware or DEFAULT_HARDWARE,
+                         alpha_min_deg=alpha_min, alpha_max_deg=alpha_max, levers=levers,
+                         allow_unbuildable=allow_unbuildable, **options)
 
 
 def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
-           out_of_phase: tuple[str, ...] | list[str] = (), **options) -> Mechanism:
+           out_of_phase: tuple[str, ...] | list[str] = (), hardware: Hardware | None = None,
+           alpha_min: float = 20.0, alpha_max: float = 50.0, levers: bool = True, allow_unbuildable: bool = False,
+           **options) -> Mechanism:
     """The mechanism that moves ``character`` between its poses on one motor.
 
     Parameters
@@ -155,7 +252,18 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
     out_of_phase : sequence of str
         Children of the root whose limbs run half a turn out of phase: they start in
         pose b and are in pose a when the others reach pose b.
+    hardware : Hardware, optional
+        The pins and holes (default :data:`chacra.hardware.DEFAULT_HARDWARE`): every part keeps its
+        holes ``hardware.min_hole_distance`` apart.
+    alpha_min, alpha_max : float
+        The range within which each rocker's safety angle is chosen (``alpha`` first).
+    levers : bool
+        Whether a part too short for a long enough arm may get a lever.
+    allow_unbuildable : bool
+        Return the best design even when some holes come closer than the hardware allows (the
+        report lists them) instead of raising :class:`DesignError`.
     """
-    settings = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
-                             out_of_phase=tuple(out_of_phase), **options)
+    settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, out_of_phase=out_of_phase,
+                              hardware=hardware, alpha_min=alpha_min, alpha_max=alpha_max, levers=levers,
+                              allow_unbuildable=allow_unbuildable, **options)
     return design_with_report(character, settings)[0]
