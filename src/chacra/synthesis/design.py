@@ -307,7 +307,7 @@ def _attach_points(character: Character, connector: Connector, frame_a: Frame, f
 
 
 _SIMULATED = 400  # crank candidates per connector that are simulated over the whole turn
-_SIMULATED_ARMS = 96  # arm candidates per call, ranked first by their arms and transmission at the poses
+_SIMULATED_ARMS = 48  # arm candidates per call, ranked first by their arms and transmission at the poses
 
 
 def _largest(values: np.ndarray, count: int) -> np.ndarray:
@@ -673,13 +673,15 @@ class _Designer:
                     tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(_ARM_FRACTIONS))[usable])
                     found = self.evaluate_arms(connection, connector, o, gamma[usable], tiled, rocker, frame_a,
                                                pose_b_index, parent.progress)
-                    if max((p.shortest_arm for p in found), default=0.0) < _SATISFIED * self.minimum:
-                        # no interval gives a comfortable arm K: also try offsets all around
+                    if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
+                        # no interval gives a long enough arm K: also try offsets all around
                         tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(offsets)))
                         found += self.evaluate_arms(connection, connector, o,
                                                     np.repeat(offsets, len(points.attach_a)), tiled, rocker,
                                                     frame_a, pose_b_index, parent.progress)
                     results += found
+                    if max((p.shortest_arm for p in results), default=0.0) >= _SATISFIED * self.minimum:
+                        break  # good enough: the other connectors need not be tried
                 if results:
                     break
             if results:
