@@ -11,11 +11,14 @@ median of a few repeats after one warm-up run (its time is printed as
 "first"); a case whose single run is slow gets fewer repeats so that the
 whole benchmark stays within a few minutes.
 
-Targets (issues 3 and 4), printed next to the figures:
+Targets (issues 3, 4 and 10), printed next to the figures, with the fabrication layout included:
 
-- Dragon neck: design + verify at most 150 ms;
-- Ballerina: design + verify at most 300 ms;
-- 30-part chain: design + verify at most 1 s;
+- Dragon neck: design + verify + layout at most 150 ms;
+- Ballerina: design + verify + layout at most 300 ms;
+- 30-part chain: design + verify + layout at most 1 s;
+
+For every case it also prints the shortest arm (the two closest holes of any one part; with the default
+3 mm pins at least 5.2 mm) and the count of levers.
 - growth no faster than linear: the 100-part chain's time per part at most
   the 30-part chain's, i.e. ``t(100) / t(30) <= 100 / 30``.
 
@@ -33,10 +36,15 @@ from dataclasses import dataclass
 
 import chacra
 from chacra.examples import chain_character, example, example_names
+from chacra.errors import DesignError
 from chacra.synthesis import design as synthesis_design
-from chacra.synthesis import synthesize
+from chacra.synthesis import design_with_report, synthesize
 
 __all__ = ["Timing", "time_case", "main"]
+
+#: The chains' links: 80 mm long and 30 mm wide, turning 20 degrees. chain_character's default links
+#: (60 x 16 mm) are too narrow for a propagator with 3 mm pins: such a chain is refused (issue 10).
+CHAIN_LINK = {"link_length": 80.0, "link_width": 30.0, "turn_deg": 20.0}
 
 #: Design + verify targets in milliseconds.
 TARGETS_MS = {"dragon-neck": 150.0, "ballerina": 300.0, "chain-30": 1000.0}
@@ -61,6 +69,10 @@ class Timing:
     repeats : int
     ok : bool
         Whether the designed mechanism verifies against the character.
+    shortest_arm_mm : float
+        The two closest holes of any one part (at least 5.2 mm with the default 3 mm pins).
+    levers : int
+        Levers added (tabs carrying a pin beyond a part's outline).
     """
 
     name: str
@@ -72,6 +84,8 @@ class Timing:
     first_ms: float
     repeats: int
     ok: bool
+    shortest_arm_mm: float = float("nan")
+    levers: int = 0
 
     @property
     def total_ms(self) -> float:
@@ -99,8 +113,10 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
         verifies.append(elapsed)
         unfabricated.append(_milliseconds(lambda: synthesis_design(character))[0])
         searches.append(_milliseconds(lambda: synthesize(character))[0])
+    _, built = design_with_report(character)
     return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
-                  statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok))
+                  statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok),
+                  built.shortest_arm_mm, len(built.levers))
 
 
 def _verdict(value: float, target: float) -> str:
@@ -109,17 +125,18 @@ def _verdict(value: float, target: float) -> str:
 
 def _print_table(timings: list[Timing]) -> None:
     header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'d+v/part':>10}{'no fab':>9}"
-              f"{'search':>9}{'first':>9}{'runs':>6}  {'ok':<4}target (no fab = design + verify)")
+              f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}  {'ok':<4}target (design + verify)")
     print(header)
     print("-" * len(header))
     for t in timings:
         target = TARGETS_MS.get(t.name)
         # chacra.synthesis.design verifies what it builds: "no fab" is design + verify; the
         # fabrication layout (layers, physical parts) is a later stage, timed in "design"
-        note = _verdict(t.unfabricated_ms, target) if target is not None else ""
+        # issue 10: the targets include the fabrication layout (d+v = chacra.design + chacra.verify)
+        note = _verdict(t.total_ms, target) if target is not None else ""
         print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}"
               f"{t.total_ms / t.parts:>10.2f}{t.unfabricated_ms:>9.1f}{t.synthesize_ms:>9.1f}{t.first_ms:>9.1f}"
-              f"{t.repeats:>6}  {'yes' if t.ok else 'NO':<4}{note}")
+              f"{t.repeats:>6}{t.shortest_arm_mm:>8.2f}{t.levers:>7}  {'yes' if t.ok else 'NO':<4}{note}")
 
 
 def _print_growth(chains: dict[int, Timing]) -> None:
@@ -150,8 +167,14 @@ def main(argv: list[str] | None = None) -> int:
 
     names = example_names() if arguments.examples is None else arguments.examples
     timings = [time_case(name, example(name), arguments.repeats, arguments.budget) for name in names]
-    chains = {n: time_case(f"chain-{n}", chain_character(n), arguments.repeats, arguments.budget)
-              for n in arguments.chains}
+    chains = {}
+    for n in arguments.chains:
+        # a chain that cannot be built is reported, not timed
+        try:
+            chains[n] = time_case(f"chain-{n}", chain_character(n, **CHAIN_LINK), arguments.repeats,
+                                  arguments.budget)
+        except DesignError as error:
+            print(f"chain-{n}: refused: {error}")
     load = os.getloadavg()
     print("chacra design + verify (median of the timed runs, after one warm-up run)")
     print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
