@@ -175,3 +175,55 @@ def test_a_design_that_does_not_verify_is_not_returned(monkeypatch):
     error = design_error(example("excavator"))
     assert str(error) == ("connection cab -> boom: the mechanism built does not verify: pose B is not reached; "
                           "try another --seed or move pose b")
+
+
+# ------------------------------------------------------------------ holes too close (issue 10)
+
+
+def test_a_propagator_too_short_for_two_holes(monkeypatch):
+    design_module = sys.modules["chacra.synthesis.design"]
+    real = design_module.propagator
+
+    def short(*arguments):
+        found = real(*arguments)
+        return None if found is None else dataclasses.replace(found, length_m=3.04)
+
+    monkeypatch.setattr(design_module, "propagator", short)
+    error = design_error(example("fish-tail"))
+    assert str(error) == (
+        "connection body -> tail1: the propagator to its children would have bars of 3.0 mm at best, less than "
+        "the 5.2 mm two holes need with 3 mm pins in 3.2 mm holes; turn the part more between the poses, draw it "
+        "larger, or use thinner pins (--pin)")
+    assert error.in_terms("page").endswith("or use thinner pins (the pin size in Build options)")
+
+
+def test_two_holes_of_a_part_too_close_in_the_assembled_mechanism(monkeypatch):
+    from chacra.synthesis.buildable import HoleGap
+
+    report_module = sys.modules["chacra.synthesis.report"]
+    monkeypatch.setattr(report_module, "short_gaps",
+                        lambda mechanism, hardware: [HoleGap("tail2", "component", 3.14, ("j1", "j2"))])
+    error = design_error(example("fish-tail"))
+    assert str(error) == (
+        "connection tail1 -> tail2: two holes of tail2 would be 3.1 mm apart, less than the 5.2 mm that 3 mm pins "
+        "in 3.2 mm holes need; move the joints of the part apart, draw it larger, or use thinner pins (--pin); "
+        "--allow-unbuildable writes it anyway")
+    assert error.in_terms("page").endswith("'Build anyway' in Build options writes it anyway")
+    # allowed, the design is written with the problem in its report
+    mechanism, report = chacra.synthesis.design_with_report(example("fish-tail"),
+                                                            DesignOptions(allow_unbuildable=True))
+    assert report.problems == ("part tail2: two of its holes are 3.1 mm apart, less than the 5.2 mm that 3 mm pins "
+                               "in 3.2 mm holes need",)
+    assert "  problem: part tail2: two of its holes are 3.1 mm apart" in report.describe()
+
+
+def test_the_python_api_takes_the_hardware():
+    from chacra.hardware import Hardware
+
+    thin = Hardware(pin=2.0, hole=2.2)
+    mechanism = chacra.design(example("nodding-bird"), hardware=thin)
+    from chacra.synthesis.buildable import shortest_gap
+
+    assert shortest_gap(mechanism).distance >= thin.min_hole_distance
+    _, report = chacra.synthesis.design_with_report(example("nodding-bird"), DesignOptions(hardware=thin))
+    assert "(2 mm pins in 2.2 mm holes need 4.2 mm)" in report.describe()

@@ -456,6 +456,7 @@ class _Designer:
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
         self.short: dict[str, _Shortfall] = {}  # child id -> the longest arm found below the minimum
+        self.short_propagators: dict[str, float] = {}  # part id -> its longest propagator bar below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
         self.connectors: dict[str, list[Connector]] = {}
@@ -628,8 +629,7 @@ class _Designer:
         child = placement.connection.child
         bars = min(found.length_m, found.length_n)
         if bars < self.minimum:
-            entry = self.short.setdefault(child, _Shortfall(what="propagator"))
-            entry.longest = max(entry.longest, bars)
+            self.short_propagators[child] = max(bars, self.short_propagators.get(child, 0.0))
             return None
         branch = side_of(p[0], r, found.joint_a)
         q, height_squared, sine = circle_meet(p, found.length_m, r, found.length_n, branch)
@@ -923,11 +923,11 @@ class _Designer:
         if not any(c.child in self.failures for c in children):
             connection = self.character.parent_connection(component) or children[0]
             thin = self.thin_rockers.get(component)
-            shortfall = self.short.get(component)
-            if shortfall is not None and shortfall.what == "propagator":
+            short = self.short_propagators.get(component)
+            if short is not None and thin is None:
                 hardware = self.hardware
                 self.fail(connection, f"the propagator to its children would have bars of "
-                                      f"{shortfall.longest:.1f} mm at best, less than the "
+                                      f"{math.floor(short * 10.0) / 10.0:.1f} mm at best, less than the "
                                       f"{hardware.min_hole_distance:g} mm two holes need with {hardware.describe()}",
                           "turn the part more between the poses, draw it larger, or use thinner pins ({pin})")
             elif thin is not None:
