@@ -39,6 +39,7 @@ _RELAXED_ARM = 1.0  # mm: with allow_unbuildable, the shortest arm the search st
 _COMFORTABLE = 2.0  # arms this many times the hardware's minimum are long enough: margins count more beyond
 _SATISFIED = 1.1  # once an option's arms are all this many times the minimum, no further options are tried
 _LEVER_COST = 0.3  # mm of arm a lever must win for each mm it sticks out of its part
+_OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (more only if it fails)
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
 _LEVER_DIRECTIONS = 16
 _LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
@@ -883,7 +884,8 @@ class _Designer:
                                 rocker.propagator.length_n)
                     value = min(worst, comfortable) - _LEVER_COST * sum(levers)
                     batch.append(((value, rocker.propagator.moment_arm), len(batch), pivoted, rocker, candidates))
-                    if value >= satisfied:  # good enough: try these before looking further
+                    if value >= satisfied or len(batch) >= _OPTIONS_BATCH:
+                        # good enough, or enough to choose from: try these before looking further
                         yield from ranked(batch)
                         batch = []
         yield from ranked(batch)
