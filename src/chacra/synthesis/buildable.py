@@ -166,8 +166,8 @@ class Fix:
     scale : float
         How many times larger the parts would have to be drawn.
     pin : float or None
-        The largest pin (mm, hole and wall kept in proportion... see :func:`cheapest_fix`) whose holes fit, or
-        None when even 1 mm pins do not.
+        The largest pin (mm, in half millimetres, with the same clearance and wall) whose holes fit the
+        arm, or None when even 1 mm pins do not.
     """
 
     turn_deg: float | None
