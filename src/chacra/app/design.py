@@ -1,22 +1,30 @@
-"""Design a character ready to cut: the mechanism, with every body's layer and physical outline, checked."""
+"""Design a character ready to cut: the mechanism, with every body's layer and physical outline, checked.
+
+The command line (``chacra design``), the designer's Build and the Python API
+(``chacra.design``) all come through :func:`design_checked`: the same joint
+pre-check, the same synthesis with the same hardware, the same fabrication
+check and the same messages.
+"""
 
 from __future__ import annotations
 
-from dataclasses import fields
+from pathlib import Path
 
 from chacra.errors import DesignError
 from chacra.fabrication import FabricationSettings
 from chacra.fabrication.check import FabricationCheck, check_plan
 from chacra.fabrication.errors import UnbuildableError
 from chacra.fabrication.plan import plan_fabrication
+from chacra.formats import load_character
+from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.limits import check_seed
 from chacra.model import Character, Mechanism
 from chacra.synthesis import DesignReport
 from chacra.synthesis import design_with_report as synthesize_with_report
-from chacra.synthesis.design import DesignOptions
 from chacra.synthesis.precheck import blame, require_posed
+from chacra.synthesis.report import design_options
 
-__all__ = ["design", "design_with_report", "fabricate_checked"]
+__all__ = ["design", "design_with_report", "design_checked", "design_file", "fabricate_checked"]
 
 
 def fabricate_checked(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
@@ -36,21 +44,27 @@ def fabricate_checked(mechanism: Mechanism, settings: FabricationSettings | None
     return plan.mechanism, check
 
 
-def _synthesis_takes(name: str) -> bool:
-    """Whether the synthesis accepts option ``name`` (a :class:`DesignOptions` field)."""
-    return name in {f.name for f in fields(DesignOptions)}
+def _hardware(hardware: Hardware | None, fabrication: FabricationSettings | None, pin: float | None,
+              hole: float | None, thickness: float | None) -> Hardware:
+    """The hardware asked for: ``hardware``, else that of ``fabrication``, else the defaults; with any of
+    ``pin``, ``hole``, ``thickness`` given on top (the designer's Build options)."""
+    if hardware is None:
+        hardware = fabrication.hardware if fabrication is not None else DEFAULT_HARDWARE
+    changes = {name: value for name, value in (("pin", pin), ("hole", hole), ("thickness", thickness))
+               if value is not None}
+    return hardware.with_options(**changes) if changes else hardware
 
 
 def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
-           fabricate: bool = True, fabrication: FabricationSettings | None = None, allow_unbuildable: bool = False,
-           **options) -> Mechanism:
+           fabricate: bool = True, fabrication: FabricationSettings | None = None, hardware: Hardware | None = None,
+           allow_unbuildable: bool = False, **options) -> Mechanism:
     """The mechanism that moves ``character`` between its poses on one motor, ready to cut.
 
     Parameters
     ----------
     character : Character
     alpha : float
-        Safety angle of the propagators, degrees.
+        Safety angle of the propagators, degrees (the first tried; see ``alpha_min``, ``alpha_max``).
     seed : int
         Sampling seed: the same input and seed give the same mechanism.
     min_transmission : float
@@ -61,11 +75,16 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
         parts of a layer ever collide (see :mod:`chacra.fabrication`), and
         run the fabrication check (:mod:`chacra.fabrication.check`).
     fabrication : FabricationSettings, optional
-        Material and pins the layers are worked out for.
+        Material and pins the layers are worked out for (default: those of ``hardware``).
+    hardware : Hardware, optional
+        Pins, holes and plate thickness (default :data:`chacra.hardware.DEFAULT_HARDWARE`, or the
+        hardware of ``fabrication``); ``pin``, ``hole`` and ``thickness`` keywords change it.
     allow_unbuildable : bool
-        Return the mechanism even when it cannot be built (problems listed in the report).
+        Return the best design even when it cannot be built (holes too close, fabrication problems),
+        instead of raising; the report lists the problems.
     **options
-        Further :class:`chacra.synthesis.DesignOptions`.
+        ``alpha_min``, ``alpha_max``, ``levers``, ``out_of_phase``, ``pin``, ``hole``, ``thickness``, or
+        :class:`chacra.synthesis.DesignOptions` fields.
 
     Raises
     ------
@@ -77,38 +96,52 @@ def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_tran
     FormatError
         When ``seed`` is not a whole number from 0 to ``chacra.limits.MAX_SEED``.
     """
-    return design_with_report(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
-                              fabricate=fabricate, fabrication=fabrication, allow_unbuildable=allow_unbuildable,
-                              **options)[0]
+    return design_checked(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
+                          fabricate=fabricate, fabrication=fabrication, hardware=hardware,
+                          allow_unbuildable=allow_unbuildable, **options)[0]
 
 
-def design_with_report(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
-                       fabricate: bool = True, fabrication: FabricationSettings | None = None,
-                       allow_unbuildable: bool = False, **options) -> tuple[Mechanism, DesignReport]:
+def design_with_report(character: Character, **keywords) -> tuple[Mechanism, DesignReport]:
     """:func:`design`, with the design report (connectors, arms, warnings, verification)."""
-    mechanism, report, _ = design_checked(character, alpha=alpha, seed=seed, min_transmission=min_transmission,
-                                          fabricate=fabricate, fabrication=fabrication,
-                                          allow_unbuildable=allow_unbuildable, **options)
+    mechanism, report, _ = design_checked(character, **keywords)
     return mechanism, report
 
 
 def design_checked(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
                    fabricate: bool = True, fabrication: FabricationSettings | None = None,
-                   allow_unbuildable: bool = False,
+                   hardware: Hardware | None = None, allow_unbuildable: bool = False, pin: float | None = None,
+                   hole: float | None = None, thickness: float | None = None,
                    **options) -> tuple[Mechanism, DesignReport, FabricationCheck | None]:
-    """:func:`design_with_report`, with the fabrication check (None without ``fabricate``)."""
+    """:func:`design`, with the design report and the fabrication check (None without ``fabricate``)."""
     seed = check_seed(seed, "seed")  # numpy takes no negative seed: a one-line refusal, not its traceback
     require_posed(character)
-    if "out_of_phase" in options:
-        options["out_of_phase"] = tuple(options["out_of_phase"])
-    if allow_unbuildable and _synthesis_takes("allow_unbuildable"):
-        options["allow_unbuildable"] = True
-    settings = DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission, **options)
+    hardware = _hardware(hardware, fabrication, pin, hole, thickness)
+    settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
+                              allow_unbuildable=allow_unbuildable, **options)
     try:
         mechanism, report = synthesize_with_report(character, settings)
     except DesignError as error:
         raise blame(character, error, seed=seed, min_transmission_deg=min_transmission) from None
     check = None
     if fabricate:
+        if fabrication is None or fabrication.hardware != hardware:
+            base = fabrication or FabricationSettings()
+            fabrication = base.with_options(pin=hardware.pin, hole=hardware.hole, min_wall=hardware.wall,
+                                            rim=hardware.rim, thickness=hardware.thickness)
         mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=allow_unbuildable)
     return mechanism, report, check
+
+
+def design_file(character_path: str | Path, mechanism_path: str | Path,
+                **keywords) -> tuple[DesignReport, FabricationCheck | None]:
+    """Design the character file's mechanism and write it; nothing is written when the design fails.
+
+    With ``fabricate`` (the default) the file is ready to cut with its ``hardware``: every body has its
+    ``layer`` and every added body the outline of its physical part, worked out with the same pins,
+    holes and thickness, so that ``chacra export`` with those settings cuts what was designed.
+    ``keywords`` are those of :func:`design`.
+    """
+    character = load_character(character_path)
+    mechanism, report, check = design_checked(character, **keywords)
+    mechanism.save(mechanism_path)
+    return report, check

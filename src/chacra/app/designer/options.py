@@ -106,12 +106,13 @@ _BY_KEY = {option.key: option for option in OPTIONS}
 @functools.lru_cache(maxsize=1)
 def accepted() -> frozenset[str]:
     """The option keys :func:`chacra.app.design.design` accepts now (the others are not shown)."""
-    from chacra.app.design import design
-    from chacra.synthesis.design import DesignOptions
+    from chacra.app.design import design_checked
+    from chacra.synthesis.report import design_options
 
-    names = {name for name, parameter in inspect.signature(design).parameters.items()
-             if parameter.kind is inspect.Parameter.KEYWORD_ONLY}
-    names |= {field.name for field in dataclasses.fields(DesignOptions)}
+    names = set()
+    for function in (design_checked, design_options):  # the design path's keywords, hardware and synthesis
+        names |= {name for name, parameter in inspect.signature(function).parameters.items()
+                  if parameter.kind is inspect.Parameter.KEYWORD_ONLY}
     return frozenset(option.key for option in OPTIONS if option.key in names)
 
 
