@@ -15,7 +15,7 @@ HEAVY = ("numpy", "scipy", "shapely", "pydantic", "matplotlib", "starlette", "uv
 
 #: The layers from the bottom up (README, "How it is built"); a module may import its own layer or those below.
 LAYERS = [
-    {"errors", "tolerances", "hardware", "wording", "threads"},
+    {"errors", "tolerances", "hardware", "wording", "threads", "limits"},
     {"geometry"},
     {"model", "formats"},
     {"kinematics", "examples"},
@@ -25,7 +25,7 @@ LAYERS = [
     {"cli", "server"},
 ]
 #: Imports allowed inside one layer (the others in a layer do not import each other).
-WITHIN_A_LAYER = {("formats", "model"), ("synthesis", "analysis")}
+WITHIN_A_LAYER = {("formats", "model"), ("synthesis", "analysis"), ("limits", "errors"), ("limits", "tolerances")}
 
 
 def loaded_after(statement: str) -> tuple[list[str], list[str]]:
@@ -51,7 +51,8 @@ def test_import_chacra_geometry_loads_the_geometry_alone():
 def test_the_formats_leave_out_the_solver_and_the_pictures():
     modules, heavy = loaded_after("import chacra.formats")
     assert {"numpy", "pydantic", "shapely"} <= set(heavy) and {"scipy", "matplotlib"}.isdisjoint(heavy)
-    assert {m.split(".")[1] for m in modules if "." in m} == {"errors", "formats", "geometry", "model", "tolerances"}
+    assert {m.split(".")[1] for m in modules if "." in m} == {"errors", "formats", "geometry", "limits", "model",
+                                                               "tolerances"}
 
 
 def test_the_command_line_starts_without_the_libraries():

@@ -116,9 +116,12 @@ def test_allow_unbuildable_writes_the_best_design_with_its_problems(tmp_path, ca
     assert code == 0, err
     warnings = err.splitlines()
     assert warnings and all(line.startswith("warning: part ") for line in warnings)
-    assert all("less than the 5.2 mm that 3 mm pins in 3.2 mm holes need" in line for line in warnings)
+    assert "less than the 5.2 mm that 3 mm pins in 3.2 mm holes need" in warnings[0]
+    # the synthesis's problems, then the fabrication check's (the same holes, seen on the parts as cut)
     problems = [line.strip() for line in out.splitlines() if line.strip().startswith("problem: ")]
-    assert [p.removeprefix("problem: ") for p in problems] == [w.removeprefix("warning: ") for w in warnings]
+    assert [p.removeprefix("problem: ") for p in problems] == [w.removeprefix("warning: ") for w in warnings[:1]]
+    assert any("they merge into one" in line for line in warnings[1:])
+    assert "  fabrication: 4 problem(s)" in out
     assert out.splitlines()[-1] == "wrote three.mechanism.json"
     assert isinstance(load(tmp_path / "three.mechanism.json"), Mechanism)
 

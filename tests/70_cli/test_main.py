@@ -848,17 +848,17 @@ def test_the_output_may_not_replace_the_input(folder, capsys, monkeypatch):
 
 
 def test_an_unexpected_error_is_one_line_exit_3(folder, capsys, monkeypatch):
-    import chacra.fabrication as fabrication
+    import chacra.app.design as design_path
 
     def broken(mechanism, settings=None):  # as the collinear-pins crash of issue 14 did
         raise AttributeError("'GeometryCollection' object has no attribute 'exterior'")
 
     monkeypatch.chdir(folder)
     monkeypatch.delenv("CHACRA_DEBUG", raising=False)
-    monkeypatch.setattr(fabrication, "fabricate", broken)
+    monkeypatch.setattr(design_path, "plan_fabrication", broken)
     code, out, err = cli(["design", CHARACTER, "-o", "x.mechanism.json"], capsys)
     assert code == 3
-    assert err == "error: internal error in design (app.jobs): AttributeError; please report\n"
+    assert err == "error: internal error in design (app.design): AttributeError; please report\n"
     assert not (folder / "x.mechanism.json").exists()
     monkeypatch.setenv("CHACRA_DEBUG", "1")  # for a developer: the traceback
     with pytest.raises(AttributeError):
