@@ -371,26 +371,11 @@ class _Structure:
 
 
 def _angle_entries(kinematics: Kinematics):
-    """The constant entries of the gear rows and the motor row (as :class:`ConstraintSystem` has them)."""
-    compiled = kinematics.compiled
+    """The constant entries of the gear rows and the motor row: the solver's own (one truth for the Jacobian)."""
     system = kinematics.system
-    rows, bodies, values = [], [], []
-    base = 2 * system.pin_count
-    for g in range(system.gear_count):
-        ja, jb, ratio = compiled.gear_joint_a[g], compiled.gear_joint_b[g], compiled.gear_ratio[g]
-        for body, value in ((compiled.joint_body_b[jb], 1.0), (compiled.joint_body_a[jb], -1.0),
-                            (compiled.joint_body_b[ja], -ratio), (compiled.joint_body_a[ja], ratio)):
-            rows.append(base + g)
-            bodies.append(body)
-            values.append(value)
-    motor = compiled.motor
-    for body, value in ((compiled.joint_body_b[motor], 1.0), (compiled.joint_body_a[motor], -1.0)):
-        rows.append(base + system.gear_count)
-        bodies.append(body)
-        values.append(value)
-    rows, bodies, values = np.array(rows, dtype=int), np.array(bodies, dtype=int), np.array(values, dtype=float)
-    keep = system.column[bodies] >= 0
-    return rows[keep], system.column[bodies[keep]], values[keep]
+    if not system.include_motor:
+        raise ValueError("the statics needs the motor's row in the constraint system")
+    return system.angle_entries()
 
 
 def jacobians(kinematics: Kinematics, angles: np.ndarray) -> BatchedJacobian:

@@ -101,6 +101,10 @@ class ConstraintSystem:
         return turn_b - compiled.gear_ratio * turn_a
 
     # -- Jacobian --------------------------------------------------------
+    def angle_entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The constant entries of the Jacobian on angle columns (gears and motor): rows, columns, values."""
+        return self._angle_rows, self._angle_columns, self._angle_values
+
     def _angle_entries(self):
         """Constant entries on angle columns from gears and motor, as COO triplets."""
         compiled = self.compiled
