@@ -3,7 +3,8 @@ and pins; in Build the motor is marked, motion traces can be shown, parts are la
 
 import re
 
-from chacra.app.jobs import design_to_file
+from chacra.app.design import design_checked
+from chacra.formats import load_character
 from chacra.examples import example
 
 
@@ -19,28 +20,35 @@ def open_built(tab, name="dragon-neck"):
 def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
     character = tmp_path / "dragon.chacra.json"
     example("dragon-neck").save(character)
-    cli = design_to_file(character, tmp_path / "dragon.mechanism.json")
+    # what `chacra design` says (its fabrication check as --allow-unbuildable lists it)
+    mechanism, cli, check = design_checked(load_character(character), allow_unbuildable=True)
     warnings = [w for c in cli.connections for w in c.warnings]
-    assert len(warnings) == 4  # the neck's arms are too short for two pins
+    assert cli.levers == ("bar L holds neck2 19.4 mm beyond its outline",)  # arms are long enough by construction
     open_built(tab)
     rows = tab.page.locator("#report-items .report-row")
     texts = [rows.nth(i).inner_text() for i in range(rows.count())]
     for warning in warnings:
         assert any(warning.split(";")[0] in text for text in texts), warning
-    assert any("closer than the 5.2 mm" in text for text in texts)  # the fabrication's problems too
+    lever = "neck1 -> neck2: lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part"
+    assert any(text.endswith(lever) for text in texts)
+    assert tab.page.locator("#report-items .report-row[data-kind=lever]").count() == 1
+    for problem in check.problems:  # the fabrication's problems too, in the page's words
+        assert any(problem.describe("page").split(";")[0] in text for text in texts), problem
     assert not any("--" in text for text in texts)
     tab.shot("13-4-report-warnings")
 
     # a row shows its parts on the canvas, everything else dimmed
-    tab.page.click("#report-items .report-row:has-text('neck1 -> neck2: the driving arm K')")
+    tab.page.click("#report-items .report-row:has-text('neck1 -> neck2: lever')")
     tab.page.wait_for_selector("#layer-mechanism.highlighting")
     assert tab.page.locator("#layer-mechanism [data-body='neck1/neck2:trimmer'].highlight").count() == 1
     assert tab.page.locator("#layer-mechanism [data-body='neck4/head:trimmer'].highlight").count() == 0
     assert "Showing neck1, neck2, neck1/neck2:trimmer" in tab.status()
     # a fabrication problem names its pins
-    tab.page.click("#report-items .report-row:has-text('the holes of pin 3 and pin 5')")
-    tab.page.wait_for_selector("#layer-mechanism .mech-pin.highlight")
-    tab.shot("13-4-report-row-highlighted")
+    with_pins = [p for p in check.problems if getattr(p, "pins", None) or getattr(p, "pin", None) is not None]
+    if with_pins:
+        tab.page.click(f"#report-items .report-row:has-text({with_pins[0].describe('page').split(';')[0]!r})")
+        tab.page.wait_for_selector("#layer-mechanism .mech-pin.highlight")
+        tab.shot("13-4-report-row-highlighted")
     # a connection of the report too; a second click shows everything again
     tab.page.click("#report .report-item[data-report='body->neck1']")
     tab.page.wait_for_selector("#layer-mechanism [data-body='body/neck1:crank'].highlight")

@@ -172,11 +172,15 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
             warnings.append(f"short moment arm ({c.moment_arm_mm:.1f} mm): the motor needs more torque; "
                             "raise the safety angle in Build options or enlarge the regions")
         items += [_item("connection", f"{c.parent} -> {c.child}: {w}", parts) for w in warnings]
+        # a lever is a tab of a part's physical outline beyond the drawing: the user sees it when cutting
+        items += [_item("lever", f"{c.parent} -> {c.child}: lever: {sentence}, on a tab of the part", parts,
+                        severity="note") for sentence in getattr(c, "levers", ())]
         connections.append({"parent": c.parent, "child": c.child, "connector": c.connector,
                             "trimmer_mm": [_round(c.trimmer_mm[0], 1), _round(c.trimmer_mm[1], 1)],
                             "moment_arm_mm": _round(c.moment_arm_mm, 1),
                             "smallest_transmission_deg": _round(c.smallest_transmission_deg, 1),
-                            "warnings": warnings, "parts": parts})
+                            "warnings": warnings, "levers": list(getattr(c, "levers", ())),
+                            "parts": parts})
     verification = report.verification
     for finding in verification.findings:
         items.append(_item("motion", finding.describe(), getattr(finding, "bodies", ()) or ()))
