@@ -123,12 +123,20 @@ def test_the_command_line_names_the_same_joint(tmp_path):
 def test_the_report_lists_the_command_lines_warnings_with_their_parts(client):
     document = client.get("/api/examples/dragon-neck").json()["document"]
     report = client.post("/api/build", json={"document": document}).json()["report"]
-    short = [item for item in report["items"] if "driving arm K" in item["text"]]
-    assert len(short) == 4  # one per neck joint, as `chacra design` warns
-    assert short[0]["text"].startswith("neck1 -> neck2: the driving arm K is 3.0 mm long")
-    assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(short[0]["parts"])
+    # arms are at least 5.2 mm by construction (no short-arm warnings); the lever added is listed, as
+    # `chacra design` lists it, with the parts of its connection
+    levers = [item for item in report["items"] if item["kind"] == "lever"]
+    assert [item["text"] for item in levers] == [
+        "neck1 -> neck2: lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part"]
+    assert levers[0]["severity"] == "note"
+    assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(levers[0]["parts"])
+    neck2 = next(c for c in report["connections"] if c["child"] == "neck2")
+    assert neck2["levers"] == ["bar L holds neck2 19.4 mm beyond its outline"]
+    assert "lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part" in report["text"]
+    low = [item for item in report["items"] if "low transmission angle" in item["text"]]
+    assert [item["text"].split(":")[0] for item in low] == ["neck1 -> neck2"]
     fabrication = [item for item in report["items"] if item["kind"] == "fabrication"]
-    assert fabrication and all(item["parts"] or item["pins"] for item in fabrication)
+    assert all(item["parts"] or item["pins"] for item in fabrication)
     assert not any("--" in item["text"] for item in report["items"])
     assert any(item["kind"] == "outside" for item in report["items"])
 
