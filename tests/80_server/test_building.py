@@ -96,6 +96,16 @@ def test_an_out_of_range_option_in_the_document_is_refused(client, one_line_erro
                    "bird.chacra.json: designer.options: alpha: must be from 20° to 50°, got 70")
 
 
+def test_options_that_disagree_are_refused_by_the_build_not_the_check(client, one_line_error):
+    document = client.get("/api/examples/nodding-bird").json()["document"]
+    document["designer"] = {"options": {"pin": 5}}  # each in range, but the hole (3.2) is no larger than the pin
+    assert client.post("/api/check", json={"document": document}).status_code == 200  # typing passes through this
+    one_line_error(client.post("/api/build", json={"document": document}), 400,
+                   "options: hole: must be larger than the pin (5 mm) to turn on it, got 3.2")
+    one_line_error(client.post("/api/build", json={"document": document, "options": {"alpha_min": 45, "alpha_max": 30}}),
+                   400, "options: alpha_min: must not be above the largest safety angle (30°), got 45")
+
+
 def test_an_unposed_joint_is_flagged_and_build_names_it(client, one_line_error):
     view = client.post("/api/check", json={"document": arm()}).json()
     states = {(c["parent"], c["child"]): c["feasibility"]["state"] for c in view["connections"]}

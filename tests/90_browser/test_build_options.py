@@ -123,3 +123,51 @@ def test_an_unposed_joint_is_flagged_and_build_names_it(tab):
     tab.page.click(".stage[data-stage=pose]")
     tab.page.wait_for_selector("#badges [data-conn='stick->bucket'][data-state=fail]")
     assert tab.page.locator("#badges [data-conn='cab->boom'][data-state=ok]").count() == 1
+
+
+def test_the_hardware_options_are_laid_out_and_checked_in_the_field(new_tab):
+    tab = new_tab(1440, 900)
+    tab.open()
+    sent = builds(tab)
+    tab.page.click(".stage[data-stage=build]")
+    wait_built(tab)
+    for key in ("pin", "hole", "thickness", "alpha_min", "alpha_max"):
+        assert tab.page.is_visible(f"#opt-{key}"), key
+    for key in ("levers", "allow_unbuildable"):
+        assert tab.page.is_visible(f"#build-options input[type=checkbox][data-option={key}]"), key
+    assert sent[-1]["pin"] == 3 and sent[-1]["hole"] == 3.2 and sent[-1]["levers"] is True
+    # every field inside the panel, none overlapping another
+    panel = tab.page.locator("#build-options").bounding_box()
+    boxes = [tab.page.locator("#build-options .option").nth(i).bounding_box()
+             for i in range(tab.page.locator("#build-options .option").count())]
+    for box in boxes:
+        assert panel["x"] - 1 <= box["x"] and box["x"] + box["width"] <= panel["x"] + panel["width"] + 1
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            overlap_x = min(a["x"] + a["width"], b["x"] + b["width"]) - max(a["x"], b["x"])
+            overlap_y = min(a["y"] + a["height"], b["y"] + b["height"]) - max(a["y"], b["y"])
+            assert overlap_x <= 1 or overlap_y <= 1, (a, b)
+    tab.shot("13-1-hardware-options-1440")
+
+    # a pin of 0 mm is refused in the field with its range, and nothing is built
+    count = len(sent)
+    type_into(tab, "#opt-pin", "0")
+    tab.page.keyboard.press("Tab")
+    assert tab.page.locator("[data-option-error=pin]").inner_text() == "Pin size must be from 1 mm to 10 mm (not 0)"
+    assert tab.page.get_attribute("#opt-pin", "aria-invalid") == "true"
+    tab.page.click("#build")
+    tab.page.wait_for_timeout(400)
+    assert len(sent) == count
+    tab.shot("13-1-pin-refused-1440")
+
+    # a thicker plate and no levers: sent with the next build
+    type_into(tab, "#opt-pin", "3")
+    tab.page.keyboard.press("Tab")
+    type_into(tab, "#opt-thickness", "6")
+    tab.page.keyboard.press("Tab")
+    tab.page.click("#build-options input[data-option=levers]")
+    with tab.page.expect_request("**/api/build") as request:
+        tab.page.click("#build")
+    options = json.loads(request.value.post_data)["options"]
+    assert (options["pin"], options["thickness"], options["levers"]) == (3, 6, False)
+    wait_built(tab)

@@ -13,7 +13,7 @@ import numpy as np
 from chacra.app.design import design_with_report
 from chacra.app.designer.documents import checked_draft
 from chacra.app.designer.drafts import EXTENSION
-from chacra.app.designer.options import defaults, design_keywords, read_options
+from chacra.app.designer.options import check_together, defaults, design_keywords, read_options
 from chacra.errors import FormatError
 from chacra.fabrication.plan import plan_fabrication
 from chacra.fabrication.settings import FabricationSettings
@@ -285,6 +285,7 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
                           "connect each part to the character or delete it")
     if not draft.character.connections:
         raise FormatError(source, "connections", "nothing moves yet: draw a second part and connect it to the root")
+    check_together(options.values)
     keywords = options.keywords()
     # the fabrication is laid out once: its plan gives the mechanism ready to cut (layers, physical outlines)
     # and what it found, as chacra.app.design.design(fabricate=True) and the cut sheets lay it out

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from chacra.errors import FormatError
-from chacra.hardware import DEFAULT_HARDWARE
+from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError
 
-__all__ = ["OPTIONS", "Option", "accepted", "defaults", "design_keywords", "options_table", "read_options"]
+__all__ = ["OPTIONS", "Option", "accepted", "check_together", "defaults", "design_keywords", "options_table", "read_options"]
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,8 @@ class Option:
         ``"°"``, ``"mm"``, ``"N·m"`` or ``""``.
     help : str
         One sentence for the field's tooltip.
+    group : str
+        The heading the page shows the field under (fields of one group sit together).
     """
 
     key: str
@@ -53,6 +55,7 @@ class Option:
     maximum: float | None = None
     unit: str = ""
     help: str = ""
+    group: str = "Design"
 
     def check(self, value: Any, source: str = "options") -> float | int | bool:
         """``value`` if it is of the option's kind and in its range.
@@ -87,17 +90,19 @@ OPTIONS: tuple[Option, ...] = (
            "Smallest transmission angle allowed anywhere in the cycle"),
     Option("seed", "Seed", "integer", 0, 0, 2**32 - 1, "", "Sampling seed: same seed, same mechanism"),
     Option("alpha_min", "Smallest safety angle", "number", 20.0, 5, 50, "°",
-           "The smallest safety angle the design may fall back to"),
+           "The smallest safety angle the design may fall back to", "Safety angle range"),
     Option("alpha_max", "Largest safety angle", "number", 50.0, 20, 80, "°",
-           "The largest safety angle the design may try"),
-    Option("pin", "Pin size", "number", DEFAULT_HARDWARE.pin, 1, 10, "mm", "Diameter of the metal pins"),
-    Option("hole", "Hole size", "number", DEFAULT_HARDWARE.hole, 1, 11, "mm", "Diameter of the holes the pins turn in"),
+           "The largest safety angle the design may try", "Safety angle range"),
+    Option("pin", "Pin size", "number", DEFAULT_HARDWARE.pin, 1, 10, "mm", "Diameter of the metal pins", "Hardware"),
+    Option("hole", "Hole size", "number", DEFAULT_HARDWARE.hole, 1, 11, "mm", "Diameter of the holes the pins turn in",
+           "Hardware"),
     Option("thickness", "Plate thickness", "number", DEFAULT_HARDWARE.thickness, 1, 20, "mm",
-           "Thickness of the plywood: every layer is one plate"),
-    Option("levers", "Levers", "boolean", True, help="Add levers where an arm would be too short for its pins"),
+           "Thickness of the plywood: every layer is one plate", "Hardware"),
+    Option("levers", "Levers", "boolean", True, help="Add levers where an arm would be too short for its pins",
+           group=""),
     Option("max_torque", "Torque budget", "number", 1.0, 0.01, 100, "N·m", "The most torque the motor gives"),
     Option("allow_unbuildable", "Build anyway", "boolean", False,
-           help="Build even where parts cannot be assembled (the report lists them)"),
+           help="Build even where parts cannot be assembled (the report lists them)", group=""),
 )
 
 _BY_KEY = {option.key: option for option in OPTIONS}
@@ -151,6 +156,26 @@ def read_options(value: Any, source: str = "options") -> dict[str, Any]:
             raise FormatError(source, str(key), f"not a Build option; choose from {known}")
         chosen[key] = _BY_KEY[key].check(given, source)
     return chosen
+
+
+def check_together(chosen: dict[str, Any], source: str = "options") -> None:
+    """Refuse options each in range that disagree: a hole no larger than its pin, a range upside down.
+
+    Only a build asks this (a document may pass through such a state while its fields are typed in).
+
+    Raises
+    ------
+    FormatError
+        ``options: hole: must be larger than the pin (5 mm) to turn on it, got 3.2``.
+    """
+    hardware = {key: chosen[key] for key in ("pin", "hole", "thickness") if key in chosen}
+    try:
+        Hardware(**hardware)
+    except HardwareError as error:
+        raise FormatError(source, error.field, error.reason) from None
+    if "alpha_min" in chosen and "alpha_max" in chosen and chosen["alpha_min"] > chosen["alpha_max"]:
+        raise FormatError(source, "alpha_min", f"must not be above the largest safety angle "
+                                               f"({chosen['alpha_max']:g}°), got {chosen['alpha_min']:g}")
 
 
 def design_keywords(options: dict[str, Any]) -> dict[str, Any]:

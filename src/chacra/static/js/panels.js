@@ -162,8 +162,17 @@ function optionsHtml(app) {
       <input type="number" id="opt-${h(o.key)}" data-option="${h(o.key)}" min="${o.minimum}" max="${o.maximum}" step="${step}" value="${h(shown)}"
         aria-invalid="${error ? "true" : "false"}">
       ${error ? `<span class="field-error" data-option-error="${h(o.key)}">${h(error.message)}</span>` : ""}</label>`;
-  }).join("");
-  return `<div class="options" id="build-options"><div class="options-title">Build options</div>${fields}</div>`;
+  });
+  // fields of one group sit together under its heading (design, safety angle range, hardware, then the choices)
+  const groups = [];
+  app.optionTable.forEach((o, index) => {
+    const name = o.group ?? "Design";
+    let group = groups.find((g) => g.name === name);
+    if (!group) groups.push(group = { name, fields: [] });
+    group.fields.push(fields[index]);
+  });
+  const body = groups.map((g) => `<div class="options-group${g.name ? "" : " untitled"}">${h(g.name)}</div>${g.fields.join("")}`).join("");
+  return `<div class="options" id="build-options"><div class="options-title">Build options</div>${body}</div>`;
 }
 
 /** Before a build: the joints the shared check refuses (Build would refuse them too), named with the reason. */
