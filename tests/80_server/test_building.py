@@ -173,3 +173,44 @@ def test_chacra_design_refuses_the_unposed_joint_with_exit_1(tmp_path, capsys):
                                     "between pose a and pose b; drag hand (or turn its handle) in pose B: every "
                                     "joint must move")
     assert not (tmp_path / "arm.mechanism.json").exists()
+
+
+def test_the_report_gives_the_motor_torque_and_the_worst_play(client):
+    from chacra.app.analysis import analyze
+    from chacra.app.designer import parse_mechanism_document
+
+    document = client.get("/api/examples/excavator").json()["document"]
+    result = client.post("/api/build", json={"document": document}).json()
+    analysis = analyze(parse_mechanism_document(result["mechanism"], "<mechanism>"))  # what `chacra analyze` says
+    motor = result["report"]["motor"]
+    assert motor["peak_torque_nmm"] == round(analysis.peak_torque_nmm, 1) > 0
+    assert motor["worst_play"] == {"body": analysis.worst_play.body, "play_mm": round(analysis.worst_play.play_mm, 2)}
+    assert motor["locked"] is None
+    torque = [item for item in result["report"]["items"] if item["kind"] == "torque"]
+    assert len(torque) == 1 and torque[0]["severity"] == "note"
+    assert torque[0]["text"] == (
+        f"motor: peak torque {analysis.peak_torque_nmm:.1f} N·mm at motor {analysis.peak_motor_deg:.0f}° "
+        f"(RMS {analysis.rms_torque_nmm:.1f} N·mm), worst play {analysis.worst_play.play_mm:.2f} mm "
+        f"({analysis.worst_play.body}); the parts weigh {analysis.mass_g:.0f} g")
+    assert torque[0]["parts"] == [analysis.worst_play.body]
+    # the analysis uses the build's hardware: a thicker plate weighs more
+    thick = client.post("/api/build", json={"document": document, "options": {"thickness": 8}}).json()
+    assert thick["report"]["motor"]["mass_g"] > motor["mass_g"]
+
+
+def test_a_mechanism_friction_locks_is_a_problem_of_the_report_in_page_words(client, monkeypatch):
+    from chacra.analysis.statics import FrictionLockError
+    from chacra.app.designer import building
+
+    def locked(mechanism, **settings):
+        raise FrictionLockError(120.0, 0.3, settings.get("pin", 3.0), 2.5)
+
+    monkeypatch.setattr(building, "analyze", locked)
+    document = client.get("/api/examples/excavator").json()["document"]
+    report = client.post("/api/build", json={"document": document}).json()["report"]
+    torque = [item for item in report["items"] if item["kind"] == "torque"]
+    assert [item["severity"] for item in torque] == ["problem"]
+    assert torque[0]["text"].startswith("motor: friction at the pins locks the mechanism near motor angle 120.0 "
+                                        "degrees: with friction 0.3 on 3 mm pins no motor torque turns it")
+    assert "the safety angle in Build options" in torque[0]["text"] and "--" not in torque[0]["text"]
+    assert report["motor"] == {"locked": torque[0]["text"]}

@@ -10,11 +10,13 @@ from typing import Any
 
 import numpy as np
 
+from chacra.analysis.statics import FrictionLockError
+from chacra.app.analysis import analyze
 from chacra.app.design import design_with_report
 from chacra.app.designer.documents import checked_draft
 from chacra.app.designer.drafts import EXTENSION
 from chacra.app.designer.options import check_together, defaults, design_keywords, read_options
-from chacra.errors import FormatError
+from chacra.errors import FormatError, KinematicsError
 from chacra.fabrication.plan import plan_fabrication
 from chacra.fabrication.settings import FabricationSettings
 from chacra.formats import mechanism_to_json
@@ -25,7 +27,7 @@ from chacra.render.shapes import body_shapes, place, pose_rows
 from chacra.synthesis import DesignReport
 from chacra.wording import OPTION_WORDS, phrase
 
-__all__ = ["STEPS", "BuildOptions", "build", "report_view", "scene_view", "simulate_view"]
+__all__ = ["STEPS", "BuildOptions", "build", "motor_view", "report_view", "scene_view", "simulate_view"]
 
 #: Options that both the design and the fabrication take (the hardware the arms are sized for).
 _BOTH = frozenset({"pin", "hole", "thickness"})
@@ -152,8 +154,47 @@ def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 12,
     return items
 
 
+def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
+               steps: int = STEPS) -> tuple[dict[str, Any], dict[str, Any]]:
+    """What the motor must give (:func:`chacra.analyze` of the built mechanism): a figure set and its report item.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The mechanism as laid out for cutting (physical outlines: the parts as they weigh).
+    hardware : dict, optional
+        ``pin``, ``hole`` and ``thickness`` (mm) of the build.
+
+    Returns
+    -------
+    motor : dict
+        ``peak_torque_nmm``, ``peak_motor_deg``, ``rms_torque_nmm``, ``mass_g``, ``worst_play``
+        (``{body, play_mm}`` or None) and ``locked`` (None, or why the motor cannot turn it).
+    item : dict
+        The report's line, as ``chacra design`` prints it (``motor: peak torque ...``), in page words.
+    """
+    settings = {key: value for key, value in (hardware or {}).items() if key in _BOTH}
+    try:
+        analysis = analyze(mechanism, steps=steps, **settings)
+    except FrictionLockError as error:
+        locked = f"motor: {error.in_terms('page')}"
+        return ({"locked": page_words(locked)}, _item("torque", locked, severity="problem"))
+    except KinematicsError as error:  # a verified design turns: a safety net, said rather than raised
+        locked = f"motor: the torque cannot be worked out: {error}"
+        return ({"locked": page_words(locked)}, _item("torque", locked, severity="problem"))
+    worst = analysis.worst_play
+    motor = {"peak_torque_nmm": _round(analysis.peak_torque_nmm, 1), "peak_motor_deg": _round(analysis.peak_motor_deg, 1),
+             "rms_torque_nmm": _round(analysis.rms_torque_nmm, 1), "mass_g": _round(analysis.mass_g, 1),
+             "worst_play": None if worst is None else {"body": worst.body, "play_mm": _round(worst.play_mm, 2)},
+             "locked": None}
+    play = "" if worst is None else f", worst play {worst.play_mm:.2f} mm ({worst.body})"
+    text = (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N·mm at motor {analysis.peak_motor_deg:.0f}° "
+            f"(RMS {analysis.rms_torque_nmm:.1f} N·mm){play}; the parts weigh {analysis.mass_g:.0f} g")
+    return motor, _item("torque", text, [worst.body] if worst is not None else [], severity="note")
+
+
 def report_view(report: DesignReport, mechanism: Mechanism | None = None,
-                motion: Motion | None = None, problems=None) -> dict[str, Any]:
+                motion: Motion | None = None, problems=None, motor=None) -> dict[str, Any]:
     """The design report as the page's report panel lists it.
 
     Every warning the command line prints (``chacra design``: arms too short for
@@ -162,6 +203,8 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
     that leave the character's outline (when ``mechanism`` and ``motion`` are given).
     """
     connections, items = [], []
+    if motor is not None:
+        items.append(motor[1])
     for c in report.connections:
         parts = _connection_parts(mechanism, c.parent, c.child)
         warnings = [page_words(w) for w in c.warnings]
@@ -195,6 +238,7 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
         "connections": connections,
         "items": items,
         "motor_deg_at_pose_b": _round(report.motor_deg_at_pose_b, 1),
+        "motor": None if motor is None else motor[0],
         "verification": {
             "ok": verification.ok,
             "problems": list(verification.problems),
@@ -297,5 +341,6 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
     mechanism = plan.mechanism
     motion = simulate(mechanism, steps=STEPS)
     return {"mechanism": json.loads(mechanism_to_json(mechanism)),
-            "report": report_view(report, mechanism, motion, problems=plan),
+            "report": report_view(report, mechanism, motion, problems=plan,
+                                  motor=motor_view(mechanism, keywords)),
             "scene": scene_view(mechanism, motion), "options": dict(options.values)}
