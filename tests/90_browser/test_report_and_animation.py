@@ -58,17 +58,6 @@ def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
 
 def test_build_marks_the_motor_labels_parts_traces_and_tells_layers(tab):
     open_built(tab, "excavator")
-    # the torque the motor must give and the worst play, as `chacra design` prints them; the row shows the part
-    torque = tab.page.locator("#report-items .report-row[data-kind=torque]")
-    assert torque.count() == 1
-    assert re.fullmatch(r"motor: peak torque \d+\.\d N·mm at motor \d+° \(RMS \d+\.\d N·mm\), worst play "
-                        r"\d+\.\d\d mm \(bucket\); the parts weigh \d+ g", torque.locator(".text").inner_text())
-    torque.click()
-    tab.page.wait_for_selector("#layer-mechanism [data-body='bucket'].highlight")
-    torque.scroll_into_view_if_needed()
-    tab.shot("13-4-report-torque")
-    torque.click()
-    tab.page.wait_for_selector("#layer-mechanism:not(.highlighting)")
     mark = tab.page.locator("[data-motor-mark]")
     assert mark.count() == 1 and mark.bounding_box()["width"] > 8
     assert "the motor" in tab.page.locator("[data-motor-mark] title").text_content()
@@ -96,3 +85,15 @@ def test_build_marks_the_motor_labels_parts_traces_and_tells_layers(tab):
     assert tab.page.locator("#layer-mechanism .mech.outside").count() >= 1  # bars outside the outline, pointed out
     assert tab.page.locator("#report-items .report-row[data-kind=outside]").count() >= 1
     tab.shot("13-8-build-traces-labels")
+
+    # the torque the motor must give and the worst play, as `chacra design` prints them; the row shows the part
+    torque = tab.page.locator("#report-items .report-row[data-kind=torque]")
+    assert torque.count() == 1
+    assert re.fullmatch(r"motor: peak torque \d+\.\d N·mm at motor \d+° \(RMS \d+\.\d N·mm\), worst play "
+                        r"\d+\.\d\d mm \(bucket\); the parts weigh \d+ g", torque.locator(".text").inner_text())
+    torque.click()
+    tab.page.wait_for_selector("#layer-mechanism [data-body='bucket'].highlight")
+    torque.scroll_into_view_if_needed()
+    tab.shot("13-4-report-torque")
+    torque.click()
+    tab.page.wait_for_selector("#layer-mechanism:not(.highlighting)")
