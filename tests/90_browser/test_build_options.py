@@ -160,9 +160,23 @@ def test_the_hardware_options_are_laid_out_and_checked_in_the_field(new_tab):
     assert len(sent) == count
     tab.shot("13-1-pin-refused-1440")
 
-    # a thicker plate and no levers: sent with the next build
+    # a pin each in range but no smaller than its hole: Build refuses it in the hole's field, sends nothing
+    type_into(tab, "#opt-pin", "5")
+    tab.page.keyboard.press("Tab")
+    tab.page.click("#build")
+    error = tab.page.wait_for_selector("[data-option-error=hole]")
+    assert error.inner_text() == "Hole size must be larger than the pin size (5 mm) for the parts to turn (not 3.2)"
+    assert tab.page.get_attribute("#opt-hole", "aria-invalid") == "true"
+    tab.page.wait_for_timeout(300)
+    assert len(sent) == count
+    assert "correct it in Build options, then build" in tab.status()
+    tab.shot("13-1-hole-clash-1440")
+    # changing either of the two takes the clash away
     type_into(tab, "#opt-pin", "3")
     tab.page.keyboard.press("Tab")
+    tab.page.wait_for_selector("[data-option-error=hole]", state="detached")
+
+    # a thicker plate and no levers: sent with the next build
     type_into(tab, "#opt-thickness", "6")
     tab.page.keyboard.press("Tab")
     tab.page.click("#build-options input[data-option=levers]")

@@ -15,7 +15,7 @@ import { installKeys } from "./keys.js";
 import { Autosave } from "./projects.js";
 import * as dialogs from "./dialogs.js";
 import * as files from "./files.js";
-import { FALLBACK, checkOption } from "./options.js";
+import { FALLBACK, checkOption, checkTogether } from "./options.js";
 import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
@@ -372,8 +372,17 @@ class App {
       this.renderPanel(true);
       return false;
     }
-    const had = this.ui.optionErrors[option.key];
+    const had = this.ui.optionErrors[option.key] || Object.values(this.ui.optionErrors).some((e) => e.together);
     delete this.ui.optionErrors[option.key];
+    // a clash of two options is looked at again by the next build, whichever of the two was changed
+    for (const [key, error] of Object.entries(this.ui.optionErrors)) {
+      if (!error.together) continue;
+      delete this.ui.optionErrors[key];
+      // taken off the field at once, without redrawing the panel under the field the user may be typing in
+      this.panel.querySelector(`[data-option-error="${key}"]`)?.remove();
+      const field = this.panel.querySelector(`#opt-${key}`);
+      if (field) { field.setAttribute("aria-invalid", "false"); field.closest("label")?.classList.remove("invalid"); }
+    }
     const current = D.options(this.store.doc, this.optionTable)[option.key];
     if (current !== checked.value) {
       const shown = option.kind === "boolean" ? (checked.value ? "on" : "off") : `${checked.value}${option.unit === "°" ? "°" : option.unit ? ` ${option.unit}` : ""}`;
@@ -388,6 +397,15 @@ class App {
     if (ui.building) return false;
     const active = document.activeElement;
     if (active?.dataset?.option) this.setOptionFromField(active);
+    for (const [key, error] of Object.entries(ui.optionErrors)) if (error.together) delete ui.optionErrors[key];
+    if (!Object.keys(ui.optionErrors).length) {
+      const values = D.options(store.doc, this.optionTable);
+      const clash = checkTogether(values, this.optionTable);
+      if (clash) {
+        ui.optionErrors[clash.key] = { text: String(values[clash.key]), message: clash.message, together: true };
+        this.renderPanel(true);
+      }
+    }
     const wrong = Object.values(ui.optionErrors)[0];
     if (wrong) {
       if (ui.stage !== "build") this.setStage("build");

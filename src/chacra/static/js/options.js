@@ -23,3 +23,15 @@ export function checkOption(option, raw) {
   if (value < option.minimum || value > option.maximum) return { ok: false, message: `${option.label} must be ${rangeText(option)} (not ${text})` };
   return { ok: true, value };
 }
+
+/** Options each in range that disagree (as the server's build refuses them): {key, message} or null. */
+export function checkTogether(values, table) {
+  const label = (key) => table.find((o) => o.key === key)?.label || key;
+  if (values.pin != null && values.hole != null && values.hole <= values.pin) {
+    return { key: "hole", message: `${label("hole")} must be larger than the ${label("pin").toLowerCase()} (${values.pin} mm) for the parts to turn (not ${values.hole})` };
+  }
+  if (values.alpha_min != null && values.alpha_max != null && values.alpha_min > values.alpha_max) {
+    return { key: "alpha_min", message: `${label("alpha_min")} must not be above the ${label("alpha_max").toLowerCase()} (${values.alpha_max}°) (not ${values.alpha_min})` };
+  }
+  return null;
+}
