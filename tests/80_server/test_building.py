@@ -96,6 +96,16 @@ def test_an_out_of_range_option_in_the_document_is_refused(client, one_line_erro
                    "bird.chacra.json: designer.options: alpha: must be from 20° to 50°, got 70")
 
 
+def test_options_that_disagree_are_refused_by_the_build_not_the_check(client, one_line_error):
+    document = client.get("/api/examples/nodding-bird").json()["document"]
+    document["designer"] = {"options": {"pin": 5}}  # each in range, but the hole (3.2) is no larger than the pin
+    assert client.post("/api/check", json={"document": document}).status_code == 200  # typing passes through this
+    one_line_error(client.post("/api/build", json={"document": document}), 400,
+                   "options: hole: must be larger than the pin (5 mm) to turn on it, got 3.2")
+    one_line_error(client.post("/api/build", json={"document": document, "options": {"alpha_min": 45, "alpha_max": 30}}),
+                   400, "options: alpha_min: must not be above the largest safety angle (30°), got 45")
+
+
 def test_an_unposed_joint_is_flagged_and_build_names_it(client, one_line_error):
     view = client.post("/api/check", json={"document": arm()}).json()
     states = {(c["parent"], c["child"]): c["feasibility"]["state"] for c in view["connections"]}
@@ -123,12 +133,20 @@ def test_the_command_line_names_the_same_joint(tmp_path):
 def test_the_report_lists_the_command_lines_warnings_with_their_parts(client):
     document = client.get("/api/examples/dragon-neck").json()["document"]
     report = client.post("/api/build", json={"document": document}).json()["report"]
-    short = [item for item in report["items"] if "driving arm K" in item["text"]]
-    assert len(short) == 4  # one per neck joint, as `chacra design` warns
-    assert short[0]["text"].startswith("neck1 -> neck2: the driving arm K is 3.0 mm long")
-    assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(short[0]["parts"])
+    # arms are at least 5.2 mm by construction (no short-arm warnings); the lever added is listed, as
+    # `chacra design` lists it, with the parts of its connection
+    levers = [item for item in report["items"] if item["kind"] == "lever"]
+    assert [item["text"] for item in levers] == [
+        "neck1 -> neck2: lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part"]
+    assert levers[0]["severity"] == "note"
+    assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(levers[0]["parts"])
+    neck2 = next(c for c in report["connections"] if c["child"] == "neck2")
+    assert neck2["levers"] == ["bar L holds neck2 19.4 mm beyond its outline"]
+    assert "lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part" in report["text"]
+    low = [item for item in report["items"] if "low transmission angle" in item["text"]]
+    assert [item["text"].split(":")[0] for item in low] == ["neck1 -> neck2"]
     fabrication = [item for item in report["items"] if item["kind"] == "fabrication"]
-    assert fabrication and all(item["parts"] or item["pins"] for item in fabrication)
+    assert all(item["parts"] or item["pins"] for item in fabrication)
     assert not any("--" in item["text"] for item in report["items"])
     assert any(item["kind"] == "outside" for item in report["items"])
 
@@ -155,3 +173,44 @@ def test_chacra_design_refuses_the_unposed_joint_with_exit_1(tmp_path, capsys):
                                     "between pose a and pose b; drag hand (or turn its handle) in pose B: every "
                                     "joint must move")
     assert not (tmp_path / "arm.mechanism.json").exists()
+
+
+def test_the_report_gives_the_motor_torque_and_the_worst_play(client):
+    from chacra.app.analysis import analyze
+    from chacra.app.designer import parse_mechanism_document
+
+    document = client.get("/api/examples/excavator").json()["document"]
+    result = client.post("/api/build", json={"document": document}).json()
+    analysis = analyze(parse_mechanism_document(result["mechanism"], "<mechanism>"))  # what `chacra analyze` says
+    motor = result["report"]["motor"]
+    assert motor["peak_torque_nmm"] == round(analysis.peak_torque_nmm, 1) > 0
+    assert motor["worst_play"] == {"body": analysis.worst_play.body, "play_mm": round(analysis.worst_play.play_mm, 2)}
+    assert motor["locked"] is None
+    torque = [item for item in result["report"]["items"] if item["kind"] == "torque"]
+    assert len(torque) == 1 and torque[0]["severity"] == "note"
+    assert torque[0]["text"] == (
+        f"motor: peak torque {analysis.peak_torque_nmm:.1f} N·mm at motor {analysis.peak_motor_deg:.0f}° "
+        f"(RMS {analysis.rms_torque_nmm:.1f} N·mm), worst play {analysis.worst_play.play_mm:.2f} mm "
+        f"({analysis.worst_play.body}); the parts weigh {analysis.mass_g:.0f} g")
+    assert torque[0]["parts"] == [analysis.worst_play.body]
+    # the analysis uses the build's hardware: a thicker plate weighs more
+    thick = client.post("/api/build", json={"document": document, "options": {"thickness": 8}}).json()
+    assert thick["report"]["motor"]["mass_g"] > motor["mass_g"]
+
+
+def test_a_mechanism_friction_locks_is_a_problem_of_the_report_in_page_words(client, monkeypatch):
+    from chacra.analysis.statics import FrictionLockError
+    from chacra.app.designer import building
+
+    def locked(mechanism, **settings):
+        raise FrictionLockError(120.0, 0.3, settings.get("pin", 3.0), 2.5)
+
+    monkeypatch.setattr(building, "analyze", locked)
+    document = client.get("/api/examples/excavator").json()["document"]
+    report = client.post("/api/build", json={"document": document}).json()["report"]
+    torque = [item for item in report["items"] if item["kind"] == "torque"]
+    assert [item["severity"] for item in torque] == ["problem"]
+    assert torque[0]["text"].startswith("motor: friction at the pins locks the mechanism near motor angle 120.0 "
+                                        "degrees: with friction 0.3 on 3 mm pins no motor torque turns it")
+    assert "the safety angle in Build options" in torque[0]["text"] and "--" not in torque[0]["text"]
+    assert report["motor"] == {"locked": torque[0]["text"]}
