@@ -124,4 +124,4 @@ def test_friction_that_locks_exits_1(files, capsys):
     assert err.splitlines() == [(
         "error: friction at the pins locks the mechanism near motor angle 0.0 degrees: with friction 3 on 3 mm pins "
         f"no motor torque turns it (the weight alone puts up to {largest:.2g} N on a pin); its driving arms are too "
-        "short for their loads: design it with a larger --alpha, or use smoother pins")]
+        "short for their loads: raise --alpha, or use smoother pins")]

@@ -561,7 +561,7 @@ class FrictionLockError(KinematicsError):
         return (f"friction at the pins locks the mechanism near motor angle {self.motor_deg:.1f} degrees: with "
                 f"friction {self.friction:g} on {self.pin:g} mm pins no motor torque turns it (the weight alone puts "
                 f"up to {self.largest_force_n:.2g} N on a pin); its driving arms are too short for their loads: "
-                + phrase("design it with a larger {alpha}, or use smoother pins", audience))
+                + phrase("raise {alpha}, or use smoother pins", audience))
 
 
 def _pose_b_step(mechanism: Mechanism, compiled, angles: np.ndarray, positions: np.ndarray) -> int | None:
