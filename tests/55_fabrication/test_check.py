@@ -73,27 +73,78 @@ def test_a_crank_pin_on_the_teeth_of_a_gear():
 
 
 def test_a_part_sweeping_over_a_pin():
-    # the rod (layer 1) passes over the motor's shaft, which runs from the plate (0) to the crank (2)
+    # the rod (layer 1) passes over the motor's shaft, which runs from the plate (0) to the crank (2): no ring
+    # goes there (the rod would hit it), and the rod hits the bare shaft
     mechanism = four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))
     check = check_fabrication(_still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3}))
     assert messages(check) == [
-        "part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 130.0 degrees (motor shaft "
-        "runs through layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart"]
+        "part rod: in layer 1 passes over motor shaft at motor angle 140.0 degrees (motor shaft runs through "
+        "layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart"]
     problem = check.problems[0]
-    assert (problem.kind, problem.pin, problem.motor_deg) == ("spacer", "motor shaft", 130.0)
+    assert (problem.kind, problem.pin, problem.motor_deg) == ("pin", "motor shaft", 140.0)
     assert problem.parts[0] == "rod"
+    shaft = next(pin for pin in check.plan.pins if pin.motor)
+    assert shaft.spacers == () and shaft.describe_stack() == "L0 plate | L1 free | L2 crank"
+
+
+def _with_every_ring(plan):
+    """The plan with a spacer ring in every empty layer of every pin (as if no part passed them)."""
+    from chacra.fabrication.pins import pin_groups, plan_pins
+
+    pins = plan_pins(plan.mechanism, pin_groups(plan.mechanism), plan.layers, plan.settings)
+    return replace(plan, pins=pins)
+
+
+def test_a_part_sweeping_over_a_spacer_ring():
+    # the same rod over a ring on the shaft: the check still sees it (rings 6.2 mm across: hole and rim)
+    from chacra.fabrication.check import check_plan
+
+    mechanism = four_bar(crank=(13.5, 0.0), pivot=(60, -20), top=(60, 10))
+    plan = check_fabrication(_still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3})).plan
+    assert FabricationSettings().spacer_diameter == pytest.approx(3.2 + 2 * 1.5)
+    check = check_plan(_with_every_ring(plan))
+    assert messages(check)[0] == (
+        "part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 132.0 degrees (motor shaft "
+        "runs through layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart")
+    problem = check.problems[0]
+    assert (problem.kind, problem.pin, problem.motor_deg) == ("spacer", "motor shaft", 132.0)
 
 
 def test_two_overlapping_spacer_rings():
-    # the lever's pins stand 7 mm apart: rings of 7.2 mm on both, in layer 2, meet
-    check = check_fabrication(_still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3}))
+    # the lever's pins stand 7 mm apart: rings of 6.2 mm on both, in layer 2, meet
+    from chacra.fabrication.check import check_plan
+
+    plan = check_fabrication(_still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3})).plan
+    check = check_plan(_with_every_ring(plan))
     found = [p for p in check.problems if p.subject == "layer 2"]
     assert [p.describe() for p in found] == [
         "layer 2: the spacer rings of motor shaft and pin 1 meet at motor angle 0.0 degrees (the pins come 6.0 mm "
-        "apart, 8.2 mm needed); the mechanism needs longer arms there so that its pins stand apart",
+        "apart, 7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart",
         "layer 2: the spacer rings of pin 2 and pin 3 meet at motor angle 0.0 degrees (the pins come 7.0 mm apart, "
-        "8.2 mm needed); the mechanism needs longer arms there so that its pins stand apart"]
+        "7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart"]
     assert found[0].kind == "spacer"
+    # the plan itself leaves a ring out where the rod passes it (the shaft, pin 3) and so no rings meet
+    planned = check_fabrication(_still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3}))
+    assert not [p for p in planned.problems if p.subject == "layer 2"]
+    assert [pin.describe_stack() for pin in planned.plan.pins] == [
+        "L0 plate | L1 free | L2 free | L3 free | L4 crank", "L1 rod | L2 spacer | L3 spacer | L4 crank",
+        "L1 rod | L2 spacer | L3 lever", "L0 plate | L1 free | L2 free | L3 lever"]
+
+
+def test_rings_that_would_meet_leave_one_pin_free():
+    from chacra.fabrication.layers import pin_paths
+    from chacra.fabrication.collisions import pose_rows
+    from chacra.fabrication.pins import pin_groups, plan_pins
+
+    mechanism = _still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3})
+    plan = check_fabrication(mechanism).plan
+    groups = pin_groups(plan.mechanism)
+    paths = pin_paths(plan.mechanism, groups, pose_rows(plan.mechanism, plan.motion))
+    pins = plan_pins(plan.mechanism, groups, plan.layers, plan.settings, paths=paths)  # no part passes: rings only
+    # the shaft's and pin 1's rings (6.0 mm apart) meet, and pin 2's and pin 3's (7.0 mm): the later pin goes free
+    assert [pin.describe_stack() for pin in pins] == [
+        "L0 plate | L1 spacer | L2 spacer | L3 spacer | L4 crank", "L1 rod | L2 free | L3 free | L4 crank",
+        "L1 rod | L2 spacer | L3 lever", "L0 plate | L1 free | L2 free | L3 lever"]
 
 
 def test_parts_of_one_layer_that_collide():
@@ -110,8 +161,8 @@ def test_verify_and_export_refuse_a_file_with_problems(tmp_path, capsys):
     _still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3}).save(path)
     assert main(["verify", str(path)]) == 1
     out = capsys.readouterr().out
-    assert "  fabrication: 1 problem(s) (1 spacer): 4 parts in 4 layers" in out
-    assert "    part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 130.0 degrees" in out
+    assert "  fabrication: 1 problem(s) (1 pin): 4 parts in 4 layers" in out
+    assert "    part rod: in layer 1 passes over motor shaft at motor angle 140.0 degrees" in out
     assert main(["verify", str(path), "--allow-unbuildable"]) == 0
     capsys.readouterr()
     # export keeps sound layers only: it lays the parts out anew, and they pass

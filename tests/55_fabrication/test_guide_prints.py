@@ -111,7 +111,7 @@ def test_pin_stacks_are_a_table(exports):
         size = row[len(pin.id):].split()[0]
         assert size == ("shaft" if pin.motor else f"{pin.diameter:g}x{pin.length:.1f}")
         cells = row[len(pin.id):].split()[1:]
-        expected = [str(numbers[e.body]) if e.body else "ring" for e in pin.stack]
+        expected = [str(numbers[e.body]) if e.body else ("ring" if e.ring else "free") for e in pin.stack]
         assert [cell.rstrip("*") for cell in cells] == expected, (pin.id, row)
 
 

@@ -89,8 +89,8 @@ def test_every_part_over_a_pin_is_reported(resimulated, plans):
 def test_as_few_layers_as_the_search_can_prove_or_close(plans):
     for name, plan in plans.items():
         layering = plan.layering
-        # the greedy search first avoids parts passing over pins, then saves layers: the Dragon's many
-        # short rocker arms cost it 13 layers against a lower bound of 8
+        # the search first avoids parts passing over pins, then saves layers: the Ballerina's many
+        # crossing arms cost it 10 layers against a lower bound of 6
         assert layering.lower_bound <= layering.count <= layering.lower_bound + 5, name
         assert sorted(set(plan.layers.values())) == list(range(layering.count)), name
 

@@ -67,5 +67,11 @@ def test_every_pin_of_the_examples_spans_its_parts(plans):
             assert pin.back == min(layers) and pin.front == max(layers)
             depth = (pin.front - pin.back) * settings.pitch + settings.thickness
             assert pin.length == pytest.approx(depth + (1 if pin.motor else 2) * settings.pin_overhang, abs=1e-3)
-            empty = [e.layer for e in pin.stack if e.body is None]
-            assert sorted(layer for s in pin.spacers for layer in s.layers) == empty
+            rings = [e.layer for e in pin.stack if e.body is None and e.ring]
+            assert sorted(layer for s in pin.spacers for layer in s.layers) == rings
+            for spacer in pin.spacers:  # a ring run fills the whole gap between two parts of the pin
+                assert spacer.layers[0] - 1 in layers and spacer.layers[-1] + 1 in layers
+            for entry in pin.stack:  # no ring where a part of its layer comes near it
+                if entry.ring:
+                    near = plan.constraints.passes.get(pin.id, set())
+                    assert not [body for body in near if plan.layers[body] == entry.layer], (name, pin.id)

@@ -237,13 +237,14 @@ def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int,
     by_layer: dict[int, list[_Occupant]] = {}
     for pin in plan.pins:
         taken = {entry.layer for entry in pin.stack if entry.body is not None}
+        rings = {entry.layer for entry in pin.stack if entry.body is None and entry.ring}
         shank = (settings.motor_shaft if pin.motor else settings.pin) / 2
         for layer in layers_crossed(pin.back, pin.front, settings):
             if layer in taken:
                 continue
-            inside = pin.back < layer < pin.front
-            radius = settings.spacer_diameter / 2 if inside else shank
-            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, inside, paths[pin.id]))
+            ring = layer in rings  # else the bare pin: beyond its stack, or a free layer inside it
+            radius = settings.spacer_diameter / 2 if ring else shank
+            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id]))
     return by_layer
 
 

@@ -49,9 +49,12 @@ class Constraints:
     seats : dict of str to tuple of str
         For every pin, the bodies it goes through.
     obstacles : dict of str to set of str
-        For every pin, the other bodies that pass over it at some step.
+        For every pin, the other bodies that pass over it (the bare pin) at some step.
     reach : int
         How many layers beyond its front and back parts a pin's ends reach into.
+    passes : dict of str to set of str
+        For every pin, the other bodies that come within a spacer ring's reach
+        of it at some step: no ring goes where one of those sits (see :func:`chacra.fabrication.pins.plan_pins`).
     """
 
     bodies: tuple[str, ...]
@@ -61,6 +64,7 @@ class Constraints:
     seats: dict[str, tuple[str, ...]]
     obstacles: dict[str, set[str]]
     reach: int = 0
+    passes: dict[str, set[str]] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -130,13 +134,18 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
     together = {body: group for group in same for body in group}
     conflicts = {pair: step for pair, step in shapes.close_pairs().items()
                  if not (pair[0] in together and pair[1] in together.get(pair[0], ()))}
-    radius = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
-    near = shapes.near_paths(pin_paths(mechanism, groups, shapes.rows), radius)
+    paths = pin_paths(mechanism, groups, shapes.rows)
     seats = {group.id: group.bodies for group in groups}
+    # the bare pin (the motor's shaft is no thicker than a pin at the defaults) blocks a layer; a ring only
+    # where no part of its layer passes, so the parts near a ring's reach are kept apart for the pins' plan
+    shank = max(settings.pin, settings.motor_shaft) / 2 + settings.motion_clearance / 2
+    near = shapes.near_paths(paths, shank)
     obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
+    ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
+    passes = {pin: bodies - set(seats[pin]) for pin, bodies in shapes.near_paths(paths, ring).items()}
     crossed = layers_crossed(0, 0, settings)
     return Constraints(tuple(body.id for body in mechanism.bodies), mechanism.ground, conflicts, same, seats,
-                       obstacles, reach=-crossed.start)
+                       obstacles, reach=-crossed.start, passes=passes)
 
 
 class _Search:
@@ -425,7 +434,8 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     results, tried = [], 0
     large = len(constraints.bodies) > _LARGE
     for order in search.orders(rng):
-        layer_of, count, span, blocked = search.run(order, compact=large)
+        layer_of, count, span, _ = search.run(order, compact=large)
+        blocked = search.score(layer_of)[0]  # the pins blocked in the end (a later new layer can move a part)
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):

@@ -60,8 +60,8 @@ def _pin_table(plan: FabricationPlan, columns: int) -> list[str]:
     head = f"{'pin':<12}{'size':>12}  "
     per_table = max(1, (columns - len(head)) // _CELL)
     lines = ["Each row is a pin from the back (left) to the front: a number is a part (see the bill of materials), "
-             "'ring' a spacer ring, '*' the part that holds the pin (or that the motor's shaft turns), '.' a "
-             "washer's gap only.", ""]
+             "'ring' a spacer ring, 'free' a layer left open (parts of that layer pass the pin there), '*' the "
+             "part that holds the pin (or that the motor's shaft turns), '.' a washer's gap only.", ""]
     count = plan.layering.count
     for start in range(0, count, per_table):
         layers = range(start, min(count, start + per_table))
@@ -77,7 +77,7 @@ def _pin_table(plan: FabricationPlan, columns: int) -> list[str]:
                 if entry is None:
                     cells.append("")
                 elif entry.body is None:
-                    cells.append("ring")
+                    cells.append("ring" if entry.ring else "free")
                 else:
                     mark = "*" if entry.holds_pin or (pin.motor and entry.body == pin.holder) else ""
                     cells.append(f"{numbers[entry.body]}{mark}")

@@ -74,11 +74,16 @@ class Spacer:
 
 @dataclass(frozen=True)
 class StackEntry:
-    """One layer of a pin's stack: a part (``body``), or a spacer (``body`` is None)."""
+    """One layer of a pin's stack: a part (``body``), or an empty layer (``body`` is None).
+
+    An empty layer holds a spacer ring (``ring``), or is left bare where a
+    part of that layer passes the pin (a ring there would be in its way).
+    """
 
     layer: int
     body: str | None
     holds_pin: bool = False
+    ring: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -133,7 +138,7 @@ class Pin:
         """``"L0 cab (holds the pin) | L1 spacer | L2 cab/boom:crank"``."""
         words = []
         for entry in self.stack:
-            name = entry.body if entry.body is not None else "spacer"
+            name = entry.body if entry.body is not None else ("spacer" if entry.ring else "free")
             held = " (holds it)" if entry.holds_pin else ""
             words.append(f"L{entry.layer} {name}{held}")
         return " | ".join(words)
@@ -219,9 +224,56 @@ def _holder(group: PinGroup, layers: dict[str, int], ground: str) -> str:
     return min(bodies, key=lambda body: (layers[body], body))
 
 
+def _runs(by_layer: dict[int, str]) -> list[tuple[int, ...]]:
+    """The runs of empty layers between the parts of one pin, back to front."""
+    back, front = min(by_layer), max(by_layer)
+    runs, run = [], []
+    for layer in range(back, front + 1):
+        if layer in by_layer:
+            if run:
+                runs.append(tuple(run))
+            run = []
+        else:
+            run.append(layer)
+    return runs
+
+
+def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[str, int], bool],
+                     paths: dict[str, np.ndarray], settings: FabricationSettings,
+                     apart: dict[tuple[str, str], float]) -> tuple[str, int] | None:
+    """A ring run whose rings meet another pin's rings in some layer (the later pin's), or None.
+
+    ``apart`` caches the closest approach of two pins.
+    """
+    need = settings.spacer_diameter + settings.motion_clearance
+    in_layer: dict[int, list[tuple[str, int]]] = {}
+    for pin, pin_runs in runs.items():
+        for index, run in enumerate(pin_runs):
+            if ringed[(pin, index)]:
+                for layer in run:
+                    in_layer.setdefault(layer, []).append((pin, index))
+    for layer in sorted(in_layer):
+        items = in_layer[layer]
+        for i in range(len(items)):
+            for j in range(i + 1, len(items)):
+                key = (items[i][0], items[j][0])
+                if key not in apart:
+                    apart[key] = float(np.min(np.hypot(*(paths[key[0]] - paths[key[1]]).T)))
+                if apart[key] < need:
+                    return items[j]
+    return None
+
+
 def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[str, int],
-              settings: FabricationSettings) -> tuple[Pin, ...]:
+              settings: FabricationSettings, passes: dict[str, set[str]] | None = None,
+              paths: dict[str, np.ndarray] | None = None) -> tuple[Pin, ...]:
     """Lengths, stacks and spacers of every pin, from the layers of its parts.
+
+    A run of empty layers between two parts of a pin is filled with spacer
+    rings, unless a part of one of those layers passes where a ring would be
+    (``passes``), or the rings would meet another pin's rings (``paths``):
+    then the run is left bare, the neighbouring parts on the pin keep their
+    gap through their other pins, and the check tests the bare pin against the parts.
 
     Parameters
     ----------
@@ -231,31 +283,44 @@ def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[s
     layers : dict of str to int
         Every body's layer.
     settings : FabricationSettings
+    passes : dict of str to set of str, optional
+        For every pin, the other bodies that come within a ring's reach of it during the motion.
+    paths : dict of str to ndarray of shape (S, 2), optional
+        Every pin's world position at the checked steps.
 
     Returns
     -------
     tuple of Pin
     """
+    passes = passes or {}
+    layouts = {group.id: {layers[seat.body]: seat.body for seat in group.seats} for group in groups}
+    runs = {pin: _runs(by_layer) for pin, by_layer in layouts.items()}
+    ringed = {}
+    for pin, pin_runs in runs.items():
+        near_layers = {layers[body] for body in passes.get(pin, ())}
+        for index, run in enumerate(pin_runs):
+            ringed[(pin, index)] = not near_layers.intersection(run)
+    if paths is not None:
+        apart: dict[tuple[str, str], float] = {}
+        while (meeting := _rings_that_meet(runs, ringed, paths, settings, apart)) is not None:
+            ringed[meeting] = False
     pins = []
     for group in groups:
-        by_layer = {layers[seat.body]: seat.body for seat in group.seats}
+        by_layer = layouts[group.id]
         back, front = min(by_layer), max(by_layer)
         driven = None
         if group.motor:
             joint = mechanism.joint(mechanism.motor)
             driven = joint.body_b if joint.body_a == mechanism.ground else joint.body_a
         holder = driven if group.motor else (_holder(group, layers, mechanism.ground) if settings.press_fit else None)
-        stack, spacers, run = [], [], []
+        with_rings = {layer for index, run in enumerate(runs[group.id]) if ringed[(group.id, index)] for layer in run}
+        stack = []
         for layer in range(back, front + 1):
             body = by_layer.get(layer)
-            stack.append(StackEntry(layer, body, body is not None and body == holder and not group.motor))
-            if body is None:
-                run.append(layer)
-                continue
-            if run:
-                spacers.append(Spacer(tuple(run), len(run) * settings.thickness + (len(run) + 1) * settings.layer_gap,
-                                      len(run)))
-                run = []
+            stack.append(StackEntry(layer, body, body is not None and body == holder and not group.motor,
+                                    layer in with_rings))
+        spacers = tuple(Spacer(run, len(run) * settings.thickness + (len(run) + 1) * settings.layer_gap, len(run))
+                        for index, run in enumerate(runs[group.id]) if ringed[(group.id, index)])
         depth = (front - back) * settings.pitch + settings.thickness
         if group.motor:
             length = depth + settings.pin_overhang
@@ -268,5 +333,5 @@ def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[s
         position = body.pose_a.apply(seat.point)
         washers = (len(stack) - 1) if settings.layer_gap > 0 else 0
         pins.append(Pin(group.id, group.joints, group.motor, diameter, round(length, 3), tuple(stack),
-                        tuple(spacers), holder, position, washers))
+                        spacers, holder, position, washers))
     return tuple(pins)

@@ -9,7 +9,7 @@ import numpy as np
 
 from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows
 from chacra.fabrication.layers import Constraints, Layering, assign_layers, largest_clique, layer_constraints, \
-    layering_problems
+    layering_problems, pin_paths
 from chacra.fabrication.parts import Hole, Part, physical_parts, ring
 from chacra.fabrication.pins import Pin, PinGroup, pin_groups, plan_pins
 from chacra.fabrication.problems import Problem
@@ -180,7 +180,8 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     timings["layers"] = time.perf_counter() - mark
 
     layers = layering.layers
-    pins = plan_pins(mechanism, groups, layers, settings)
+    pins = plan_pins(mechanism, groups, layers, settings, passes=constraints.passes,
+                     paths=pin_paths(mechanism, groups, rows))
     by_id = {pin.id: pin for pin in pins}
     parts = tuple(_with_hole_kinds(part, by_id, settings) for part in parts)
     position = {body.id: index for index, body in enumerate(mechanism.bodies)}

@@ -206,8 +206,8 @@ class FabricationSettings:
 
     @property
     def spacer_diameter(self) -> float:
-        """Outer diameter of a spacer ring on a pin."""
-        return self.hole + 2 * self.min_wall
+        """Outer diameter of a spacer ring on a pin: its hole and a rim around it (as every hole of a part has)."""
+        return self.hole + 2 * self.rim
 
     @property
     def pitch(self) -> float:

@@ -17,6 +17,8 @@ from chacra.fabrication.sheets import cut_hole
 
 __all__ = ["part_solid", "part_stl", "stl_bytes", "closed_manifold", "SolidError"]
 
+_WELD = 1e-3  # mm: contour points closer than this are one
+
 
 class SolidError(ValueError):
     """A part whose extrusion is not one closed, 2-manifold solid (the reason says why)."""
@@ -52,6 +54,9 @@ def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, n
     pieces = len(section.decompose())
     if pieces > 1:
         raise SolidError(f"falls apart into {pieces} pieces once its holes are cut")
+    # points closer than a micrometre (where a hole's arc meets the outline) would merge once written as
+    # float32: drop them first, so that the file as written is as closed as the solid
+    section = section.simplify(_WELD)
     solid = manifold3d.Manifold.extrude(section, settings.thickness)
     if solid.status() != manifold3d.Error.NoError:
         raise SolidError(f"its solid could not be built ({solid.status()})")
@@ -101,6 +106,9 @@ def part_stl(part: Part, settings: FabricationSettings) -> bytes:
         When the part cannot be made as one closed, 2-manifold solid.
     """
     vertices, triangles = part_solid(part, settings)
-    if not closed_manifold(triangles):
+    # the mesh as the file holds it: float32 corners, welded where they coincide
+    written = np.round(vertices[triangles].astype(np.float32).reshape(-1, 3), 4)
+    _, welded = np.unique(written, axis=0, return_inverse=True)
+    if not closed_manifold(triangles) or not closed_manifold(welded.reshape(-1, 3)):
         raise SolidError("its solid is not closed and 2-manifold")
     return stl_bytes(vertices, triangles, f"chacra {part.body}")
