@@ -18,7 +18,7 @@ from chacra.kinematics import Kinematics
 
 @pytest.fixture(scope="module")
 def designed():
-    return {name: chacra.design(example(name)) for name in example_names()}
+    return {name: chacra.design(example(name), allow_unbuildable=True) for name in example_names()}  # masses as cut; the layers have their own tests
 
 
 @pytest.mark.parametrize("name", example_names())

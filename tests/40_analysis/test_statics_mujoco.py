@@ -90,8 +90,8 @@ def _four_bar_with_plates():
     return four_bar(20, 50, 40, 50)
 
 
-CASES = {"four-bar": _four_bar_with_plates, "nodding-bird": lambda: chacra.design(example("nodding-bird")),
-         "dragon-neck": lambda: chacra.design(example("dragon-neck"))}
+CASES = {"four-bar": _four_bar_with_plates, "nodding-bird": lambda: chacra.design(example("nodding-bird"), allow_unbuildable=True),
+         "dragon-neck": lambda: chacra.design(example("dragon-neck"), allow_unbuildable=True)}
 
 
 @pytest.mark.parametrize("name", CASES)

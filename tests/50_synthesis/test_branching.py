@@ -171,7 +171,7 @@ def test_all_limbs_reach_pose_b_at_the_same_motor_angle(branching):
 
 def test_a_limb_half_a_turn_out_of_phase():
     character = example("flapping-bird")
-    mechanism = chacra.design(character, out_of_phase=["head"])
+    mechanism = chacra.design(character, out_of_phase=["head"], fabricate=False)
     swapped = out_of_phase_character(character, ["head"])
     assert chacra.verify(mechanism, swapped).ok
     bodies = {body.id: body for body in mechanism.bodies}
@@ -189,7 +189,7 @@ def test_a_limb_half_a_turn_out_of_phase():
 
 def test_out_of_phase_names_only_limbs_of_the_root():
     with pytest.raises(FormatError) as raised:
-        chacra.design(example("flapping-bird"), out_of_phase=["beak"])
+        chacra.design(example("flapping-bird"), out_of_phase=["beak"], fabricate=False)
     assert str(raised.value) == "out-of-phase: beak: not a part joined to the root; choose one of wing-near, wing-far, head"
 
 
@@ -198,7 +198,9 @@ def test_cli_out_of_phase(tmp_path, capsys):
 
     character = tmp_path / "bird.chacra.json"
     example("flapping-bird").save(character)
-    assert main(["design", str(character), "-o", str(tmp_path / "bird.mechanism.json"), "--out-of-phase", "head"]) == 0
+    # the motion is under test here, not the layers (tests/55_fabrication): the bare mechanism
+    assert main(["design", str(character), "-o", str(tmp_path / "bird.mechanism.json"), "--out-of-phase", "head",
+                 "--no-fabricate"]) == 0
     assert main(["verify", str(tmp_path / "bird.mechanism.json")]) == 0
     mechanism = str(tmp_path / "bird.mechanism.json")
     assert main(["verify", mechanism, "--character", str(character), "--out-of-phase", "head", "--dynamics"]) == 0
@@ -220,7 +222,7 @@ def test_random_trees_design_and_verify():
     for seed in seeds:
         character = random_tree(seed)
         try:
-            mechanism = chacra.design(character)
+            mechanism = chacra.design(character, fabricate=False)
         except DesignError as error:
             assert str(error).startswith("connection ") and " -> " in str(error)
             continue

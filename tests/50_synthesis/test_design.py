@@ -137,7 +137,7 @@ def test_rocker_propagators_keep_the_safety_angle(excavator_structure):
 def test_random_characters_design_and_verify(make_random_chain, seed):
     character = make_random_chain(seed)
     assert 2 <= len(character.components) <= 6
-    mechanism = chacra.design(character, seed=seed)
+    mechanism = chacra.design(character, seed=seed, fabricate=False)
     assert_designs_and_verifies(character, mechanism)
 
 
@@ -145,7 +145,7 @@ def test_random_characters_design_and_verify(make_random_chain, seed):
 def test_random_characters_drawn_in_their_own_sketch_frames(make_random_chain, seed):
     character = make_random_chain(seed, sketched=True)
     assert any(t != Transform() for t in character.pose_a.values())
-    mechanism = chacra.design(character, seed=seed)
+    mechanism = chacra.design(character, seed=seed, fabricate=False)
     assert_designs_and_verifies(character, mechanism)
 
 
@@ -153,7 +153,7 @@ def test_random_characters_drawn_in_their_own_sketch_frames(make_random_chain, s
 def test_every_size_from_two_to_six_parts(make_random_chain, count):
     character = make_random_chain(200 + count, count=count)
     assert len(character.components) == count
-    assert_designs_and_verifies(character, chacra.design(character))
+    assert_designs_and_verifies(character, chacra.design(character, fabricate=False))
 
 
 @pytest.mark.parametrize("name, pose_b", [
@@ -174,7 +174,7 @@ def test_two_part_characters_without_a_pin(make_two_parts, turn_about, name, pos
 
 def test_two_part_pin_character(make_two_parts, turn_about):
     character = make_two_parts(turn_about((100.0, 0.0), 20.0))
-    mechanism = chacra.design(character)
+    mechanism = chacra.design(character, fabricate=False)
     assert_designs_and_verifies(character, mechanism)
 
 
@@ -188,13 +188,13 @@ def test_alpha_option_reaches_the_propagators(alpha, min_transmission):
         assert rocker.propagator.moment_arm == pytest.approx(
             rocker.propagator.length_m * math.sin(math.radians(alpha)), rel=1e-12)
     mechanism = chacra.design(character, alpha=alpha, min_transmission=min_transmission, alpha_min=alpha,
-                              alpha_max=alpha)
+                              alpha_max=alpha, fabricate=False)
     assert_designs_and_verifies(character, mechanism, min_transmission=min_transmission)
 
 
 def test_a_small_alpha_under_the_minimum_transmission_says_what_to_change():
     with pytest.raises(DesignError) as raised:
-        chacra.design(example("fish-tail"), alpha=20.0, alpha_min=20.0, alpha_max=20.0)
+        chacra.design(example("fish-tail"), alpha=20.0, alpha_min=20.0, alpha_max=20.0, fabricate=False)
     assert str(raised.value) == (
         "connection body -> tail1: the best propagator to its children keeps a transmission angle of only "
         "19 degrees, below the minimum of 25; raise --alpha (now 20) or lower --min-transmission")
@@ -202,7 +202,7 @@ def test_a_small_alpha_under_the_minimum_transmission_says_what_to_change():
 
 def test_min_transmission_option_is_honoured():
     character = example("nodding-bird")
-    mechanism = chacra.design(character, min_transmission=30.0)
+    mechanism = chacra.design(character, min_transmission=30.0, fabricate=False)
     assert_designs_and_verifies(character, mechanism, min_transmission=30.0)
 
 
@@ -211,16 +211,16 @@ def test_min_transmission_option_is_honoured():
 
 def test_same_seed_same_bytes(make_random_chain):
     character = make_random_chain(7)
-    first = chacra.design(character, seed=5).to_json()
-    second = chacra.design(character, seed=5).to_json()
+    first = chacra.design(character, seed=5, fabricate=False).to_json()
+    second = chacra.design(character, seed=5, fabricate=False).to_json()
     assert first == second
-    again = chacra.design(example("excavator"), seed=3).to_json()
-    assert again == chacra.design(example("excavator"), seed=3).to_json()
+    again = chacra.design(example("excavator"), seed=3, fabricate=False).to_json()
+    assert again == chacra.design(example("excavator"), seed=3, fabricate=False).to_json()
 
 
 def test_same_seed_same_bytes_for_two_bar_designs(make_two_parts, turn_about):
     character = make_two_parts(turn_about((100.0, 200.0), 8.0), half=30.0)
-    assert chacra.design(character, seed=11).to_json() == chacra.design(character, seed=11).to_json()
+    assert chacra.design(character, seed=11, fabricate=False).to_json() == chacra.design(character, seed=11, fabricate=False).to_json()
 
 
 # ------------------------------------------------------------------ what cannot be built
@@ -229,7 +229,7 @@ def test_same_seed_same_bytes_for_two_bar_designs(make_two_parts, turn_about):
 def test_pose_b_far_away_raises_a_design_error_naming_the_connection(make_two_parts):
     character = make_two_parts(Transform(0.0, (400.0, 0.0)), half=5.0)
     with pytest.raises(DesignError) as raised:
-        chacra.design(character)
+        chacra.design(character, fabricate=False)
     error = raised.value
     assert (error.parent, error.child) == ("base", "arm")
     assert error.reason.startswith("no connector reaches pose b")
@@ -242,7 +242,7 @@ def test_pose_b_far_away_raises_a_design_error_naming_the_connection(make_two_pa
 def test_pose_b_far_away_and_turned(make_two_parts):
     character = make_two_parts(Transform(30.0, (400.0, 50.0)), half=5.0)
     with pytest.raises(DesignError) as raised:
-        chacra.design(character)
+        chacra.design(character, fabricate=False)
     error = raised.value
     assert (error.parent, error.child) == ("base", "arm")
     assert "no connector reaches pose b" in error.reason
@@ -265,7 +265,7 @@ def test_the_failing_connection_further_down_the_chain_is_named(make_random_chai
         t = pose_b[part]
         pose_b[part] = Transform(t.rotation_deg, (t.translation[0] + 300.0, t.translation[1]))
     with pytest.raises(DesignError) as raised:
-        chacra.design(character.with_pose_b(pose_b))
+        chacra.design(character.with_pose_b(pose_b), fabricate=False)
     assert (raised.value.parent, raised.value.child) == ("part1", "part2")
     assert "no connector reaches pose b" in raised.value.reason
 
@@ -287,7 +287,7 @@ def test_a_root_with_two_children(make_square, turn_about):
          Connection("body", "left", make_square((5, 0), 8), make_square((5, 0), 8))),
         {}, {"right": turn_about((95, 0), 15.0), "left": turn_about((5, 0), -15.0)})
     try:
-        mechanism = chacra.design(character)
+        mechanism = chacra.design(character, fabricate=False)
     except DesignError as error:
         assert error.parent == "body"
         assert "right" in error.child or "left" in error.child
@@ -304,6 +304,6 @@ def test_a_root_with_two_children(make_square, turn_about):
 def test_a_root_without_children_is_refused():
     character = Character("lonely", "body", (Component("body", rect(0, 0, 50, 50)),), (), {}, {})
     with pytest.raises(DesignError) as raised:
-        chacra.design(character)
+        chacra.design(character, fabricate=False)
     assert raised.value.parent == "body"
     assert raised.value.reason

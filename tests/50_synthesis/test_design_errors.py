@@ -27,7 +27,7 @@ def rect(x0, y0, x1, y1):
 
 def design_error(character, **options) -> DesignError:
     with pytest.raises(DesignError) as raised:
-        chacra.design(character, **options)
+        chacra.design(character, **options, fabricate=False)
     error = raised.value
     # one line, naming the connection, the reason and the hint
     assert str(error) == f"connection {error.parent} -> {error.child}: {error.reason}; {phrase(error.hint, 'cli')}"
@@ -221,7 +221,7 @@ def test_the_python_api_takes_the_hardware():
     from chacra.hardware import Hardware
 
     thin = Hardware(pin=2.0, hole=2.2)
-    mechanism = chacra.design(example("nodding-bird"), hardware=thin)
+    mechanism = chacra.design(example("nodding-bird"), hardware=thin, fabricate=False)
     from chacra.synthesis.buildable import shortest_gap
 
     assert shortest_gap(mechanism).distance >= thin.min_hole_distance

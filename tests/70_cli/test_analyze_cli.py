@@ -26,7 +26,7 @@ def files(tmp_path_factory):
     folder = tmp_path_factory.mktemp("analyze")
     paths = {"bird": folder / "bird.mechanism.json", "four-bar": folder / "four-bar.mechanism.json",
              "locks": folder / "locks.mechanism.json", "braced": folder / "braced.mechanism.json"}
-    chacra.design(example("nodding-bird")).save(paths["bird"])
+    chacra.design(example("nodding-bird"), allow_unbuildable=True).save(paths["bird"])
     four_bar(20, 50, 40, 50).save(paths["four-bar"])
     four_bar(40, 30, 45, 50, input_deg=60).save(paths["locks"])
     braced_four_bar().save(paths["braced"])

@@ -130,8 +130,9 @@ def test_thinner_pins_make_a_short_arm_enough(tmp_path, capsys, monkeypatch):
     # 1 mm pins in 1.2 mm holes with 2 mm of wall need only 3.2 mm: the 3 degree turn can be built with them
     monkeypatch.chdir(tmp_path)
     barely_turning().save("three.chacra.json")
+    # the synthesis's arms are under test (the bare mechanism); the layers have their own tests
     code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--pin", "1",
-                          "--clearance", "0.2"], capsys)
+                          "--clearance", "0.2", "--no-fabricate"], capsys)
     assert code == 0, err
     assert err == ""
     assert "(1 mm pins in 1.2 mm holes need 3.2 mm)" in out
@@ -139,7 +140,7 @@ def test_thinner_pins_make_a_short_arm_enough(tmp_path, capsys, monkeypatch):
 
 
 def test_design_takes_the_hardware_of_export_and_the_file_exports_with_it(tmp_path):
-    assert run(tmp_path, "examples", "nodding-bird", "-o", "bird.chacra.json").returncode == 0
+    assert run(tmp_path, "examples", "excavator", "-o", "bird.chacra.json").returncode == 0
     result = run(tmp_path, "design", "bird.chacra.json", "-o", "bird.mechanism.json", "--pin", "2", "--hole", "2.2",
                  "--thickness", "3")
     assert result.returncode == 0, result.stderr
@@ -189,7 +190,7 @@ def test_design_writes_a_mechanism_that_verifies(tmp_path):
 
 def test_same_seed_same_file(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert cli(["examples", "nodding-bird", "-o", "bird.chacra.json"], capsys)[0] == 0
+    assert cli(["examples", "excavator", "-o", "bird.chacra.json"], capsys)[0] == 0
     for name in ("first", "second"):
         code, _, err = cli(["design", "bird.chacra.json", "-o", f"{name}.mechanism.json", "--seed", "7"], capsys)
         assert code == 0, err
