@@ -20,7 +20,7 @@ from chacra.fabrication.outputs import Export, export_files, slug
 from chacra.formats.files import load_mechanism, write_atomic
 from chacra.model import Mechanism
 
-__all__ = ["ExportReport", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory",
+__all__ = ["ExportReport", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory", "motor_text",
            "PAPERS"]
 
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed, so that the same mechanism gives the same archive
@@ -84,6 +84,22 @@ def _refuse(export: Export, allow_unbuildable: bool) -> None:
         raise UnbuildableError(export.problems)
 
 
+def motor_text(mechanism: Mechanism, settings: FabricationSettings) -> str:
+    """The motor to buy, for the guide: :func:`chacra.analyze` with the export's plywood and pins.
+
+    A mechanism that cannot be analysed (friction locks it, say) gets that sentence instead of figures.
+    """
+    from chacra.analysis.motor import motor_requirement
+    from chacra.app.analysis import analyze
+    from chacra.errors import ChacraError
+
+    try:
+        analysis = analyze(mechanism, thickness=settings.thickness, pin=settings.pin, hole=settings.hole)
+    except ChacraError as error:
+        return f"Motor torque: not predicted: {error}."
+    return motor_requirement(analysis)
+
+
 def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: FabricationSettings | None = None, *,
                      strict: bool = True, allow_unbuildable: bool = False, paper: str = "a4") -> ExportReport:
     """Write every fabrication output of ``mechanism`` into ``output_dir`` (created when missing), atomically.
@@ -105,7 +121,7 @@ def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: Fab
         When a part does not fit on a sheet (nothing is written).
     """
     settings = settings or FabricationSettings()
-    export = export_files(mechanism, settings, paper=paper)
+    export = export_files(mechanism, settings, paper=paper, motor=motor_text(mechanism, settings))
     _refuse(export, allow_unbuildable)
     directory = Path(output_dir)
     written = []
@@ -158,7 +174,8 @@ def export_archive(mechanism: Mechanism, settings: FabricationSettings | None = 
     FabricationError
         When a part does not fit on a sheet.
     """
-    export = export_files(mechanism, settings or FabricationSettings(), paper=paper)
+    settings = settings or FabricationSettings()
+    export = export_files(mechanism, settings, paper=paper, motor=motor_text(mechanism, settings))
     _refuse(export, allow_unbuildable)
     folder = f"{slug(export.plan.mechanism.character)}-fabrication"
     stream = io.BytesIO()

@@ -74,12 +74,13 @@ def _failure(name: str, error: Exception) -> Problem:
 
 
 def export_files(mechanism: Mechanism, settings: FabricationSettings | None = None,
-                 plan: FabricationPlan | None = None, *, paper: str = "a4") -> Export:
+                 plan: FabricationPlan | None = None, *, paper: str = "a4", motor: str | None = None) -> Export:
     """All the outputs of a mechanism.
 
     ``NAME.mechanism.json`` (with layers and physical outlines), ``NAME-sheet-K.svg``
     and ``NAME-sheet-K.dxf`` per sheet, ``NAME-assembly.pdf`` (on ``paper``,
-    ``"a4"`` or ``"letter"``), and ``stl/NAME-part-NN-BODY.stl`` per part (plus one spacer ring).
+    ``"a4"`` or ``"letter"``; ``motor``, lines on the motor to buy, goes into it), and
+    ``stl/NAME-part-NN-BODY.stl`` per part (plus one spacer ring).
 
     Raises
     ------
@@ -135,7 +136,7 @@ def export_files(mechanism: Mechanism, settings: FabricationSettings | None = No
     mark = time.perf_counter()
     guide = f"{name}-assembly.pdf"
     try:
-        files[guide] = assembly_guide(plan, sheets, problems=tuple(problems), paper=paper)
+        files[guide] = assembly_guide(plan, sheets, problems=tuple(problems), paper=paper, motor=motor)
     except Exception as error:  # one output never loses the others: report it by name
         failures.append(_failure(guide, error))
     timings["guide"] = time.perf_counter() - mark

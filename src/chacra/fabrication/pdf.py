@@ -86,10 +86,12 @@ def _pin_table(plan: FabricationPlan, columns: int) -> list[str]:
     return lines
 
 
-def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None, columns: int = 120) -> list[str]:
+def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None, columns: int = 120,
+                motor: str | None = None) -> list[str]:
     """The guide's text, line by line (lines starting with ``#`` are headings, ``\\f`` starts a page).
 
-    ``problems`` are listed first (the plan's errors when None); ``columns`` is the width of a line.
+    ``problems`` are listed first (the plan's errors when None); ``columns`` is the width of a line;
+    ``motor`` is the motor the mechanism needs, in lines (torque and speed, from the analysis of the app layer).
     """
     settings, mechanism = plan.settings, plan.mechanism
     lines = [f"# {mechanism.character}: assembly guide", ""]
@@ -140,17 +142,19 @@ def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None, columns: i
             layers = ", ".join(str(layer) for layer in spacer.layers)
             lines.append(f"  {pin.id}: spacer {spacer.length:.1f} mm long across layer(s) {layers} "
                          f"({spacer.rings} ring(s))")
-    motor = next((pin for pin in plan.pins if pin.motor), None)
+    shaft = next((pin for pin in plan.pins if pin.motor), None)
     lines += ["", "## Motor", ""]
-    if motor is not None:
-        x, y = motor.position
+    if shaft is not None:
+        x, y = shaft.position
         lines += [f"One geared motor (about 10 to 60 rpm) with a {settings.motor_shaft:g} mm D-shaft "
                   f"({settings.motor_shaft_flat:g} mm across the flat), e.g. an N20 gear motor.",
                   f"Mount it behind {mechanism.ground} (layer 0) with its shaft through the hole at "
-                  f"({x:.1f}, {y:.1f}) mm; the shaft turns {motor.holder} (D-shaped hole, layer "
-                  f"{plan.layers[motor.holder]}) and must stand {motor.length:.1f} mm out of the back part's back face.",
+                  f"({x:.1f}, {y:.1f}) mm; the shaft turns {shaft.holder} (D-shaped hole, layer "
+                  f"{plan.layers[shaft.holder]}) and must stand {shaft.length:.1f} mm out of the back part's back face.",
                   f"Motor joint: {mechanism.motor}. Turn it one way only; one turn swings the character from pose A "
                   "to pose B and back."]
+    if motor:
+        lines += [""] + motor.splitlines()
     lines += ["\f", "# Pin stacks (back to front)", ""]
     lines += _pin_table(plan, columns)
     lines += ["## Where the pins are (pose A)", ""]
@@ -432,10 +436,12 @@ def _sheet_pages(pdf: PdfPages, plan: FabricationPlan, sheets: Sheets, paper: st
         pdf.savefig(figure)
 
 
-def assembly_guide(plan: FabricationPlan, sheets: Sheets, problems=None, paper: str = "a4") -> bytes:
+def assembly_guide(plan: FabricationPlan, sheets: Sheets, problems=None, paper: str = "a4",
+                   motor: str | None = None) -> bytes:
     """The assembly guide of a plan as PDF bytes on ``paper`` (``"a4"`` or ``"letter"``).
 
-    ``problems`` are listed on the first page (the plan's errors when None).
+    ``problems`` are listed on the first page (the plan's errors when None); ``motor`` (lines of text) says
+    what motor to buy.
     """
     import matplotlib
 
@@ -445,7 +451,7 @@ def assembly_guide(plan: FabricationPlan, sheets: Sheets, problems=None, paper: 
     with matplotlib.rc_context({"pdf.fonttype": 3, "pdf.compression": 6}):
         with PdfPages(stream, metadata={"Title": f"{plan.mechanism.character}: assembly guide",
                                         "Creator": "chacra", "CreationDate": None}) as pdf:
-            _text_pages(pdf, guide_lines(plan, sheets, problems, _columns(paper)), paper)
+            _text_pages(pdf, guide_lines(plan, sheets, problems, _columns(paper), motor), paper)
             _pose_page(pdf, plan, paper)
             _sheet_pages(pdf, plan, sheets, paper)
     return stream.getvalue()
