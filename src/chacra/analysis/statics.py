@@ -41,6 +41,7 @@ from chacra.model import Mechanism
 
 __all__ = [
     "GRAVITY",
+    "shapes_of",
     "Analysis",
     "AnalysisSettings",
     "BarLoad",
@@ -301,22 +302,37 @@ def _numbers(values: np.ndarray) -> list[float]:
 
 # -- the parts' material ------------------------------------------------------------------------------------------
 
-def default_shapes(mechanism: Mechanism, settings: AnalysisSettings) -> dict[str, PartShape]:
-    """Every body's material: its outline, or for a body without one the convex hull of its pins grown by half
-    the bar width (a rounded slot for a bar), less a hole at every pin."""
-    from shapely.geometry import MultiPoint
+def shapes_of(mechanism: Mechanism, settings: AnalysisSettings, outline_of) -> dict[str, PartShape]:
+    """Every body's material: its outline, or ``outline_of(pins)`` for a body without one, less a hole at
+    every pin.
 
+    Parameters
+    ----------
+    outline_of : callable
+        ``outline_of(pins : (n, 2) float) -> (m, 2) float``: the outline of a body that has none of its own.
+    """
     points = pin_points(mechanism)
     shapes = {}
     for body in mechanism.bodies:
         holes = points[body.id]
         outline = body.outline
         if outline is None or len(outline) < 3:
-            seeds = holes if len(holes) else np.zeros((1, 2))
-            grown = MultiPoint([tuple(p) for p in seeds]).convex_hull.buffer(settings.bar_width / 2, quad_segs=8)
-            outline = np.asarray(grown.exterior.coords, dtype=float)[:-1]
+            outline = outline_of(holes)
         shapes[body.id] = PartShape(np.asarray(outline, dtype=float), holes, settings.hole)
     return shapes
+
+
+def default_shapes(mechanism: Mechanism, settings: AnalysisSettings) -> dict[str, PartShape]:
+    """Every body's material: its outline, or for a body without one the convex hull of its pins grown by half
+    the bar width (a rounded slot for a bar), less a hole at every pin."""
+    from shapely.geometry import MultiPoint
+
+    def rounded_slot(holes: np.ndarray) -> np.ndarray:
+        seeds = holes if len(holes) else np.zeros((1, 2))
+        grown = MultiPoint([tuple(p) for p in seeds]).convex_hull.buffer(settings.bar_width / 2, quad_segs=8)
+        return np.asarray(grown.exterior.coords, dtype=float)[:-1]
+
+    return shapes_of(mechanism, settings, rounded_slot)
 
 
 # -- the analysis --------------------------------------------------------------------------------------------------

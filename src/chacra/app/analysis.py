@@ -16,7 +16,7 @@ from chacra.analysis.statics import (
     AnalysisSettings,
     PartShape,
     analyze_mechanism,
-    pin_points,
+    shapes_of,
 )
 from chacra.fabrication.parts import generated_outline
 from chacra.fabrication.settings import FabricationSettings
@@ -55,15 +55,7 @@ def part_shapes(mechanism: Mechanism, settings: AnalysisSettings) -> dict[str, P
     """Every body's material as cut: its outline or fabrication's generated one, less its pin holes."""
     fabrication = FabricationSettings.from_hardware(
         Hardware(pin=settings.pin, hole=settings.hole, thickness=settings.thickness))
-    points = pin_points(mechanism)
-    shapes = {}
-    for body in mechanism.bodies:
-        holes = points[body.id]
-        outline = body.outline
-        if outline is None or len(outline) < 3:
-            outline = generated_outline(holes, fabrication)
-        shapes[body.id] = PartShape(outline, holes, settings.hole)
-    return shapes
+    return shapes_of(mechanism, settings, lambda holes: generated_outline(holes, fabrication))
 
 
 def analyze(mechanism: Mechanism, **options) -> Analysis:
