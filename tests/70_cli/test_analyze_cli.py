@@ -6,19 +6,9 @@ import numpy as np
 import pytest
 
 import chacra
-from chacra.cli.main import main
 from chacra.examples import example, four_bar
 from chacra.examples.linkages import braced_four_bar
-
-
-def cli(arguments, capsys):
-    capsys.readouterr()
-    try:
-        code = main([str(a) for a in arguments])
-    except SystemExit as stop:  # argparse
-        code = stop.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
+from support.cli import cli
 
 
 @pytest.fixture(scope="module")

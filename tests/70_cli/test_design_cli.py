@@ -9,10 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from chacra.cli.main import main
 from chacra.formats import load
 from chacra.geometry import Transform
 from chacra.model import Character, Component, Connection, Mechanism
+from support.cli import cli
 
 SLIDE_AWAY = ("error: connection base -> arm: no connector reaches pose b: the child slides 400 mm without turning, "
               "and no two parallel bars fit in the regions; enlarge the regions or bring pose b closer")
@@ -56,17 +56,6 @@ def run(folder, *arguments, timeout=180):
     environment.pop("CHACRA_DEBUG", None)
     return subprocess.run([sys.executable, "-m", "chacra", *map(str, arguments)], cwd=folder, capture_output=True,
                           text=True, timeout=timeout, env=environment)
-
-
-def cli(arguments, capsys):
-    """Run ``main`` in process; returns (exit code, stdout, stderr)."""
-    capsys.readouterr()
-    try:
-        code = main([str(a) for a in arguments])
-    except SystemExit as stop:  # argparse
-        code = stop.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def test_an_impossible_character_exits_1_naming_the_connection_and_writes_nothing(tmp_path):

@@ -5,18 +5,8 @@ import pytest
 
 import chacra
 from chacra.app.steering import connection_costs, design_steered
-from chacra.cli.main import main
 from chacra.examples import example
-
-
-def cli(arguments, capsys):
-    capsys.readouterr()
-    try:
-        code = main([str(a) for a in arguments])
-    except SystemExit as stop:
-        code = stop.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
+from support.cli import cli
 
 
 @pytest.fixture(scope="module")

@@ -15,6 +15,7 @@ from chacra.examples.linkages import braced_four_bar, four_bar, geared_coupler
 from chacra.formats import load, parse_mechanism, parse_motion, schema
 from chacra.geometry import Transform
 from chacra.model import MechanismBuilder
+from support.cli import cli
 
 MECHANISM = "two-links.mechanism.json"
 CHARACTER = "two-links.chacra.json"
@@ -79,17 +80,6 @@ def background(tmp_path_factory, shared_examples):
 def simulated(background):
     job = background["simulate"]
     return job.folder, job.result()
-
-
-def cli(arguments, capsys):
-    """Run ``main`` in process; returns (exit code, stdout, stderr)."""
-    capsys.readouterr()
-    try:
-        code = main([str(a) for a in arguments])
-    except SystemExit as stop:  # argparse
-        code = stop.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def write_mechanism(folder, name, mechanism):
