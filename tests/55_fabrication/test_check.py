@@ -163,6 +163,8 @@ def test_verify_and_export_refuse_a_file_with_problems(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "  fabrication: 1 problem(s) (1 pin): 4 parts in 4 layers" in out
     assert "    part rod: in layer 1 passes over motor shaft at motor angle 140.0 degrees" in out
+    assert out.splitlines()[-1] == ("m.mechanism.json: moves as designed, but its parts cannot be cut and assembled "
+                                    "as laid out (the problems above)")
     assert main(["verify", str(path), "--allow-unbuildable"]) == 0
     capsys.readouterr()
     # export keeps sound layers only: it lays the parts out anew, and they pass

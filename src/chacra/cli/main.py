@@ -167,6 +167,9 @@ def _verify(arguments) -> int:
         if check is not None:
             print(check.describe())
             ok = check.ok or arguments.allow_unbuildable
+            if not check.ok:  # the first line speaks of the motion only: say what the exit code means
+                print(f"{Path(arguments.mechanism).name}: moves as designed, but its parts cannot be cut and "
+                      "assembled as laid out (the problems above)")
     if arguments.dynamics and ok:
         from chacra.app import verify_dynamics_files
 
@@ -241,10 +244,12 @@ def _examples(arguments) -> int:
             character = example(name)
             print(f"{name:14s} {character.name}: {len(character.components)} parts")
         return EXIT_OK
-    if arguments.name not in names:
+    # the listing shows both the id and the name ("dragon-neck Dragon neck"): either is taken, in any case
+    wanted = arguments.name.strip().lower().replace(" ", "-").replace("_", "-")
+    if wanted not in names:
         raise FormatError(arguments.name, "", f"no such example; choose one of {', '.join(names)}")
-    output = arguments.output or f"{arguments.name}.chacra.json"
-    example(arguments.name).save(output)
+    output = arguments.output or f"{wanted}.chacra.json"
+    example(wanted).save(output)
     print(f"wrote {output}")
     return EXIT_OK
 
