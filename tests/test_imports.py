@@ -15,7 +15,7 @@ HEAVY = ("numpy", "scipy", "shapely", "pydantic", "matplotlib", "starlette", "uv
 
 #: The layers from the bottom up (README, "How it is built"); a module may import its own layer or those below.
 LAYERS = [
-    {"errors", "tolerances", "hardware", "wording", "threads", "limits"},
+    {"errors", "tolerances", "hardware", "wording", "threads", "limits", "options"},
     {"geometry"},
     {"model", "formats"},
     {"kinematics", "examples"},
@@ -25,7 +25,8 @@ LAYERS = [
     {"cli", "server"},
 ]
 #: Imports allowed inside one layer (the others in a layer do not import each other).
-WITHIN_A_LAYER = {("formats", "model"), ("synthesis", "analysis"), ("limits", "errors"), ("limits", "tolerances")}
+WITHIN_A_LAYER = {("formats", "model"), ("synthesis", "analysis"), ("limits", "errors"), ("limits", "tolerances"),
+                   ("options", "errors"), ("options", "hardware"), ("options", "limits")}
 
 
 def loaded_after(statement: str) -> tuple[list[str], list[str]]:

@@ -145,8 +145,10 @@ def test_design_takes_the_hardware_of_export_and_the_file_exports_with_it(tmp_pa
     (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.9"),
     (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
     (["--thickness", "0"], "error: --thickness: must be more than 0 mm, got 0"),
-    (["--alpha-max", "95"], "error: --alpha-max: must be between 0 and 90 degrees, got 95"),
-    (["--alpha-min", "40", "--alpha-max", "30"], "error: --alpha-min: must not exceed --alpha-max (30), got 40"),
+    (["--alpha-max", "95"], "error: --alpha-max: must be from 20° to 80°, got 95"),
+    (["--pin", "0.5"], "error: --pin: must be from 1 mm to 10 mm, got 0.5"),
+    (["--thickness", "25"], "error: --thickness: must be from 1 mm to 20 mm, got 25"),
+    (["--alpha-min", "40", "--alpha-max", "30"], "error: --alpha-min: must not be above --alpha-max (30°), got 40"),
 ])
 def test_out_of_range_hardware_and_alpha_range_exit_2(tmp_path, capsys, monkeypatch, options, message):
     monkeypatch.chdir(tmp_path)
@@ -187,9 +189,10 @@ def test_same_seed_same_file(tmp_path, capsys, monkeypatch):
 
 
 @pytest.mark.parametrize("option, value, message", [
-    ("--alpha", "95", "error: --alpha: must be between 0 and 90 degrees, got 95"),
-    ("--alpha", "0", "error: --alpha: must be between 0 and 90 degrees, got 0"),
-    ("--min-transmission", "90", "error: --min-transmission: must be between 0 and 90 degrees, got 90"),
+    ("--alpha", "95", "error: --alpha: must be from 20° to 50°, got 95"),
+    ("--alpha", "0", "error: --alpha: must be from 20° to 50°, got 0"),
+    ("--alpha", "80", "error: --alpha: must be from 20° to 50°, got 80"),
+    ("--min-transmission", "90", "error: --min-transmission: must be from 0° to 60°, got 90"),
 ])
 def test_out_of_range_options_exit_2_and_write_nothing(tmp_path, capsys, monkeypatch, option, value, message):
     monkeypatch.chdir(tmp_path)

@@ -19,6 +19,7 @@ from chacra.formats import load_character
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.limits import check_seed
 from chacra.model import Character, Mechanism
+from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis import DesignReport
 from chacra.synthesis import design_with_report as synthesize_with_report
 from chacra.synthesis.precheck import blame, require_posed
@@ -55,7 +56,7 @@ def _hardware(hardware: Hardware | None, fabrication: FabricationSettings | None
     return hardware.with_options(**changes) if changes else hardware
 
 
-def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+def design(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0, min_transmission: float = DESIGN_DEFAULTS.min_transmission,
            fabricate: bool = True, fabrication: FabricationSettings | None = None, hardware: Hardware | None = None,
            allow_unbuildable: bool = False, **options) -> Mechanism:
     """The mechanism that moves ``character`` between its poses on one motor, ready to cut.
@@ -107,7 +108,7 @@ def design_with_report(character: Character, **keywords) -> tuple[Mechanism, Des
     return mechanism, report
 
 
-def design_checked(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0, min_transmission: float = DESIGN_DEFAULTS.min_transmission,
                    fabricate: bool = True, fabrication: FabricationSettings | None = None,
                    hardware: Hardware | None = None, allow_unbuildable: bool = False, pin: float | None = None,
                    hole: float | None = None, thickness: float | None = None,

@@ -15,6 +15,7 @@ from chacra.errors import ChacraError, FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
+from chacra.options import DESIGN_DEFAULTS
 from chacra.render import animated_svg, gif_bytes, mp4_bytes
 from chacra.synthesis import DesignReport
 from chacra.synthesis.report import out_of_phase_character
@@ -81,8 +82,8 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
     return verify_dynamics(mechanism, character)
 
 
-def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True,
+def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0,
+                   min_transmission: float = DESIGN_DEFAULTS.min_transmission, out_of_phase=(), fabricate: bool = True,
                    allow_unbuildable: bool = False, **options) -> DesignReport:
     """Design the character file's mechanism and write it; nothing is written when the design fails.
 

@@ -22,6 +22,7 @@ from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
 from chacra.hardware import DEFAULT_HARDWARE
+from chacra.options import DESIGN_DEFAULTS, check_together, option
 
 __all__ = ["main", "build_parser"]
 
@@ -83,11 +84,13 @@ def build_parser() -> argparse.ArgumentParser:
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
     design.add_argument("-o", "--output", required=True, help="the .mechanism.json file to write")
-    design.add_argument("--alpha", type=float, default=35.0,
-                        help="safety angle of the propagators in degrees (default 35; 20 to 50 work well)")
+    design.add_argument("--alpha", type=float, default=DESIGN_DEFAULTS.alpha,
+                        help=f"safety angle each rocker is tried with first, degrees (default {DESIGN_DEFAULTS.alpha:g}; "
+                             f"the paper found 20 to 50 good)")
     design.add_argument("--seed", type=_seed, default=0, help="sampling seed (default 0): same seed, same mechanism")
-    design.add_argument("--min-transmission", type=float, default=25.0,
-                        help="smallest transmission angle allowed anywhere in the cycle, degrees (default 25)")
+    design.add_argument("--min-transmission", type=float, default=DESIGN_DEFAULTS.min_transmission,
+                        help="smallest transmission angle allowed anywhere in the cycle, degrees "
+                             f"(default {DESIGN_DEFAULTS.min_transmission:g})")
     design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
                         help="a part joined to the root whose limb runs half a turn out of phase: it starts in "
                              "pose b and is in pose a when the others reach pose b (repeat for several)")
@@ -96,10 +99,10 @@ def build_parser() -> argparse.ArgumentParser:
                              "this at its peak (lower torque, smaller play), or fail naming the costliest connection")
     design.add_argument("--no-fabricate", action="store_true",
                         help="write the bare mechanism: no layers and no physical outlines for the added parts")
-    design.add_argument("--alpha-min", type=float, default=20.0,
-                        help="smallest safety angle a rocker may be given, degrees (default 20)")
-    design.add_argument("--alpha-max", type=float, default=50.0,
-                        help="largest safety angle a rocker may be given, degrees (default 50)")
+    design.add_argument("--alpha-min", type=float, default=DESIGN_DEFAULTS.alpha_min,
+                        help=f"smallest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_min:g})")
+    design.add_argument("--alpha-max", type=float, default=DESIGN_DEFAULTS.alpha_max,
+                        help=f"largest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_max:g})")
     design.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
                         help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); every part keeps its holes "
                              "a hole and a wall apart")
@@ -189,10 +192,12 @@ def hardware_from_arguments(arguments):
     """
     from chacra.hardware import Hardware, HardwareError
 
-    for option, value in (("--pin", arguments.pin), ("--hole", arguments.hole), ("--clearance", arguments.clearance),
-                          ("--thickness", arguments.thickness)):
+    for flag, value in (("--pin", arguments.pin), ("--hole", arguments.hole), ("--clearance", arguments.clearance),
+                        ("--thickness", arguments.thickness)):
         if value is not None and not (math.isfinite(value) and value > 0):
-            raise FormatError(option, "", f"must be more than 0 mm, got {value:g}")
+            raise FormatError(flag, "", f"must be more than 0 mm, got {value:g}")
+        if value is not None and flag != "--clearance":  # the designer's ranges (chacra.options)
+            option(flag[2:]).check(value, flag, "")
     try:
         if arguments.clearance is not None:
             return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)
@@ -205,15 +210,11 @@ def hardware_from_arguments(arguments):
 def _design(arguments) -> int:
     from chacra.app.design import design_file
 
-    for option, value in (("--alpha", arguments.alpha), ("--alpha-min", arguments.alpha_min),
-                          ("--alpha-max", arguments.alpha_max)):
-        if not 0 < value < 90:
-            raise FormatError(option, "", f"must be between 0 and 90 degrees, got {value:g}")
-    if arguments.alpha_min > arguments.alpha_max:
-        raise FormatError("--alpha-min", "", f"must not exceed --alpha-max ({arguments.alpha_max:g}), "
-                                             f"got {arguments.alpha_min:g}")
-    if not 0 <= arguments.min_transmission < 90:
-        raise FormatError("--min-transmission", "", f"must be between 0 and 90 degrees, got {arguments.min_transmission:g}")
+    # the designer's Build options check the same table with the same words (chacra.options)
+    chosen = {key: getattr(arguments, key) for key in ("alpha", "alpha_min", "alpha_max", "min_transmission")}
+    for key, value in chosen.items():
+        option(key).check(value, f"--{key.replace('_', '-')}", "")
+    check_together(chosen, "--")
     if arguments.max_torque is not None:  # steered by the motor's torque (chacra.app.steering)
         return analyze_command.design_within_torque(arguments)
     hardware = hardware_from_arguments(arguments)

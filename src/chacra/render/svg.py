@@ -262,7 +262,7 @@ def _legend(layout: _Layout) -> str:
 def _heading(mechanism: Mechanism, motion: Motion, layout: _Layout) -> str:
     name = escape(mechanism.character or motion.mechanism or "mechanism")
     added = sum(1 for body in mechanism.bodies if body.role != "component")
-    summary = f"{len(mechanism.components)} character parts · {added} added parts · {len(mechanism.joints)} pins"
+    summary = f"{len(mechanism.components)} character parts · {added} added parts · {len(mechanism.joints)} joints"
     baseline = style.TITLE_BAND_PX / 2 + style.TITLE_FONT_PX * 0.35
     title = (
         f'<text class="title" x="{style.PADDING_PX}" y="{_number(baseline)}" font-size="{style.TITLE_FONT_PX}" '

@@ -24,6 +24,7 @@ from chacra.errors import DesignError
 from chacra.geometry import regular_samples
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Connection
+from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
 from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
@@ -90,16 +91,16 @@ class DesignOptions:
         (False: always on bar L's pin).
     """
 
-    alpha_deg: float = 35.0
+    alpha_deg: float = DESIGN_DEFAULTS.alpha
     seed: int = 0
-    min_transmission_deg: float = 25.0
+    min_transmission_deg: float = DESIGN_DEFAULTS.min_transmission
     samples: int = 120
     breadth: int = 3
     out_of_phase: tuple[str, ...] = ()
     gears: GearSpec = field(default_factory=GearSpec)
     hardware: Hardware = DEFAULT_HARDWARE
-    alpha_min_deg: float = 20.0
-    alpha_max_deg: float = 50.0
+    alpha_min_deg: float = DESIGN_DEFAULTS.alpha_min
+    alpha_max_deg: float = DESIGN_DEFAULTS.alpha_max
     levers: bool = True
     allow_unbuildable: bool = False
     rocker_pivots: bool = True
@@ -175,7 +176,7 @@ class Rocker:
     propagator: Propagator
     direction: np.ndarray  # (S+1,) complex, unit, in the component's frame
     margin_deg: float
-    alpha_deg: float = 35.0
+    alpha_deg: float = DESIGN_DEFAULTS.alpha
     anchor: complex = 0j  # bar N's pivot on the parent (parent frame)
     levers: tuple[float, float] = (0.0, 0.0)  # how far M's pivot and N's pivot lie beyond their parts' outlines
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 from chacra.errors import DesignError
 from chacra.model import Character, Connection
+from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.feasibility import Feasibility, feasibility
 
 __all__ = [
@@ -86,7 +87,7 @@ def unposed_error(connection: Connection) -> DesignError:
 
 
 def check_joint(character: Character, connection: Connection, *, seed: int = 0,
-                min_transmission_deg: float = 25.0) -> JointCheck:
+                min_transmission_deg: float = DESIGN_DEFAULTS.min_transmission) -> JointCheck:
     """The shared check of one joint (fast: connectors only, see :func:`chacra.feasibility`)."""
     if is_unposed(character, connection):
         error = unposed_error(connection)
@@ -107,7 +108,7 @@ def _tree_order(character: Character) -> list[Connection]:
     return order
 
 
-def check_joints(character: Character, *, seed: int = 0, min_transmission_deg: float = 25.0) -> list[JointCheck]:
+def check_joints(character: Character, *, seed: int = 0, min_transmission_deg: float = DESIGN_DEFAULTS.min_transmission) -> list[JointCheck]:
     """The shared check of every joint, in tree order (root first)."""
     return [check_joint(character, connection, seed=seed, min_transmission_deg=min_transmission_deg)
             for connection in _tree_order(character)]
@@ -127,7 +128,7 @@ def require_posed(character: Character) -> None:
 
 
 def blame(character: Character, error: DesignError, *, seed: int = 0,
-          min_transmission_deg: float = 25.0) -> DesignError:
+          min_transmission_deg: float = DESIGN_DEFAULTS.min_transmission) -> DesignError:
     """The error a failed design should give: the first joint (tree order) the shared check refuses, else ``error``.
 
     The design may fail on a joint above the one that cannot move (its propagator

@@ -9,6 +9,7 @@ from chacra.analysis import VerifyReport, verify
 from chacra.errors import DesignError, FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
+from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.assembly import assemble, body_ids
 from chacra.synthesis.buildable import HoleGap, hole_gaps, short_gaps
 from chacra.synthesis.design import DesignOptions, Structure, synthesize
@@ -223,9 +224,9 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
                                    tuple(gap_sentence(g, hardware) for g in short))
 
 
-def design_options(*, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+def design_options(*, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0, min_transmission: float = DESIGN_DEFAULTS.min_transmission,
                    out_of_phase: tuple[str, ...] | list[str] = (), hardware: Hardware | None = None,
-                   alpha_min: float = 20.0, alpha_max: float = 50.0, levers: bool = True,
+                   alpha_min: float = DESIGN_DEFAULTS.alpha_min, alpha_max: float = DESIGN_DEFAULTS.alpha_max, levers: bool = True,
                    allow_unbuildable: bool = False, **options) -> DesignOptions:
     """The :class:`DesignOptions` for the keywords of :func:`design` (further ones passed on as they are)."""
     return DesignOptions(alpha_deg=alpha, seed=seed, min_transmission_deg=min_transmission,
@@ -234,9 +235,9 @@ def design_options(*, alpha: float = 35.0, seed: int = 0, min_transmission: floa
                          allow_unbuildable=allow_unbuildable, **options)
 
 
-def design(character: Character, *, alpha: float = 35.0, seed: int = 0, min_transmission: float = 25.0,
+def design(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0, min_transmission: float = DESIGN_DEFAULTS.min_transmission,
            out_of_phase: tuple[str, ...] | list[str] = (), hardware: Hardware | None = None,
-           alpha_min: float = 20.0, alpha_max: float = 50.0, levers: bool = True, allow_unbuildable: bool = False,
+           alpha_min: float = DESIGN_DEFAULTS.alpha_min, alpha_max: float = DESIGN_DEFAULTS.alpha_max, levers: bool = True, allow_unbuildable: bool = False,
            **options) -> Mechanism:
     """The mechanism that moves ``character`` between its poses on one motor.
 
