@@ -316,10 +316,13 @@ def _same_file(first: str, second: str) -> bool:
 
 
 def _check_files(arguments) -> None:
-    """Refuse an empty output name, and an output that would replace an input file."""
+    """Refuse a missing input, an empty output name, and an output that would replace an input file."""
     output = getattr(arguments, "output", None)
     if output is not None and not output.strip():
         raise FormatError("-o", "", "the output name is empty")
+    for read in _inputs(arguments):  # before the heavy imports: a mistyped name is told at once
+        if not os.path.lexists(read):
+            raise FormatError(read, "", "no such file")  # the readers' words (chacra.formats.files)
     for written in _outputs(arguments):
         for read in _inputs(arguments):
             if _same_file(written, read):
