@@ -52,6 +52,18 @@ def set_at(path, value):
     return edit
 
 
+def rename_at(path, name):
+    """An edit that moves the value at ``path`` under the key ``name`` (a typo in a key)."""
+
+    def edit(document):
+        *parents, last = path
+        for key in parents:
+            document = document[key]
+        document[name] = document.pop(last)
+
+    return edit
+
+
 def delete_at(path):
     """An edit that removes the key or item at ``path``."""
 
@@ -270,6 +282,11 @@ CHARACTER_CASES = [
     (delete_at(("root",)), "missing key 'root'"),
     (delete_at(("poses", "b")), "poses: missing key 'b'"),
     (delete_at(("components", 2, "outline")), "components[2]: missing key 'outline'"),
+    (rename_at(("components", 2, "outline"), "outlin"),
+     "components[2]: missing key 'outline' (is 'outlin' a misspelling of it?)"),
+    (rename_at(("poses", "b", "C1", "translation"), "Translation"),
+     "poses.b.C1: missing key 'translation' (is 'Translation' a misspelling of it?)"),
+    (rename_at(("root",), "roots"), "missing key 'root' (is 'roots' a misspelling of it?)"),
     (delete_at(("poses", "b", "C1", "translation")), "poses.b.C1: missing key 'translation'"),
     (set_at(("units",), "cm"), "units: only 'mm' is supported, got 'cm'"),
     (set_at(("name",), 7), "name: expected a string, got 7"),

@@ -23,6 +23,8 @@ synthesis (see the format specification).
 
 from __future__ import annotations
 
+import difflib
+import functools
 import json
 import math
 import sys
@@ -462,12 +464,31 @@ def _translate(error: dict[str, Any]) -> tuple[str, str]:
     """Turn one pydantic error into a JSON path and a short reason."""
     location, kind, value = tuple(error["loc"]), error["type"], error.get("input")
     if kind == "missing":
-        return _path(location[:-1]), f"missing key '{location[-1]}'"
+        return _path(location[:-1]), f"missing key '{location[-1]}'{_misspelt(location[-1], value)}"
     if kind.startswith("chacra_"):
         return _path(location), error["msg"]
     if kind in _EXPECTED:
         return _path(location), f"expected {_EXPECTED[kind]}, got {_got(value)}"
     return _path(location), _constraint_reason(error, location, kind, value)
+
+
+@functools.cache
+def _known_keys() -> frozenset[str]:
+    """Every key some document of the formats has (such a key is no one's misspelling)."""
+    from chacra.formats import documents
+
+    models = [value for value in vars(documents).values()
+              if isinstance(value, type) and issubclass(value, BaseModel)]
+    return frozenset(name for model in models for name in model.model_fields)
+
+
+def _misspelt(key: Any, given: Any) -> str:
+    """`` (is 'outlin' a misspelling of it?)`` when the object holds a key close to the missing one."""
+    if not isinstance(given, dict):
+        return ""
+    others = [name for name in given if isinstance(name, str) and name not in _known_keys()]
+    close = difflib.get_close_matches(str(key), others, n=1, cutoff=0.7)
+    return f" (is '{close[0]}' a misspelling of it?)" if close else ""
 
 
 def _constraint_reason(error: dict[str, Any], location: tuple, kind: str, value: Any) -> str:
