@@ -11,6 +11,7 @@ __all__ = [
     "ChacraError",
     "FormatError",
     "KinematicsError",
+    "OpenJointsError",
     "LockError",
     "DegreesOfFreedomError",
     "DesignError",
@@ -69,6 +70,25 @@ class LockError(KinematicsError):
     def __str__(self) -> str:
         where = f" ({', '.join(self.bodies)} cannot follow)" if self.bodies else ""
         return f"the mechanism locks at motor angle {self.motor_deg:.2f} degrees{where}"
+
+
+class OpenJointsError(KinematicsError):
+    """Joints whose two points do not meet in the mechanism's stored pose A: it cannot be assembled there.
+
+    Parameters
+    ----------
+    gaps : dict of str to float
+        The open joints and how far apart their points are (mm), the widest first.
+    """
+
+    def __init__(self, gaps: dict[str, float]) -> None:
+        self.gaps = dict(sorted(gaps.items(), key=lambda item: -item[1]))
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        listed = ", ".join(f"{joint} ({gap:.3g} mm apart)" for joint, gap in list(self.gaps.items())[:5])
+        more = f" and {len(self.gaps) - 5} more" if len(self.gaps) > 5 else ""
+        return f"joints do not meet in pose A: {listed}{more}"
 
 
 class DegreesOfFreedomError(KinematicsError):

@@ -34,9 +34,9 @@ from chacra.analysis.bars import BarLoad, bar_loads
 from chacra.analysis.mass import MassProperties, PartShape, mass_properties, pin_points
 from chacra.analysis.play import PlayResult, part_vertices, play
 from chacra.analysis.triangular import BatchedJacobian
-from chacra.errors import KinematicsError, LockError
+from chacra.errors import KinematicsError
 from chacra.hardware import DEFAULT_HARDWARE
-from chacra.kinematics import Kinematics, motor_angles
+from chacra.kinematics import Kinematics, lock_error, motor_angles
 from chacra.model import Mechanism
 
 __all__ = [
@@ -425,7 +425,7 @@ def analyze_mechanism(mechanism: Mechanism, settings: AnalysisSettings | None = 
     motor_deg = motor_angles(settings.steps)
     trace = kinematics.trace(np.radians(motor_deg))
     if trace.locked is not None:
-        raise LockError(trace.locked.motor_deg, trace.locked.bodies)
+        raise lock_error(mechanism, trace.locked)
     compiled = kinematics.compiled
     system = kinematics.system
     angles, positions = trace.angles, trace.positions  # (S, B), (S, B, 2)

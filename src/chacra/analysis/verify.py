@@ -15,11 +15,12 @@ import numpy as np
 import shapely
 from scipy.optimize import minimize_scalar
 
-from chacra.kinematics import Kinematics, joint_gaps, motor_angles
+from chacra.errors import OpenJointsError
+from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
 from chacra.kinematics.newton import smallest_singular_value, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
-from chacra.tolerances import JOINT_GAP, POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
+from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
 
 __all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
 
@@ -267,11 +268,9 @@ def verify(mechanism: Mechanism, character: Character | None = None, steps: int 
     problems: list[str] = []
     if character is not None:
         problems += _character_problems(mechanism, character)
-    gaps = joint_gaps(mechanism, "a")
-    open_joints = [(j, g) for j, g in gaps.items() if g > JOINT_GAP]
+    open_joints = open_joints_in_pose_a(mechanism)
     if open_joints:
-        listed = ", ".join(f"{j} ({g:.3g} mm apart)" for j, g in open_joints[:5])
-        problems.append(f"joints do not meet in pose A: {listed}")
+        problems.append(str(OpenJointsError(open_joints)))
     kinematics = Kinematics(mechanism)
     targets = _Targets(mechanism, kinematics, character)
     tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)

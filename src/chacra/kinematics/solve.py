@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from chacra.errors import DegreesOfFreedomError, LockError
+from chacra.errors import DegreesOfFreedomError, KinematicsError, LockError, OpenJointsError
 from chacra.kinematics.closed_form import ClosedFormSolver
 from chacra.kinematics.compiled import CompiledMechanism, compile_mechanism
 from chacra.kinematics.constraints import ConstraintSystem
@@ -16,12 +16,14 @@ from chacra.kinematics.trace import Trace
 from chacra.kinematics.workspace import take
 from chacra.limits import check_steps
 from chacra.model import Mechanism, Motion
-from chacra.tolerances import RANK_RELATIVE
+from chacra.tolerances import JOINT_GAP, RANK_RELATIVE
 
 __all__ = [
     "Kinematics",
     "degrees_of_freedom",
     "joint_gaps",
+    "open_joints_in_pose_a",
+    "lock_error",
     "motor_angles",
     "simulate",
     "trace",
@@ -159,6 +161,19 @@ def motion_from_trace(kinematics: Kinematics, trace_result: Trace) -> Motion:
     return Motion(compiled.name, np.degrees(trace_result.motor_rad), poses, trace_result.findings)
 
 
+def open_joints_in_pose_a(mechanism: Mechanism) -> dict[str, float]:
+    """The joints whose two points are further apart than :data:`chacra.tolerances.JOINT_GAP` in pose A (mm)."""
+    return {joint: gap for joint, gap in joint_gaps(mechanism, "a").items() if gap > JOINT_GAP}
+
+
+def lock_error(mechanism: Mechanism, lock) -> KinematicsError:
+    """Why a trace stopped at ``lock`` (a :class:`~chacra.model.Finding`): its joints open in pose A, or the lock."""
+    open_joints = open_joints_in_pose_a(mechanism)
+    if open_joints:  # the cause, not its symptom: it was never assembled
+        return OpenJointsError(open_joints)
+    return LockError(lock.motor_deg, lock.bodies)
+
+
 def simulate(mechanism: Mechanism, steps: int = 360, solver: str = "auto") -> Motion:
     """One full motor revolution from pose A in ``steps`` equal steps.
 
@@ -174,15 +189,16 @@ def simulate(mechanism: Mechanism, steps: int = 360, solver: str = "auto") -> Mo
         When the motor does not determine the mechanism.
     LockError
         When the mechanism cannot complete the revolution.
+    OpenJointsError
+        When it cannot because its joints do not meet in pose A.
     """
     if steps < 1:
         raise ValueError("steps must be at least 1")
     kinematics = Kinematics(mechanism)
     kinematics.require_one_degree_of_freedom()
     result = kinematics.trace(np.radians(motor_angles(steps)), solver)
-    lock = result.locked
-    if lock is not None:
-        raise LockError(lock.motor_deg, lock.bodies)
+    if result.locked is not None:
+        raise lock_error(mechanism, result.locked)
     motion = motion_from_trace(kinematics, result)  # copies the poses out of the trace's arrays
     result.release()  # which the next simulation may reuse
     return motion
