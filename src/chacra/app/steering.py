@@ -22,18 +22,21 @@ import numpy as np
 
 from chacra.analysis.statics import Analysis, FrictionLockError
 from chacra.app.analysis import analyze
-from chacra.errors import DesignError, KinematicsError
-from chacra.fabrication import fabricate as fabricate_mechanism
+from chacra.app.design import design_checked
+from chacra.errors import ChacraError, DesignError, KinematicsError
+from chacra.fabrication.check import FabricationCheck
+from chacra.fabrication.errors import UnbuildableError
 from chacra.formats.files import load_character
+from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
-from chacra.synthesis import DesignOptions, DesignReport, design_with_report
+from chacra.synthesis import DesignReport
 from chacra.synthesis.assembly import body_ids
 
 __all__ = ["Candidate", "SteeredDesign", "analysed", "connection_costs", "design_steered", "design_steered_to_file"]
 
 _ALPHA_STEPS = (0.0, 10.0, 20.0, -10.0)  # degrees added to the asked safety angle (larger: longer moment arms)
 _SEEDS = 1  # seeds tried per safety angle (the sampling is seeded; today's search is deterministic)
-_ALPHA_RANGE = (10.0, 60.0)
+_ALPHA_RANGE = (20.0, 50.0)  # the design's alpha_min and alpha_max unless given
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,6 +50,12 @@ class Candidate:
     mechanism: Mechanism
     report: DesignReport
     analysis: Analysis | None
+    check: FabricationCheck | None = None
+
+    @property
+    def buildable(self) -> bool:
+        """Whether the fabrication check found no problem (True when it did not run: ``fabricate`` off)."""
+        return self.check is None or not self.check.problems
 
 
 @dataclass(frozen=True, eq=False)
@@ -58,6 +67,7 @@ class SteeredDesign:
     analysis: Analysis | None
     candidates: tuple[Candidate, ...]
     note: str = ""
+    check: FabricationCheck | None = None
 
     def describe_motor(self) -> str:
         """One line for the design report: the peak torque and the worst play."""
@@ -81,75 +91,93 @@ def connection_costs(character: Character, analysis: Analysis, step: int) -> dic
     return costs
 
 
-def analysed(mechanism: Mechanism) -> tuple[Analysis | None, str]:
-    """The analysis with the default settings, or None and why it cannot be made (friction locks it, ...)."""
+def analysed(mechanism: Mechanism, hardware: Hardware | None = None) -> tuple[Analysis | None, str]:
+    """The analysis with the default material and ``hardware``'s pins, holes and plate thickness, or None and why
+    it cannot be made (friction locks it, ...)."""
+    hardware = hardware or DEFAULT_HARDWARE
     try:
-        return analyze(mechanism), ""
+        return analyze(mechanism, pin=hardware.pin, hole=hardware.hole, thickness=hardware.thickness), ""
     except FrictionLockError as error:
         return None, str(error)
     except KinematicsError as error:  # verified designs turn; a safety net
         return None, str(error)
 
 
-def _candidate_settings(alpha: float, seed: int, max_torque: float | None) -> list[tuple[float, int]]:
+def _candidate_settings(alpha: float, seed: int, max_torque: float | None, alpha_range=_ALPHA_RANGE) -> list[tuple[float, int]]:
     if max_torque is None:
         return [(alpha, seed)]
+    low, high = min(alpha_range[0], alpha), max(alpha_range[1], alpha)
     alphas = []
     for step in _ALPHA_STEPS:
-        value = alpha if step == 0 else min(max(alpha + step, _ALPHA_RANGE[0]), _ALPHA_RANGE[1])
+        value = alpha if step == 0 else min(max(alpha + step, low), high)
         if value not in alphas:
             alphas.append(value)
     return [(a, seed + k) for a in alphas for k in range(_SEEDS)]
 
 
 def design_steered(character: Character, *, max_torque: float | None = None, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True) -> SteeredDesign:
+                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True,
+                   hardware: Hardware | None = None, allow_unbuildable: bool = False, **options) -> SteeredDesign:
     """Design ``character``; with ``max_torque`` (N*mm), the best of several candidates within that peak torque.
+
+    Every candidate comes through the one design path (:func:`chacra.app.design.design_checked`): the
+    joint pre-check, the synthesis and the fabrication check with ``hardware``; it is analysed as cut (its
+    pins, holes and plate thickness). Among the candidates that can be built (and, with
+    ``allow_unbuildable``, the others only when none can), those within the budget are ranked by peak
+    torque and worst play, each relative to the best.
+
+    Parameters
+    ----------
+    character : Character
+    max_torque : float, optional
+        The motor's torque, N*mm; None designs once, as asked.
+    hardware : Hardware, optional
+        Pins, holes and plate thickness (default :data:`chacra.hardware.DEFAULT_HARDWARE`).
+    **options
+        Further keywords of :func:`chacra.app.design.design_checked` (``alpha_min``, ``alpha_max``, ``levers``).
 
     Raises
     ------
     DesignError
-        When no candidate can be built, or none needs at most ``max_torque``
-        (naming the connection that costs the motor most).
+        When no candidate can be built (the pre-check's or the first candidate's error), or none needs at most
+        ``max_torque`` (naming the connection that costs the motor most).
+    UnbuildableError
+        When every candidate fails the fabrication check and ``allow_unbuildable`` is False.
     """
+    hardware = hardware or DEFAULT_HARDWARE
+    keywords = dict(min_transmission=min_transmission, out_of_phase=tuple(out_of_phase), fabricate=fabricate,
+                    hardware=hardware, allow_unbuildable=allow_unbuildable, **options)
     tried: list[Candidate] = []
-    first_error: DesignError | None = None
-    for candidate_alpha, candidate_seed in _candidate_settings(alpha, seed, max_torque):
-        options = DesignOptions(alpha_deg=candidate_alpha, seed=candidate_seed, min_transmission_deg=min_transmission,
-                                out_of_phase=tuple(out_of_phase))
+    first_error: ChacraError | None = None
+    alpha_range = (options.get("alpha_min", _ALPHA_RANGE[0]), options.get("alpha_max", _ALPHA_RANGE[1]))
+    for candidate_alpha, candidate_seed in _candidate_settings(alpha, seed, max_torque, alpha_range):
         try:
-            mechanism, report = design_with_report(character, options)
-        except DesignError as error:
+            mechanism, report, check = design_checked(character, alpha=candidate_alpha, seed=candidate_seed,
+                                                      **keywords)
+        except (DesignError, UnbuildableError) as error:
             first_error = first_error or error
+            if max_torque is None:
+                raise
             continue
+        analysis, note = analysed(mechanism, hardware)
         if max_torque is None:  # no steering: the design as asked, analysed for its report
-            if fabricate:
-                mechanism = fabricate_mechanism(mechanism)
-            analysis, note = analysed(mechanism)
-            return SteeredDesign(mechanism, report, analysis, (), note)
-        analysis, _ = analysed(mechanism)
+            return SteeredDesign(mechanism, report, analysis, (), note, check)
         peak = math.inf if analysis is None else analysis.peak_torque_nmm
         play = math.inf if analysis is None or analysis.worst_play is None else analysis.worst_play.play_mm
-        tried.append(Candidate(candidate_alpha, candidate_seed, peak, play, mechanism, report, analysis))
+        tried.append(Candidate(candidate_alpha, candidate_seed, peak, play, mechanism, report, analysis, check))
     if not tried:
         raise first_error
-    within = [c for c in tried if c.peak_torque_nmm <= max_torque]
+    buildable = [c for c in tried if c.buildable]
+    within = [c for c in (buildable or tried) if c.peak_torque_nmm <= max_torque]
     if not within:
-        raise _over_budget(character, tried, max_torque)
+        raise _over_budget(character, buildable or tried, max_torque, len(tried))
     best_peak = max(min(c.peak_torque_nmm for c in within), 1e-12)
     best_play = max(min(c.worst_play_mm for c in within), 1e-12)
     chosen = min(within, key=lambda c: c.peak_torque_nmm / best_peak + c.worst_play_mm / best_play)
-    mechanism = fabricate_mechanism(chosen.mechanism) if fabricate else chosen.mechanism
-    analysis, note = analysed(mechanism) if fabricate else (chosen.analysis, "")
-    if analysis is None or analysis.peak_torque_nmm > max_torque:  # the parts as cut weigh a little more
-        raise _over_budget(character, [chosen if analysis is None else
-                                       Candidate(chosen.alpha, chosen.seed, analysis.peak_torque_nmm,
-                                                 chosen.worst_play_mm, mechanism, chosen.report, analysis)],
-                           max_torque)
-    return SteeredDesign(mechanism, chosen.report, analysis, tuple(tried), note)
+    return SteeredDesign(chosen.mechanism, chosen.report, chosen.analysis, tuple(tried), "", chosen.check)
 
 
-def _over_budget(character: Character, tried: list[Candidate], max_torque: float) -> DesignError:
+def _over_budget(character: Character, tried: list[Candidate], max_torque: float, count: int) -> DesignError:
     analysed = [c for c in tried if c.analysis is not None]
     if not analysed:
         connection = character.connections[0]
@@ -164,7 +192,7 @@ def _over_budget(character: Character, tried: list[Candidate], max_torque: float
     (parent, child), cost = max(costs.items(), key=lambda item: item[1])
     return DesignError(parent, child,
                        f"the motor needs {analysis.peak_torque_nmm:.1f} N*mm at its peak (motor angle "
-                       f"{analysis.motor_deg[step]:.0f} degrees) even in the best of {len(tried)} candidates, more "
+                       f"{analysis.motor_deg[step]:.0f} degrees) even in the best of {count} candidates, more "
                        f"than the {max_torque:g} N*mm allowed; this connection costs most there ({cost:.1f} N*mm)",
                        f"lighten or shorten {child}, pose it to hang nearer below its joint, or raise {{max_torque}} "
                        f"(now {max_torque:g})")

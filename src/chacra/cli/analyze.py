@@ -90,27 +90,46 @@ def run(arguments: argparse.Namespace) -> int:
     return 0
 
 
-def motor_line(mechanism_path) -> str:
-    """The design report's line on the motor: peak torque and worst play of the mechanism file written."""
+def motor_line(mechanism_path, hardware=None) -> str:
+    """The design report's line on the motor: peak torque and worst play of the mechanism file written, with
+    ``hardware``'s pins, holes and plate thickness (:class:`chacra.hardware.Hardware`, default the defaults)."""
     from chacra.app.steering import SteeredDesign, analysed
     from chacra.formats.files import load_mechanism
 
-    analysis, note = analysed(load_mechanism(mechanism_path))
+    analysis, note = analysed(load_mechanism(mechanism_path), hardware)
     return SteeredDesign(None, None, analysis, (), note).describe_motor()
 
 
 def design_within_torque(arguments: argparse.Namespace) -> int:
     """``chacra design --max-torque NMM``: the best candidate within the budget, or exit 1 naming the costliest
-    connection."""
+    connection.
+
+    Every candidate comes through the one design path (:func:`chacra.app.design.design_checked`): the same
+    pre-check, hardware (``--pin``, ``--hole`` / ``--clearance``, ``--thickness``) and fabrication check as
+    ``chacra design`` without a budget, and the same report.
+    """
+    import sys
+
     from chacra.app.steering import design_steered_to_file
+    from chacra.cli.main import hardware_from_arguments
 
     if not (math.isfinite(arguments.max_torque) and arguments.max_torque > 0):
         raise FormatError("--max-torque", "", f"must be more than 0 N*mm, got {arguments.max_torque:g}")
+    hardware = hardware_from_arguments(arguments)
     result = design_steered_to_file(arguments.character, arguments.output, max_torque=arguments.max_torque,
                                     alpha=arguments.alpha, seed=arguments.seed,
                                     min_transmission=arguments.min_transmission,
-                                    out_of_phase=arguments.out_of_phase, fabricate=not arguments.no_fabricate)
+                                    out_of_phase=arguments.out_of_phase, fabricate=not arguments.no_fabricate,
+                                    hardware=hardware, alpha_min=arguments.alpha_min, alpha_max=arguments.alpha_max,
+                                    levers=not arguments.no_levers, allow_unbuildable=arguments.allow_unbuildable)
     print(result.report.describe())
+    if result.check is not None:
+        print(result.check.describe("cli"))
     print(result.describe_motor())
+    for problem in result.report.problems:  # written anyway (--allow-unbuildable): say so where errors go
+        print(f"warning: {problem}", file=sys.stderr)
+    if result.check is not None:
+        for problem in result.check.problems:
+            print(f"warning: {problem.describe('cli')}", file=sys.stderr)
     print(f"wrote {arguments.output}")
     return 0

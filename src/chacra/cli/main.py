@@ -222,7 +222,7 @@ def _design(arguments) -> int:
     print(report.describe())
     if check is not None:
         print(check.describe("cli"))
-    print(analyze_command.motor_line(arguments.output))
+    print(analyze_command.motor_line(arguments.output, hardware))
     for problem in report.problems:  # written anyway (--allow-unbuildable): say so where errors go
         print(f"warning: {problem}", file=sys.stderr)
     if check is not None:
