@@ -154,6 +154,15 @@ def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 12,
     return items
 
 
+def _series(values, digits: int = 2) -> list[float]:
+    return np.round(np.asarray(values, dtype=float), digits).tolist()
+
+
+def _finite(value: float, digits: int = 2) -> float | None:
+    """``value`` rounded, or None when infinite (a bar that never carries compression cannot buckle)."""
+    return _round(value, digits) if np.isfinite(value) else None
+
+
 def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
                steps: int = STEPS) -> tuple[dict[str, Any], dict[str, Any]]:
     """What the motor must give (:func:`chacra.analyze` of the built mechanism): a figure set and its report item.
@@ -164,15 +173,26 @@ def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
         The mechanism as laid out for cutting (physical outlines: the parts as they weigh).
     hardware : dict, optional
         ``pin``, ``hole`` and ``thickness`` (mm) of the build.
+    steps : int
+        Motor steps of the torque curve: the player's (:data:`STEPS`), so that step ``i`` of the curve
+        is step ``i`` of the animation.
 
     Returns
     -------
     motor : dict
         ``peak_torque_nmm``, ``peak_motor_deg``, ``rms_torque_nmm``, ``mass_g``, ``worst_play``
-        (``{body, play_mm}`` or None) and ``locked`` (None, or why the motor cannot turn it).
+        (``{body, play_mm}`` or None), ``locked`` (None, or why the motor cannot turn it), and for
+        the page's torque curve and colours: ``motor_deg``, ``torque_nmm`` and ``gravity_torque_nmm``
+        (``steps`` values each), ``parts`` (body -> ``play_mm``, ``mass_g``), ``bars`` (body ->
+        ``max_tension_n``, ``max_compression_n``, ``load_n`` the larger of the two, ``buckling_safety``
+        or None when it never buckles), ``largest_play_mm``, ``largest_load_n`` (the colour scales'
+        ends) and ``requirement``: the motor to buy, the assembly guide's sentences
+        (:func:`chacra.analysis.motor.motor_requirement`), one a line.
     item : dict
         The report's line, as ``chacra design`` prints it (``motor: peak torque ...``), in page words.
     """
+    from chacra.analysis.motor import motor_requirement
+
     settings = {key: value for key, value in (hardware or {}).items() if key in _BOTH}
     try:
         analysis = analyze(mechanism, steps=steps, **settings)
@@ -183,10 +203,21 @@ def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
         locked = f"motor: the torque cannot be worked out: {error}"
         return ({"locked": page_words(locked)}, _item("torque", locked, severity="problem"))
     worst = analysis.worst_play
+    bars = {bar.body: {"max_tension_n": _round(bar.max_tension_n, 3), "max_compression_n": _round(bar.max_compression_n, 3),
+                       "load_n": _round(max(bar.max_tension_n, bar.max_compression_n), 3),
+                       "buckling_safety": _finite(bar.buckling_safety, 1)} for bar in analysis.bars.values()}
+    parts = {part.body: {"play_mm": _round(part.play_mm, 3), "mass_g": _round(part.mass_g, 2)}
+             for part in analysis.parts.values()}
     motor = {"peak_torque_nmm": _round(analysis.peak_torque_nmm, 1), "peak_motor_deg": _round(analysis.peak_motor_deg, 1),
              "rms_torque_nmm": _round(analysis.rms_torque_nmm, 1), "mass_g": _round(analysis.mass_g, 1),
              "worst_play": None if worst is None else {"body": worst.body, "play_mm": _round(worst.play_mm, 2)},
-             "locked": None}
+             "locked": None,
+             "motor_deg": _series(analysis.motor_deg), "torque_nmm": _series(analysis.torque_nmm),
+             "gravity_torque_nmm": _series(analysis.gravity_torque_nmm),
+             "parts": parts, "bars": bars,
+             "largest_play_mm": max((p["play_mm"] for p in parts.values()), default=0.0),
+             "largest_load_n": max((b["load_n"] for b in bars.values()), default=0.0),
+             "requirement": page_words(motor_requirement(analysis))}
     play = "" if worst is None else f", worst play {worst.play_mm:.2f} mm ({worst.body})"
     text = (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N·mm at motor {analysis.peak_motor_deg:.0f}° "
             f"(RMS {analysis.rms_torque_nmm:.1f} N·mm){play}; the parts weigh {analysis.mass_g:.0f} g")

@@ -7,7 +7,7 @@ import * as g from "./geometry.js";
 import { Store } from "./store.js";
 import { Viewport } from "./viewport.js";
 import { Live } from "./live.js";
-import { Player, describeBody, place } from "./player.js";
+import { Player, place } from "./player.js";
 import { renderScene, renderOverlay, refreshBadges, feedbackKey, el } from "./scene.js";
 import { installPointer, cancelPolygon } from "./tools.js";
 import { panelHtml, updateChips } from "./panels.js";
@@ -151,6 +151,7 @@ class App {
     $("#zoom-level").textContent = `${Math.round(this.viewport.scale * 100 / 2)}%`;
     $("#empty-state").hidden = !(store.doc && !store.doc.components.length && ui.stage === "sketch" && !ui.gesture && !ui.polygon);
     $("#player").hidden = !(ui.stage === "build" && this.player.loaded);
+    $("#colouring").hidden = $("#player").hidden || !this.player.motor || Boolean(this.player.motor.locked);
     this.hint();
     this.autosave.show();
   }
@@ -629,7 +630,7 @@ function wire(app) {
   app.layers.mechanism.addEventListener("pointerover", (event) => {
     const group = event.target.closest?.("[data-body]");
     const body = group && app.player.scene?.bodies.find((b) => b.id === group.dataset.body);
-    $("#hover-info").textContent = body ? describeBody(body) : "";
+    $("#hover-info").textContent = body ? app.player.describe(body) : "";
   });
   app.layers.mechanism.addEventListener("pointerout", () => { $("#hover-info").textContent = ""; });
   new ResizeObserver(() => app.viewport.apply()).observe(app.svg);

@@ -224,6 +224,25 @@ function itemsCard(app) {
     ${rows ? `<ul class="list report-rows">${rows}</ul>` : `<div class="body muted small">Nothing to warn about: every part can be cut and pinned as drawn.</div>`}</div>`;
 }
 
+/** What motor it needs: the assembly guide's sentences (torque with its margin, speeds), and the figures behind them. */
+function motorCard(motor) {
+  if (!motor) return "";
+  if (motor.locked) {
+    return `<div class="card" id="motor-card"><h3>Motor</h3><div class="body small"><div class="motor-need" id="motor-line"><p>${h(motor.locked)}</p></div></div></div>`;
+  }
+  const lines = (motor.requirement || "").split("\n").map((line) => `<p>${h(line)}</p>`).join("");
+  const worst = motor.worst_play;
+  const bar = Object.entries(motor.bars || {}).sort((a, b) => b[1].load_n - a[1].load_n)[0];
+  return `<div class="card" id="motor-card"><h3>Motor</h3><div class="body small">
+    <div class="motor-need" id="motor-line">${lines}</div>
+    <div class="report-figures" style="margin-top:8px"><span>peak <b>${h(motor.peak_torque_nmm)} N·mm</b> at ${h(motor.peak_motor_deg)}°</span>
+      <span>RMS <b>${h(motor.rms_torque_nmm)} N·mm</b></span><span>parts weigh <b>${h(motor.mass_g)} g</b></span>
+      ${worst ? `<span>most play <b>${h(worst.play_mm)} mm</b> (${h(worst.body)})</span>` : ""}
+      ${bar ? `<span>most loaded bar <b>${h(bar[1].load_n)} N</b> (${h(bar[0])})</span>` : ""}</div>
+    <p class="muted small" style="margin:6px 0 0">The curve under the player is this torque over one turn; colour the parts by their play or the bars by their load with <b>Colour by</b> on the canvas.</p>
+    </div></div>`;
+}
+
 function reportCard(app) {
   if (!app.mechanismCurrent()) return "";
   const { report, scene } = app.ui.mechanism.result;
@@ -238,7 +257,7 @@ function reportCard(app) {
   }).join("");
   const findings = report.verification.findings.map((f) => `<li>${h(f)}</li>`).join("");
   const legend = scene.legend.map((e) => `<span><i class="${e.marker === "motor" ? "motor" : ""}" style="background:${h(e.fill)}"></i>${h(e.label)}</span>`).join("");
-  return `${itemsCard(app)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
+  return `${itemsCard(app)}${motorCard(report.motor)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
     <ul class="report-list">${rows}</ul>
     ${findings ? `<ul class="small">${findings}</ul>` : ""}
     <p class="muted small" style="margin-bottom:0">The moment arm is the propagator’s lever on the child (none at the end of a chain); the transmission angle is the smallest over the whole cycle.</p>

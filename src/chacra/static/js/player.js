@@ -1,6 +1,7 @@
 // The built mechanism over the character, coloured by building block, and its motion: play, pause, scrub.
 import { el } from "./scene.js";
 import { pathData } from "./geometry.js";
+import { COLOURINGS, TorqueChart, describeForces, fillOf, renderLegend } from "./forces.js";
 
 /** A body-frame point placed by a pose row [rotation_deg, tx, ty]. */
 export function place(point, row) {
@@ -30,6 +31,14 @@ export class Player {
     this.groups = [];
     this.pins = [];
     this.onFirstFrame = null;
+    this.motor = null;
+    this.colouring = "parts";
+    this.chart = new TorqueChart(document.getElementById("torque"));
+    this.torqueValue = document.getElementById("torque-value");
+    this.colourCard = document.getElementById("colouring");
+    this.legend = document.getElementById("force-legend");
+    this.colourCard.querySelectorAll("[data-colouring]").forEach((button) =>
+      button.addEventListener("click", () => this.setColouring(button.dataset.colouring)));
     document.getElementById("play").addEventListener("click", () => this.toggle());
     this.slider.addEventListener("input", () => { this.pause(); this.show(Number(this.slider.value)); });
     app.viewport.on(() => this.resizePins());
@@ -51,7 +60,8 @@ export class Player {
       if (outside.has(body.id)) classes.push("outside");
       const group = el("g", { class: classes.join(" "), "data-body": body.id, "data-role": body.role,
         "data-layer": body.layer ?? "" }, this.layer);
-      el("path", { class: "mech-body", d: pathData(body.shape), fill: body.fill, stroke: body.edge, "fill-opacity": body.opacity }, group);
+      el("path", { class: "mech-body", d: pathData(body.shape), fill: body.fill, stroke: body.edge, "fill-opacity": body.opacity,
+        "data-fill": body.fill, "data-opacity": body.opacity }, group);
       const title = el("title", {}, group);
       title.textContent = describeBody(body);
       for (const pin of body.pins) {
@@ -87,10 +97,42 @@ export class Player {
     const a = document.createElement("span");
     a.className = "scrub-mark"; a.textContent = "A"; a.style.left = "0%"; a.title = "pose A";
     this.marks.appendChild(a);
+    this.motor = report?.motor || null;
+    this.chart.load(this.motor);
+    this.torqueValue.textContent = this.motor?.locked ? "the motor cannot turn it: see the report" : "";
+    this.colourCard.hidden = !this.motor || Boolean(this.motor.locked);
+    this.setColouring(this.colouring);
     this.resizePins();
     this.show(0);
     this.highlight(this.app.ui.highlight);
     this.bar.hidden = false;
+  }
+
+  /** Colour the parts by building block (``parts``), by their play (``play``) or the bars by their load (``load``). */
+  setColouring(mode) {
+    this.colouring = COLOURINGS.includes(mode) ? mode : "parts";
+    this.colourCard.querySelectorAll("[data-colouring]").forEach((button) => {
+      const on = button.dataset.colouring === this.colouring;
+      button.classList.toggle("active", on);
+      button.setAttribute("aria-pressed", String(on));
+    });
+    this.layer.dataset.colouring = this.colouring;
+    for (const [group] of this.groups) {
+      const path = group.querySelector(".mech-body");
+      const fill = fillOf(this.motor, this.colouring, group.dataset.body);
+      path.setAttribute("fill", fill ?? path.dataset.fill);
+      // coloured by a figure, every part is seen whole: the building blocks' see-through look would mix the colours
+      path.setAttribute("fill-opacity", fill ? 0.92 : path.dataset.opacity);
+      group.querySelector("title").textContent = this.describe(this.scene.bodies.find((b) => b.id === group.dataset.body));
+    }
+    renderLegend(this.legend, this.motor, this.colouring);
+  }
+
+  /** What hovering a built part tells: its name, block and layer, and in the play or load view its figure. */
+  describe(body) {
+    if (!body) return "";
+    const forces = describeForces(this.motor, this.colouring, body.id);
+    return forces ? `${describeBody(body)} · ${forces}` : describeBody(body);
   }
 
   tracesOn() { return Boolean(document.getElementById("traces")?.checked); }
@@ -138,6 +180,9 @@ export class Player {
     this.groups = []; this.pins = []; this.motorMark = null; this.motorRings = null;
     this.loaded = false;
     this.bar.hidden = true;
+    this.colourCard.hidden = true;
+    this.motor = null;
+    this.chart.load(null);
   }
 
   resizePins() {
@@ -163,6 +208,8 @@ export class Player {
     this.slider.value = String(this.step);
     const angle = this.scene.motion.motor_deg[this.step];
     this.readout.textContent = `motor ${angle.toFixed(0)}°`;
+    const torque = this.chart.show(this.step);
+    if (torque) this.torqueValue.textContent = `torque ${torque.torque.toFixed(1)} N·mm (gravity only ${torque.gravity.toFixed(1)})`;
   }
 
   play() {
