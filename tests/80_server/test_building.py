@@ -214,3 +214,48 @@ def test_a_mechanism_friction_locks_is_a_problem_of_the_report_in_page_words(cli
                                         "degrees: with friction 0.3 on 3 mm pins no motor torque turns it")
     assert "the safety angle in Build options" in torque[0]["text"] and "--" not in torque[0]["text"]
     assert report["motor"] == {"locked": torque[0]["text"]}
+
+
+def test_the_build_gives_the_torque_curve_play_and_load_the_page_shows(client):
+    import json as json_module
+
+    from chacra.app.analysis import analyze
+    from chacra.app.designer import parse_mechanism_document
+    from chacra.app.export import motor_text
+    from chacra.fabrication.settings import FabricationSettings
+    from chacra.hardware import Hardware
+
+    document = client.get("/api/examples/excavator").json()["document"]
+    result = client.post("/api/build", json={"document": document}).json()
+    mechanism = parse_mechanism_document(result["mechanism"], "<mechanism>")
+    analysis = analyze(mechanism)
+    motor = result["report"]["motor"]
+    # the curve has the player's steps: step i of the curve is step i of the animation
+    assert motor["motor_deg"] == result["scene"]["motion"]["motor_deg"]
+    assert len(motor["torque_nmm"]) == len(motor["gravity_torque_nmm"]) == result["scene"]["motion"]["steps"] == 360
+    assert motor["torque_nmm"] == [round(float(v), 2) for v in analysis.torque_nmm]
+    assert motor["gravity_torque_nmm"] == [round(float(v), 2) for v in analysis.gravity_torque_nmm]
+    assert round(max(motor["torque_nmm"]), 1) == motor["peak_torque_nmm"]
+    # every part's play, every bar's load
+    assert set(motor["parts"]) == {body.id for body in mechanism.bodies}
+    for body, part in analysis.parts.items():
+        assert motor["parts"][body] == {"play_mm": round(part.play_mm, 3), "mass_g": round(part.mass_g, 2)}
+    assert set(motor["bars"]) == set(analysis.bars)
+    for body, bar in analysis.bars.items():
+        shown = motor["bars"][body]
+        assert shown["load_n"] == round(max(bar.max_tension_n, bar.max_compression_n), 3)
+        assert shown["max_tension_n"] == round(bar.max_tension_n, 3)
+        assert shown["buckling_safety"] == (None if bar.buckling_safety == float("inf")
+                                            else round(bar.buckling_safety, 1))
+    assert motor["largest_play_mm"] == max(p["play_mm"] for p in motor["parts"].values())
+    assert motor["largest_load_n"] == max(b["load_n"] for b in motor["bars"].values())
+    # the motor to buy: the assembly guide's sentences, for the build's plywood and pins
+    assert motor["requirement"] == motor_text(mechanism, FabricationSettings())
+    assert motor["requirement"].startswith("Motor torque: at least ")
+    thick = client.post("/api/build", json={"document": document, "options": {"thickness": 8}}).json()
+    thick_mechanism = parse_mechanism_document(thick["mechanism"], "<mechanism>")
+    assert thick["report"]["motor"]["requirement"] == motor_text(
+        thick_mechanism, FabricationSettings.from_hardware(Hardware(thickness=8)))
+    assert thick["report"]["motor"]["requirement"] != motor["requirement"]
+    # bounded: the figures add a few kilobytes to the build, whatever the mechanism
+    assert len(json_module.dumps(motor)) < 16_000

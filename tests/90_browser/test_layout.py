@@ -13,7 +13,7 @@ GROUPS = {
     "steps": [".stage[data-stage=sketch]", ".stage[data-stage=connect]", ".stage[data-stage=pose]", ".stage[data-stage=build]"],
     "regions": [".topbar", ".rail", ".hint", ".canvas-wrap", "#panel", ".statusbar"],
     "status bar": ["#status", "#saved", "#coords", ".zoom"],
-    "player": ["#play", ".scrub", "#motor-angle", ".speed"],
+    "player": ["#play", ".scrub", "#motor-angle", ".speed", "#torque", "#torque-now"],
 }
 
 RECTS = """(selectors) => selectors.map((selector) => {

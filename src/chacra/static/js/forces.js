@@ -56,8 +56,9 @@ export function describeForces(motor, mode, id) {
 
 /** The torque curve under the player: motor torque with friction and against gravity alone, N*mm per motor angle. */
 export class TorqueChart {
-  constructor(root) {
+  constructor(root, peakLabel = null) {
     this.root = root;
+    this.peakLabel = peakLabel;
     this.motor = null;
   }
 
@@ -69,6 +70,7 @@ export class TorqueChart {
     const curve = motor && !motor.locked && Array.isArray(motor.torque_nmm) && motor.torque_nmm.length > 1;
     root.hidden = !curve;
     root.dataset.peak = curve ? String(motor.peak_torque_nmm) : "";
+    if (this.peakLabel) this.peakLabel.textContent = "";
     if (!curve) return;
     const torque = motor.torque_nmm, gravity = motor.gravity_torque_nmm, degrees = motor.motor_deg;
     const high = Math.max(0, ...torque, ...gravity), low = Math.min(0, ...torque, ...gravity);
@@ -85,14 +87,15 @@ export class TorqueChart {
     el("path", { class: "torque-friction", d: line(torque), "data-curve": "torque" }, svg);
     this.cursor = el("line", { class: "torque-cursor", x1: 0, x2: 0, y1: 0, y2: height, "data-cursor": "" }, svg);
     // labels and the moving dot are HTML, so that they keep their shape however wide the chart is
+    // the peak is marked on the curve and named beside the chart (a label on the curve would hide the cursor)
     const peakStep = torque.indexOf(Math.max(...torque));
-    const peak = document.createElement("span");
-    peak.className = "torque-peak"; peak.dataset.peakLabel = "";
-    peak.textContent = `peak ${fixed(motor.peak_torque_nmm, 1)} N·mm at ${fixed(motor.peak_motor_deg, 0)}°`;
-    peak.style.left = `${(degrees[peakStep] / 360) * 100}%`;
-    peak.style.top = `${(y(torque[peakStep]) / height) * 100}%`;
-    peak.classList.toggle("right", degrees[peakStep] > 250);
-    root.appendChild(peak);
+    const mark = document.createElement("i");
+    mark.className = "torque-peak-mark";
+    mark.title = `peak ${fixed(motor.peak_torque_nmm, 1)} N·mm at ${fixed(motor.peak_motor_deg, 0)}°`;
+    mark.style.left = `${(degrees[peakStep] / 360) * 100}%`;
+    mark.style.top = `${(y(torque[peakStep]) / height) * 100}%`;
+    root.appendChild(mark);
+    if (this.peakLabel) this.peakLabel.textContent = mark.title;
     // the zero line is labelled: below it gravity drives the motor (it brakes rather than pushes)
     const zero = document.createElement("span");
     zero.className = "torque-scale";

@@ -33,7 +33,7 @@ export class Player {
     this.onFirstFrame = null;
     this.motor = null;
     this.colouring = "parts";
-    this.chart = new TorqueChart(document.getElementById("torque"));
+    this.chart = new TorqueChart(document.getElementById("torque"), document.getElementById("torque-peak"));
     this.torqueValue = document.getElementById("torque-value");
     this.colourCard = document.getElementById("colouring");
     this.legend = document.getElementById("force-legend");
