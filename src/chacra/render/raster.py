@@ -26,7 +26,8 @@ from chacra.model import Body, Mechanism, Motion
 from chacra.render import style
 from chacra.render.shapes import body_shapes, frame_bounds, pin_trails, place, pose_rows
 
-__all__ = ["gif_bytes", "mp4_bytes", "png_bytes", "frame_steps", "render_frames", "ffmpeg_available"]
+__all__ = ["Scene", "ScenePin", "build_scene", "capture", "encode_gif", "ffmpeg_available", "frame_steps", "gif_bytes",
+           "mp4_bytes", "png_bytes", "render_frames", "show_step"]
 
 _DPI = 100
 _POINTS_PER_PX = 72.0 / _DPI
@@ -38,8 +39,16 @@ _SHADOW = [
 
 
 @dataclass
-class _Pin:
-    """One pin's two circles (rim and centre), the body that carries it and its point in that body's frame."""
+class ScenePin:
+    """One pin's two circles (rim and centre), the body that carries it and its point in that body's frame.
+
+    Attributes
+    ----------
+    rim, centre : matplotlib.patches.Circle
+    body_id : str
+    point : (2,) float
+        The pin in ``body_id``'s frame, mm.
+    """
 
     rim: Circle
     centre: Circle
@@ -48,15 +57,34 @@ class _Pin:
 
 
 @dataclass
-class _Scene:
-    """A figure drawn once, with the artists that move from frame to frame."""
+class Scene:
+    """A figure drawn once (:func:`build_scene`), with the artists that move from frame to frame.
+
+    :func:`show_step` moves them; :func:`capture` draws the whole figure. A caller may instead draw
+    what does not move once and only these artists on top of it (blitting): ``polygons`` (one per
+    body), the two circles of every pin and ``angle_text`` (the motor-angle label, a figure artist).
+
+    Attributes
+    ----------
+    figure : matplotlib.figure.Figure
+        Its first axes hold the mechanism.
+    canvas : FigureCanvasAgg
+    rows : dict of str to (steps, 3) float
+        Every body's pose per step (``rotation_deg, tx, ty``).
+    shapes : dict of str to (n, 2) float
+        Every body's outline in its frame.
+    polygons : dict of str to matplotlib.patches.Polygon
+    pins : list of ScenePin
+    angle_text : matplotlib.text.Text
+    motor_deg : (steps,) float
+    """
 
     figure: Figure
     canvas: FigureCanvasAgg
     rows: dict[str, np.ndarray]
     shapes: dict[str, np.ndarray]
     polygons: dict[str, Polygon] = field(default_factory=dict)
-    pins: list[_Pin] = field(default_factory=list)
+    pins: list[ScenePin] = field(default_factory=list)
     angle_text: object = None
     motor_deg: np.ndarray = field(default_factory=lambda: np.zeros(1))
 
@@ -89,7 +117,7 @@ def _axes(figure: Figure, bounds, size_px: tuple[int, int]):
     return axes, pixels_per_mm
 
 
-def _add_bodies(scene: _Scene, axes, mechanism: Mechanism, order: list[Body]) -> None:
+def _add_bodies(scene: Scene, axes, mechanism: Mechanism, order: list[Body]) -> None:
     colors = style.body_colors(mechanism)
     for index, body in enumerate(order):
         color = colors[body.id]
@@ -110,7 +138,7 @@ def _front_carrier(joint, depth: dict[str, int]) -> tuple[str, np.ndarray]:
     return joint.body_a, np.asarray(joint.point_a, dtype=float)
 
 
-def _add_pins(scene: _Scene, axes, mechanism: Mechanism, order: list[Body], pixels_per_mm: float) -> None:
+def _add_pins(scene: Scene, axes, mechanism: Mechanism, order: list[Body], pixels_per_mm: float) -> None:
     depth = {body.id: index for index, body in enumerate(order)}
     radius = style.pin_radius_mm(pixels_per_mm)
     for joint in mechanism.joints:
@@ -128,7 +156,7 @@ def _add_pins(scene: _Scene, axes, mechanism: Mechanism, order: list[Body], pixe
                         edgecolor="none", zorder=zorder + 0.5)
         axes.add_patch(rim)
         axes.add_patch(centre)
-        scene.pins.append(_Pin(rim, centre, body_id, point))
+        scene.pins.append(ScenePin(rim, centre, body_id, point))
 
 
 def _add_trails(axes, mechanism: Mechanism, motion: Motion, order: list[Body]) -> None:
@@ -173,11 +201,18 @@ def _add_legend(figure: Figure, entries: list[style.LegendEntry]) -> None:
                   fontsize=style.LEGEND_FONT_PX * _POINTS_PER_PX)
 
 
-def _scene(mechanism: Mechanism, motion: Motion, size_px: tuple[int, int]) -> _Scene:
-    """Build the figure once: bodies, pins, trails, title and legend."""
+def build_scene(mechanism: Mechanism, motion: Motion, size_px: tuple[int, int]) -> Scene:
+    """Build the figure once: bodies, pins, trails, title and legend, at no step yet (see :func:`show_step`).
+
+    Parameters
+    ----------
+    mechanism, motion
+    size_px : (int, int)
+        ``(width, height)`` of the picture.
+    """
     width, height = size_px
     figure = Figure(figsize=(width / _DPI, height / _DPI), dpi=_DPI, facecolor=style.BACKGROUND)
-    scene = _Scene(figure, FigureCanvasAgg(figure), pose_rows(mechanism, motion), body_shapes(mechanism))
+    scene = Scene(figure, FigureCanvasAgg(figure), pose_rows(mechanism, motion), body_shapes(mechanism))
     scene.motor_deg = np.asarray(motion.motor_deg, dtype=float) if motion.steps else np.zeros(1)
     axes, pixels_per_mm = _axes(figure, frame_bounds(mechanism, motion), size_px)
     order = style.drawing_order(mechanism)
@@ -188,8 +223,8 @@ def _scene(mechanism: Mechanism, motion: Motion, size_px: tuple[int, int]) -> _S
     return scene
 
 
-def _show_step(scene: _Scene, step: int) -> None:
-    """Move every polygon and pin to its pose at ``step``."""
+def show_step(scene: Scene, step: int) -> None:
+    """Move every polygon and pin of ``scene`` to its pose at ``step`` (a row of the motion), and say its angle."""
     for body_id, polygon in scene.polygons.items():
         polygon.set_xy(place(scene.shapes[body_id], scene.rows[body_id][step]))
     for pin in scene.pins:
@@ -199,8 +234,8 @@ def _show_step(scene: _Scene, step: int) -> None:
     scene.angle_text.set_text(f"motor {scene.motor_deg[step] % 360.0:.0f}°")
 
 
-def _capture(scene: _Scene) -> np.ndarray:
-    """The canvas as an RGB image, shape (height, width, 3), uint8."""
+def capture(scene: Scene) -> np.ndarray:
+    """The whole figure drawn, as an RGB image, shape (height, width, 3), uint8."""
     scene.canvas.draw()
     return np.asarray(scene.canvas.buffer_rgba())[..., :3].copy()
 
@@ -235,11 +270,11 @@ def render_frames(mechanism: Mechanism, motion: Motion, steps, size_px: tuple[in
     -------
     ndarray of uint8, shape (frames, height, width, 3)
     """
-    scene = _scene(mechanism, motion, _checked_size(size_px))
+    scene = build_scene(mechanism, motion, _checked_size(size_px))
     frames = []
     for step in steps:
-        _show_step(scene, int(step))
-        frames.append(_capture(scene))
+        show_step(scene, int(step))
+        frames.append(capture(scene))
     return np.stack(frames)
 
 
@@ -270,7 +305,7 @@ def gif_bytes(mechanism: Mechanism, motion: Motion, *, fps: float = 24, max_fram
     bytes
     """
     frames = render_frames(mechanism, motion, frame_steps(motion.steps, max_frames), size_px)
-    return _encode_gif(frames, fps)
+    return encode_gif(frames, fps)
 
 
 def _shared_palette(frames: np.ndarray) -> Image.Image:
@@ -287,8 +322,15 @@ def _gif_delay_ms(fps: float) -> int:
     return max(round(100.0 / fps), 2) * 10
 
 
-def _encode_gif(frames: np.ndarray, fps: float) -> bytes:
-    """GIF bytes of RGB frames of shape (n, height, width, 3), looping forever, without dithering."""
+def encode_gif(frames: np.ndarray, fps: float) -> bytes:
+    """GIF bytes of RGB frames, looping forever, one shared palette, without dithering.
+
+    Parameters
+    ----------
+    frames : (n, height, width, 3) uint8
+    fps : float
+        Frames per second (stored as whole centiseconds per frame).
+    """
     palette = _shared_palette(frames)
     images = [Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE) for frame in frames]
     buffer = io.BytesIO()

@@ -32,10 +32,7 @@ from chacra.model import Mechanism
 from chacra.render import animated_svg, gif_bytes
 
 # the raster module's scene builder and GIF encoder, shared so that the page's GIF looks like the command line's
-from chacra.render.raster import _encode_gif as encode_gif
-from chacra.render.raster import _scene as raster_scene
-from chacra.render.raster import _show_step as show_step
-from chacra.render.raster import frame_steps
+from chacra.render.raster import build_scene, encode_gif, frame_steps, show_step
 
 __all__ = [
     "EXPORT_NAMES",
@@ -164,7 +161,7 @@ def _blitted_frames(mechanism: Mechanism, motion, steps, size_px, job=None) -> n
     the time of drawing every frame whole, the same picture but for the trails,
     which lie under every part here.
     """
-    scene = raster_scene(mechanism, motion, size_px)
+    scene = build_scene(mechanism, motion, size_px)
     moving = [*scene.polygons.values(), *(pin.rim for pin in scene.pins), *(pin.centre for pin in scene.pins)]
     for artist in (*moving, scene.angle_text):
         artist.set_animated(True)
