@@ -37,6 +37,8 @@ def test_the_torque_curve_follows_the_player_and_the_parts_show_play_and_load(ta
     assert sent["options"]["thickness"] == 4 and sent["options"]["pin"] == 3
     mechanism = parse_mechanism_document(result["mechanism"], "<mechanism>")
     analysis = analyze(mechanism)  # what `chacra analyze` says of the mechanism built
+    later = []  # scrubbing and colouring are the page's own: they ask the server nothing
+    tab.page.on("request", lambda request: later.append(request.url) if "/api/" in request.url else None)
 
     # the curve, with the analysis's peak
     chart = tab.page.locator("#torque")
@@ -111,6 +113,26 @@ def test_the_torque_curve_follows_the_player_and_the_parts_show_play_and_load(ta
     tab.page.click("#colouring [data-colouring=parts]")
     tab.page.wait_for_selector("#force-legend", state="hidden")
     assert fills(tab) == normal
+    assert [url for url in later if "/api/build" in url or "/api/simulate" in url] == []
+
+
+def test_a_mechanism_the_motor_cannot_turn_shows_why_instead_of_a_curve(tab, monkeypatch):
+    from chacra.analysis.statics import FrictionLockError
+    from chacra.app.designer import building
+
+    def locked(mechanism, **settings):  # the server runs in this process: its analysis is replaced
+        raise FrictionLockError(120.0, 0.3, settings.get("pin", 3.0), 2.5)
+
+    monkeypatch.setattr(building, "analyze", locked)
+    _, result = built_excavator(tab)
+    reason = result["report"]["motor"]["locked"]
+    assert reason.startswith("motor: friction at the pins locks the mechanism near motor angle 120.0 degrees")
+    assert not tab.page.is_visible("#torque")
+    assert not tab.page.is_visible("#colouring")
+    assert tab.page.inner_text("#torque-value") == "the motor cannot turn it: see the report"
+    tab.page.locator("#motor-card").scroll_into_view_if_needed()
+    assert tab.page.inner_text("#motor-line") == reason
+    tab.shot("12-4-motor-locked")
 
 
 @pytest.mark.parametrize("stage", ["pose"])
