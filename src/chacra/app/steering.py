@@ -1,9 +1,11 @@
 """Design steered by the motor: ``chacra design --max-torque NMM``.
 
 The paper optimized its moment arms until its prototypes moved; here the real
-quantity decides. Several buildable candidates are designed (the safety angle
-``alpha`` sets the propagators' moment arms, the seed the sampling), each is
-analysed (:mod:`chacra.analysis.statics`), and among those within the torque
+quantity decides. Several candidates are designed through the one design path
+(:func:`chacra.app.design.design_checked`: the joint pre-check, the hardware's
+pins, holes and plate, the fabrication check), the safety angle ``alpha``
+setting the propagators' moment arms and the seed the sampling; each is
+analysed as cut (:mod:`chacra.analysis.statics`), and among the buildable ones within the torque
 budget the one with the lowest peak torque and the smallest play, each
 relative to the best candidate's, is kept. When none is within the budget the
 design is refused, naming the connection that costs most: the motor's torque
