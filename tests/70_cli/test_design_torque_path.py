@@ -79,3 +79,21 @@ def test_the_motor_line_without_a_budget_weighs_the_plate_asked_for(tmp_path, ca
     analysis = chacra.analyze(chacra.load(output), thickness=6)
     assert out.splitlines()[-2].startswith(f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
                                            f"{analysis.rms_torque_nmm:.1f} N*mm)")
+
+
+def test_every_candidate_is_designed_cut_and_checked_with_the_hardware():
+    from chacra.app.steering import design_steered
+    from chacra.hardware import Hardware
+
+    hardware = Hardware(thickness=3)
+    steered = design_steered(example("fish-tail"), max_torque=1000, hardware=hardware)
+    assert len(steered.candidates) >= 2
+    for candidate in steered.candidates:
+        assert candidate.check is not None and candidate.buildable  # the fabrication check ran on each
+        assert all(body.layer is not None for body in candidate.mechanism.bodies)
+        assert candidate.analysis.settings.thickness == 3
+    assert steered.check is not None and not steered.check.problems
+    assert steered.mechanism in [c.mechanism for c in steered.candidates]
+    bare = design_steered(example("fish-tail"), max_torque=1000, fabricate=False)
+    assert all(c.check is None and c.buildable for c in bare.candidates)
+    assert all(body.layer is None for body in bare.mechanism.bodies)
