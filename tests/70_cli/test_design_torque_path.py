@@ -4,23 +4,13 @@ import importlib.util
 from pathlib import Path
 
 import chacra
-from chacra.cli.main import main
 from chacra.examples import example
 from chacra.model import Character
+from support.cli import cli
 
 _spec = importlib.util.spec_from_file_location("design_cases", Path(__file__).with_name("test_design_cli.py"))
 cases = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(cases)
-
-
-def cli(arguments, capsys):
-    capsys.readouterr()
-    try:
-        code = main([str(a) for a in arguments])
-    except SystemExit as stop:
-        code = stop.code
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def test_the_pins_asked_for_size_the_arms_as_without_a_budget(tmp_path, capsys):

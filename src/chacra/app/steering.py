@@ -31,6 +31,7 @@ from chacra.fabrication.errors import UnbuildableError
 from chacra.formats.files import load_character
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
+from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis import DesignReport
 from chacra.synthesis.assembly import body_ids
 
@@ -38,7 +39,7 @@ __all__ = ["Candidate", "SteeredDesign", "analysed", "connection_costs", "design
 
 _ALPHA_STEPS = (0.0, 10.0, 20.0, -10.0)  # degrees added to the asked safety angle (larger: longer moment arms)
 _SEEDS = 1  # seeds tried per safety angle (the sampling is seeded; today's search is deterministic)
-_ALPHA_RANGE = (20.0, 50.0)  # the design's alpha_min and alpha_max unless given
+_ALPHA_RANGE = (DESIGN_DEFAULTS.alpha_min, DESIGN_DEFAULTS.alpha_max)  # the design's range unless given
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,8 +118,9 @@ def _candidate_settings(alpha: float, seed: int, max_torque: float | None, alpha
     return [(a, seed + k) for a in alphas for k in range(_SEEDS)]
 
 
-def design_steered(character: Character, *, max_torque: float | None = None, alpha: float = 35.0, seed: int = 0,
-                   min_transmission: float = 25.0, out_of_phase=(), fabricate: bool = True,
+def design_steered(character: Character, *, max_torque: float | None = None, alpha: float = DESIGN_DEFAULTS.alpha,
+                   seed: int = 0,
+                   min_transmission: float = DESIGN_DEFAULTS.min_transmission, out_of_phase=(), fabricate: bool = True,
                    hardware: Hardware | None = None, allow_unbuildable: bool = False, **options) -> SteeredDesign:
     """Design ``character``; with ``max_torque`` (N*mm), the best of several candidates within that peak torque.
 
