@@ -67,23 +67,25 @@ def test_a_random_character_is_built_with_every_hole_pair_apart_or_refused_namin
     assert worst >= 25.0 - 1e-6  # the minimum transmission angle, over the whole cycle
 
 
-def test_at_least_90_percent_of_random_chains_and_trees_are_built_and_drive_in_mujoco():
-    built, total = 0, 0
+def test_at_least_95_percent_of_random_chains_and_trees_are_built_and_drive_in_mujoco():
+    built, total, refusals = 0, 0, []
     for kind in ("chain", "tree"):
-        for seed in range(10):
+        for seed in range(20):
             character = character_of(kind, 100 + seed)
             total += 1
             try:
                 mechanism, report = design_with_report(character)
             except DesignError as error:
                 refused_properly(character, error)
+                refusals.append(str(error))
                 continue
             assert shortest_gap(mechanism).distance >= MINIMUM - 1e-9
             assert report.verification.ok
+            assert min(m.smallest_angle_deg for m in report.verification.margins) >= 25.0 - 1e-6
             built += verify_dynamics(chacra.fabrication.fabricate(mechanism), character).ok
-    # measured over 60 such characters: 57 built and drove (95%); this sample of 20 gives 18 (one refused, one
-    # whose long chain deflects 2.4 mm in MuJoCo at the start of the turn, tolerance 1.8 mm)
-    assert built >= math.ceil(0.9 * total)
+    # floppy designs (whose parts wander more than 15 pose tolerances through 0.1 mm of play in the pins) are
+    # replaced by stiffer ones, or, when none drives in MuJoCo, refused naming their connection
+    assert built >= math.ceil(0.95 * total), (built, total, refusals)
 
 
 def test_a_long_chain_of_small_turns_is_refused_with_the_connection_and_the_fix():

@@ -39,6 +39,7 @@ _RELAXED_ARM = 1.0  # mm: with allow_unbuildable, the shortest arm the search st
 _COMFORTABLE = 2.0  # arms this many times the hardware's minimum are long enough: margins count more beyond
 _SATISFIED = 1.1  # once an option's arms are all this many times the minimum, no further options are tried
 _LEVER_COST = 0.3  # mm of arm a lever must win for each mm it sticks out of its part
+_LEVER_PER_MM = 0.06  # score a trimmer's lever costs per mm beyond its part: 10 mm shorter outweighs the margins
 _OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (more only if it fails)
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
 _LEVER_DIRECTIONS = 16
@@ -415,6 +416,18 @@ def _score(margin_deg, shortest, minimum, coupler, extent, exact, compact: float
     return size + np.minimum(margin_deg, 50.0) / 50.0 - length + (0.25 if exact else 0.0)
 
 
+def _lever_penalty(lever: np.ndarray, shortest: np.ndarray, minimum: float) -> np.ndarray:
+    """What a lever costs a candidate's :func:`_score`: the shortest lever whose arms are long enough wins.
+
+    A lever (``lever`` mm beyond the part, 0 for none) pays a fixed price, a price per mm, and gives back
+    the credit :func:`_score` grants arms longer than ``_SATISFIED`` times the minimum: a tab sticking out
+    of the part is worse for a maker than an arm near the minimum.
+    """
+    comfortable = _COMFORTABLE * minimum
+    beyond_need = np.minimum(shortest, comfortable) - np.minimum(shortest, _SATISFIED * minimum)
+    return np.where(lever > 0, 2.0 + 4.0 * beyond_need / comfortable + _LEVER_PER_MM * lever, 0.0)
+
+
 def _poles(character: Character) -> dict[str, list[complex]]:
     """Where each part's pins would be (the poles of its connections), in the part's own frame.
 
@@ -600,7 +613,8 @@ class _Designer:
         self.note_short(connection, shortest, valid)
         ok = valid & (shortest >= self.minimum)
         scores = _score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
-                        connector.kind == "pin", compact=self.compact) - 2.0 * (points.lever > 0)
+                        connector.kind == "pin", compact=self.compact) - _lever_penalty(points.lever, shortest,
+                                                                                   self.hardware.min_hole_distance)
         progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
         results = []
         for k in _spread_top(ok, scores, o, limit):
@@ -728,7 +742,8 @@ class _Designer:
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
         scores = (_score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
-                         connector.kind == "pin") - 4.0 * lag - 2.0 * (points.lever > 0))
+                         connector.kind == "pin") - 4.0 * lag
+                  - _lever_penalty(points.lever, shortest, self.hardware.min_hole_distance))
         results = []
         for k in _top(ok, scores, self.options.breadth):
             frames = connector_frames(connector, frame_a, motion.sweep[k])
@@ -798,6 +813,8 @@ class _Designer:
         above = self.active.get(parent)
         if above is not None:  # the parent's own holes: where bar L holds it, where its rocker turns
             parent_holes += [h for h in (above.attach_child, above.rocker_pivot) if h is not None]
+            if above.connector.kind != "pin":  # the tips of the two bars that carry the parent
+                parent_holes += [h for h in (above.connector.tip, above.connector.second_tip) if h is not None]
         if placement.connector.second_pivot is not None:
             parent_holes.append(placement.connector.second_pivot)
         anchors = to_complex(regular_samples(parent_outline, _ATTACH_SAMPLES))

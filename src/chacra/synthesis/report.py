@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -12,6 +13,7 @@ from chacra.model import Character, Mechanism
 from chacra.synthesis.assembly import assemble, body_ids
 from chacra.synthesis.buildable import HoleGap, hole_gaps, short_gaps
 from chacra.synthesis.design import DesignOptions, Structure, synthesize
+from chacra.synthesis.robustness import REFERENCE_CLEARANCE, WANDER_LIMIT, wander_ratio
 from chacra.threads import single_threaded
 
 __all__ = ["ConnectionReport", "DesignReport", "design", "design_options", "design_with_report", "gap_sentence"]
@@ -187,18 +189,9 @@ def out_of_phase_character(character: Character, limbs) -> Character:
     return character.with_poses_swapped(swapped)
 
 
-@single_threaded
-def design_with_report(character: Character, options: DesignOptions | None = None) -> tuple[Mechanism, DesignReport]:
-    """Build and verify the character's mechanism.
-
-    Raises
-    ------
-    DesignError
-        When a connection cannot be built, or the built mechanism does not verify.
-    """
-    options = options or DesignOptions()
+def _attempt(character: Character, options: DesignOptions):
+    """One synthesis, assembled and verified: (structure, mechanism, report, gaps, short gaps)."""
     hardware = options.hardware
-    character = out_of_phase_character(character, options.out_of_phase)
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
     gaps = hole_gaps(mechanism)
@@ -217,6 +210,93 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
         raise DesignError(connection.parent, connection.child,
                           f"the mechanism built does not verify: {report.problems[0]}",
                           "try another {seed} or move pose b")
+    return structure, mechanism, report, gaps, short
+
+
+def _stiffer_alphas(options: DesignOptions) -> list[float]:
+    """Safety angles tried when the first design is floppy: half way up to ``alpha_max_deg``, then it, then
+    half way down to ``alpha_min_deg``.
+
+    A larger alpha lowers the propagators' gain at the poses (see :mod:`chacra.synthesis.robustness`),
+    so those come first; a smaller one moves the pivots, which now and then helps too.
+    """
+    high, low, alpha = options.alpha_max_deg, options.alpha_min_deg, options.alpha_deg
+    tried = [0.5 * (alpha + high), high, 0.5 * (alpha + low)] if high > alpha + 1e-6 else [0.5 * (alpha + low)]
+    return [round(a, 6) for a in tried if low - 1e-6 <= a <= high + 1e-6 and abs(a - alpha) > 1e-6]
+
+
+def _driven(character: Character, mechanism: Mechanism):
+    """The MuJoCo run of the mechanism (:func:`chacra.analysis.verify_dynamics`), None without MuJoCo."""
+    from chacra.analysis.dynamics import verify_dynamics
+    from chacra.errors import ChacraError
+
+    try:
+        return verify_dynamics(mechanism, character)
+    except ChacraError:
+        return None
+
+
+def _stiffest(character: Character, options: DesignOptions):
+    """The first design, or when its parts wander too far through the pins' clearance, a stiffer one.
+
+    Larger (and then a smaller) safety angles are tried while none is within :data:`WANDER_LIMIT`.
+    When none is, every candidate is driven in MuJoCo and the one that leaves its kinematic motion least
+    is kept (the parts as cut weigh more than the bare bars: the most room); when none drives, the design is refused
+    (naming the connection of the part that wanders furthest) unless ``allow_unbuildable``.
+    """
+    first = _attempt(character, options)
+    ratio, part = wander_ratio(first[1], first[2].tolerance_mm, first[0].motor_b)
+    if ratio <= WANDER_LIMIT:
+        return first
+    tried = [(ratio, part, first)]
+    for alpha in _stiffer_alphas(options):
+        try:
+            trial = _attempt(character, dataclasses.replace(options, alpha_deg=alpha))
+        except DesignError:
+            continue
+        ratio, part = wander_ratio(trial[1], trial[2].tolerance_mm, trial[0].motor_b)
+        if ratio <= WANDER_LIMIT:
+            return trial
+        tried.append((ratio, part, trial))
+    tried.sort(key=lambda entry: entry[0])
+    driving = []
+    for ratio, part, trial in tried:
+        run = _driven(character, trial[1])
+        if run is None:  # no MuJoCo: the least floppy
+            return tried[0][2]
+        if run.ok:
+            driving.append((run.largest_deviation_mm / run.tolerance_mm, trial))
+    if driving:  # the parts as cut weigh more than the bare bars: the one with the most room
+        return min(driving, key=lambda entry: entry[0])[1]
+    ratio, part, trial = tried[0]
+    if options.allow_unbuildable:
+        return trial
+    connection = (character.parent_connection(part) if part is not None else None) or character.connections[0]
+    wander = ratio * trial[2].tolerance_mm
+    raise DesignError(connection.parent, connection.child,
+                      f"every mechanism found is too floppy to drive: {REFERENCE_CLEARANCE:g} mm of play in "
+                      f"the pins lets {part} wander {wander:.0f} mm, and driven it leaves its motion by more "
+                      f"than the {trial[2].tolerance_mm:.1f} mm tolerance",
+                      "turn the parts more between the poses, use fewer parts in the chain, or raise {alpha}")
+
+
+@single_threaded
+def design_with_report(character: Character, options: DesignOptions | None = None) -> tuple[Mechanism, DesignReport]:
+    """Build and verify the character's mechanism.
+
+    When the design's parts would wander far through the pins' clearance (a floppy chain, which also
+    leaves its kinematic motion when driven), larger safety angles are tried and the stiffest design kept
+    (:mod:`chacra.synthesis.robustness`).
+
+    Raises
+    ------
+    DesignError
+        When a connection cannot be built, or the built mechanism does not verify.
+    """
+    options = options or DesignOptions()
+    hardware = options.hardware
+    character = out_of_phase_character(character, options.out_of_phase)
+    structure, mechanism, report, gaps, short = _stiffest(character, options)
     shortest = min(gaps, key=lambda g: g.distance) if gaps else None
     return mechanism, DesignReport(_connection_reports(character, structure, report, gaps, hardware), report,
                                    math.degrees(structure.motor_b), hardware, shortest,

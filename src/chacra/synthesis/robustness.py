@@ -1,0 +1,92 @@
+"""How far the clearance of the pins lets a design's parts wander: the synthesis's measure of robustness.
+
+A design can meet both poses exactly and keep every transmission angle above
+the minimum, and still be floppy: down a chain, each propagator turns its
+rocker several times faster than the part turns on its parent (by about
+``2 cos(alpha) / (theta sin(alpha))`` at the poses), and each trimmer hands
+that on to the next part, so the error a pin's clearance lets in compounds
+from part to part. Driven in MuJoCo such a design leaves its kinematic
+motion by millimetres (the joints' constraint forces stretch it by a few
+hundredths of a millimetre, and the chain amplifies that as it amplifies
+play). The linearized play of :func:`chacra.analysis.play.play` measures the
+amplification directly: the largest distance any vertex of the character's
+parts can wander through the clearance of every pin, with the motor held.
+
+:func:`wander_ratio` compares it with the verification's pose tolerance; the
+design keeps its first candidate when the ratio is at most
+:data:`WANDER_LIMIT` and otherwise tries larger safety angles (which lower the
+propagators' gain at the poses) and keeps the stiffest.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from chacra.analysis.play import part_vertices, play
+from chacra.analysis.statics import jacobians
+from chacra.kinematics import Kinematics
+from chacra.model import Mechanism
+
+__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "worst_wander", "wander_ratio"]
+
+#: mm of radial clearance per pin the ratio is measured with (3 mm pins in 3.2 mm holes), whatever the
+#: hardware: the same character gets the same mechanism with any pins
+REFERENCE_CLEARANCE = 0.1
+#: a design whose parts wander more than this many pose tolerances through that clearance is replaced by a
+#: stiffer one when there is one. Measured over 239 designs of 60 random chains of 40 to 120 mm links turning
+#: 15 to 40 degrees: every one below 20 drove in MuJoCo within its tolerance but one (at 15.5), 1 in 22
+#: from 20 to 25 did not, 2 in 18 from 25 to 30, 4 in 15 from 30 to 40 and 11 in 20 beyond.
+WANDER_LIMIT = 15.0
+_STEPS = 48  # motor samples of the turn (the worst play is at or near the poses, which are added)
+
+
+def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, motor_b_rad: float | None = None,
+                 steps: int = _STEPS) -> tuple[float, str | None]:
+    """The largest distance (mm) a vertex of the character's parts can wander through the pins' clearance.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        A mechanism that turns a whole revolution.
+    clearance : float
+        Radial clearance of every pin (mm).
+    motor_b_rad : float, optional
+        The motor angle of pose b, evaluated besides the ``steps`` even samples.
+    steps : int
+
+    Returns
+    -------
+    distance : float
+        ``inf`` when the motion locks.
+    part : str or None
+        The part that wanders furthest (None when the motion locks or nothing moves).
+    """
+    kinematics = Kinematics(mechanism)
+    motor = np.linspace(0.0, 2.0 * math.pi, steps, endpoint=False)
+    if motor_b_rad is not None:
+        motor = np.sort(np.append(motor, motor_b_rad % (2.0 * math.pi)))
+    trace = kinematics.trace(motor)
+    if trace.locked is not None:
+        return math.inf, None
+    compiled = kinematics.compiled
+    bodies = {body.id: body for body in mechanism.bodies}
+    parts = {k for k, body_id in enumerate(compiled.body_ids)
+             if bodies[body_id].role == "component" and k != compiled.ground}
+    if not parts:
+        return 0.0, None
+    # only the character's parts are looked at: the bars chacra adds get no vertices
+    vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts and bodies[body_id].outline is not None
+                          else np.zeros((0, 2))) for k, body_id in enumerate(compiled.body_ids)}
+    jacobian = jacobians(kinematics, trace.angles).factorize()
+    result = play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance, None, parts)
+    worst = max(parts, key=lambda k: result.play[k])
+    return float(result.play[worst]), compiled.body_ids[worst]
+
+
+def wander_ratio(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None = None) -> tuple[float, str | None]:
+    """:func:`worst_wander` at :data:`REFERENCE_CLEARANCE`, in pose tolerances (compare with :data:`WANDER_LIMIT`),
+    with the part that wanders furthest."""
+    distance, part = worst_wander(mechanism, REFERENCE_CLEARANCE, motor_b_rad)
+    return distance / max(tolerance_mm, 1e-9), part
