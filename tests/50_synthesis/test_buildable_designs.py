@@ -83,7 +83,7 @@ def test_at_least_95_percent_of_random_chains_and_trees_are_built_and_drive_in_m
             assert report.verification.ok
             assert min(m.smallest_angle_deg for m in report.verification.margins) >= 25.0 - 1e-6
             built += verify_dynamics(chacra.fabrication.fabricate(mechanism), character).ok
-    # floppy designs (whose parts wander more than 15 pose tolerances through 0.1 mm of play in the pins) are
+    # floppy designs (whose parts wander more than 20 pose tolerances through 0.1 mm of play in the pins) are
     # replaced by stiffer ones, or, when none drives in MuJoCo, refused naming their connection
     assert built >= math.ceil(0.95 * total), (built, total, refusals)
 

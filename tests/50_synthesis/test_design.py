@@ -133,11 +133,21 @@ def test_rocker_propagators_keep_the_safety_angle(excavator_structure):
 # ------------------------------------------------------------------ characters made here
 
 
+FLOPPY = {2, 3}  # chains whose every design wanders too far through the pins' play to drive in MuJoCo: refused
+
+
 @pytest.mark.parametrize("seed", range(12))
 def test_random_characters_design_and_verify(make_random_chain, seed):
     character = make_random_chain(seed)
     assert 2 <= len(character.components) <= 6
-    mechanism = chacra.design(character, seed=seed, fabricate=False)
+    if seed in FLOPPY:
+        with pytest.raises(DesignError) as raised:
+            chacra.design(character, seed=seed, fabricate=False)
+        assert " too floppy to drive: " in str(raised.value)
+        assert (raised.value.parent, raised.value.child) in {(c.parent, c.child) for c in character.connections}
+        mechanism = chacra.design(character, seed=seed, fabricate=False, allow_unbuildable=True)
+    else:
+        mechanism = chacra.design(character, seed=seed, fabricate=False)
     assert_designs_and_verifies(character, mechanism)
 
 

@@ -137,14 +137,15 @@ def test_the_report_lists_the_command_lines_warnings_with_their_parts(client):
     # `chacra design` lists it, with the parts of its connection
     levers = [item for item in report["items"] if item["kind"] == "lever"]
     assert [item["text"] for item in levers] == [
-        "neck1 -> neck2: lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part"]
+        "neck1 -> neck2: lever: bar L holds neck2 9.8 mm beyond its outline, on a tab of the part",
+        "neck2 -> neck3: lever: the rocker of neck3 turns 5.4 mm beyond its outline, on a tab of the part"]
     assert levers[0]["severity"] == "note"
     assert {"neck1", "neck2", "neck1/neck2:trimmer"} <= set(levers[0]["parts"])
     neck2 = next(c for c in report["connections"] if c["child"] == "neck2")
-    assert neck2["levers"] == ["bar L holds neck2 19.4 mm beyond its outline"]
-    assert "lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part" in report["text"]
+    assert neck2["levers"] == ["bar L holds neck2 9.8 mm beyond its outline"]
+    assert "lever: bar L holds neck2 9.8 mm beyond its outline, on a tab of the part" in report["text"]
     low = [item for item in report["items"] if "low transmission angle" in item["text"]]
-    assert [item["text"].split(":")[0] for item in low] == ["neck1 -> neck2"]
+    assert low == []  # the Dragon neck's smallest transmission angle is 32.5 degrees
     fabrication = [item for item in report["items"] if item["kind"] == "fabrication"]
     assert all(item["parts"] or item["pins"] for item in fabrication)
     assert not any("--" in item["text"] for item in report["items"])

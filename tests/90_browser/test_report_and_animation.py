@@ -23,15 +23,16 @@ def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
     # what `chacra design` says (its fabrication check as --allow-unbuildable lists it)
     mechanism, cli, check = design_checked(load_character(character), allow_unbuildable=True)
     warnings = [w for c in cli.connections for w in c.warnings]
-    assert cli.levers == ("bar L holds neck2 19.4 mm beyond its outline",)  # arms are long enough by construction
+    assert cli.levers == ("bar L holds neck2 9.8 mm beyond its outline",
+                          "the rocker of neck3 turns 5.4 mm beyond its outline")  # arms are long enough by construction
     open_built(tab)
     rows = tab.page.locator("#report-items .report-row")
     texts = [rows.nth(i).inner_text() for i in range(rows.count())]
     for warning in warnings:
         assert any(warning.split(";")[0] in text for text in texts), warning
-    lever = "neck1 -> neck2: lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part"
+    lever = "neck1 -> neck2: lever: bar L holds neck2 9.8 mm beyond its outline, on a tab of the part"
     assert any(text.endswith(lever) for text in texts)
-    assert tab.page.locator("#report-items .report-row[data-kind=lever]").count() == 1
+    assert tab.page.locator("#report-items .report-row[data-kind=lever]").count() == 2
     for problem in check.problems:  # the fabrication's problems too, in the page's words
         assert any(problem.describe("page").split(";")[0] in text for text in texts), problem
     assert not any("--" in text for text in texts)

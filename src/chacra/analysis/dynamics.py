@@ -93,7 +93,7 @@ def _mass(body) -> float:
     return max(polygon_area(body.outline) * _METRE ** 2 * _THICKNESS * _DENSITY, _BAR_MASS)
 
 
-def _model_xml(mechanism: Mechanism) -> str:
+def _model_xml(mechanism: Mechanism, bars_as_cut: bool = False) -> str:
     parent, loops = _spanning_tree(mechanism)
     bodies = {b.id: b for b in mechanism.bodies}
     joints = {j.id: j for j in mechanism.joints}
@@ -101,6 +101,11 @@ def _model_xml(mechanism: Mechanism) -> str:
     for child, (above, _) in parent.items():
         children.setdefault(above, []).append(child)
     names = {body_id: f"b{i}" for i, body_id in enumerate(bodies)}
+    points: dict[str, list] = {}
+    for joint in mechanism.joints:
+        points.setdefault(joint.body_a, []).append(np.asarray(joint.point_a, dtype=float))
+        points.setdefault(joint.body_b, []).append(np.asarray(joint.point_b, dtype=float))
+    holes = {body_id: np.mean(found, axis=0) for body_id, found in points.items()}  # the middle of each body's holes
 
     def body_xml(body_id: str) -> str:
         body, (above, joint_id) = bodies[body_id], parent[body_id]
@@ -109,7 +114,12 @@ def _model_xml(mechanism: Mechanism) -> str:
         half = math.radians(relative.rotation_deg) / 2
         joint = joints[joint_id]
         point = joint.point_b if joint.body_b == body_id else joint.point_a
-        centre = body.outline.mean(axis=0) if body.outline is not None else np.asarray(point)
+        if body.outline is not None:
+            centre = body.outline.mean(axis=0)
+        elif bars_as_cut:  # its mass between its holes, as the plywood bar cut for it has it
+            centre = holes.get(body_id, np.asarray(point))
+        else:
+            centre = np.asarray(point)
         mass = _mass(body)
         inner = "".join(body_xml(c) for c in children.get(body_id, []))
         return (f'<body name="{names[body_id]}" pos="{relative.translation[0] * _METRE} '
@@ -139,8 +149,12 @@ def _model_xml(mechanism: Mechanism) -> str:
 
 
 def verify_dynamics(mechanism: Mechanism, character: Character | None = None, *, turns: float = 1.0,
-                    samples: int = 240) -> DynamicsReport:
+                    samples: int = 240, bars_as_cut: bool = False) -> DynamicsReport:
     """Drive the mechanism in MuJoCo one full revolution and compare it with the kinematic motion.
+
+    With ``bars_as_cut``, a body without an outline (a bare mechanism's bar) has its mass in the middle of
+    its holes, as the plywood part cut for it will, rather than on its hinge: the synthesis drives its
+    candidates so, to judge them as they will be built.
 
     Raises
     ------
@@ -155,7 +169,7 @@ def verify_dynamics(mechanism: Mechanism, character: Character | None = None, *,
 
     kinematic = verify(mechanism, character)
     tolerance = kinematic.tolerance_mm
-    model = mujoco.MjModel.from_xml_string(_model_xml(mechanism))
+    model = mujoco.MjModel.from_xml_string(_model_xml(mechanism, bars_as_cut))
     data = mujoco.MjData(model)
     motor_address = model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, mechanism.motor)]
     names = {body.id: f"b{i}" for i, body in enumerate(mechanism.bodies)}

@@ -39,6 +39,7 @@ _RELAXED_ARM = 1.0  # mm: with allow_unbuildable, the shortest arm the search st
 _COMFORTABLE = 2.0  # arms this many times the hardware's minimum are long enough: margins count more beyond
 _SATISFIED = 1.1  # once an option's arms are all this many times the minimum, no further options are tried
 _LEVER_COST = 0.3  # mm of arm a lever must win for each mm it sticks out of its part
+_LAG_COST = 30.0  # score lost per unit of the largest lag of a child's progress behind (or ahead of) its parent's
 _LEVER_PER_MM = 0.06  # score a trimmer's lever costs per mm beyond its part: 10 mm shorter outweighs the margins
 _OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (more only if it fails)
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
@@ -742,7 +743,7 @@ class _Designer:
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
         scores = (_score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
-                         connector.kind == "pin") - 4.0 * lag
+                         connector.kind == "pin") - _LAG_COST * lag
                   - _lever_penalty(points.lever, shortest, self.hardware.min_hole_distance))
         results = []
         for k in _top(ok, scores, self.options.breadth):

@@ -231,7 +231,7 @@ def _driven(character: Character, mechanism: Mechanism):
     from chacra.errors import ChacraError
 
     try:
-        return verify_dynamics(mechanism, character)
+        return verify_dynamics(mechanism, character, bars_as_cut=True)
     except ChacraError:
         return None
 

@@ -37,8 +37,9 @@ REFERENCE_CLEARANCE = 0.1
 #: a design whose parts wander more than this many pose tolerances through that clearance is replaced by a
 #: stiffer one when there is one. Measured over 239 designs of 60 random chains of 40 to 120 mm links turning
 #: 15 to 40 degrees: every one below 20 drove in MuJoCo within its tolerance but one (at 15.5), 1 in 22
-#: from 20 to 25 did not, 2 in 18 from 25 to 30, 4 in 15 from 30 to 40 and 11 in 20 beyond.
-WANDER_LIMIT = 15.0
+#: from 20 to 25 did not, 2 in 18 from 25 to 30, 4 in 15 from 30 to 40 and 11 in 20 beyond. (The built-in
+#: examples are at 3 to 15: they are never redesigned.)
+WANDER_LIMIT = 20.0
 _STEPS = 48  # motor samples of the turn (the worst play is at or near the poses, which are added)
 
 
