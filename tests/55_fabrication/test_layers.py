@@ -8,7 +8,7 @@ import shapely
 
 import chacra
 from chacra.fabrication import FabricationSettings, plan_fabrication
-from chacra.fabrication.check import check_plan
+from chacra.fabrication.check import _local, check_plan
 from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows, sweep
 from chacra.fabrication.layers import assign_layers, layer_constraints, meshing_groups
 from chacra.fabrication.parts import physical_parts
@@ -78,8 +78,14 @@ def test_every_part_over_a_pin_is_reported(resimulated, plans):
             for body in mechanism.bodies:
                 if body.id in pin.bodies or not pin.back < body.layer < pin.front:
                     continue
-                distance = shapely.distance(_placed(collision_outline(parts[body.id].outline, body.role),
-                                                    rows[body.id]), path)
+                part = parts[body.id]
+                if any(slot.pin == pin.id for slot in part.slots):  # the pin runs in a slot: the material
+                    material = shapely.Polygon(part.outline, holes=[slot.outline for slot in part.slots])
+                    local = _local(shapely.get_coordinates(path), rows[body.id])
+                    distance = shapely.distance(material, shapely.points(local))
+                else:
+                    distance = shapely.distance(_placed(collision_outline(part.outline, body.role), rows[body.id]),
+                                                path)
                 if distance.min() < pin.diameter / 2:
                     assert any(p.subject == f"part {body.id}" and p.pin == pin.id and p.motor_deg is not None
                                and p.describe().startswith(f"part {body.id}: in layer {body.layer} passes over")

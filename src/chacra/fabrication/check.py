@@ -262,7 +262,10 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     paths = _pin_paths(plan, rows)
     occupants = _occupants(plan, paths)
     layers = plan.layers
-    polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float)) for part in plan.parts}
+    # the material a pin meets: the outline less the part's clearance slots (its own holes hold its own pins)
+    polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float),
+                                   holes=[np.asarray(slot.outline, dtype=float) for slot in part.slots])
+                for part in plan.parts}
     reach = {part.body: float(np.max(np.hypot(part.outline[:, 0], part.outline[:, 1]))) for part in plan.parts}
     in_layer: dict[int, list[str]] = {}
     for part in plan.parts:

@@ -24,7 +24,8 @@ from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
 from chacra.model import Mechanism
 
-__all__ = ["Constraints", "Layering", "layer_constraints", "assign_layers", "layering_problems", "largest_clique",
+__all__ = ["Constraints", "Layering", "layer_constraints", "pins_inside", "outline_distances", "local_path",
+           "assign_layers", "layering_problems", "pin_crossings", "largest_clique",
            "meshing_groups"]
 
 _ORDERS = 24  # greedy orders tried at most: a count, not a time, so that the result is reproducible
@@ -32,6 +33,7 @@ _LARGE = 60  # bodies: above this each greedy order is costly (its checks grow w
 _LARGE_ORDERS = 4  # ... only this many are tried
 _REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
 _REPAIRED = 6  # the best greedy runs that are repaired
+_EPSILON = 1e-6  # mm: as the fabrication check's
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,6 +57,9 @@ class Constraints:
     passes : dict of str to set of str
         For every pin, the other bodies that come within a spacer ring's reach
         of it at some step: no ring goes where one of those sits (see :func:`chacra.fabrication.pins.plan_pins`).
+    weights : dict of (str, str) to int
+        How much a (pin, obstacle) pair weighs when the obstacle sits in the pin's span (1 when not
+        given): a pair that no clearance slot can clear weighs more, so the search avoids it first.
     """
 
     bodies: tuple[str, ...]
@@ -65,6 +70,7 @@ class Constraints:
     obstacles: dict[str, set[str]]
     reach: int = 0
     passes: dict[str, set[str]] = field(default_factory=dict)
+    weights: dict[tuple[str, str], int] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -127,9 +133,66 @@ def pin_paths(mechanism: Mechanism, groups: tuple[PinGroup, ...], rows: dict[str
     return paths
 
 
+def local_path(path: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """World points (S, 2) seen in the frame of a body at pose rows (S, 3): shape (S, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    dx, dy = path[:, 0] - rows[:, 1], path[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
+
+
+def outline_distances(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distance of every point (shape (S, 2)) to a closed outline's material (0 inside), shape (S,)."""
+    start = np.asarray(outline, dtype=float)
+    end = np.roll(start, -1, axis=0)
+    edge = end - start  # (n, 2)
+    length = np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-18)
+    offset = points[:, None, :] - start[None, :, :]  # (S, n, 2)
+    along = np.clip(np.einsum("snj,nj->sn", offset, edge) / length, 0.0, 1.0)
+    gap = offset - along[..., None] * edge[None]
+    distance = np.sqrt(np.min(np.einsum("snj,snj->sn", gap, gap), axis=1))
+    # inside (even-odd rule over the edges that straddle each point's horizontal line)
+    y0, y1 = start[None, :, 1], end[None, :, 1]
+    straddle = (y0 > points[:, None, 1]) != (y1 > points[:, None, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross_x = start[None, :, 0] + (points[:, None, 1] - y0) * (end[None, :, 0] - start[None, :, 0]) / (y1 - y0)
+    inside = np.count_nonzero(straddle & (cross_x > points[:, None, 0]), axis=1) % 2 == 1
+    return np.where(inside, 0.0, distance)
+
+
+def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], paths: dict[str, np.ndarray],
+                candidates: dict[str, set[str]], radii: dict[str, float]) -> dict[str, set[str]]:
+    """Of the candidate bodies of every pin, those whose outline comes within the pin's radius of it at a step.
+
+    The exact test of the fabrication check (:func:`chacra.fabrication.check.motion_problems`) on
+    the parts as cut, at the checked steps.
+
+    Parameters
+    ----------
+    outlines : dict of str to ndarray of shape (n, 2)
+        Every body's outline in its frame.
+    rows : dict of str to ndarray of shape (S, 3)
+    paths : dict of str to ndarray of shape (S, 2)
+        Every pin's world position at the steps.
+    candidates : dict of str to set of str
+    radii : dict of str to float
+        For every pin, the distance below which a part is over it (its radius and the clearance).
+    """
+    found = {}
+    for pin, bodies in candidates.items():
+        found[pin] = {body for body in bodies
+                      if np.any(outline_distances(outlines[body], local_path(paths[pin], rows[body]))
+                                < radii[pin] - _EPSILON)}
+    return found
+
+
 def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes: MotionShapes,
-                      settings: FabricationSettings) -> Constraints:
-    """The conflicts, shared layers and pin obstacles of a mechanism over its checked motion."""
+                      settings: FabricationSettings, outlines: dict[str, np.ndarray] | None = None) -> Constraints:
+    """The conflicts, shared layers and pin obstacles of a mechanism over its checked motion.
+
+    With the parts' ``outlines`` (body frame, shape (n, 2) each), a pin's obstacles are the parts that
+    the fabrication check would find over it; without, every part whose grown outline comes near it.
+    """
     same = meshing_groups(mechanism)
     together = {body: group for group in same for body in group}
     conflicts = {pair: step for pair, step in shapes.close_pairs().items()
@@ -141,6 +204,10 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
     shank = max(settings.pin, settings.motor_shaft) / 2 + settings.motion_clearance / 2
     near = shapes.near_paths(paths, shank)
     obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
+    if outlines is not None:
+        radii = {group.id: (settings.motor_shaft if group.motor else settings.pin) / 2 + settings.motion_clearance
+                 for group in groups}
+        obstacles = pins_inside(outlines, shapes.rows, paths, obstacles, radii)
     ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
     passes = {pin: bodies - set(seats[pin]) for pin, bodies in shapes.near_paths(paths, ring).items()}
     crossed = layers_crossed(0, 0, settings)
@@ -172,6 +239,10 @@ class _Search:
         self.pin_seats = {pin: sorted({node_of[b] for b in bodies}) for pin, bodies in constraints.seats.items()}
         self.pin_obstacles = {pin: sorted({node_of[b] for b in constraints.obstacles.get(pin, ())}
                                           - set(self.pin_seats[pin])) for pin in self.pin_seats}
+        self.weight: dict[tuple[str, str], int] = {}
+        for (pin, body), weight in constraints.weights.items():
+            key = (pin, node_of[body])
+            self.weight[key] = max(self.weight.get(key, 1), weight)
         self.pins_of: dict[str, set[str]] = {node: set() for node in self.nodes}
         for pin in self.pin_seats:
             for node in self.pin_seats[pin] + self.pin_obstacles[pin]:
@@ -215,8 +286,7 @@ class _Search:
                     if insert and value >= layer:
                         value += 1
                 if low - reach <= value <= high + reach and value not in taken:
-                    blocked += 1
-                    break
+                    blocked += self.weight.get((pin, obstacle), 1)
         return blocked, span
 
     def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
@@ -266,7 +336,8 @@ class _Search:
         seats = [position[s] for s in self.pin_seats[pin]]
         low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
         taken = set(seats)
-        return sum(1 for o in self.pin_obstacles[pin] if low <= position[o] <= high and position[o] not in taken)
+        return sum(self.weight.get((pin, o), 1) for o in self.pin_obstacles[pin]
+                   if low <= position[o] <= high and position[o] not in taken)
 
     def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
         found = []
@@ -278,6 +349,9 @@ class _Search:
             taken = set(seats)
             found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
         return found
+
+    def _weight(self, violations: list[tuple[str, str]]) -> int:
+        return sum(self.weight.get(pair, 1) for pair in violations)
 
     def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
@@ -301,7 +375,7 @@ class _Search:
             violations = self._violations(position)
             if not violations:
                 break
-            total = len(violations)
+            total = self._weight(violations)
             levels = sorted(occupants)
             slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
             best = None
@@ -347,7 +421,7 @@ class _Search:
 
     def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
         """Pins blocked, layers and pin span of layers by node."""
-        blocked = len(self._violations({n: float(v) for n, v in layer_of.items()}))
+        blocked = self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
         span = sum(max(layer_of[s] for s in seats) - min(layer_of[s] for s in seats)
                    for seats in self.pin_seats.values())
         return blocked, len(set(layer_of.values())), span
@@ -455,8 +529,10 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
                     tuple(layering_problems(layers, constraints)))
 
 
-def layering_problems(layers: dict[str, int], constraints: Constraints) -> list[str]:
+def layering_problems(layers: dict[str, int], constraints: Constraints, pins: bool = True) -> list[str]:
     """What is wrong with given layers: shared layers of conflicting parts, parts over a pin, split gears.
+
+    With ``pins`` False, parts over a pin are left out (a clearance slot may clear them).
 
     Returns
     -------
@@ -473,10 +549,18 @@ def layering_problems(layers: dict[str, int], constraints: Constraints) -> list[
     for group in constraints.same:
         if len({layers[body] for body in group}) > 1:
             found.append(f"meshing gears {', '.join(group)} are not in one layer")
+    if pins:
+        found += [f"{body} in layer {layers[body]} passes over {pin}" for pin, body in pin_crossings(layers, constraints)]
+    return found
+
+
+def pin_crossings(layers: dict[str, int], constraints: Constraints) -> list[tuple[str, str]]:
+    """The (pin, body) pairs where a body sits in a layer that the pin crosses and passes over the pin."""
+    found = []
     for pin, seats in constraints.seats.items():
         values = [layers[b] for b in seats]
         low, high = min(values) - constraints.reach, max(values) + constraints.reach
-        for body in constraints.obstacles.get(pin, ()):
+        for body in sorted(constraints.obstacles.get(pin, ())):
             if low <= layers[body] <= high and layers[body] not in values:
-                found.append(f"{body} in layer {layers[body]} passes over {pin}")
+                found.append((pin, body))
     return found

@@ -26,7 +26,7 @@ from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
 from chacra.model import Body, Mechanism
 
-__all__ = ["Hole", "Part", "physical_parts", "generated_outline", "driven_body", "ring", "polygon_of"]
+__all__ = ["Hole", "Slot", "Part", "physical_parts", "generated_outline", "driven_body", "ring", "polygon_of"]
 
 _WALL_SLACK = 1e-3  # mm^2: a boss that sticks out of the outline by less than this needs no widening
 
@@ -55,6 +55,25 @@ class Hole:
 
 
 @dataclass(frozen=True, eq=False)
+class Slot:
+    """A clearance slot cut through a part where another joint's pin crosses its layer, in the body's frame.
+
+    Attributes
+    ----------
+    pin : str
+        The pin (or ``"motor shaft"``) that runs through it during the motion.
+    outline : ndarray, shape (m, 2)
+        Counter-clockwise outline of the cut.
+    length : float
+        How far the pin travels along it over a cycle (mm).
+    """
+
+    pin: str
+    outline: np.ndarray
+    length: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
 class Part:
     """The physical part of one body.
 
@@ -67,6 +86,9 @@ class Part:
     holes : tuple of Hole
     widened : tuple of str
         Pins whose holes needed a boss added to the outline.
+    slots : tuple of Slot
+        Clearance slots for pins of other joints that cross the part's layer
+        (:mod:`chacra.fabrication.slots`); derived from the motion when the plan is made.
     """
 
     body: str
@@ -74,12 +96,13 @@ class Part:
     outline: np.ndarray
     holes: tuple[Hole, ...]
     widened: tuple[str, ...] = ()
+    slots: tuple[Slot, ...] = ()
 
     @property
     def polygon(self) -> Polygon:
-        """The part's material: its outline less its holes (holes as circles), in the body's frame."""
+        """The part's material: its outline less its holes (holes as circles) and slots, in the body's frame."""
         holes = [ring(hole.centre, hole.diameter / 2, 16) for hole in self.holes]
-        return Polygon(self.outline, holes=[h for h in holes])
+        return Polygon(self.outline, holes=holes + [slot.outline for slot in self.slots])
 
     @property
     def area(self) -> float:

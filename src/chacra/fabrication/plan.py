@@ -9,8 +9,9 @@ import numpy as np
 
 from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_rows
 from chacra.fabrication.layers import Constraints, Layering, assign_layers, largest_clique, layer_constraints, \
-    layering_problems, pin_paths
+    layering_problems, local_path, pin_crossings, pin_paths
 from chacra.fabrication.parts import Hole, Part, physical_parts, ring
+from chacra.fabrication.slots import fit_slot, slot_radius
 from chacra.fabrication.pins import Pin, PinGroup, pin_groups, plan_pins
 from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
@@ -105,6 +106,56 @@ def _spacer_parts(pins: tuple[Pin, ...], settings: FabricationSettings) -> tuple
     return tuple(rings)
 
 
+_HARD = 1000  # weight of a pin crossing that no slot clears, against 1 for one that a slot clears
+_ROUNDS = 3  # layer searches at most: the first, then again with the crossings no slot clears weighed heavily
+
+
+def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: dict[str, np.ndarray],
+             rows: dict[str, np.ndarray], motor: set[str],
+             settings: FabricationSettings) -> tuple[dict[str, Part], list[tuple[str, str, str]]]:
+    """The parts with a clearance slot for every pin crossing that one clears, and the crossings left (with why)."""
+    parts = dict(parts)
+    failed = []
+    for pin, body in crossings:
+        diameter = settings.motor_shaft if pin in motor else settings.pin
+        part, reason = fit_slot(parts[body], local_path(paths[pin], rows[body]), slot_radius(diameter, settings),
+                                pin, settings)
+        if part is None:
+            failed.append((pin, body, reason))
+        else:
+            parts[body] = part
+    return parts, failed
+
+
+def _layers_and_slots(constraints: Constraints, layering: Layering | None, parts: dict[str, Part],
+                      paths: dict[str, np.ndarray], rows: dict[str, np.ndarray], motor: set[str],
+                      settings: FabricationSettings, seed: int) -> tuple[Layering, dict[str, Part], list]:
+    """Layers (``layering`` when given, else searched) and the slots that clear the pins they leave crossed.
+
+    A searched layering whose crossings some slot cannot clear is searched
+    again with those crossings weighed heavily, keeping the best by crossings
+    left, then slots, then layers, then pin span.
+    """
+    if layering is not None:
+        slotted, failed = _slotted(parts, pin_crossings(layering.layers, constraints), paths, rows, motor, settings)
+        return layering, slotted, failed
+    weights: dict[tuple[str, str], int] = {}
+    best = None
+    for _ in range(_ROUNDS):
+        found = assign_layers(replace(constraints, weights=dict(weights)), seed=seed)
+        crossings = pin_crossings(found.layers, constraints)
+        slotted, failed = _slotted(parts, crossings, paths, rows, motor, settings)
+        score = (len(failed), len(crossings), found.count, found.pin_span)
+        if best is None or score < best[0]:
+            best = score, found, slotted, failed
+        if not failed:
+            break
+        for pin, body, _ in failed:
+            weights[(pin, body)] = _HARD
+    _, found, slotted, failed = best
+    return found, slotted, failed
+
+
 def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
                      motion: Motion | None = None, keep_layers: bool | str = True, seed: int = 0) -> FabricationPlan:
     """Parts, layers, pins and spacers of a mechanism.
@@ -152,7 +203,8 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     reach = settings.spacer_diameter / 2 + settings.motion_clearance
     gears = frozenset(part.body for part in parts if part.role == "gear")
     shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=reach, round_bodies=gears)
-    constraints = layer_constraints(mechanism, groups, shapes, settings)
+    constraints = layer_constraints(mechanism, groups, shapes, settings,
+                                    outlines={part.body: part.outline for part in parts})
     timings["collisions"] = time.perf_counter() - mark
 
     mark = time.perf_counter()
@@ -160,7 +212,11 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     existing = _existing_layers(mechanism) if keep_layers else None
     layering = None
     if existing is not None:
-        found = [] if keep_layers == "always" else layering_problems(existing, constraints)
+        found = [] if keep_layers == "always" else layering_problems(existing, constraints, pins=False)
+        if not found and keep_layers != "always":
+            _, failed = _slotted({part.body: part for part in parts}, pin_crossings(existing, constraints),
+                                 pin_paths(mechanism, groups, rows), rows, {g.id for g in groups if g.motor}, settings)
+            found = [f"{body} in layer {existing[body]} passes over {pin}" for pin, body, _ in failed]
         if not found:
             count = len(set(existing.values()))
             search_nodes = list(constraints.bodies)
@@ -175,13 +231,22 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
         else:
             notes.append(Problem("layers", f"the mechanism's layers do not fit these settings ({found[0]}); "
                                            "assigned new ones", severity="note"))
-    if layering is None:
-        layering = assign_layers(constraints, seed=seed)  # what it cannot avoid, the check reports
+    paths = pin_paths(mechanism, groups, rows)
+    # what neither the layers nor a slot can avoid, the check reports
+    layering, slotted, failed = _layers_and_slots(constraints, layering, {part.body: part for part in parts}, paths,
+                                                  rows, {group.id for group in groups if group.motor}, settings, seed)
+    layers = layering.layers
+    layering = replace(layering, problems=tuple(f"{body} in layer {layers[body]} passes over {pin}"
+                                                for pin, body, _ in failed), seconds=time.perf_counter() - mark)
+    parts = tuple(slotted[part.body] for part in parts)
+    for part in parts:
+        for slot in part.slots:
+            notes.append(Problem(f"part {part.body}", f"slot for {slot.pin} cut through it ({slot.pin} crosses "
+                                                      f"its layer; it travels {slot.length:.1f} mm along the slot)",
+                                 severity="note", parts=(part.body,), pin=slot.pin))
     timings["layers"] = time.perf_counter() - mark
 
-    layers = layering.layers
-    pins = plan_pins(mechanism, groups, layers, settings, passes=constraints.passes,
-                     paths=pin_paths(mechanism, groups, rows))
+    pins = plan_pins(mechanism, groups, layers, settings, passes=constraints.passes, paths=paths)
     by_id = {pin.id: pin for pin in pins}
     parts = tuple(_with_hole_kinds(part, by_id, settings) for part in parts)
     position = {body.id: index for index, body in enumerate(mechanism.bodies)}

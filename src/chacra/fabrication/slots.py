@@ -1,0 +1,113 @@
+"""Clearance slots: where no layering keeps a part out of a pin's span, a slot in the part lets the pin pass.
+
+A pin crosses every layer between its back and front parts. When a part of
+one of those layers passes over the pin, and no order of the layers avoids
+it, the part gets a slot along the pin's path relative to the part (the
+path the pin draws in the part's frame over one cycle), wide enough for the
+pin and the motion clearance on both sides. The slot keeps ``rim`` of
+material to the outline and ``min_wall`` to the part's holes and other
+slots; a generated part (a bar, a rocker, a plate) is widened around it, a
+sketched one must hold it as drawn, and a gear holds it inside its tooth
+roots only. A slot that would cut the part in two (a pin that goes round
+inside it) does not fit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+
+from chacra.fabrication.parts import Part, Slot, polygon_of
+from chacra.fabrication.settings import FabricationSettings
+
+__all__ = ["fit_slot", "slot_radius"]
+
+_EPSILON = 1e-6  # mm
+_MARGIN = 0.1  # mm: the slot's edge stands this much beyond the clearance the check asks for
+_STEP = 0.05  # mm: path points closer than this to the last one kept are dropped (less than the margin)
+_SAME = 1e-6  # mm: path points closer than this are one
+
+
+def slot_radius(diameter: float, settings: FabricationSettings) -> float:
+    """Half the slot's width for a pin (or shaft) of ``diameter``: the pin and the motion clearance."""
+    return diameter / 2 + settings.motion_clearance
+
+
+def _swept(points: np.ndarray, radius: float, quarter: int):
+    """The region within ``radius`` of a path (shape (S, 2)): one disc-capped stroke per step, joined.
+
+    (GEOS buffers a path that runs back over itself poorly, so every stroke is buffered on its own.)
+    Points closer than ``_STEP`` to the last one kept are dropped first: the path left strays from
+    the dropped ones by less than the slot's margin.
+    """
+    kept = [points[0]]
+    for point in points[1:]:
+        if np.hypot(*(point - kept[-1])) >= _STEP:
+            kept.append(point)
+    kept.append(points[-1])
+    kept = np.asarray(kept)
+    if len(kept) < 2 or np.max(np.hypot(*(kept - kept[0]).T)) < _SAME:
+        return Point(kept[0]).buffer(radius, quad_segs=quarter)
+    strokes = shapely.linestrings(np.stack([kept[:-1], kept[1:]], axis=1))
+    return shapely.union_all(shapely.buffer(strokes, radius, quad_segs=quarter))
+
+
+def _generated(part: Part) -> bool:
+    return part.role not in ("component", "gear")
+
+
+def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
+             settings: FabricationSettings) -> tuple[Part | None, str]:
+    """The part with a clearance slot for ``pin`` along ``path``, or None and why it does not fit.
+
+    Parameters
+    ----------
+    part : Part
+    path : ndarray, shape (S, 2)
+        The pin's centre in the part's frame at every checked step (one cycle, closed).
+    radius : float
+        Half the slot's width (:func:`slot_radius`).
+    pin : str
+    settings : FabricationSettings
+
+    Returns
+    -------
+    part : Part or None
+        With the slot added (and, for a generated part, its outline widened around it).
+    reason : str
+        Why no slot fits ("" when one does).
+    """
+    points = np.asarray(path, dtype=float).reshape(-1, 2)
+    quarter = settings.arc_segments(radius)
+    width = radius / np.cos(np.pi / (4 * quarter)) + _MARGIN  # circumscribed: never narrower than asked
+    points = np.vstack([points, points[:1]])  # the cycle closes
+    length = float(np.sum(np.hypot(*np.diff(points, axis=0).T))) / 2  # a path there and back
+    cut = _swept(points, width, quarter)
+    if cut.geom_type != "Polygon" or len(cut.interiors):
+        return None, f"{pin} goes round inside it"
+    outline = Polygon(part.outline)
+    if part.role == "gear":
+        root = float(np.min(np.hypot(part.outline[:, 0], part.outline[:, 1])))
+        if not Point(0.0, 0.0).buffer(root - settings.rim, quad_segs=32).contains(cut):
+            return None, f"a slot for {pin} would cut its teeth"
+    elif not outline.buffer(-settings.rim, quad_segs=quarter).contains(cut):
+        if not _generated(part):
+            return None, f"a slot for {pin} leaves less than the {settings.rim:g} mm rim to its outline"
+        rim = settings.rim / np.cos(np.pi / (4 * quarter)) + _MARGIN
+        outline = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
+    for hole in part.holes:
+        wall = cut.distance(Point(hole.centre)) - hole.diameter / 2
+        if wall < settings.min_wall - _EPSILON:
+            return None, (f"a slot for {pin} leaves {max(wall, 0.0):.1f} mm of wall to the hole of {hole.pin} "
+                          f"({settings.min_wall:g} mm needed)")
+    for slot in part.slots:
+        if cut.distance(Polygon(slot.outline)) < settings.min_wall - _EPSILON:
+            return None, f"a slot for {pin} comes too close to the slot for {slot.pin}"
+    material = outline.difference(cut)
+    if len([piece for piece in shapely.get_parts(material) if piece.area > 1e-6]) != 1:
+        return None, f"a slot for {pin} would cut it in two"
+    slot = Slot(pin, polygon_of(cut), round(length, 3))
+    return replace(part, outline=polygon_of(outline), slots=part.slots + (slot,)), ""
