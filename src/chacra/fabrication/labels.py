@@ -90,6 +90,8 @@ def place_label(part: Part, texts: list[str], settings: FabricationSettings, tur
     region = Polygon(part.outline).buffer(-_MARGIN)
     for hole in part.holes:
         region = region.difference(Point(hole.centre).buffer(hole.diameter / 2 + _MARGIN, quad_segs=8))
+    for slot in part.slots:
+        region = region.difference(Polygon(slot.outline).buffer(_MARGIN, quad_segs=8))
     if region.is_empty:
         return None
     angle = _long_axis(Polygon(part.outline))

@@ -21,7 +21,7 @@ from matplotlib import colormaps
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon as PolygonPatch
-from matplotlib.patches import Rectangle
+from matplotlib.patches import Circle, Rectangle
 from shapely.geometry import Polygon
 
 from chacra.fabrication.plan import FabricationPlan
@@ -401,6 +401,9 @@ def _pose_page(pdf: PdfPages, plan: FabricationPlan, paper: str) -> None:
             for hole in part.holes:
                 centre = transform.apply(hole.centre)
                 axes.plot(centre[0], centre[1], "o", markersize=1.2, color="black", zorder=100)
+            for slot in part.slots:
+                axes.add_patch(PolygonPatch(transform.apply(slot.outline), closed=True, fill=False,
+                                            edgecolor="black", linewidth=0.3, zorder=layer))
             items.append((str(number), Polygon(outline)))
         items.sort(key=lambda item: item[1].area)  # small parts first: they have the least room
         _numbers(axes, items, low, high, scale, 6.0)
@@ -423,6 +426,13 @@ def _sheet_pages(pdf: PdfPages, plan: FabricationPlan, sheets: Sheets, paper: st
         items, engraved = [], []
         for part in drawing.parts:
             axes.add_patch(PolygonPatch(part.outline, closed=True, fill=False, edgecolor="red", linewidth=0.3))
+            for hole in part.holes:  # holes and clearance slots, as cut
+                if hole.points is None:
+                    axes.add_patch(Circle(tuple(hole.centre), hole.radius, fill=False, edgecolor="red",
+                                          linewidth=0.2))
+                else:
+                    axes.add_patch(PolygonPatch(hole.points, closed=True, fill=False, edgecolor="red",
+                                                linewidth=0.2))
             for stroke in part.engrave:
                 axes.plot(stroke[:, 0], stroke[:, 1], color="blue", linewidth=0.2)
             if part.engrave:  # the engraved letters are text too: no number covers them

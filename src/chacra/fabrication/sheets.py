@@ -17,12 +17,13 @@ from shapely.geometry import MultiPolygon, Point, Polygon, box
 from chacra.fabrication.font import text_strokes
 from chacra.fabrication.labels import Label, label_texts, place_beside, place_label
 from chacra.fabrication.nesting import REFERENCE_LENGTH, Layout, nest
-from chacra.fabrication.parts import Hole, Part, polygon_of
+from chacra.fabrication.parts import Hole, Part, Slot, polygon_of
 from chacra.fabrication.plan import FabricationPlan
 from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
 
-__all__ = ["CutHole", "PartDrawing", "SheetDrawing", "Sheets", "cut_outline", "cut_hole", "sheet_drawings"]
+__all__ = ["CutHole", "PartDrawing", "SheetDrawing", "Sheets", "cut_outline", "cut_hole", "cut_slot",
+           "sheet_drawings"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,6 +132,15 @@ def cut_hole(hole: Hole, settings: FabricationSettings, angle: float = 0.0) -> C
     return CutHole(np.asarray(hole.centre, dtype=float), radius, points)
 
 
+def cut_slot(slot: Slot, settings: FabricationSettings) -> CutHole:
+    """A clearance slot's cut line in the body frame: its outline shrunk by half the kerf (a polygon cut hole)."""
+    shape = Polygon(np.asarray(slot.outline, dtype=float))
+    if settings.kerf_offset > 0:
+        shape = shape.buffer(-settings.kerf_offset, join_style="mitre")
+    centroid = shape.centroid
+    return CutHole(np.array([centroid.x, centroid.y]), 0.0, polygon_of(shape))
+
+
 def _reference(bounds) -> tuple[np.ndarray, ...]:
     x0, y0, _, _ = bounds
     lines = [np.array([[x0, y0 + 1.0], [x0 + REFERENCE_LENGTH, y0 + 1.0]])]
@@ -199,6 +209,10 @@ def sheet_drawings(plan: FabricationPlan) -> Sheets:
                     centre = placement.apply(cut.centre + offset)[0]
                     points = None if cut.points is None else placement.apply(cut.points + offset)
                     holes.append(CutHole(centre, cut.radius, points))
+                for slot in part.slots:
+                    cut = cut_slot(slot, settings)
+                    holes.append(CutHole(placement.apply(cut.centre + offset)[0], 0.0,
+                                         placement.apply(cut.points + offset)))
                 engrave = tuple(placement.apply(stroke) for stroke in label.strokes) if label is not None else ()
                 drawings_by_sheet[sheet.index].append(PartDrawing(part.body, number, layer, outline, tuple(holes),
                                                                   engrave, label.text if label else None))

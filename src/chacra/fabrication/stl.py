@@ -13,7 +13,7 @@ import numpy as np
 
 from chacra.fabrication.parts import Part, ring
 from chacra.fabrication.settings import FabricationSettings
-from chacra.fabrication.sheets import cut_hole
+from chacra.fabrication.sheets import cut_hole, cut_slot
 
 __all__ = ["part_solid", "part_stl", "stl_bytes", "closed_manifold", "SolidError"]
 
@@ -35,7 +35,7 @@ def _section(points: np.ndarray) -> manifold3d.CrossSection:
 def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, np.ndarray]:
     """The extruded part at its nominal size (no kerf): vertices (n, 3) and triangles (m, 3) of int.
 
-    The part is its outline less the union of its holes. Boolean operations,
+    The part is its outline less the union of its holes and clearance slots. Boolean operations,
     not a fill rule, decide what is material: two holes that merge make one
     larger hole instead of the floating chip an even-odd fill leaves, and the
     API is the same in manifold3d 3.x and 4.x (4.0 dropped ``FillRule``).
@@ -49,6 +49,8 @@ def part_solid(part: Part, settings: FabricationSettings) -> tuple[np.ndarray, n
         else:
             points = np.asarray(cut.points, dtype=float)
         section = section - _section(points)
+    for slot in part.slots:  # clearance slots for the pins of other joints
+        section = section - _section(np.asarray(cut_slot(slot, nominal).points, dtype=float))
     if section.is_empty() or section.area() <= 0:
         raise SolidError("nothing is left of it once its holes are cut")
     pieces = len(section.decompose())
