@@ -102,6 +102,7 @@ def test_holes_are_cut_where_the_joints_are(exports):
     for name, export in exports.items():
         plan = export.plan
         holes = sum(len(part.holes) for part in plan.parts) + sum(len(r.holes) for r in plan.spacers)
+        holes += sum(len(part.slots) for part in plan.parts)  # clearance slots are inner cuts too
         expected = set()
         for joint in plan.mechanism.joints:
             expected.add((joint.body_a, tuple(np.round(joint.point_a, 3))))
@@ -137,7 +138,8 @@ def test_dxf_units_layers_and_entities(exports):
         outlines = len(plan.parts) + len(plan.spacers)
         d_holes = 1  # the motor's D-shaped hole is a closed polyline
         holes = sum(len(p.holes) for p in plan.parts) + sum(len(r.holes) for r in plan.spacers)
-        assert polylines == outlines + d_holes, name
+        slots = sum(len(p.slots) for p in plan.parts)  # clearance slots are closed polylines too
+        assert polylines == outlines + d_holes + slots, name
         assert circles == holes - d_holes, name
 
 
