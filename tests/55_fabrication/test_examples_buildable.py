@@ -10,7 +10,7 @@ from chacra.fabrication.check import check_plan
 # its outline at every motor angle), and the layer search finds no order that keeps every such part out of
 # the pin's span (for the Nodding bird an exhaustive search proves there is none): the synthesis must place
 # those parts apart, or a part must get a clearance slot for the pin
-_PIN_INSIDE_A_PART = {"dragon-neck", "flapping-bird"}
+_PIN_INSIDE_A_PART = {"flapping-bird"}
 
 
 @pytest.mark.parametrize("name", [

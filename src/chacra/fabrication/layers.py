@@ -17,6 +17,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
+from shapely.geometry import Polygon
 
 from chacra.fabrication.collisions import MotionShapes, sweep
 from chacra.fabrication.errors import FabricationError
@@ -24,7 +26,7 @@ from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
 from chacra.model import Mechanism
 
-__all__ = ["Constraints", "Layering", "layer_constraints", "pins_inside", "outline_distances", "local_path",
+__all__ = ["Constraints", "Layering", "layer_constraints", "pins_inside", "local_path",
            "assign_layers", "layering_problems", "pin_crossings", "largest_clique",
            "meshing_groups"]
 
@@ -141,25 +143,6 @@ def local_path(path: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
-def outline_distances(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Distance of every point (shape (S, 2)) to a closed outline's material (0 inside), shape (S,)."""
-    start = np.asarray(outline, dtype=float)
-    end = np.roll(start, -1, axis=0)
-    edge = end - start  # (n, 2)
-    length = np.maximum(np.einsum("ij,ij->i", edge, edge), 1e-18)
-    offset = points[:, None, :] - start[None, :, :]  # (S, n, 2)
-    along = np.clip(np.einsum("snj,nj->sn", offset, edge) / length, 0.0, 1.0)
-    gap = offset - along[..., None] * edge[None]
-    distance = np.sqrt(np.min(np.einsum("snj,snj->sn", gap, gap), axis=1))
-    # inside (even-odd rule over the edges that straddle each point's horizontal line)
-    y0, y1 = start[None, :, 1], end[None, :, 1]
-    straddle = (y0 > points[:, None, 1]) != (y1 > points[:, None, 1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cross_x = start[None, :, 0] + (points[:, None, 1] - y0) * (end[None, :, 0] - start[None, :, 0]) / (y1 - y0)
-    inside = np.count_nonzero(straddle & (cross_x > points[:, None, 0]), axis=1) % 2 == 1
-    return np.where(inside, 0.0, distance)
-
-
 def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], paths: dict[str, np.ndarray],
                 candidates: dict[str, set[str]], radii: dict[str, float]) -> dict[str, set[str]]:
     """Of the candidate bodies of every pin, those whose outline comes within the pin's radius of it at a step.
@@ -178,11 +161,17 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     radii : dict of str to float
         For every pin, the distance below which a part is over it (its radius and the clearance).
     """
+    polygons: dict[str, Polygon] = {}
     found = {}
     for pin, bodies in candidates.items():
-        found[pin] = {body for body in bodies
-                      if np.any(outline_distances(outlines[body], local_path(paths[pin], rows[body]))
-                                < radii[pin] - _EPSILON)}
+        found[pin] = set()
+        for body in bodies:
+            if body not in polygons:
+                polygons[body] = Polygon(np.asarray(outlines[body], dtype=float))
+                shapely.prepare(polygons[body])  # many points are tested against each outline
+            points = shapely.points(local_path(paths[pin], rows[body]))
+            if np.any(shapely.dwithin(polygons[body], points, radii[pin] - _EPSILON)):
+                found[pin].add(body)
     return found
 
 

@@ -107,7 +107,7 @@ def _spacer_parts(pins: tuple[Pin, ...], settings: FabricationSettings) -> tuple
 
 
 _HARD = 1000  # weight of a pin crossing that no slot clears, against 1 for one that a slot clears
-_ROUNDS = 3  # layer searches at most: the first, then again with the crossings no slot clears weighed heavily
+_ROUNDS = 6  # layer searches at most: the first, then again with the crossings no slot clears weighed heavily
 
 
 def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: dict[str, np.ndarray],

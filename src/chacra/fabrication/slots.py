@@ -7,8 +7,8 @@ path the pin draws in the part's frame over one cycle), wide enough for the
 pin and the motion clearance on both sides. The slot keeps ``rim`` of
 material to the outline and ``min_wall`` to the part's holes and other
 slots; a generated part (a bar, a rocker, a plate) is widened around it, a
-sketched one must hold it as drawn, and a gear holds it inside its tooth
-roots only. A slot that would cut the part in two (a pin that goes round
+sketched one only a little (as it is around a hole too close to its edge), and a
+gear holds it inside its tooth roots only. A slot that would cut the part in two (a pin that goes round
 inside it) does not fit.
 """
 
@@ -27,7 +27,8 @@ __all__ = ["fit_slot", "slot_radius"]
 
 _EPSILON = 1e-6  # mm
 _MARGIN = 0.1  # mm: the slot's edge stands this much beyond the clearance the check asks for
-_STEP = 0.05  # mm: path points closer than this to the last one kept are dropped (less than the margin)
+_SKETCHED_GROWTH = 0.1  # a sketched part grows at most by this share of its area around a slot (as around a hole)
+_STEP = 0.05  # mm: the path is simplified to within this (less than the margin)
 _SAME = 1e-6  # mm: path points closer than this are one
 
 
@@ -40,17 +41,11 @@ def _swept(points: np.ndarray, radius: float, quarter: int):
     """The region within ``radius`` of a path (shape (S, 2)): one disc-capped stroke per step, joined.
 
     (GEOS buffers a path that runs back over itself poorly, so every stroke is buffered on its own.)
-    Points closer than ``_STEP`` to the last one kept are dropped first: the path left strays from
-    the dropped ones by less than the slot's margin.
+    The path is first simplified to within ``_STEP`` of every point (less than the slot's margin).
     """
-    kept = [points[0]]
-    for point in points[1:]:
-        if np.hypot(*(point - kept[-1])) >= _STEP:
-            kept.append(point)
-    kept.append(points[-1])
-    kept = np.asarray(kept)
-    if len(kept) < 2 or np.max(np.hypot(*(kept - kept[0]).T)) < _SAME:
-        return Point(kept[0]).buffer(radius, quad_segs=quarter)
+    if np.max(np.hypot(*(points - points[0]).T)) < _SAME:
+        return Point(points[0]).buffer(radius, quad_segs=quarter)
+    kept = shapely.get_coordinates(shapely.LineString(points).simplify(_STEP, preserve_topology=False))
     strokes = shapely.linestrings(np.stack([kept[:-1], kept[1:]], axis=1))
     return shapely.union_all(shapely.buffer(strokes, radius, quad_segs=quarter))
 
@@ -94,10 +89,11 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
         if not Point(0.0, 0.0).buffer(root - settings.rim, quad_segs=32).contains(cut):
             return None, f"a slot for {pin} would cut its teeth"
     elif not outline.buffer(-settings.rim, quad_segs=quarter).contains(cut):
-        if not _generated(part):
-            return None, f"a slot for {pin} leaves less than the {settings.rim:g} mm rim to its outline"
         rim = settings.rim / np.cos(np.pi / (4 * quarter)) + _MARGIN
-        outline = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
+        grown = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
+        if not _generated(part) and grown.area - outline.area > _SKETCHED_GROWTH * outline.area:
+            return None, f"a slot for {pin} leaves less than the {settings.rim:g} mm rim to its outline"
+        outline = grown
     for hole in part.holes:
         wall = cut.distance(Point(hole.centre)) - hole.diameter / 2
         if wall < settings.min_wall - _EPSILON:
