@@ -79,7 +79,12 @@ def test_a_part_sweeping_over_a_pin():
     check = check_fabrication(_still(mechanism, {"plate": 0, "rod": 1, "crank": 2, "lever": 3}))
     assert messages(check) == [
         "part rod: in layer 1 passes over motor shaft at motor angle 140.0 degrees (motor shaft runs through "
-        "layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart"]
+        "layers 0 to 2); the file's layers put it in the way of motor shaft and no clearance slot fits (motor shaft "
+        "goes round inside it): change --seed or --alpha and design again, or move the joints near motor shaft "
+        "in the drawing; thinner pins (--pin) need smaller slots"]
+    assert check.problems[0].describe("page").endswith(
+        "change the seed in Build options or the safety angle in Build options and design again, or move the "
+        "joints near motor shaft in the drawing; thinner pins (the pin size in Build options) need smaller slots")
     problem = check.problems[0]
     assert (problem.kind, problem.pin, problem.motor_deg) == ("pin", "motor shaft", 140.0)
     assert problem.parts[0] == "rod"

@@ -6,15 +6,16 @@ from chacra.app.design import design_checked
 from chacra.examples import example, example_names
 from chacra.fabrication.check import check_plan
 
-# in these a part lies over a pin it must not cross, most of them through the whole cycle (the pin inside
-# its outline at every motor angle), and the layer search finds no order that keeps every such part out of
-# the pin's span (for the Nodding bird an exhaustive search proves there is none): the synthesis must place
-# those parts apart, or a part must get a clearance slot for the pin
+# the layers keep every part off the pins that cross its layer, or a clearance slot lets the pin pass
+# (the Dragon neck's neck4, the Nodding bird's propagator over the motor shaft, ...); in the Flapping bird
+# the pivots of both wings (pins 9 and 6) lie inside gear discs of the gear train, and the joint of the far
+# wing's trimmer (pin 10) inside another: no order of the layers, and no slot (a pin that goes round inside
+# a gear would cut it in two), clears them all; the synthesis must place the gears off those joints
 _PIN_INSIDE_A_PART = {"flapping-bird"}
 
 
 @pytest.mark.parametrize("name", [
-    pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="a pin inside a part of its layer span"))
+    pytest.param(name, marks=pytest.mark.xfail(strict=True, reason="wing pivots inside gear discs (synthesis)"))
     if name in _PIN_INSIDE_A_PART else name for name in example_names()])
 def test_every_example_passes_the_fabrication_check(name):
     mechanism, _, check = design_checked(example(name), allow_unbuildable=False)

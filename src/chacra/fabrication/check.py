@@ -37,6 +37,7 @@ from chacra.fabrication.pins import Pin, layers_crossed
 from chacra.fabrication.plan import FabricationPlan, plan_fabrication
 from chacra.fabrication.problems import PROBLEM_KINDS, Problem
 from chacra.fabrication.settings import FabricationSettings
+from chacra.fabrication.slots import fit_slot, slot_radius
 from chacra.model import Mechanism, Motion
 
 __all__ = ["FabricationCheck", "check_fabrication", "check_plan", "part_problems", "motion_problems"]
@@ -253,6 +254,20 @@ def _first(mask: np.ndarray) -> int | None:
     return int(hits[0]) if len(hits) else None
 
 
+def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> str:
+    """What would clear a part over a pin, in the user's terms: why no slot fits, and what to change."""
+    part = plan.part(body)
+    _, why = fit_slot(part, local, slot_radius(pin.diameter, plan.settings), pin.id, plan.settings)
+    slot = f"no clearance slot fits ({why})" if why else "it has no clearance slot"
+    if part.role == "component":
+        change = f"draw {body} so that it does not cover the joint of {pin.id}, or move that joint"
+    else:  # made by the design: the person changes the options or the joints they drew
+        change = f"change {{seed}} or {{alpha}} and design again, or move the joints near {pin.id} in the drawing"
+    layers = (f"no order of the layers keeps it off {pin.id}" if plan.layering.orders
+              else f"the file's layers put it in the way of {pin.id}")
+    return f"{layers} and {slot}: {change}; thinner pins ({{pin}}) need smaller slots"
+
+
 def motion_problems(plan: FabricationPlan) -> list[Problem]:
     """Parts over pins and spacers, spacer rings that meet, and parts of one layer that collide, over the motion."""
     settings, motion = plan.settings, plan.motion
@@ -303,9 +318,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                     spacers_found.append(problem)
                 else:
                     problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
-                                      "the mechanism needs longer arms there so that its pins stand apart",
-                                      kind="pin", parts=(body,) + pin.bodies, pin=pin.id,
-                                      motor_deg=float(degrees[step]))
+                                      _pin_hint(plan, body, pin, local), kind="pin", parts=(body,) + pin.bodies,
+                                      pin=pin.id, motor_deg=float(degrees[step]))
                     pins_found.append(problem)
         if len(items) > 1:  # rings (and pin ends) of one layer against each other, all pairs at once
             paths = np.stack([item.path for item in items])  # (K, S, 2)
