@@ -467,7 +467,8 @@ def largest_clique(nodes: list[str], neighbours: dict[str, set[str]]) -> int:
     return best
 
 
-def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = None) -> Layering:
+def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = None,
+                  compact: bool | None = None) -> Layering:
     """The fewest layers (then the shortest pins) found that meet the constraints.
 
     Parameters
@@ -478,6 +479,10 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     orders : int, optional
         How many greedy orders to try at most (fewer when one meets the lower bound);
         by default 24, or 4 for mechanisms of more than 60 bodies.
+    compact : bool, optional
+        Place every part into an existing layer where one is free of conflicts, and leave the blocked
+        pins to the repair (fewer layers, fast); by default only for mechanisms of more than 60 bodies.
+        Else a part opens a new layer wherever that blocks fewer pins.
 
     Returns
     -------
@@ -496,8 +501,9 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     lower = max(largest_clique(search.nodes, search.neighbours), 1)
     results, tried = [], 0
     large = len(constraints.bodies) > _LARGE
+    compact = large if compact is None else compact
     for order in search.orders(rng):
-        layer_of, count, span, _ = search.run(order, compact=large)
+        layer_of, count, span, _ = search.run(order, compact=compact)
         blocked = search.score(layer_of)[0]  # the pins blocked in the end (a later new layer can move a part)
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))

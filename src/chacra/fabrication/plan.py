@@ -111,15 +111,22 @@ _ROUNDS = 6  # layer searches at most: the first, then again with the crossings 
 
 
 def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: dict[str, np.ndarray],
-             rows: dict[str, np.ndarray], motor: set[str],
-             settings: FabricationSettings) -> tuple[dict[str, Part], list[tuple[str, str, str]]]:
-    """The parts with a clearance slot for every pin crossing that one clears, and the crossings left (with why)."""
+             rows: dict[str, np.ndarray], motor: set[str], settings: FabricationSettings,
+             known: dict | None = None) -> tuple[dict[str, Part], list[tuple[str, str, str]]]:
+    """The parts with a clearance slot for every pin crossing that one clears, and the crossings left (with why).
+
+    ``known`` caches the slots tried, by pin, part and the slots the part has already.
+    """
     parts = dict(parts)
+    known = {} if known is None else known
     failed = []
     for pin, body in crossings:
-        diameter = settings.motor_shaft if pin in motor else settings.pin
-        part, reason = fit_slot(parts[body], local_path(paths[pin], rows[body]), slot_radius(diameter, settings),
-                                pin, settings)
+        key = (pin, body, tuple(slot.pin for slot in parts[body].slots))
+        if key not in known:
+            diameter = settings.motor_shaft if pin in motor else settings.pin
+            known[key] = fit_slot(parts[body], local_path(paths[pin], rows[body]), slot_radius(diameter, settings),
+                                  pin, settings)
+        part, reason = known[key]
         if part is None:
             failed.append((pin, body, reason))
         else:
@@ -141,11 +148,17 @@ def _layers_and_slots(constraints: Constraints, layering: Layering | None, parts
         return layering, slotted, failed
     weights: dict[tuple[str, str], int] = {}
     best = None
-    for _ in range(_ROUNDS):
-        found = assign_layers(replace(constraints, weights=dict(weights)), seed=seed)
+    known: dict = {}
+    for round_ in range(_ROUNDS):
+        # a large mechanism is first placed compactly; if pins are left that no slot clears, parts may open
+        # new layers wherever that blocks fewer pins (more layers, fewer problems)
+        found = assign_layers(replace(constraints, weights=dict(weights)), seed=seed,
+                              compact=None if round_ == 0 else False)
         crossings = pin_crossings(found.layers, constraints)
-        slotted, failed = _slotted(parts, crossings, paths, rows, motor, settings)
+        slotted, failed = _slotted(parts, crossings, paths, rows, motor, settings, known)
         score = (len(failed), len(crossings), found.count, found.pin_span)
+        if best is not None and score[0] >= best[0][0] and len(failed) > 1:
+            break  # no better than the best so far: more rounds seldom help where many are left
         if best is None or score < best[0]:
             best = score, found, slotted, failed
         if not failed:
