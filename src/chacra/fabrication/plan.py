@@ -107,7 +107,8 @@ def _spacer_parts(pins: tuple[Pin, ...], settings: FabricationSettings) -> tuple
 
 
 _HARD = 1000  # weight of a pin crossing that no slot clears, against 1 for one that a slot clears
-_ROUNDS = 6  # layer searches at most: the first, then again with the crossings no slot clears weighed heavily
+_ROUNDS = 4  # layer searches at most: the first, then again with the crossings no slot clears weighed heavily
+_LARGE = 60  # bodies: as in :mod:`chacra.fabrication.layers`, above this the search is compact first
 
 
 def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: dict[str, np.ndarray],
@@ -149,20 +150,20 @@ def _layers_and_slots(constraints: Constraints, layering: Layering | None, parts
     weights: dict[tuple[str, str], int] = {}
     best = None
     known: dict = {}
-    for round_ in range(_ROUNDS):
-        # a large mechanism is first placed compactly; if pins are left that no slot clears, parts may open
-        # new layers wherever that blocks fewer pins (more layers, fewer problems)
-        found = assign_layers(replace(constraints, weights=dict(weights)), seed=seed,
-                              compact=None if round_ == 0 else False)
+    # a large mechanism is placed compactly first (few layers); if pins are left that no slot clears, it is
+    # placed again so, then letting parts open new layers wherever that blocks fewer pins (more layers)
+    large = len(constraints.bodies) > _LARGE
+    modes = (None, None, False, False) if large else (None,) * _ROUNDS
+    for round_, compact in enumerate(modes):
+        found = assign_layers(replace(constraints, weights=dict(weights)), seed=seed, compact=compact)
         crossings = pin_crossings(found.layers, constraints)
         slotted, failed = _slotted(parts, crossings, paths, rows, motor, settings, known)
         score = (len(failed), len(crossings), found.count, found.pin_span)
-        if best is not None and score[0] >= best[0][0] and len(failed) > 1:
-            break  # no better than the best so far: more rounds seldom help where many are left
-        if best is None or score < best[0]:
+        improved = best is None or score < best[0]
+        if improved:
             best = score, found, slotted, failed
-        if not failed:
-            break
+        if not failed or (not improved and round_ >= (2 if large else 1)):
+            break  # none left, or no better than the best so far: further rounds seldom help
         for pin, body, _ in failed:
             weights[(pin, body)] = _HARD
     _, found, slotted, failed = best
