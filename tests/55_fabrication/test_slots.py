@@ -1,12 +1,11 @@
 """Clearance slots: where no layering keeps a part off a pin, the part gets a slot along the pin's path."""
 
-import io
 import subprocess
 
 import numpy as np
 import pytest
 import shapely
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
 from chacra.fabrication import FabricationSettings
 from chacra.fabrication.check import check_fabrication, check_plan

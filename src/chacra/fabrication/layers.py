@@ -9,6 +9,12 @@ The layers are found by a greedy colouring that may also open a new layer
 between two others (which keeps every earlier decision valid), run in several
 fixed orders (never a time budget: the same mechanism always gets the same
 layers); the fewest layers win, then the shortest pins. The ground is layer 0, at the back, where the motor is mounted.
+
+A pin's obstacles are the parts that the fabrication check would find over it
+(:func:`pins_inside`, on the parts as cut); a crossing that no clearance slot
+can clear weighs more (``Constraints.weights``), so that the plan's later
+searches (:mod:`chacra.fabrication.plan`) leave only crossings a slot clears
+(:mod:`chacra.fabrication.slots`).
 """
 
 from __future__ import annotations
