@@ -143,8 +143,9 @@ def test_the_report_lists_the_command_lines_warnings_with_their_parts(client):
     neck2 = next(c for c in report["connections"] if c["child"] == "neck2")
     assert neck2["levers"] == ["bar L holds neck2 19.4 mm beyond its outline"]
     assert "lever: bar L holds neck2 19.4 mm beyond its outline, on a tab of the part" in report["text"]
-    low = [item for item in report["items"] if "low transmission angle" in item["text"]]
-    assert [item["text"].split(":")[0] for item in low] == ["neck1 -> neck2"]
+    # only what the command line prints: no warning of the page's own (a low transmission angle is the
+    # design's minimum transmission angle to enforce, not a second threshold to warn about)
+    assert not [item for item in report["items"] if "low transmission angle" in item["text"]]
     fabrication = [item for item in report["items"] if item["kind"] == "fabrication"]
     assert all(item["parts"] or item["pins"] for item in fabrication)
     assert not any("--" in item["text"] for item in report["items"])

@@ -7,9 +7,10 @@ import zipfile
 import pytest
 
 import chacra.app.designer.exports as exports
+import chacra.fabrication.outputs as outputs
 
 
-def _mechanism(client, name="nodding-bird"):
+def _mechanism(client, name="excavator"):
     document = client.get(f"/api/examples/{name}").json()["document"]
     return client.post("/api/build", json={"document": document}).json()["mechanism"]
 
@@ -42,13 +43,14 @@ def test_one_failing_output_loses_no_other(client, monkeypatch):
     def broken(part, settings):
         raise AttributeError("'Part' object has no attribute 'solid'")
 
-    monkeypatch.setattr(exports, "part_stl", broken)
+    monkeypatch.setattr(outputs, "part_stl", broken)  # the export chacra export makes (one path)
     job = _finish(client, client.post("/api/jobs/export", json={"mechanism": _mechanism(client),
                                                                 "outputs": ["cutsheets"]}).json())
     assert job["state"] == "done"
     failed = [o for o in job["outputs"] if not o["ok"]]
     assert [(o["name"], o["error"]) for o in failed] == [
-        ("STL parts", "internal error (AttributeError: 'Part' object has no attribute 'solid')")]
+        ("STL parts", "file stl/excavator-part-01-cab.stl: could not be made "
+                      "(AttributeError: 'Part' object has no attribute 'solid')")]
     made = next(o for o in job["outputs"] if o["ok"])
     archive = zipfile.ZipFile(io.BytesIO(client.get(f"/api/jobs/{job['id']}/outputs/{made['index']}").content))
     assert not [n for n in archive.namelist() if n.endswith(".stl")]

@@ -32,6 +32,9 @@ _EXPORTS = {
     "gif": (lambda m, s: animation_gif(m), ".gif", "image/gif"),
     "cutsheets": (cut_sheets, "-cut-sheets.zip", "application/zip"),
 }
+#: The exports that take ``allow_unbuildable`` (refused, as by the command line, for parts that cannot be cut).
+_CHECKED = {"cutsheets": lambda m, s, allow: cut_sheets(m, s, allow)
+}
 
 
 @api
@@ -62,9 +65,15 @@ async def export_route(request: Request) -> Response:
     settings = body.get("settings")
     if settings is not None and not isinstance(settings, dict):
         raise FormatError("request", "settings", "expected an object")
+    allow = body.get("allow_unbuildable", False)
+    if not isinstance(allow, bool):
+        raise FormatError("request", "allow_unbuildable", "expected true or false")
     mechanism = await run_in_threadpool(parse_mechanism_document, document_of(body, "mechanism"), "<mechanism>")
     make, suffix, media_type = _EXPORTS[kind]
-    data = await run_in_threadpool(make, mechanism, settings)
+    if kind in _CHECKED:
+        data = await run_in_threadpool(_CHECKED[kind], mechanism, settings, allow)
+    else:
+        data = await run_in_threadpool(make, mechanism, settings)
     return download(data, file_stem(mechanism) + suffix, media_type)
 
 

@@ -1,6 +1,10 @@
 """Routes of the background jobs: exports with progress and cancel, each output downloaded on its own.
 
-    POST   /api/jobs/export       {"mechanism": {...}, "outputs": ["svg", "gif", "cutsheets"], "settings": {...}}
+    POST   /api/jobs/export       {"mechanism": {...}, "outputs": ["svg", "gif", "cutsheets"], "settings": {...},
+                                   "allow_unbuildable": false}
+                                  422 {"kind": "unbuildable", "error": ..., "problems": [...]} when the mechanism
+                                  file or the cut sheets are asked for parts that fail the fabrication check
+                                  (as ``chacra export`` refuses them), unless ``allow_unbuildable``
     GET    /api/jobs/{id}         state, progress, message, outputs (made, or why not)
     DELETE /api/jobs/{id}         cancel
     GET    /api/jobs/{id}/outputs/{index}   the bytes of one output that was made
@@ -14,7 +18,7 @@ from starlette.responses import Response
 from starlette.routing import Route
 
 from chacra.app.designer import parse_mechanism_document
-from chacra.app.designer.exports import EXPORT_NAMES, export_work
+from chacra.app.designer.exports import EXPORT_NAMES, export_work, refuse_unbuildable
 from chacra.app.jobs import JobBoard
 from chacra.errors import FormatError
 from chacra.server.documents import document_of
@@ -43,8 +47,12 @@ async def start_export(request: Request) -> Response:
     settings = body.get("settings")
     if settings is not None and not isinstance(settings, dict):
         raise FormatError("request", "settings", "expected an object")
+    allow = body.get("allow_unbuildable", False)
+    if not isinstance(allow, bool):
+        raise FormatError("request", "allow_unbuildable", "expected true or false")
     mechanism = await run_in_threadpool(parse_mechanism_document, document_of(body, "mechanism"), "<mechanism>")
-    work = export_work(mechanism, outputs, settings)
+    work = export_work(mechanism, outputs, settings, allow)  # checks the outputs' names first
+    await run_in_threadpool(refuse_unbuildable, mechanism, outputs, settings, allow)
     label = " and ".join(EXPORT_NAMES[kind] for kind in outputs)
     return json_response(BOARD.start("export", label, work).view(), 202)
 

@@ -15,6 +15,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from chacra.app.designer import ExportUnavailable
 from chacra.errors import ChacraError, DesignError, FormatError
+from chacra.fabrication.errors import UnbuildableError
 from chacra.wording import phrase
 from chacra.server.limits import TooLarge, TooSlow, UnsupportedType
 
@@ -68,6 +69,10 @@ def error_body(error: BaseException, step: str = "the server") -> tuple[int, dic
         # the page names its own controls, not the command line's flags (chacra.wording)
         return 422, {"error": error.in_terms("page"), "kind": "design", "parent": error.parent,
                      "child": error.child, "reason": phrase(error.reason, "page"), "hint": phrase(error.hint, "page")}
+    if isinstance(error, UnbuildableError):
+        # the command line's refusal (chacra export without --allow-unbuildable), in the page's words
+        return 422, {"error": error.in_terms("page"), "kind": "unbuildable",
+                     "problems": [problem.describe("page") for problem in error.problems]}
     if isinstance(error, ExportUnavailable):
         return 501, {"error": str(error), "kind": "unavailable"}
     if isinstance(error, ChacraError):

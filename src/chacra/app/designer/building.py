@@ -33,10 +33,6 @@ __all__ = ["STEPS", "BuildOptions", "build", "motor_view", "report_view", "scene
 _BOTH = frozenset({"pin", "hole", "thickness"})
 #: Motor steps of the animation shown in the page.
 STEPS = 360
-#: Transmission angles below this (degrees) get a warning in the report.
-LOW_TRANSMISSION_DEG = 30.0
-#: Moment arms shorter than this (mm) get a warning in the report.
-SHORT_MOMENT_ARM_MM = 1.0
 
 
 @dataclass(frozen=True)
@@ -224,8 +220,41 @@ def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
     return motor, _item("torque", text, [worst.body] if worst is not None else [], severity="note")
 
 
+def fold_outside(items: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The notes of bars outside the character's outline as one line, the notes themselves under it."""
+    if not items:
+        return None
+    if len(items) == 1:
+        return items[0]
+    parts = list(dict.fromkeys(part for item in items for part in item["parts"]))
+    text = (f"{len(items)} added parts run outside the character's outline at some motor angle: they show in "
+            "front of the character")
+    return dict(_item("outside", text, parts, severity="note"), details=items)
+
+
+def fabrication_view(report: DesignReport, problems, allow_unbuildable: bool = False) -> dict[str, Any]:
+    """Whether the parts can be cut: what ``chacra design`` decides its exit code by.
+
+    ``problems`` are the fabrication check's (:func:`fabrication_problems`); the design's own
+    (holes too close for the pins, ``report.problems``) count too. Returns ``ok`` (nothing blocks
+    cutting), ``count``, ``allowed`` (built anyway: ``allow_unbuildable``) and ``message``, the
+    command line's refusal in the page's words (:meth:`UnbuildableError.in_terms`), or None.
+    """
+    from chacra.fabrication.errors import UnbuildableError
+    from chacra.fabrication.problems import Problem
+
+    blocking = [p for p in problems if getattr(p, "severity", "error") == "error"]
+    design = [Problem(text.split(": ", 1)[0], text.split(": ", 1)[-1], kind="wall")
+              for text in getattr(report, "problems", ())]
+    everything = design + blocking
+    message = page_words(UnbuildableError(everything).in_terms("page")) if everything else None
+    return {"ok": not everything, "count": len(everything), "allowed": bool(allow_unbuildable and everything),
+            "message": message}
+
+
 def report_view(report: DesignReport, mechanism: Mechanism | None = None,
-                motion: Motion | None = None, problems=None, motor=None) -> dict[str, Any]:
+                motion: Motion | None = None, problems=None, motor=None,
+                allow_unbuildable: bool = False) -> dict[str, Any]:
     """The design report as the page's report panel lists it.
 
     Every warning the command line prints (``chacra design``: arms too short for
@@ -238,14 +267,10 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
         items.append(motor[1])
     for c in report.connections:
         parts = _connection_parts(mechanism, c.parent, c.child)
+        # only what the command line prints (chacra design): one rule, one set of messages for both
         warnings = [page_words(w) for w in c.warnings]
-        if c.smallest_transmission_deg < LOW_TRANSMISSION_DEG:
-            warnings.append(f"low transmission angle ({c.smallest_transmission_deg:.0f}°): the joint may bind; "
-                            "bring pose b closer or raise the minimum transmission angle in Build options")
-        if c.moment_arm_mm is not None and c.moment_arm_mm < SHORT_MOMENT_ARM_MM:
-            warnings.append(f"short moment arm ({c.moment_arm_mm:.1f} mm): the motor needs more torque; "
-                            "raise the safety angle in Build options or enlarge the regions")
-        items += [_item("connection", f"{c.parent} -> {c.child}: {w}", parts) for w in warnings]
+        # a warning of the design (holes too close for the pins) is a problem for cutting: the CLI says "problem"
+        items += [_item("connection", f"{c.parent} -> {c.child}: {w}", parts, severity="problem") for w in warnings]
         # a lever is a tab of a part's physical outline beyond the drawing: the user sees it when cutting
         items += [_item("lever", f"{c.parent} -> {c.child}: lever: {sentence}, on a tab of the part", parts,
                         severity="note") for sentence in getattr(c, "levers", ())]
@@ -259,12 +284,18 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
     for finding in verification.findings:
         items.append(_item("motion", finding.describe(), getattr(finding, "bodies", ()) or ()))
     items += [_item("verification", problem, severity="problem") for problem in verification.problems]
+    found: list[Any] = []
     if mechanism is not None:
         pins_of = _pin_joints(mechanism)
         found = fabrication_problems(mechanism, problems)
         items += [_problem_item(problem, mechanism, pins_of) for problem in found]
-        if motion is not None:
-            items += outside_outline(mechanism, motion)
+    # problems first, then warnings, then notes; the bars outside the outline folded into one last line
+    order = {"problem": 0, "warning": 1, "note": 2}
+    items.sort(key=lambda item: order.get(item["severity"], 1))
+    if mechanism is not None and motion is not None:
+        folded = fold_outside(outside_outline(mechanism, motion))
+        if folded is not None:
+            items.append(folded)
     return {
         "connections": connections,
         "items": items,
@@ -283,6 +314,7 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
                                         else float(f"{verification.smallest_singular_value:.3g}")),
         },
         "text": page_words(report.describe()),
+        "fabrication": fabrication_view(report, found, allow_unbuildable),
     }
 
 
@@ -373,5 +405,6 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
     motion = simulate(mechanism, steps=STEPS)
     return {"mechanism": json.loads(mechanism_to_json(mechanism)),
             "report": report_view(report, mechanism, motion, problems=plan,
-                                  motor=motor_view(mechanism, keywords)),
+                                  motor=motor_view(mechanism, keywords),
+                                  allow_unbuildable=bool(keywords.get("allow_unbuildable"))),
             "scene": scene_view(mechanism, motion), "options": dict(options.values)}

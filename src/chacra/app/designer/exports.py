@@ -18,14 +18,9 @@ import numpy as np
 
 from chacra.app.jobs import Cancelled, JobOutput
 from chacra.errors import ChacraError, FormatError
-from chacra.fabrication.dxf import sheet_dxf
 from chacra.fabrication.outputs import slug
-from chacra.fabrication.pdf import assembly_guide
 from chacra.fabrication.plan import plan_fabrication
 from chacra.fabrication.settings import FabricationSettings
-from chacra.fabrication.sheets import sheet_drawings
-from chacra.fabrication.stl import part_stl
-from chacra.fabrication.svg import sheet_svg
 from chacra.formats import mechanism_to_json, parse_mechanism
 from chacra.kinematics import simulate
 from chacra.model import Mechanism
@@ -40,7 +35,10 @@ __all__ = [
     "animation_gif",
     "animation_svg",
     "cut_sheet_outputs",
+    "CHECKED_EXPORTS",
     "cut_sheets",
+    "fabrication_settings",
+    "refuse_unbuildable",
     "export_work",
     "file_stem",
     "gif_frames_bytes",
@@ -93,11 +91,13 @@ def animation_gif(mechanism: Mechanism) -> bytes:
         return gif_bytes(mechanism, motion)
 
 
-def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None) -> bytes:
-    """The cut sheets of the fabrication export, as a zip.
+def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None, allow_unbuildable: bool = False) -> bytes:
+    """The cut sheets of the fabrication export, as a zip (:func:`chacra.app.export.export_archive`).
 
     Raises
     ------
+    UnbuildableError
+        When the fabrication check finds problems and ``allow_unbuildable`` is False, as ``chacra export``.
     ExportUnavailable
         When the fabrication export (``chacra.app.export``) is not installed.
     """
@@ -105,18 +105,47 @@ def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None) -> 
         from chacra.app.export import export_archive
     except ImportError:
         raise ExportUnavailable("fabrication export is not available") from None
-    chosen = None
-    if settings:
-        try:
-            from chacra.fabrication import FabricationSettings
-
-            chosen = FabricationSettings(**settings)
-        except ImportError:
-            raise ExportUnavailable("fabrication export is not available") from None
-        except (TypeError, ValueError) as error:
-            raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
+    chosen = fabrication_settings(settings)
     with _RASTER:
-        return export_archive(mechanism, chosen)
+        return export_archive(mechanism, chosen, allow_unbuildable=allow_unbuildable)
+
+
+def fabrication_settings(settings: dict[str, Any] | None) -> FabricationSettings | None:
+    """The page's fabrication settings (``pin``, ``hole``, ``thickness``, ...), checked; None for the defaults."""
+    if not settings:
+        return None
+    try:
+        return FabricationSettings(**settings)
+    except (TypeError, ValueError) as error:
+        raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
+
+
+#: The exports that ``chacra export`` refuses for parts that fail the fabrication check (the mechanism
+#: file is what the build made, shown with its problems; the animations cut nothing).
+CHECKED_EXPORTS = ("cutsheets",)
+
+
+def refuse_unbuildable(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any] | None = None,
+                       allow_unbuildable: bool = False) -> None:
+    """Refuse, as the command line does, to export parts that the fabrication check finds cannot be cut.
+
+    Only for the exports of :data:`CHECKED_EXPORTS` and without ``allow_unbuildable``; the check is the
+    one the export runs (:func:`chacra.fabrication.check.check_plan` of the export's plan).
+
+    Raises
+    ------
+    UnbuildableError
+        The problems; its :meth:`~UnbuildableError.in_terms` names 'Build anyway' for the page.
+    """
+    from chacra.fabrication.check import check_plan
+    from chacra.fabrication.errors import UnbuildableError
+
+    if allow_unbuildable or not set(kinds) & set(CHECKED_EXPORTS):
+        return
+    with _RASTER:
+        problems = check_plan(plan_fabrication(mechanism, fabrication_settings(settings) or FabricationSettings())).problems
+    if problems:
+        raise UnbuildableError(problems)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -133,8 +162,8 @@ EXPORT_NAMES = {"mechanism": "mechanism file", "svg": "SVG animation", "gif": "G
 
 def _failure(error: BaseException) -> str:
     """One line saying why an output failed (a chacra error's own words; else the error's type and text)."""
-    if isinstance(error, ChacraError):
-        return str(error)
+    if isinstance(error, ChacraError):  # in the page's words where the error has them (options by their names)
+        return error.in_terms("page") if hasattr(error, "in_terms") else str(error)
     log.error("export output failed", exc_info=error)
     text = str(error).strip().splitlines()[0] if str(error).strip() else ""
     return f"internal error ({type(error).__name__}{': ' + text if text else ''})"
@@ -192,55 +221,43 @@ def gif_frames_bytes(mechanism: Mechanism, job=None, frames: int = GIF_FRAMES, s
         return encode_gif(rendered, len(steps) / GIF_SECONDS)
 
 
-def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings | None = None) -> None:
-    """The cut sheets, each kind of file on its own: SVG and DXF sheets, the assembly guide, STL parts.
+#: The outputs of the cut sheets, by how their file names end.
+_CUT_SHEET_KINDS = (("cut sheets (SVG)", ".svg"), ("cut sheets (DXF)", ".dxf"), ("assembly guide (PDF)", ".pdf"),
+                    ("STL parts", ".stl"))
 
-    The outputs that can be made are zipped (``NAME-cut-sheets.zip``); each one
-    that fails is added to the job with its reason.
+
+def cut_sheet_outputs(mechanism: Mechanism, job, settings: FabricationSettings | None = None,
+                      allow_unbuildable: bool = False) -> None:
+    """The cut sheets as ``chacra export`` makes them (:func:`chacra.fabrication.outputs.export_files`).
+
+    The same check refuses them (an :class:`UnbuildableError`) unless ``allow_unbuildable``, when the
+    assembly guide lists the problems to fix before cutting. The outputs that were made are zipped
+    (``NAME-cut-sheets.zip``, one folder ``NAME-fabrication/`` as :func:`chacra.app.export.export_archive`
+    packs it); each kind of output that failed (SVG, DXF, guide, STL) is added to the job with its reason.
     """
+    from chacra.app.export import motor_text
+    from chacra.fabrication.errors import UnbuildableError
+    from chacra.fabrication.outputs import export_files
+
     settings = settings or FabricationSettings()
-    job.step(0.05, "laying out the parts and pins")
+    job.step(0.05, "laying out the parts, nesting them on sheets and writing the guide")
     with _RASTER:
-        plan = plan_fabrication(mechanism, settings)
-        job.step(0.25, "nesting the parts on sheets")
-        sheets = sheet_drawings(plan)
-    name = slug(plan.mechanism.character)
-    files: dict[str, bytes] = {f"{name}.mechanism.json": plan.mechanism.to_json()}
-    made = []
-
-    def sheet_files(writer, suffix):
-        return {f"{name}-sheet-{drawing.index}.{suffix}": writer(drawing, settings.palette)
-                for drawing in sheets.drawings}
-
-    def stl_files():
-        width = max(2, len(str(len(plan.parts))))
-        out = {f"stl/{name}-part-{number:0{width}d}-{slug(part.body)}.stl": part_stl(part, settings)
-               for number, part in enumerate(plan.parts, start=1)}
-        if plan.spacers:
-            out[f"stl/{name}-spacer-ring.stl"] = part_stl(plan.spacers[0], settings)
-        return out
-
-    steps = [("cut sheets (SVG)", 0.35, "drawing the SVG sheets", lambda: sheet_files(sheet_svg, "svg")),
-             ("cut sheets (DXF)", 0.5, "drawing the DXF sheets", lambda: sheet_files(sheet_dxf, "dxf")),
-             ("assembly guide (PDF)", 0.6, "writing the assembly guide",
-              lambda: {f"{name}-assembly.pdf": assembly_guide(plan, sheets)}),
-             ("STL parts", 0.8, "making the STL parts", stl_files)]
-    for label, progress, message, make in steps:
-        job.step(progress, message)
-        try:
-            with _RASTER:
-                part_files = make()
-        except Cancelled:
-            raise
-        except Exception as error:  # one failing output never loses the others
-            job.add(JobOutput(label, "", "", None, _failure(error)))
-            continue
-        files.update(part_files)
-        made.append(label)
+        export = export_files(mechanism, settings, motor=motor_text(mechanism, settings))
+    if export.problems and not allow_unbuildable:
+        raise UnbuildableError(export.problems)
+    failed: dict[str, str] = {}
+    for failure in export.failures:
+        for label, ending in _CUT_SHEET_KINDS:
+            if failure.subject.endswith(ending):
+                failed.setdefault(label, f"{failure.subject}: {failure.reason}")
+    for label, error in failed.items():
+        job.add(JobOutput(label, "", "", None, error))
+    made = [label for label, ending in _CUT_SHEET_KINDS
+            if label not in failed and any(name.endswith(ending) for name in export.files)]
     job.step(0.95, "packing the zip")
     if made:
         job.add(JobOutput(f"cut sheets: {', '.join(made)}", f"{file_stem(mechanism)}-cut-sheets.zip",
-                          "application/zip", _zip(f"{name}-fabrication", files)))
+                          "application/zip", _zip(f"{slug(export.plan.mechanism.character)}-fabrication", export.files)))
 
 
 def _zip(folder: str, files: dict[str, bytes]) -> bytes:
@@ -254,17 +271,17 @@ def _zip(folder: str, files: dict[str, bytes]) -> bytes:
     return stream.getvalue()
 
 
-def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any] | None = None):
-    """The work of an export job: every output of ``kinds`` (``mechanism``, ``svg``, ``gif``, ``cutsheets``)."""
+def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any] | None = None,
+                allow_unbuildable: bool = False):
+    """The work of an export job: every output of ``kinds`` (``mechanism``, ``svg``, ``gif``, ``cutsheets``).
+
+    ``allow_unbuildable`` writes the cut sheets of parts that fail the fabrication check (their guide
+    lists the problems); callers refuse first with :func:`refuse_unbuildable`.
+    """
     unknown = [kind for kind in kinds if kind not in EXPORT_NAMES]
     if unknown or not kinds:
         raise FormatError("request", "outputs", f"choose from {', '.join(EXPORT_NAMES)}")
-    chosen = None
-    if settings:
-        try:
-            chosen = FabricationSettings(**settings)
-        except (TypeError, ValueError) as error:
-            raise FormatError("settings", "", f"not valid fabrication settings ({error})") from None
+    chosen = fabrication_settings(settings)
     stem = file_stem(mechanism)
 
     def work(job) -> None:
@@ -279,7 +296,7 @@ def export_work(mechanism: Mechanism, kinds: list[str], settings: dict[str, Any]
                 _make(job, "GIF animation", f"{stem}.gif", "image/gif", lambda: gif_frames_bytes(mechanism, job))
             else:
                 try:
-                    cut_sheet_outputs(mechanism, job, chosen)
+                    cut_sheet_outputs(mechanism, job, chosen, allow_unbuildable)
                 except Cancelled:
                     raise
                 except Exception as error:  # the layout failed: no cut sheet can be made
