@@ -104,5 +104,9 @@ export async function exportFile(app, kind) {
     const built = await app.build({ play: false });
     if (!built) return;
   }
-  await app.jobs.export(app.ui.mechanism.result.mechanism, [kind]);
+  // the cut sheets are made for the hardware the build used, and refused (as by chacra export) unless built anyway
+  const used = app.ui.mechanism.result.options || {};
+  const settings = Object.fromEntries(["pin", "hole", "thickness"].filter((key) => used[key] != null).map((key) => [key, used[key]]));
+  await app.jobs.export(app.ui.mechanism.result.mechanism, [kind],
+    { settings: Object.keys(settings).length ? settings : null, allowUnbuildable: Boolean(used.allow_unbuildable) });
 }

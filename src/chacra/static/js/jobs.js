@@ -1,7 +1,7 @@
 // Background jobs (exports): progress and cancel in the job bar; every output that was made downloads,
 // and a dialog names each one that failed and why.
 import * as api from "./api.js";
-import { openModal, escapeHtml as h } from "./dialogs.js";
+import { openModal, closeModal, escapeHtml as h } from "./dialogs.js";
 
 const POLL_MS = 120;
 
@@ -18,9 +18,16 @@ export class Jobs {
   get busy() { return Boolean(this.current); }
 
   /** Start an export job of `outputs` for the built mechanism; resolves when it has ended. */
-  async export(mechanism, outputs) {
+  async export(mechanism, outputs, { settings = null, allowUnbuildable = false } = {}) {
     if (this.current) { this.app.status(`Wait for the ${this.current.label} first, or cancel it.`, "error"); return null; }
-    const started = await api.post("/api/jobs/export", { mechanism, outputs });
+    const body = { mechanism, outputs, allow_unbuildable: Boolean(allowUnbuildable) };
+    if (settings) body.settings = settings;
+    const started = await api.post("/api/jobs/export", body);
+    if (!started.ok && started.kind === "unbuildable") {
+      refusedDialog(this.app, started.body?.problems || [started.error]);
+      this.app.status(`The cut sheets were not made: the parts cannot be cut yet (${counted(started.body?.problems?.length || 1, "problem")}; see the dialog).`, "error");
+      return null;
+    }
     if (!started.ok) { this.app.status(started.error, "error"); return null; }
     return this.follow(started.data);
   }
@@ -78,6 +85,22 @@ export class Jobs {
       app.status(`Exported ${saved.join(", ")} in ${job.seconds.toFixed(1)} s.`, "ok");
     }
   }
+}
+
+const counted = (count, word) => `${count} ${word}${count === 1 ? "" : "s"}`;
+
+/** The cut sheets refused as `chacra export` refuses them: the fabrication check's problems, in the page's words. */
+function refusedDialog(app, problems) {
+  const rows = problems.map((text) => `<li>${h(text)}</li>`).join("");
+  const modal = openModal({ id: "export-refused", narrow: true, title: `Cannot make the cut sheets yet: ${counted(problems.length, "problem")}`,
+    body: `<p>The parts cannot be cut and assembled as laid out:</p><ul class="failed-outputs">${rows}</ul>
+      <p>Change what each problem says, then build again; or tick <b>Build anyway</b> in Build options to make the cut sheets with these problems listed in their guide.</p>`,
+    footer: `<button class="btn" data-show-problems>Show the problems</button><button class="btn primary" data-close data-autofocus>OK</button>` });
+  modal.querySelector("[data-show-problems]").addEventListener("click", () => {
+    closeModal();
+    app.setStage("build");
+    app.panel.scrollTop = 0;
+  });
 }
 
 function failedDialog(job, failed, saved = []) {

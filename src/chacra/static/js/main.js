@@ -38,6 +38,21 @@ const HINTS = {
   "build": "<b>Build</b> — the mechanism that swings the character between its two poses on one motor · <b>Space</b> plays and pauses.",
 };
 
+const counted = (count, word) => `${count} ${word}${count === 1 ? "" : "s"}`;
+
+/** The status line after a build: what was built and, as the report's headline, whether it can be cut. */
+export function buildStatus(name, result) {
+  const items = result.report.items || [];
+  const problems = items.filter((i) => i.severity === "problem").length;
+  const warnings = items.filter((i) => i.severity === "warning").length;
+  const fabrication = result.report.fabrication || { ok: true };
+  const built = `${result.report.connections.length} connections, ${result.scene.bodies.length} parts`;
+  const listed = [problems && counted(problems, "problem"), warnings && counted(warnings, "warning")].filter(Boolean).join(" and ");
+  if (!fabrication.ok && !fabrication.allowed) return [`Built ${name}: ${built}; it cannot be cut yet: ${listed} in the report.`, "error"];
+  if (!fabrication.ok) return [`Built ${name} anyway: ${built}; ${listed} in the report.`, ""];
+  return [`Built ${name}: ${built} to cut${listed ? `; ${listed} in the report.` : "."}`, listed ? "" : "ok"];
+}
+
 class App {
   constructor() {
     this.svg = $("#canvas");
@@ -445,10 +460,8 @@ class App {
     this.fit();
     const shown = () => requestAnimationFrame(() => this.metrics.build.push(performance.now() - started));
     if (play) { this.player.onFirstFrame = shown; this.player.play(); } else shown();
-    const items = result.data.report.items || [];
-    const problems = items.filter((i) => i.severity !== "note").length;
-    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut`
-      + (problems ? `; ${problems} warning${problems === 1 ? "" : "s"} in the report.` : "."), problems ? "" : "ok");
+    this.panel.scrollTop = 0; // the result and what to fix are at the top of the panel
+    this.status(...buildStatus(store.doc.name, result.data));
     return true;
   }
 
@@ -726,9 +739,13 @@ function wirePanel(app) {
     const row = event.target.closest("li[data-item], li[data-report]");
     if (row && app.mechanismCurrent()) {
       const report = app.ui.mechanism.result.report;
-      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}` : `conn-${row.dataset.report}`;
-      const chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
+      // the folded line of the bars outside the outline opens and closes (and shows them all); each of its lines shows its bar
+      if (event.target.closest("summary")) { event.preventDefault(); ui.foldOpen = !ui.foldOpen; }
+      const detail = row.dataset.detail;
+      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}${detail !== undefined ? `-${detail}` : ""}` : `conn-${row.dataset.report}`;
+      let chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
         : report.connections.find((c) => `${c.parent}->${c.child}` === row.dataset.report);
+      if (detail !== undefined) chosen = chosen.details[Number(detail)];
       app.highlight(ui.highlight?.source === source ? null : { source, parts: chosen.parts || [], pins: chosen.pins || [] });
       return;
     }

@@ -194,33 +194,73 @@ function buildCard(app) {
     const detail = e.kind === "design" && e.body ? `<b>${h(e.body.parent)} → ${h(e.body.child)}</b>: ${h(e.body.reason)}${e.body.hint ? `<span class="hint-text">→ ${h(e.body.hint)}</span>` : ""}` : h(e.message);
     verdict = `<div class="verdict fail" id="build-error" data-kind="${h(e.kind)}"><span>✕</span><span>${detail}</span></div>`;
   } else if (current) {
-    const v = ui.mechanism.result.report.verification;
-    verdict = v.ok ? `<div class="verdict ok" id="build-ok"><span>✓</span><span>Built and verified: one degree of freedom, pose B reached at motor ${h(ui.mechanism.result.report.motor_deg_at_pose_b)}° (off by ${millimetres(v.pose_b_error_mm)}), back in pose A after a full turn.</span></div>`
-      : `<div class="verdict fail"><span>✕</span><span>${h(v.problems.join("; "))}</span></div>`;
+    verdict = ""; // the result is said at the top of the panel (resultCard), with its problems
   } else if (ui.mechanism) verdict = `<div class="verdict busy">The character changed since the last build: build again.</div>`;
   else verdict = refusedJoints(app);
   return `<div class="card guide"><div class="body"><h2>${GUIDES.build[0]}</h2><p>${GUIDES.build[1]}</p>${optionsHtml(app)}
     <button class="btn primary big" data-action="build" ${ui.building ? "disabled" : ""}>${current ? "Build again" : "Build the mechanism"}</button></div>
-    <div class="body" style="padding-top:0">${verdict}</div></div>`;
+    ${verdict ? `<div class="body" style="padding-top:0">${verdict}</div>` : ""}</div>`;
+}
+
+function plural(count, word) { return `${count} ${word}${count === 1 ? "" : "s"}`; }
+
+/**
+ * The build's headline, as the command line decides its exit code: verified and nothing blocks cutting (green),
+ * parts the fabrication check refuses (red), or those built anyway with 'Build anyway' (amber).
+ */
+export function buildHeadline(result) {
+  const report = result.report;
+  const v = report.verification;
+  const fabrication = report.fabrication || { ok: true, count: 0, allowed: false };
+  if (!v.ok) return { state: "fail", id: "build-failed", icon: "✕", title: "Does not verify", text: v.problems.join("; ") };
+  const moves = `one degree of freedom, pose B reached at motor ${report.motor_deg_at_pose_b}° (off by ${millimetres(v.pose_b_error_mm)}), back in pose A after a full turn`;
+  if (fabrication.ok) return { state: "ok", id: "build-ok", icon: "✓", title: "Built and verified", text: `${moves}.` };
+  const problems = plural(fabrication.count, "problem");
+  if (fabrication.allowed) {
+    return { state: "anyway", id: "build-anyway", icon: "⚠", title: `Built with ${problems}`,
+      text: "'Build anyway' is ticked: the parts below cannot be cut and assembled as laid out, and the cut sheets list these problems in their guide." };
+  }
+  return { state: "blocked", id: "build-blocked", icon: "✕", title: `Cannot be cut yet: ${problems}`,
+    text: "It moves as designed, but its parts cannot be cut and assembled as laid out. Change what each problem below says (click it to see its parts), or tick 'Build anyway' to export with the problems listed." };
+}
+
+/** The top of the Build panel after a build: the headline, then what to fix, visible without scrolling. */
+function resultCard(app) {
+  if (!app.mechanismCurrent() || app.ui.building) return "";
+  const head = buildHeadline(app.ui.mechanism.result);
+  return `<div class="card result ${head.state}" id="build-result" data-state="${head.state}">
+    <div class="verdict ${head.state === "ok" ? "ok" : head.state === "anyway" ? "anyway" : "fail"}" id="${head.id}"><span class="verdict-icon">${head.icon}</span>
+      <span><b class="verdict-title">${h(head.title)}</b><span class="verdict-text">${h(head.text)}</span></span></div>
+    ${itemsList(app)}</div>`;
 }
 
 const SEVERITY = { problem: ["✕", "problem"], warning: ["⚠", "warning"], note: ["ℹ", "note"] };
 
-function itemsCard(app) {
+function itemRow(item, index, chosen, app) {
+  const [icon, word] = SEVERITY[item.severity] || SEVERITY.warning;
+  const selected = chosen?.source === `item-${index}` ? " selected" : "";
+  if (item.details?.length) {
+    // many bars outside the outline: one line, opened to list them (each shows its part)
+    const open = app.ui.foldOpen ? " open" : "";
+    const rows = item.details.map((detail, j) => `<li class="report-detail${chosen?.source === `item-${index}-${j}` ? " selected" : ""}" data-item="${index}" data-detail="${j}">${h(detail.text)}</li>`).join("");
+    return `<li class="report-row ${h(item.severity)} folded${selected}" data-item="${index}" data-kind="${h(item.kind)}" title="Click to list them and show their parts">
+      <span class="icon" aria-label="${word}">${icon}</span><details class="text"${open}><summary>${h(item.text)}</summary><ul class="report-details">${rows}</ul></details></li>`;
+  }
+  return `<li class="report-row ${h(item.severity)}${selected}" data-item="${index}" data-kind="${h(item.kind)}" title="Click to show the parts and pins concerned">
+    <span class="icon" aria-label="${word}">${icon}</span><span class="text">${h(item.text)}</span></li>`;
+}
+
+function itemsList(app) {
   const items = app.ui.mechanism.result.report.items || [];
   const chosen = app.ui.highlight;
   const order = { problem: 0, warning: 1, note: 2 };
-  const rows = items.map((item, index) => ({ item, index })).sort((a, b) => order[a.item.severity] - order[b.item.severity] || a.index - b.index)
-    .map(({ item, index }) => {
-      const [icon, word] = SEVERITY[item.severity] || SEVERITY.warning;
-      const selected = chosen?.source === `item-${index}` ? " selected" : "";
-      return `<li class="report-row ${h(item.severity)}${selected}" data-item="${index}" data-kind="${h(item.kind)}" title="Click to show the parts and pins concerned">
-        <span class="icon" aria-label="${word}">${icon}</span><span class="text">${h(item.text)}</span></li>`;
-    }).join("");
-  const problems = items.filter((i) => i.severity !== "note").length;
-  const notes = items.length - problems;
-  const count = `${problems} to check${notes ? `, ${notes} note${notes === 1 ? "" : "s"}` : ""}`;
-  return `<div class="card" id="report-items"><h3>Warnings and problems <span class="count">${count}</span></h3>
+  const rows = items.map((item, index) => ({ item, index })).sort((a, b) => (order[a.item.severity] ?? 1) - (order[b.item.severity] ?? 1) || a.index - b.index)
+    .map(({ item, index }) => itemRow(item, index, chosen, app)).join("");
+  const counts = { problem: 0, warning: 0, note: 0 };
+  for (const item of items) counts[item.severity in counts ? item.severity : "warning"] += 1;
+  const count = [counts.problem && plural(counts.problem, "problem"), counts.warning && plural(counts.warning, "warning"),
+    counts.note && plural(counts.note, "note")].filter(Boolean).join(", ") || "none";
+  return `<div id="report-items"><h3>Problems and warnings <span class="count">${count}</span></h3>
     ${rows ? `<ul class="list report-rows">${rows}</ul>` : `<div class="body muted small">Nothing to warn about: every part can be cut and pinned as drawn.</div>`}</div>`;
 }
 
@@ -257,7 +297,7 @@ function reportCard(app) {
   }).join("");
   const findings = report.verification.findings.map((f) => `<li>${h(f)}</li>`).join("");
   const legend = scene.legend.map((e) => `<span><i class="${e.marker === "motor" ? "motor" : ""}" style="background:${h(e.fill)}"></i>${h(e.label)}</span>`).join("");
-  return `${itemsCard(app)}${motorCard(report.motor)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
+  return `${motorCard(report.motor)}<div class="card" id="report"><h3>Report <span class="count">${report.connections.length} connection${report.connections.length === 1 ? "" : "s"}</span></h3><div class="body">
     <ul class="report-list">${rows}</ul>
     ${findings ? `<ul class="small">${findings}</ul>` : ""}
     <p class="muted small" style="margin-bottom:0">The moment arm is the propagator’s lever on the child (none at the end of a chain); the transmission angle is the smallest over the whole cycle.</p>
@@ -274,7 +314,7 @@ export function panelHtml(app) {
   if (stage === "sketch") return guide(app) + inspector(app) + partsCard(app) + backgroundCard(app);
   if (stage === "connect") return guide(app) + brushCard(app) + connectionsCard(app) + partsCard(app);
   if (stage === "pose") return guide(app) + connectionsCard(app) + poseCard(app);
-  return buildCard(app) + reportCard(app);
+  return resultCard(app) + buildCard(app) + reportCard(app);
 }
 
 /** Update the feedback chips and reasons in place (while dragging the panel is not redrawn). */
