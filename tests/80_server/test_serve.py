@@ -101,3 +101,22 @@ def test_serve_opens_the_file_and_saves_next_to_it(running):
         urllib.request.urlopen(f"http://{other[0]}:{port}/", timeout=2)
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=10) == 0
+
+
+def test_kill_stops_the_designer_as_ctrl_c_does(running):
+    """``kill PID`` (SIGTERM): the worker processes shut down, no leaked semaphores, exit 0."""
+    port, folder, process = running
+    base = f"http://127.0.0.1:{port}"
+    for _ in range(100):
+        try:
+            urllib.request.urlopen(f"{base}/api/session", timeout=5)
+            break
+        except OSError:
+            time.sleep(0.05)
+    time.sleep(2)  # the live checks' workers are up
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=20) == 0
+    out = process.stdout.read()
+    err = process.stderr.read()  # at EOF once every process holding it (the workers, their tracker) has ended
+    assert "chacra designer stopped" in out
+    assert "leaked" not in err and "resource_tracker" not in err, err

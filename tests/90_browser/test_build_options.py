@@ -21,7 +21,7 @@ def builds(tab):
 
 
 def wait_built(tab):
-    tab.page.wait_for_selector("#build-ok")
+    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
 
 
 def test_the_build_uses_the_options_typed_and_keeps_them(tab):

@@ -6,12 +6,14 @@ import time
 import zipfile
 
 import chacra.app.designer.exports as exports
+import chacra.fabrication.check as check_module
+import chacra.fabrication.outputs as outputs
 
 
 def built(tab):
     tab.open()
     tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-ok")
+    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
 
 
 def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, monkeypatch):
@@ -19,7 +21,10 @@ def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, 
         time.sleep(0.3)
         raise AttributeError("'Part' object has no attribute 'solid'")
 
-    monkeypatch.setattr(exports, "part_stl", broken)
+    monkeypatch.setattr(outputs, "part_stl", broken)  # the export chacra export makes (one path)
+    passing = lambda plan: check_module.FabricationCheck((), plan, 0.0)  # noqa: E731 - cut sheets not refused
+    monkeypatch.setattr(check_module, "check_plan", passing)
+    monkeypatch.setattr(outputs, "check_plan", passing)
     built(tab)
     with tab.page.expect_download(timeout=60000) as download:
         tab.page.click("#export-menu .menu-button")
@@ -37,7 +42,8 @@ def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, 
     dialog = tab.page.wait_for_selector("#export-failed")
     text = dialog.inner_text()
     assert "STL parts could not be made" in text
-    assert "STL parts: internal error (AttributeError: 'Part' object has no attribute 'solid')" in text
+    assert ("STL parts: file stl/excavator-part-01-cab.stl: could not be made "
+            "(AttributeError: 'Part' object has no attribute 'solid')") in text
     assert path.name in text  # what was made is named too
     tab.shot("13-3-export-failed-dialog")
     tab.page.click("#export-failed [data-close].btn")

@@ -63,7 +63,7 @@ def test_every_step_is_laid_out_cleanly(new_tab, width, height):
             tab.page.click("#layer-parts [data-part=neck3]")
             tab.page.wait_for_selector("#badges .badge.ok")
         if stage == "build":
-            tab.page.wait_for_selector("#build-ok")
+            tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
             tab.page.wait_for_selector("#player.playing")
         tab.page.mouse.move(width / 2, height / 2)
         check_layout(tab, width, height, f"{width}x{height} {stage}")

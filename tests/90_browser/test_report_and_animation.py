@@ -14,7 +14,7 @@ def open_built(tab, name="dragon-neck"):
     tab.page.click(f"#gallery [data-example={name}]")
     tab.page.wait_for_function("window.chacra.store.doc.components.length > 0")
     tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-ok")
+    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
 
 
 def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):

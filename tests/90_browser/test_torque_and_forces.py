@@ -19,7 +19,7 @@ def built_excavator(tab):
     tab.page.wait_for_function("window.chacra.store.doc.name === 'Excavator'")
     with tab.page.expect_response("**/api/build") as answer:
         tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-ok")
+    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
     response = answer.value
     return json.loads(response.request.post_data), response.json()
 

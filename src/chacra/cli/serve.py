@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import signal
 import socket
 import sys
 import threading
@@ -75,6 +76,21 @@ def _bind(host: str, port: int | None) -> socket.socket:
                                     "choose one with --port")
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+def _stop_on_sigterm():
+    """Make SIGTERM (``kill PID``) stop the designer as Ctrl+C does: the worker processes shut down, no leak.
+
+    The server answers SIGTERM by shutting down, then raises it again: this handler turns it into the
+    KeyboardInterrupt that Ctrl+C gives. Returns the handler it replaced (None off the main thread).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _interrupt)
+
+
 def _open_when_ready(server, url: str) -> None:
     deadline = time.monotonic() + 15
     while not server.started and time.monotonic() < deadline and not server.should_exit:
@@ -132,12 +148,15 @@ def serve(file: str | Path | None = None, *, host: str = "127.0.0.1", port: int 
               file=sys.stderr, flush=True)
     if open_browser:
         threading.Thread(target=_open_when_ready, args=(server, url), daemon=True).start()
+    previous = _stop_on_sigterm()
     try:
         server.run(sockets=[sock])
-    except KeyboardInterrupt:  # Ctrl+C is how the designer is stopped: not an error
+    except KeyboardInterrupt:  # Ctrl+C (or kill: SIGTERM) is how the designer is stopped: not an error
         pass
     finally:
         sock.close()
         stop_workers()
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     print("chacra designer stopped", flush=True)
     return 0
