@@ -62,7 +62,7 @@ def test_pose_b_is_shown_relative_to_the_parent_and_back_to_a_keeps_it_attached(
     tab.shot("13-6-back-to-pose-a")
 
 
-def test_dragging_near_the_edge_pans_and_selects_no_text(tab):
+def test_dragging_near_the_edge_pans_slowly_stops_when_the_pointer_stops_and_selects_no_text(tab):
     open_excavator_pose(tab)
     start = tab.part_point("bucket")
     cab_before = tab.part_point("cab")
@@ -72,12 +72,25 @@ def test_dragging_near_the_edge_pans_and_selects_no_text(tab):
     mouse.down()
     edge = (box["x"] + box["width"] - 6, box["y"] + box["height"] / 2)
     mouse.move(*edge, steps=12)
-    tab.page.wait_for_timeout(600)  # held at the edge: the view pans
+    for step in range(30):  # moving along the edge pans the view towards it, a little
+        mouse.move(edge[0], edge[1] + (step % 2) * 4)
+        tab.page.wait_for_timeout(16)
+    edge = (edge[0], edge[1] + 4 * (29 % 2))
     cab_during = tab.part_point("cab")
-    assert cab_during[0] < cab_before[0] - 40  # the fixed root is drawn further left: the view moved
+    panned = cab_before[0] - cab_during[0]
+    assert 5 < panned <= 300  # the fixed root is drawn further left: the view moved, slowly and bounded
+    # held still at the edge for a second (the trial's runaway: 485 px/s): the view stays
+    offset = tab.js("[window.chacra.viewport.ox, window.chacra.viewport.oy]")
+    tab.page.wait_for_timeout(1000)
+    assert tab.js("[window.chacra.viewport.ox, window.chacra.viewport.oy]") == offset
     # the dragged part stays under the pointer
     under = tab.page.evaluate(f"document.elementsFromPoint({edge[0]}, {edge[1]}).map(n => n.dataset?.part).filter(Boolean)")
     assert "bucket" in under
+    tab.shot("edge-drag-held")
+    # however long the drag goes on along the edge, the view pans at most 300 px
+    for step in range(200):
+        mouse.move(edge[0] + (step % 2), edge[1])
+    assert cab_before[0] - tab.part_point("cab")[0] <= 300 + 1
     # up into the hint bar and the top bar: no text of the page is selected
     mouse.move(box["x"] + box["width"] / 2, box["y"] - 30, steps=8)
     mouse.up()

@@ -5,19 +5,25 @@ import * as api from "./api.js";
 import { pivotWorld } from "./scene.js";
 
 const CLICK_PX = 4;
-/** Dragging this close to the canvas's edge (px) pans the view towards it, faster the closer. */
+/**
+ * Dragging this close to the canvas's edge (px) pans the view towards it, faster the closer, but only while the
+ * pointer moves: slowly (at most EDGE_SPEED px/s), at most EDGE_MAX_PX in one drag, and not at all while it rests.
+ */
 const EDGE_PX = 36;
-const EDGE_SPEED = 14; // px per frame at the very edge
+const EDGE_SPEED = 150; // px per second with the pointer at the very edge, moving
+const EDGE_MOVE_MS = 40; // one pointer move counts for at most this long: a pointer at rest pans nothing
+const EDGE_MAX_PX = 300; // the most the view pans in one drag
 const AUTO_PAN = new Set(["move", "rotate", "vertex", "freehand", "brush"]);
 
-/** How far to pan this frame for a pointer at `screen` on a canvas of `size` (0, 0 when away from the edges). */
-export function edgePan(screen, size) {
+/** How far to pan for a pointer move at `screen`, `ms` after the last, on a canvas of `size` (0, 0 away from the edges). */
+export function edgePan(screen, size, ms = 16) {
   const push = (position, length) => {
     if (position < EDGE_PX) return Math.min(1, (EDGE_PX - position) / EDGE_PX);
     if (position > length - EDGE_PX) return -Math.min(1, (position - (length - EDGE_PX)) / EDGE_PX);
     return 0;
   };
-  return [push(screen[0], size.width) * EDGE_SPEED, push(screen[1], size.height) * EDGE_SPEED];
+  const step = EDGE_SPEED * Math.min(Math.max(ms, 0), EDGE_MOVE_MS) / 1000;
+  return [push(screen[0], size.width) * step, push(screen[1], size.height) * step];
 }
 
 export function installPointer(app) {
@@ -88,27 +94,27 @@ export function installPointer(app) {
 }
 
 /**
- * While a drag is held near the canvas's edge the view pans towards it, and the dragged thing follows the
- * pointer (which stays where it is on the screen while the world moves under it).
+ * A drag that moves near the canvas's edge pans the view a little towards it, and the dragged thing follows the
+ * pointer (which stays where it is on the screen while the world moves under it). Only pointer moves pan: the
+ * view never runs on by itself while the pointer is held still.
  */
 function autoPan(app, event, screen) {
-  const ui = app.ui;
-  ui.edge = { event, screen };
-  if (ui.edgeFrame) return;
-  const tick = () => {
-    ui.edgeFrame = null;
-    const gesture = ui.gesture;
-    if (!gesture || !ui.edge) return;
-    const [dx, dy] = edgePan(ui.edge.screen, app.viewport.size());
-    if (!dx && !dy) { ui.edge = null; return; }
-    app.viewport.pan(dx, dy);
-    gesture.panned?.(dx, dy);
-    gesture.move?.(ui.edge.event, ui.edge.screen);
-    if (gesture.live) gesture.live(ui.edge.event);
-    app.renderSoon();
-    ui.edgeFrame = requestAnimationFrame(tick);
-  };
-  ui.edgeFrame = requestAnimationFrame(tick);
+  const gesture = app.ui.gesture;
+  if (!gesture) return;
+  const now = event.timeStamp || performance.now();
+  const since = gesture.edgeAt == null ? 16 : now - gesture.edgeAt;
+  gesture.edgeAt = now;
+  let [dx, dy] = edgePan(screen, app.viewport.size(), since);
+  const length = Math.hypot(dx, dy);
+  const left = EDGE_MAX_PX - (gesture.edgePanned || 0);
+  if (!length || left <= 0) return;
+  if (length > left) { dx *= left / length; dy *= left / length; }
+  gesture.edgePanned = (gesture.edgePanned || 0) + Math.min(length, left);
+  app.viewport.pan(dx, dy);
+  gesture.panned?.(dx, dy);
+  gesture.move?.(event, screen);
+  if (gesture.live) gesture.live(event);
+  app.renderSoon();
 }
 
 function hover(app, event) {
