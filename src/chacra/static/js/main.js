@@ -20,6 +20,10 @@ import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
 const SESSION_KEY = "chacra.tab";
+/** The project last edited in this browser (local storage): a reload or a new tab reopens it. */
+const LAST_KEY = "chacra.last";
+const remember = (key, value) => { try { localStorage.setItem(key, JSON.stringify(value)); } catch { /* private mode */ } };
+const forget = (key) => { try { localStorage.removeItem(key); } catch { /* private mode */ } };
 /** JSON with the keys of every object in order: the same document, the same text. */
 const stable = (value) => JSON.stringify(value, (key, v) => (v && typeof v === "object" && !Array.isArray(v)
   ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
@@ -78,6 +82,7 @@ class App {
     this.jobs = new Jobs(this);
     this.frame = null;
     this.overlayFrame = null;
+    window.addEventListener("pagehide", () => { clearTimeout(this.rememberTimer); this.remember(); });
   }
 
   // ---------------------------------------------------------------- state shown
@@ -519,6 +524,7 @@ class App {
     this.setHash();
     this.fit();
     this.render();
+    this.rememberSoon(); // a reload opens this document again
   }
 
   // ---------------------------------------------------------------- the tab's session (survives a reload)
@@ -558,21 +564,44 @@ class App {
 
   bindProject(project) {
     this.project = project;
+    remember(LAST_KEY, { project: project.name });
     this.store.source = project.file || `${project.name}.chacra.json`;
     this.setHash();
-    this.rememberSoon();
+    this.remember(); // at once: a reload right after the first save must find the project
   }
 
-  unbindProject() { this.project = null; this.setHash(); this.autosave.show(); }
+  unbindProject() { this.project = null; forget(LAST_KEY); this.setHash(); this.autosave.show(); }
+
+  /**
+   * After a reload (or a new tab without a project in its address): what was being edited, not the start page.
+   * This tab's last document (its project, or the document itself when it was not saved yet), else the project
+   * last edited in this browser when the server opened no file of its own. Returns whether something was opened.
+   */
+  async reopenLast(initial) {
+    let state = null, last = null;
+    try { state = JSON.parse(sessionStorage.getItem(SESSION_KEY) || "null"); } catch { state = null; }
+    try { last = JSON.parse(localStorage.getItem(LAST_KEY) || "null"); } catch { last = null; }
+    if (state?.project && await this.openProject(state.project, { quiet: true })) return true;
+    if (state?.doc && !state.project) {
+      const checked = await api.post("/api/check", { document: state.doc, source: state.source });
+      if (checked.ok) {
+        this.openView(checked.data, { project: null, source: state.source });
+        this.status(`Reopened ${state.doc.name || "your character"} as you left it (not saved yet: your next edit starts a project).`);
+        return true;
+      }
+    }
+    if (!state && last?.project && !initial?.project && await this.openProject(last.project, { quiet: true })) return true;
+    return false;
+  }
 
   setHash() {
     const hash = this.project ? `#project=${encodeURIComponent(this.project.name)}` : "";
     if (location.hash !== hash) history.replaceState(null, "", hash || location.pathname);
   }
 
-  async openProject(name) {
+  async openProject(name, { quiet = false } = {}) {
     const result = await api.get(`/api/projects/${encodeURIComponent(name)}`);
-    if (!result.ok) { this.status(result.error, "error"); return false; }
+    if (!result.ok) { if (!quiet) this.status(result.error, "error"); return false; }
     this.openView(result.data, { project: result.data.project });
     this.status(`Opened ${result.data.project.file}.`);
     return true;
@@ -814,8 +843,10 @@ async function boot() {
   const table = await api.get("/api/options");
   if (table.ok) app.optionTable = table.data.options;
   const wanted = /#project=([^&]+)/.exec(location.hash);
-  if (!(wanted && await app.openProject(decodeURIComponent(wanted[1])))) {
-    const initial = session.data.initial;
+  const initial = session.data.initial;
+  let reopened = Boolean(wanted && await app.openProject(decodeURIComponent(wanted[1])));
+  if (!reopened) reopened = await app.reopenLast(initial);
+  if (!reopened) {
     app.openView(initial, { project: initial.project, source: initial.project?.file || `${initial.document.name}` });
     app.status(initial.project ? `Opened ${initial.project.file} from the projects folder.` : `Opened ${initial.document.name}. Draw, connect, pose and build.`);
   }
@@ -823,7 +854,7 @@ async function boot() {
   document.body.dataset.ready = "true";
   let seen = false;
   try { seen = localStorage.getItem("chacra.help.seen") === "1"; } catch { seen = false; }
-  if (!seen) dialogs.showHelp(app, true);
+  if (!seen && !reopened) dialogs.showHelp(app, true); // a reload goes on where it was: no welcome again
 }
 
 boot();
