@@ -844,9 +844,9 @@ async function boot() {
   if (table.ok) app.optionTable = table.data.options;
   const wanted = /#project=([^&]+)/.exec(location.hash);
   const initial = session.data.initial;
-  let reopened = Boolean(wanted && await app.openProject(decodeURIComponent(wanted[1])));
-  if (!reopened) reopened = await app.reopenLast(initial);
-  if (!reopened) {
+  const linked = Boolean(wanted && await app.openProject(decodeURIComponent(wanted[1])));
+  const reopened = !linked && await app.reopenLast(initial);
+  if (!linked && !reopened) {
     app.openView(initial, { project: initial.project, source: initial.project?.file || `${initial.document.name}` });
     app.status(initial.project ? `Opened ${initial.project.file} from the projects folder.` : `Opened ${initial.document.name}. Draw, connect, pose and build.`);
   }
