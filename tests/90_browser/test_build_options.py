@@ -118,6 +118,9 @@ def test_an_unposed_joint_is_flagged_and_build_names_it(tab):
     tab.page.wait_for_selector("#build-error")
     assert "stick → bucket" in tab.page.inner_text("#build-error")
     assert "--" not in tab.page.inner_text("#build-error") and "--" not in tab.status()
+    # said first in the panel, above the Build options: seen without scrolling
+    assert tab.js("document.querySelector('#panel').firstElementChild.id") == "build-result"
+    assert tab.page.locator("#build-error").bounding_box()["y"] < 300
     tab.shot("13-2-build-names-the-joint")
     # back in Pose, the joint Build refused is red
     tab.page.click(".stage[data-stage=pose]")

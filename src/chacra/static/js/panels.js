@@ -190,9 +190,7 @@ function buildCard(app) {
   let verdict = "";
   if (ui.building) verdict = `<div class="verdict busy">Designing the mechanism…</div>`;
   else if (ui.buildError && ui.buildError.version === app.store.version) {
-    const e = ui.buildError;
-    const detail = e.kind === "design" && e.body ? `<b>${h(e.body.parent)} → ${h(e.body.child)}</b>: ${h(e.body.reason)}${e.body.hint ? `<span class="hint-text">→ ${h(e.body.hint)}</span>` : ""}` : h(e.message);
-    verdict = `<div class="verdict fail" id="build-error" data-kind="${h(e.kind)}"><span>✕</span><span>${detail}</span></div>`;
+    verdict = ""; // said at the top of the panel (resultCard), where it is seen without scrolling
   } else if (current) {
     verdict = ""; // the result is said at the top of the panel (resultCard), with its problems
   } else if (ui.mechanism) verdict = `<div class="verdict busy">The character changed since the last build: build again.</div>`;
@@ -226,6 +224,12 @@ export function buildHeadline(result) {
 
 /** The top of the Build panel after a build: the headline, then what to fix, visible without scrolling. */
 function resultCard(app) {
+  const ui = app.ui;
+  if (!ui.building && ui.buildError && ui.buildError.version === app.store.version) {
+    const e = ui.buildError;
+    const detail = e.kind === "design" && e.body ? `<b>${h(e.body.parent)} → ${h(e.body.child)}</b>: ${h(e.body.reason)}${e.body.hint ? `<span class="hint-text">→ ${h(e.body.hint)}</span>` : ""}` : h(e.message);
+    return `<div class="card result blocked" id="build-result" data-state="fail"><div class="verdict fail" id="build-error" data-kind="${h(e.kind)}"><span class="verdict-icon">✕</span><span><b class="verdict-title">Cannot be built</b>${detail}</span></div></div>`;
+  }
   if (!app.mechanismCurrent() || app.ui.building) return "";
   const head = buildHeadline(app.ui.mechanism.result);
   return `<div class="card result ${head.state}" id="build-result" data-state="${head.state}">
