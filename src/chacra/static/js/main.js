@@ -20,6 +20,10 @@ import { Jobs } from "./jobs.js";
 
 const $ = (selector) => document.querySelector(selector);
 const SESSION_KEY = "chacra.tab";
+/** The project last edited in this browser (local storage): a reload or a new tab reopens it. */
+const LAST_KEY = "chacra.last";
+const remember = (key, value) => { try { localStorage.setItem(key, JSON.stringify(value)); } catch { /* private mode */ } };
+const forget = (key) => { try { localStorage.removeItem(key); } catch { /* private mode */ } };
 /** JSON with the keys of every object in order: the same document, the same text. */
 const stable = (value) => JSON.stringify(value, (key, v) => (v && typeof v === "object" && !Array.isArray(v)
   ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
@@ -37,6 +41,21 @@ const HINTS = {
   "pose:a": "<b>Pose A</b> is your sketch; adjust it here if needed (children follow). Switch to <b>B</b> for the second pose.",
   "build": "<b>Build</b> — the mechanism that swings the character between its two poses on one motor · <b>Space</b> plays and pauses.",
 };
+
+const counted = (count, word) => `${count} ${word}${count === 1 ? "" : "s"}`;
+
+/** The status line after a build: what was built and, as the report's headline, whether it can be cut. */
+export function buildStatus(name, result) {
+  const items = result.report.items || [];
+  const problems = items.filter((i) => i.severity === "problem").length;
+  const warnings = items.filter((i) => i.severity === "warning").length;
+  const fabrication = result.report.fabrication || { ok: true };
+  const built = `${result.report.connections.length} connections, ${result.scene.bodies.length} parts`;
+  const listed = [problems && counted(problems, "problem"), warnings && counted(warnings, "warning")].filter(Boolean).join(" and ");
+  if (!fabrication.ok && !fabrication.allowed) return [`Built ${name}: ${built}; it cannot be cut yet: ${listed} in the report.`, "error"];
+  if (!fabrication.ok) return [`Built ${name} anyway: ${built}; ${listed} in the report.`, ""];
+  return [`Built ${name}: ${built} to cut${listed ? `; ${listed} in the report.` : "."}`, listed ? "" : "ok"];
+}
 
 class App {
   constructor() {
@@ -63,6 +82,7 @@ class App {
     this.jobs = new Jobs(this);
     this.frame = null;
     this.overlayFrame = null;
+    window.addEventListener("pagehide", () => { clearTimeout(this.rememberTimer); this.remember(); });
   }
 
   // ---------------------------------------------------------------- state shown
@@ -445,10 +465,8 @@ class App {
     this.fit();
     const shown = () => requestAnimationFrame(() => this.metrics.build.push(performance.now() - started));
     if (play) { this.player.onFirstFrame = shown; this.player.play(); } else shown();
-    const items = result.data.report.items || [];
-    const problems = items.filter((i) => i.severity !== "note").length;
-    this.status(`Built ${store.doc.name}: ${result.data.report.connections.length} connections, ${result.data.scene.bodies.length} parts to cut`
-      + (problems ? `; ${problems} warning${problems === 1 ? "" : "s"} in the report.` : "."), problems ? "" : "ok");
+    this.panel.scrollTop = 0; // the result and what to fix are at the top of the panel
+    this.status(...buildStatus(store.doc.name, result.data));
     return true;
   }
 
@@ -506,6 +524,7 @@ class App {
     this.setHash();
     this.fit();
     this.render();
+    this.rememberSoon(); // a reload opens this document again
   }
 
   // ---------------------------------------------------------------- the tab's session (survives a reload)
@@ -545,21 +564,44 @@ class App {
 
   bindProject(project) {
     this.project = project;
+    remember(LAST_KEY, { project: project.name });
     this.store.source = project.file || `${project.name}.chacra.json`;
     this.setHash();
-    this.rememberSoon();
+    this.remember(); // at once: a reload right after the first save must find the project
   }
 
-  unbindProject() { this.project = null; this.setHash(); this.autosave.show(); }
+  unbindProject() { this.project = null; forget(LAST_KEY); this.setHash(); this.autosave.show(); }
+
+  /**
+   * After a reload (or a new tab without a project in its address): what was being edited, not the start page.
+   * This tab's last document (its project, or the document itself when it was not saved yet), else the project
+   * last edited in this browser when the server opened no file of its own. Returns whether something was opened.
+   */
+  async reopenLast(initial) {
+    let state = null, last = null;
+    try { state = JSON.parse(sessionStorage.getItem(SESSION_KEY) || "null"); } catch { state = null; }
+    try { last = JSON.parse(localStorage.getItem(LAST_KEY) || "null"); } catch { last = null; }
+    if (state?.project && await this.openProject(state.project, { quiet: true })) return true;
+    if (state?.doc && !state.project) {
+      const checked = await api.post("/api/check", { document: state.doc, source: state.source });
+      if (checked.ok) {
+        this.openView(checked.data, { project: null, source: state.source });
+        this.status(`Reopened ${state.doc.name || "your character"} as you left it (not saved yet: your next edit starts a project).`);
+        return true;
+      }
+    }
+    if (!state && last?.project && !initial?.project && await this.openProject(last.project, { quiet: true })) return true;
+    return false;
+  }
 
   setHash() {
     const hash = this.project ? `#project=${encodeURIComponent(this.project.name)}` : "";
     if (location.hash !== hash) history.replaceState(null, "", hash || location.pathname);
   }
 
-  async openProject(name) {
+  async openProject(name, { quiet = false } = {}) {
     const result = await api.get(`/api/projects/${encodeURIComponent(name)}`);
-    if (!result.ok) { this.status(result.error, "error"); return false; }
+    if (!result.ok) { if (!quiet) this.status(result.error, "error"); return false; }
     this.openView(result.data, { project: result.data.project });
     this.status(`Opened ${result.data.project.file}.`);
     return true;
@@ -726,9 +768,13 @@ function wirePanel(app) {
     const row = event.target.closest("li[data-item], li[data-report]");
     if (row && app.mechanismCurrent()) {
       const report = app.ui.mechanism.result.report;
-      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}` : `conn-${row.dataset.report}`;
-      const chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
+      // the folded line of the bars outside the outline opens and closes (and shows them all); each of its lines shows its bar
+      if (event.target.closest("summary")) { event.preventDefault(); ui.foldOpen = !ui.foldOpen; }
+      const detail = row.dataset.detail;
+      const source = row.dataset.item !== undefined ? `item-${row.dataset.item}${detail !== undefined ? `-${detail}` : ""}` : `conn-${row.dataset.report}`;
+      let chosen = row.dataset.item !== undefined ? report.items[Number(row.dataset.item)]
         : report.connections.find((c) => `${c.parent}->${c.child}` === row.dataset.report);
+      if (detail !== undefined) chosen = chosen.details[Number(detail)];
       app.highlight(ui.highlight?.source === source ? null : { source, parts: chosen.parts || [], pins: chosen.pins || [] });
       return;
     }
@@ -797,8 +843,10 @@ async function boot() {
   const table = await api.get("/api/options");
   if (table.ok) app.optionTable = table.data.options;
   const wanted = /#project=([^&]+)/.exec(location.hash);
-  if (!(wanted && await app.openProject(decodeURIComponent(wanted[1])))) {
-    const initial = session.data.initial;
+  const initial = session.data.initial;
+  const linked = Boolean(wanted && await app.openProject(decodeURIComponent(wanted[1])));
+  const reopened = !linked && await app.reopenLast(initial);
+  if (!linked && !reopened) {
     app.openView(initial, { project: initial.project, source: initial.project?.file || `${initial.document.name}` });
     app.status(initial.project ? `Opened ${initial.project.file} from the projects folder.` : `Opened ${initial.document.name}. Draw, connect, pose and build.`);
   }
@@ -806,7 +854,7 @@ async function boot() {
   document.body.dataset.ready = "true";
   let seen = false;
   try { seen = localStorage.getItem("chacra.help.seen") === "1"; } catch { seen = false; }
-  if (!seen) dialogs.showHelp(app, true);
+  if (!seen && !reopened) dialogs.showHelp(app, true); // a reload goes on where it was: no welcome again
 }
 
 boot();
