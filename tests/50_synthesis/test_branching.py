@@ -244,3 +244,29 @@ def test_an_inner_part_drives_two_children_from_one_rocker():
     assert fork in structure.rockers  # one propagator on the fork ...
     assert all(p.arm_offset is not None for p in placements)  # ... carries an arm K for each child
     assert chacra.verify(assemble(character, structure), character).ok
+
+
+
+def test_an_idler_is_placed_only_where_its_teeth_clear_the_roots_pins():
+    # a pin fixed on the root would go round inside a turning idler: no layer order or slot clears it
+    from chacra.synthesis.gears import GearSpec, plan_gear_train, tip_radius
+
+    spec = GearSpec()
+    asked = []
+
+    def anywhere(centre, tip):
+        asked.append(tip)
+        return True
+
+    train = plan_gear_train(0j, "a", [("b", 80 + 0j, 1.0)], spec, on_root=anywhere)
+    idlers = [gear for gear in train.gears if gear.limb is None]
+    assert len(idlers) == 1 and asked[-1] == pytest.approx(tip_radius(idlers[0].teeth, spec.module))
+    assert tip_radius(24, 1.5) == pytest.approx(pitch_radius(24, 1.5) + 1.5)
+    pin = idlers[0].centre + 1j * (asked[-1] + 1.0)  # a root pin 1 mm beyond that idler's tips
+
+    def clear_of_the_pin(centre, tip):
+        return abs(centre - pin) >= tip + 3.6
+
+    other = plan_gear_train(0j, "a", [("b", 80 + 0j, 1.0)], spec, on_root=clear_of_the_pin)
+    assert other is not None
+    assert all(abs(g.centre - pin) >= tip_radius(g.teeth, spec.module) + 3.6 for g in other.gears if g.limb is None)

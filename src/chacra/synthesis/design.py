@@ -1013,12 +1013,17 @@ class _Designer:
                 return None
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
-    def on_root(self, centre: complex, holes=()) -> bool:
-        """True where the root can carry a gear's axle: inside its outline (root frame), clear of its other holes."""
+    def on_root(self, centre: complex, holes=(), tip: float = 0.0) -> bool:
+        """True where the root can carry a gear's axle: inside its outline (root frame), clear of its other holes.
+
+        An idler of tip radius ``tip`` keeps its teeth a hole's radius and a wall from the root's other pins:
+        a pin fixed on the root goes round inside a turning gear, which no layer order or slot can clear.
+        """
         if not shapely.contains_xy(self.root_outline, centre.real, centre.imag):
             return False
+        clear = max(self.minimum, tip + self.hardware.hole / 2 + self.hardware.wall) if tip else self.minimum
         gaps = [abs(centre - hole) for hole in holes]
-        return all(gap < 1e-6 or gap >= self.minimum for gap in gaps)
+        return all(gap < 1e-6 or gap >= clear for gap in gaps)
 
     def root_holes(self, structure: Structure) -> list[complex]:
         """The holes of the root so far: its pins, the cranks' axles, the propagators' pivots on it."""
@@ -1046,7 +1051,7 @@ class _Designer:
             if cranks and max(cranks) > root_radius - hardware.hole / 2 - hardware.wall:
                 continue
             train = plan_gear_train(motor_placement.driver_pivot, motor_placement.connection.child, limbs, spec,
-                                    on_root=lambda centre: self.on_root(centre, holes))
+                                    on_root=lambda centre, tip: self.on_root(centre, holes, tip))
             if train is not None:
                 return train
         return None

@@ -19,7 +19,7 @@ import numpy as np
 
 from chacra.geometry import MIN_TEETH, mesh_phase, pitch_radius
 
-__all__ = ["GearSpec", "Gear", "GearTrain", "plan_gear_train"]
+__all__ = ["GearSpec", "Gear", "GearTrain", "plan_gear_train", "tip_radius"]
 
 _CLEARANCE_MODULES = 2.5  # non-meshing gears keep their tips this many modules apart
 
@@ -62,6 +62,11 @@ class GearTrain:
     def ratio(self, mesh: tuple[int, int]) -> float:
         driver, driven = self.gears[mesh[0]], self.gears[mesh[1]]
         return -driver.teeth / driven.teeth
+
+
+def tip_radius(teeth: int, module: float) -> float:
+    """The radius of a spur gear's tips: its pitch radius and one module (the addendum)."""
+    return pitch_radius(teeth, module) + module
 
 
 def _idler_position(first: complex, first_reach: float, second: complex, second_reach: float, side: float):
@@ -126,7 +131,7 @@ def _extend(gears: list[Gear], meshes: list[tuple[int, int]], source: int, chain
 
 def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[str, complex, float]],
                     spec: GearSpec = GearSpec(), motor_rotation: float = 0.0,
-                    on_root: Callable[[complex], bool] | None = None) -> GearTrain | None:
+                    on_root: Callable[[complex, float], bool] | None = None) -> GearTrain | None:
     """Gears from the motor crank to every other limb's crank.
 
     Each new crank gear is reached from the nearest gear already laid out (the
@@ -139,7 +144,8 @@ def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[st
     limbs : list of (child id, crank centre, turn)
         ``turn`` is +1 when that crank must turn like the motor, -1 against it.
     on_root : callable, optional
-        True for a centre (root frame) where the root can carry an axle; idlers elsewhere are refused.
+        ``on_root(centre, tip_radius)``: True where the root can carry an idler of that tip radius
+        on an axle at ``centre`` (root frame); idlers elsewhere are refused.
 
     Returns
     -------
@@ -152,7 +158,8 @@ def plan_gear_train(motor_centre: complex, motor_limb: str, limbs: list[tuple[st
         for source, side in ((k, side) for k in sources for side in (1.0, -1.0)):
             reverse = gears[source].turn != turn  # each mesh reverses: two meshes (one idler) keep the sense
             chain = _chain(gears[source].centre, gears[source].radius, centre, reverse, spec, side)
-            if chain is None or (on_root is not None and not all(on_root(c) for c, _ in chain)):
+            if chain is None or (on_root is not None and not all(on_root(c, tip_radius(t, spec.module))
+                                                                 for c, t in chain)):
                 continue
             trial_gears, trial_meshes = _extend(gears, meshes, source, chain, child, centre, spec)
             if trial_gears[-1].turn == turn and _clear(trial_gears, set(trial_meshes), spec.module):
