@@ -1,11 +1,14 @@
 """Where parts meet during the motion: every body's outline at every motor step, tested at once.
 
-All the steps are laid side by side in one plane (step ``k`` shifted by ``k``
-times a stride wider than the whole mechanism), so that one ``STRtree`` query
-finds every pair of parts whose boxes meet at some step. The exact shapely
-predicates then run vectorized, in rounds: a pair found to collide at one
-step is settled and never tested again, so the cost goes to the pairs that
-come close without touching.
+Every body keeps one grown outline in its own frame, with the disc about its
+centre that holds it. Two bodies (or a body and a pin) can only meet at a step
+where their discs do, which numpy finds for all the steps at once from the
+bodies' poses alone; only those entries get an exact shapely predicate, in the
+frame of one of the two (a rigid motion keeps distances), against its outline
+prepared once. The predicates run vectorized, in rounds: a pair found to meet
+at one step is settled and never tested again, so the cost goes to the pairs
+that come close without touching. Memory grows with the bodies times the steps
+and with the entries tested, never with the steps times the vertices.
 
 The outlines are first grown by half the clearance and by half the largest
 distance their points move from one checked step to the next (then simplified
@@ -17,6 +20,7 @@ between two checked steps are caught at one of them.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -79,17 +83,52 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
     return np.asarray(grown.exterior.coords, dtype=float)[:-1]
 
 
-def step_motion(points: np.ndarray) -> float:
+_CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
+
+
+def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
     """Largest distance a point moves from one step to the next (the last step leads back to the first).
 
     Parameters
     ----------
-    points : ndarray, shape (S, n, 2)
+    points : ndarray, shape (S, n, 2), or (n, 2) body-frame points with ``rows``
+        World points at every step; or body-frame points, placed at ``rows`` a few at a time (and only
+        the vertices of their convex hull, where a rigid motion moves a polygon's points the farthest).
+    rows : ndarray, shape (S, 3), optional
+        Pose rows ``[rotation_deg, tx, ty]``.
     """
-    if len(points) < 2:
+    points = np.asarray(points, dtype=float)
+    if rows is None:
+        if len(points) < 2:
+            return 0.0
+        moves = np.diff(np.concatenate([points, points[:1]]), axis=0)
+        return float(np.max(np.hypot(moves[..., 0], moves[..., 1])))
+    if len(rows) < 2 or not len(points):
         return 0.0
-    moves = np.diff(np.concatenate([points, points[:1]]), axis=0)
-    return float(np.max(np.hypot(moves[..., 0], moves[..., 1])))
+    if len(points) > 8:
+        hull = shapely.convex_hull(shapely.multipoints(points))
+        if hull.geom_type == "Polygon":
+            points = np.asarray(hull.exterior.coords, dtype=float)[:-1]
+    angle = np.radians(rows[:, 0])
+    # a point x moves by (R' - R) x + (t' - t) from one step to the next
+    cos, sin = np.cos(angle), np.sin(angle)
+    d_cos, d_sin = np.roll(cos, -1) - cos, np.roll(sin, -1) - sin
+    d_x, d_y = np.roll(rows[:, 1], -1) - rows[:, 1], np.roll(rows[:, 2], -1) - rows[:, 2]
+    largest = 0.0
+    for begin in range(0, len(points), _CHUNK):
+        x, y = points[begin:begin + _CHUNK, 0][None, :], points[begin:begin + _CHUNK, 1][None, :]
+        move_x = d_cos[:, None] * x - d_sin[:, None] * y + d_x[:, None]
+        move_y = d_sin[:, None] * x + d_cos[:, None] * y + d_y[:, None]
+        largest = max(largest, float(np.max(np.hypot(move_x, move_y))))
+    return largest
+
+
+def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """World points (n, 2), each seen in the frame of a body at its own pose row (n, 3): shape (n, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
 def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
@@ -134,33 +173,46 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class MotionShapes:
-    """Every body's grown outline at every checked step, in one plane.
+    """Every body's grown outline in its own frame, and where it is at every checked step.
 
     Attributes
     ----------
     bodies : tuple of str
     rows : dict of str to ndarray of shape (S, 3)
         Pose rows at the checked steps.
-    geometries : ndarray of shapely Polygon, shape (B, S)
-        Body ``b`` at step ``s`` grown by ``grow[b]``, shifted by ``s * stride`` along x.
+    outlines : tuple of ndarray of shape (m, 2)
+        Body ``b``'s outline grown by ``grow[b]``, in its own frame.
+    polygons : ndarray of shapely Polygon, shape (B,)
+        The same, prepared for repeated predicates.
+    centres : ndarray, shape (B, 2)
+        Body frame centre of each grown outline's box.
+    radii : ndarray, shape (B,)
+        Radius of the disc about the centre that holds the grown outline.
+    paths : ndarray, shape (B, S, 2)
+        World position of each centre at every step.
+    poses : ndarray, shape (B, S, 3)
+        ``rows`` stacked in the order of ``bodies``.
     grow : dict of str to float
         How much each outline was grown: half the clearance and half its motion between steps.
-    stride : float
-    tree : shapely.STRtree
-        Over ``geometries.ravel()``.
+    reach : float
+        The largest distance that will be asked about (sets ``stride``).
     """
 
     bodies: tuple[str, ...]
     rows: dict[str, np.ndarray]
-    geometries: np.ndarray
+    outlines: tuple[np.ndarray, ...]
+    polygons: np.ndarray
+    centres: np.ndarray
+    radii: np.ndarray
+    paths: np.ndarray
+    poses: np.ndarray
     grow: dict[str, float]
-    stride: float
-    tree: shapely.STRtree
+    reach: float = 0.0
 
     @classmethod
     def build(cls, outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], clearance: float = 0.0,
               reach: float = 0.0, round_bodies: frozenset[str] = frozenset()) -> MotionShapes:
-        """Place ``outlines`` (body frame, shape (n, 2) each), grown, at every row of ``rows`` (shape (S, 3) each).
+        """Grow ``outlines`` (body frame, shape (n, 2) each) and follow them over ``rows`` (shape (S, 3) each).
 
         Parameters
         ----------
@@ -169,34 +221,61 @@ class MotionShapes:
         clearance : float
             Grown outlines meet when the parts come closer than this.
         reach : float
-            The largest distance that will be asked about, so that the steps never see each other.
+            The largest distance that will be asked about.
         round_bodies : frozenset of str
             Bodies whose outline is a disc about their origin (gears): they move only as their origin does.
         """
         bodies = tuple(outlines)
-        grow = {}
-        placed = {}
+        grow, grown = {}, []
         for body in bodies:
             outline = np.asarray(outlines[body], dtype=float)
             moving = np.zeros((1, 2)) if body in round_bodies else outline
-            grow[body] = clearance / 2 + step_motion(sweep(moving, rows[body])) / 2
-            placed[body] = sweep(grown_outline(outline, grow[body]), rows[body])
-        low = min(float(p[..., 0].min()) for p in placed.values())
-        high = max(float(p[..., 0].max()) for p in placed.values())
-        stride = (high - low) + 2 * reach + 10.0
-        steps = len(next(iter(rows.values())))
-        shift = (stride * np.arange(steps))[:, None]
-        geometries = np.empty((len(bodies), steps), dtype=object)
-        for b, body in enumerate(bodies):
-            coordinates = placed[body]
-            coordinates[..., 0] += shift
-            geometries[b] = shapely.polygons(coordinates)
-        return cls(bodies, {body: rows[body] for body in bodies}, geometries, grow, stride,
-                   shapely.STRtree(geometries.ravel()))
+            grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
+            grown.append(grown_outline(outline, grow[body]))
+        centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
+        poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
+        paths = np.stack([sweep(c[None, :], p)[:, 0, :] for c, p in zip(centres, poses)]) if bodies else \
+            np.zeros((0, 0, 2))
+        polygons = np.empty(len(bodies), dtype=object)
+        polygons[:] = [shapely.polygons(g) for g in grown]
+        shapely.prepare(polygons)
+        return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, paths,
+                   poses, grow, float(reach))
 
     @property
     def steps(self) -> int:
-        return self.geometries.shape[1]
+        return self.poses.shape[1] if len(self.bodies) else 0
+
+    # -- the old single-plane view, built only when asked for ---------------------------------------------------
+
+    @cached_property
+    def stride(self) -> float:
+        """Shift along x between two steps in :attr:`geometries`, wider than the whole mechanism."""
+        low = float(np.min(self.paths[..., 0] - self.radii[:, None]))
+        high = float(np.max(self.paths[..., 0] + self.radii[:, None]))
+        return (high - low) + 2 * self.reach + 10.0
+
+    @cached_property
+    def geometries(self) -> np.ndarray:
+        """Body ``b`` at step ``s`` grown, shifted by ``s * stride`` along x: shapely Polygons, shape (B, S).
+
+        Built on first use (its memory is the steps times the vertices): the searches here do without it.
+        """
+        geometries = np.empty((len(self.bodies), self.steps), dtype=object)
+        shift = (self.stride * np.arange(self.steps))[:, None]
+        for b, outline in enumerate(self.outlines):
+            coordinates = sweep(outline, self.poses[b])
+            coordinates[..., 0] += shift
+            geometries[b] = shapely.polygons(coordinates)
+        return geometries
+
+    @cached_property
+    def tree(self) -> shapely.STRtree:
+        """A ``STRtree`` over ``geometries.ravel()``."""
+        return shapely.STRtree(self.geometries.ravel())
+
+    # -- the searches -------------------------------------------------------------------------------------------
 
     def close_pairs(self) -> dict[tuple[str, str], int]:
         """Pairs of bodies whose grown outlines meet at some step (the parts come closer than the clearance).
@@ -206,18 +285,39 @@ class MotionShapes:
         dict of (str, str) to int
             Keyed by the pair (in the order of ``bodies``), a step where it happens.
         """
-        flat = self.geometries.ravel()
-        first, second = self.tree.query(flat)  # boxes that meet
-        steps = self.steps
-        body_a, step = np.divmod(first, steps)
-        body_b = second // steps
-        keep = body_a < body_b
-        first, second, body_a, body_b, step = first[keep], second[keep], body_a[keep], body_b[keep], step[keep]
-        pair = body_a * len(self.bodies) + body_b
-        found = _rounds(pair, lambda k: shapely.intersects(flat[first[k]], flat[second[k]]))
+        count = len(self.bodies)
+        firsts, seconds, steps = [], [], []
+        for a in range(count - 1):
+            # discs that meet: the only entries where the outlines can
+            apart = np.hypot(*(self.paths[a + 1:] - self.paths[a][None]).transpose(2, 0, 1))  # (B - a - 1, S)
+            later, step = np.nonzero(apart <= (self.radii[a] + self.radii[a + 1:])[:, None] + 1e-9)
+            firsts.append(np.full(len(step), a))
+            seconds.append(later + a + 1)
+            steps.append(step)
+        if not firsts:
+            return {}
+        first, second, step = (np.concatenate(v).astype(np.int64) for v in (firsts, seconds, steps))
+
+        def test(indices: np.ndarray) -> np.ndarray:
+            # the second body in the first's frame, then the first's prepared outline against it
+            a, b, s = first[indices], second[indices], step[indices]
+            result = np.zeros(len(indices), dtype=bool)
+            order = np.argsort(b, kind="stable")
+            bounds = np.flatnonzero(np.r_[True, b[order][1:] != b[order][:-1], True])
+            for begin, end in zip(bounds[:-1], bounds[1:]):
+                chosen = order[begin:end]
+                body = int(b[chosen[0]])
+                outline = self.outlines[body]
+                moving, seen = self.poses[body, s[chosen]], self.poses[a[chosen], s[chosen]]
+                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+                result[chosen] = shapely.intersects(self.polygons[a[chosen]],
+                                                    shapely.polygons(sweep(outline, relative)))
+            return result
+
+        found = _rounds(first * count + second, test)
         result: dict[tuple[str, str], int] = {}
-        for a, b, s in zip(body_a[found].tolist(), body_b[found].tolist(), step[found].tolist()):
-            result[(self.bodies[a], self.bodies[b])] = s
+        for a, b, s in zip(first[found].tolist(), second[found].tolist(), step[found].tolist()):
+            result.setdefault((self.bodies[a], self.bodies[b]), s)
         return result
 
     def near_paths(self, paths: dict[str, np.ndarray], distance: float) -> dict[str, set[str]]:
@@ -236,23 +336,30 @@ class MotionShapes:
         dict of str to set of str
         """
         names = list(paths)
-        if not names:
-            return {}
-        coordinates = np.stack([paths[name] for name in names]).copy()  # (G, S, 2)
+        if not names or not self.bodies:
+            return {name: set() for name in names}
+        coordinates = np.stack([np.asarray(paths[name], dtype=float) for name in names])  # (G, S, 2)
         reach = distance + np.array([step_motion(coordinates[g][:, None, :]) for g in range(len(names))]) / 2
-        coordinates[..., 0] += (self.stride * np.arange(self.steps))[None, :]
-        flat_points = coordinates.reshape(-1, 2)
-        point_reach = np.repeat(reach, self.steps)
-        boxes = shapely.box(flat_points[:, 0] - point_reach, flat_points[:, 1] - point_reach,
-                            flat_points[:, 0] + point_reach, flat_points[:, 1] + point_reach)
-        first, second = self.tree.query(boxes)
-        path_index = first // self.steps
-        body_index = second // self.steps
-        points = shapely.points(flat_points)
-        flat = self.geometries.ravel()
-        pair = path_index * len(self.bodies) + body_index
-        found = _rounds(pair, lambda k: shapely.dwithin(flat[second[k]], points[first[k]], point_reach[first[k]]))
+        count = len(self.bodies)
+        points, bodies, steps = [], [], []
+        for b in range(count):
+            apart = np.hypot(*(coordinates - self.paths[b][None]).transpose(2, 0, 1))  # (G, S)
+            point, step = np.nonzero(apart <= (self.radii[b] + reach)[:, None] + 1e-9)
+            points.append(point)
+            bodies.append(np.full(len(point), b))
+            steps.append(step)
+        point, body, step = (np.concatenate(v).astype(np.int64) for v in (points, bodies, steps))
+        order = np.lexsort((step, body, point))  # entries of a pair in step order
+        point, body, step = point[order], body[order], step[order]
+
+        def test(indices: np.ndarray) -> np.ndarray:
+            g, b, s = point[indices], body[indices], step[indices]
+            local = _local(coordinates[g, s], self.poses[b, s])
+            return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
+
+        found = _rounds(point * count + body, test)
         near: dict[str, set[str]] = {name: set() for name in names}
-        for g, b in zip(path_index[found].tolist(), body_index[found].tolist()):
+        for g, b in zip(point[found].tolist(), body[found].tolist()):
             near[names[g]].add(self.bodies[b])
         return near
+
