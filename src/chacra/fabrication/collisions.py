@@ -171,6 +171,55 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
     return found
 
 
+_PAIRS_AT_ONCE = 8192  # pairs whose steps are compared at a time: memory bounded by this times the steps
+
+
+def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Boxes ``[x0, y0, x1, y1]`` that hold discs of ``radii`` (shape (N,)) about ``paths`` (N, S, 2) at every step."""
+    low, high = paths.min(axis=1), paths.max(axis=1)
+    return np.column_stack([low - radii[:, None], high + radii[:, None]])
+
+
+def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``."""
+    if not len(first) or not len(second):
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    tree = shapely.STRtree(shapely.box(*second.T))
+    i, j = tree.query(shapely.box(*first.T))
+    order = np.lexsort((j, i))
+    return i[order].astype(np.int64), j[order].astype(np.int64)
+
+
+def _meeting_steps(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radii_b: np.ndarray,
+                   first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The entries ``(i, j, step)`` where disc ``first[k]`` of the a's meets disc ``second[k]`` of the b's.
+
+    Parameters
+    ----------
+    paths_a, paths_b : ndarray, shape (N, S, 2) and (M, S, 2)
+        Centres of the discs at every step.
+    radii_a, radii_b : ndarray, shape (N,) and (M,)
+    first, second : ndarray of int, shape (K,)
+        Pairs to compare.
+
+    Returns
+    -------
+    tuple of three ndarray of int
+        Ordered by pair (as given), then by step.
+    """
+    found_i, found_j, found_s = [], [], []
+    for begin in range(0, len(first), _PAIRS_AT_ONCE):
+        i, j = first[begin:begin + _PAIRS_AT_ONCE], second[begin:begin + _PAIRS_AT_ONCE]
+        gap = paths_a[i] - paths_b[j]  # (k, S, 2)
+        pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (radii_a[i] + radii_b[j])[:, None] + 1e-9)
+        found_i.append(i[pair])
+        found_j.append(j[pair])
+        found_s.append(step)
+    if not found_i:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    return tuple(np.concatenate(v).astype(np.int64) for v in (found_i, found_j, found_s))
+
+
 @dataclass(frozen=True, eq=False)
 class MotionShapes:
     """Every body's grown outline in its own frame, and where it is at every checked step.
@@ -286,18 +335,11 @@ class MotionShapes:
             Keyed by the pair (in the order of ``bodies``), a step where it happens.
         """
         count = len(self.bodies)
-        firsts, seconds, steps = [], [], []
-        for a in range(count - 1):
-            # discs that meet: the only entries where the outlines can
-            apart = np.hypot(*(self.paths[a + 1:] - self.paths[a][None]).transpose(2, 0, 1))  # (B - a - 1, S)
-            later, step = np.nonzero(apart <= (self.radii[a] + self.radii[a + 1:])[:, None] + 1e-9)
-            firsts.append(np.full(len(step), a))
-            seconds.append(later + a + 1)
-            steps.append(step)
-        if not firsts:
-            return {}
-        first, second, step = (np.concatenate(v).astype(np.int64) for v in (firsts, seconds, steps))
-
+        boxes = _swept_boxes(self.paths, self.radii)
+        first, second = _box_pairs(boxes, boxes)
+        keep = first < second
+        first, second, step = _meeting_steps(self.paths, self.radii, self.paths, self.radii, first[keep],
+                                             second[keep])
         def test(indices: np.ndarray) -> np.ndarray:
             # the second body in the first's frame, then the first's prepared outline against it
             a, b, s = first[indices], second[indices], step[indices]
@@ -339,18 +381,12 @@ class MotionShapes:
         if not names or not self.bodies:
             return {name: set() for name in names}
         coordinates = np.stack([np.asarray(paths[name], dtype=float) for name in names])  # (G, S, 2)
-        reach = distance + np.array([step_motion(coordinates[g][:, None, :]) for g in range(len(names))]) / 2
+        moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
+        steps = np.hypot(moves[..., 0], moves[..., 1])
+        reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
         count = len(self.bodies)
-        points, bodies, steps = [], [], []
-        for b in range(count):
-            apart = np.hypot(*(coordinates - self.paths[b][None]).transpose(2, 0, 1))  # (G, S)
-            point, step = np.nonzero(apart <= (self.radii[b] + reach)[:, None] + 1e-9)
-            points.append(point)
-            bodies.append(np.full(len(point), b))
-            steps.append(step)
-        point, body, step = (np.concatenate(v).astype(np.int64) for v in (points, bodies, steps))
-        order = np.lexsort((step, body, point))  # entries of a pair in step order
-        point, body, step = point[order], body[order], step[order]
+        point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
+        point, body, step = _meeting_steps(coordinates, reach, self.paths, self.radii, point, body)
 
         def test(indices: np.ndarray) -> np.ndarray:
             g, b, s = point[indices], body[indices], step[indices]
