@@ -22,6 +22,10 @@ For every case it also prints the shortest arm (the two closest holes of any one
 - growth no faster than linear: the 100-part chain's time per part at most
   the 30-part chain's, i.e. ``t(100) / t(30) <= 100 / 30``.
 
+A built-in example that the fabrication check refuses (``UnbuildableError``) is still timed: every run
+passes ``allow_unbuildable=True``, which does the same work and returns the design with its problems;
+the problems are counted in the "fab" column.
+
 This is a script, not a test: timings depend on the machine and its load
 (the load average is printed with the figures).
 """
@@ -35,6 +39,7 @@ import time
 from dataclasses import dataclass
 
 import chacra
+from chacra.app.design import design_checked
 from chacra.examples import chain_character, example, example_names
 from chacra.errors import DesignError
 from chacra.synthesis import design as synthesis_design
@@ -73,6 +78,8 @@ class Timing:
         The two closest holes of any one part (at least 5.2 mm with the default 3 mm pins).
     levers : int
         Levers added (tabs carrying a pin beyond a part's outline).
+    fabrication_problems : int
+        Problems the fabrication check found in the design (0: it can be cut and assembled).
     """
 
     name: str
@@ -86,6 +93,7 @@ class Timing:
     ok: bool
     shortest_arm_mm: float = float("nan")
     levers: int = 0
+    fabrication_problems: int = 0
 
     @property
     def total_ms(self) -> float:
@@ -100,23 +108,24 @@ def _milliseconds(function) -> tuple[float, object]:
 
 def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
     """Time one character: a warm-up run, then up to ``repeats`` runs or ``budget_s`` seconds of them."""
-    design_first, mechanism = _milliseconds(lambda: chacra.design(character))
+    design_first, mechanism = _milliseconds(lambda: chacra.design(character, allow_unbuildable=True))
     verify_first, report = _milliseconds(lambda: chacra.verify(mechanism, character))
     first = design_first + verify_first
     # a slow case gets fewer repeats (at least one): the budget bounds the whole case
     count = max(1, min(repeats, int(budget_s * 1e3 // max(first, 1e-3))))
     designs, verifies, unfabricated, searches = [], [], [], []
     for _ in range(count):
-        elapsed, mechanism = _milliseconds(lambda: chacra.design(character))
+        elapsed, mechanism = _milliseconds(lambda: chacra.design(character, allow_unbuildable=True))
         designs.append(elapsed)
         elapsed, report = _milliseconds(lambda: chacra.verify(mechanism, character))
         verifies.append(elapsed)
         unfabricated.append(_milliseconds(lambda: synthesis_design(character))[0])
         searches.append(_milliseconds(lambda: synthesize(character))[0])
     _, built = design_with_report(character)
+    _, _, check = design_checked(character, allow_unbuildable=True)
     return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
                   statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok),
-                  built.shortest_arm_mm, len(built.levers))
+                  built.shortest_arm_mm, len(built.levers), len(check.problems) if check is not None else 0)
 
 
 def _verdict(value: float, target: float) -> str:
@@ -125,7 +134,7 @@ def _verdict(value: float, target: float) -> str:
 
 def _print_table(timings: list[Timing]) -> None:
     header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'d+v/part':>10}{'no fab':>9}"
-              f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}  {'ok':<4}target (design + verify)")
+              f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}{'fab':>5}  {'ok':<4}target (design + verify)")
     print(header)
     print("-" * len(header))
     for t in timings:
@@ -136,7 +145,8 @@ def _print_table(timings: list[Timing]) -> None:
         note = _verdict(t.total_ms, target) if target is not None else ""
         print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}"
               f"{t.total_ms / t.parts:>10.2f}{t.unfabricated_ms:>9.1f}{t.synthesize_ms:>9.1f}{t.first_ms:>9.1f}"
-              f"{t.repeats:>6}{t.shortest_arm_mm:>8.2f}{t.levers:>7}  {'yes' if t.ok else 'NO':<4}{note}")
+              f"{t.repeats:>6}{t.shortest_arm_mm:>8.2f}{t.levers:>7}{t.fabrication_problems:>5}  "
+              f"{'yes' if t.ok else 'NO':<4}{note}")
 
 
 def _print_growth(chains: dict[int, Timing]) -> None:

@@ -9,10 +9,19 @@ prints the median of a few runs after a warm-up, the stages of the layout,
 and the figures of the result: layers against their lower bound, pins,
 spacer rings, and the check's problems by kind.
 
-Targets (issue 11), printed next to the figures:
+Targets (issues 11 and 14), printed next to the figures:
 
 - Dragon neck: design + layout (+ check) at most 150 ms;
-- chain of 100 parts: design + layout (+ check) at most 2 s.
+- chain of 100 parts: design + layout (+ check) at most 2 s;
+- growth near linear: ``t(100) / t(30) <= 100 / 30`` for the chains.
+
+The chains are those of ``benchmarks/design.py`` (``CHAIN_LINK``: links of 80 x 30 mm turning 20 degrees;
+``chain_character``'s default links are too narrow for 3 mm pins and are refused). A case that cannot be
+designed is reported as refused, never a stopped benchmark.
+
+Memory (issue 14): after the timed runs, one more layout and check of each case run under
+``tracemalloc``; its peak (the Python heap: numpy arrays and Python objects; GEOS's own allocations are
+not traced) is printed in MB, with the peak per body.
 
 This is a script, not a test: timings depend on the machine and its load
 (the load average is printed with the figures).
@@ -24,7 +33,9 @@ import argparse
 import os
 import statistics
 import time
+import tracemalloc
 
+from chacra.errors import DesignError
 from chacra.examples import chain_character, example, example_names
 from chacra.fabrication import plan_fabrication
 from chacra.fabrication.check import check_plan
@@ -34,6 +45,20 @@ __all__ = ["main", "time_case"]
 
 #: Design + layout + check targets in milliseconds.
 TARGETS_MS = {"dragon-neck": 150.0, "chain-100": 2000.0}
+
+
+#: The chains' links, as benchmarks/design.py's CHAIN_LINK: 80 mm long, 30 mm wide, turning 20 degrees.
+CHAIN_LINK = {"link_length": 80.0, "link_width": 30.0, "turn_deg": 20.0}
+
+
+def peak_memory(mechanism) -> float:
+    """Peak traced memory (MB) of one layout and check of ``mechanism`` (untimed: tracing slows it down)."""
+    tracemalloc.start()
+    try:
+        check_plan(plan_fabrication(mechanism))
+        return tracemalloc.get_traced_memory()[1] / 1e6
+    finally:
+        tracemalloc.stop()
 
 
 def _ms(function):
@@ -60,7 +85,7 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> dict:
     stage = {key: statistics.median(s[key] for s in stages) * 1e3 for key in ("parts", "collisions", "layers")}
     return {"name": name, "bodies": len(mechanism.bodies), "design": statistics.median(designs),
             "layout": statistics.median(layouts), "check": statistics.median(checks), "stages": stage,
-            "figures": check.figures(), "problems": check.counts(), "runs": count}
+            "figures": check.figures(), "problems": check.counts(), "runs": count, "peak_mb": peak_memory(mechanism)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -72,13 +97,19 @@ def main(argv: list[str] | None = None) -> int:
     arguments = parser.parse_args(argv)
     names = example_names() if arguments.examples is None else arguments.examples
     cases = [(name, example(name)) for name in names]
-    cases += [(f"chain-{n}", chain_character(n)) for n in arguments.chains]
-    results = [time_case(name, character, arguments.repeats, arguments.budget) for name, character in cases]
+    cases += [(f"chain-{n}", chain_character(n, **CHAIN_LINK)) for n in arguments.chains]
+    results, refused = [], []
+    for name, character in cases:
+        try:
+            results.append(time_case(name, character, arguments.repeats, arguments.budget))
+        except DesignError as error:  # reported, not timed: the benchmark goes on
+            refused.append(f"{name}: refused: {error}")
     load = os.getloadavg()
     print("design (chacra.synthesis.design) + layout (plan_fabrication) + check (check_plan), ms, median")
     print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
     header = (f"{'case':<15}{'bodies':>7}{'design':>9}{'layout':>9}{'check':>8}{'total':>9}  "
-              f"{'parts':>7}{'collide':>8}{'layers':>8}  {'layers/lb':>9}{'pins':>6}{'rings':>6}  problems; target")
+              f"{'parts':>7}{'collide':>8}{'layers':>8}  {'layers/lb':>9}{'pins':>6}{'rings':>6}{'peak MB':>9}"
+              f"{'kB/body':>8}  problems; target")
     print(header)
     print("-" * len(header))
     for r in results:
@@ -89,9 +120,28 @@ def main(argv: list[str] | None = None) -> int:
         problems = ", ".join(f"{k} {v}" for k, v in r["problems"].items()) or "none"
         print(f"{r['name']:<15}{r['bodies']:>7}{r['design']:>9.1f}{r['layout']:>9.1f}{r['check']:>8.1f}"
               f"{total:>9.1f}  {stages['parts']:>7.1f}{stages['collisions']:>8.1f}{stages['layers']:>8.1f}  "
-              f"{figures['layers']:>4}/{figures['lower_bound']:<4}{figures['pins']:>6}{figures['spacer_rings']:>6}  "
-              f"{problems}; {verdict}")
+              f"{figures['layers']:>4}/{figures['lower_bound']:<4}{figures['pins']:>6}{figures['spacer_rings']:>6}"
+              f"{r['peak_mb']:>9.1f}{r['peak_mb'] * 1e3 / r['bodies']:>8.1f}  {problems}; {verdict}")
+    for line in refused:
+        print(line)
+    _print_growth({r["name"]: r for r in results})
     return 0
+
+
+def _print_growth(by_name: dict) -> None:
+    """t(100) / t(30) of the chains, against 100 / 30 (no faster than linear), and the same for the peak memory."""
+    small, large = by_name.get("chain-30"), by_name.get("chain-100")
+    if small is None or large is None:
+        return
+    limit = 100 / 30
+    print()
+    print("growth (chains of 30 and 100 parts):")
+    for label, value in (("total", lambda r: r["design"] + r["layout"] + r["check"]),
+                         ("design", lambda r: r["design"]), ("layout", lambda r: r["layout"]),
+                         ("check", lambda r: r["check"]), ("peak memory", lambda r: r["peak_mb"])):
+        ratio = value(large) / max(value(small), 1e-9)
+        print(f"  {label:<12} {value(small):9.1f} -> {value(large):9.1f};  t(100)/t(30) = {ratio:5.2f} "
+              f"vs 100/30 = {limit:.2f}  {'PASS' if ratio <= limit else 'FAIL'} (no faster than linear)")
 
 
 if __name__ == "__main__":

@@ -84,6 +84,7 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 
 
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
+_HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
 
 
 def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
@@ -105,22 +106,31 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
         return float(np.max(np.hypot(moves[..., 0], moves[..., 1])))
     if len(rows) < 2 or not len(points):
         return 0.0
-    if len(points) > 8:
+    if len(points) > _HULL_ABOVE:  # a rigid motion moves a polygon's points the farthest at its hull's vertices
         hull = shapely.convex_hull(shapely.multipoints(points))
         if hull.geom_type == "Polygon":
             points = np.asarray(hull.exterior.coords, dtype=float)[:-1]
     angle = np.radians(rows[:, 0])
     # a point x moves by (R' - R) x + (t' - t) from one step to the next
     cos, sin = np.cos(angle), np.sin(angle)
-    d_cos, d_sin = np.roll(cos, -1) - cos, np.roll(sin, -1) - sin
-    d_x, d_y = np.roll(rows[:, 1], -1) - rows[:, 1], np.roll(rows[:, 2], -1) - rows[:, 2]
+    following = np.r_[1:len(rows), 0]
+    d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
+    d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
     largest = 0.0
     for begin in range(0, len(points), _CHUNK):
-        x, y = points[begin:begin + _CHUNK, 0][None, :], points[begin:begin + _CHUNK, 1][None, :]
-        move_x = d_cos[:, None] * x - d_sin[:, None] * y + d_x[:, None]
-        move_y = d_sin[:, None] * x + d_cos[:, None] * y + d_y[:, None]
-        largest = max(largest, float(np.max(np.hypot(move_x, move_y))))
-    return largest
+        x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
+        move_x = d_cos * x - d_sin * y + d_x
+        move_y = d_sin * x + d_cos * y + d_y
+        largest = max(largest, float(np.max(move_x * move_x + move_y * move_y)))
+    return float(np.sqrt(largest))
+
+
+def _placed(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Body-frame points (n, 2), each at its own pose row (n, 3): world points, shape (n, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
+                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
 
 
 def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
@@ -190,9 +200,13 @@ def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.nd
     return i[order].astype(np.int64), j[order].astype(np.int64)
 
 
-def _meeting_steps(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radii_b: np.ndarray,
-                   first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The entries ``(i, j, step)`` where disc ``first[k]`` of the a's meets disc ``second[k]`` of the b's.
+def _meeting(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radii_b: np.ndarray,
+             first: np.ndarray, second: np.ndarray, refine, test) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs ``(first[k], second[k])`` that meet at some step by ``test``, with a step where they do.
+
+    An entry (a pair at a step) gets the exact ``test`` only where the pair's discs meet. Each pair's
+    first such entry is tested at once: most pairs that meet (parts pinned together) are settled there;
+    the other entries of the rest, where ``refine`` keeps them, go through :func:`_rounds`.
 
     Parameters
     ----------
@@ -201,23 +215,47 @@ def _meeting_steps(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray
     radii_a, radii_b : ndarray, shape (N,) and (M,)
     first, second : ndarray of int, shape (K,)
         Pairs to compare.
+    refine : callable
+        ``refine(i, j, step) -> ndarray of bool``: a finer test of the entries whose discs meet.
+    test : callable
+        ``test(i, j, step) -> ndarray of bool``: the exact predicate on entries.
 
     Returns
     -------
     tuple of three ndarray of int
-        Ordered by pair (as given), then by step.
+        ``i``, ``j`` and a step of every pair that meets.
     """
-    found_i, found_j, found_s = [], [], []
+    empty = np.zeros(0, dtype=np.int64)
+    settled_i, settled_j, settled_s = [empty], [empty], [empty]
+    rest_i, rest_j, rest_s = [empty], [empty], [empty]
     for begin in range(0, len(first), _PAIRS_AT_ONCE):
         i, j = first[begin:begin + _PAIRS_AT_ONCE], second[begin:begin + _PAIRS_AT_ONCE]
         gap = paths_a[i] - paths_b[j]  # (k, S, 2)
         pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (radii_a[i] + radii_b[j])[:, None] + 1e-9)
-        found_i.append(i[pair])
-        found_j.append(j[pair])
-        found_s.append(step)
-    if not found_i:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    return tuple(np.concatenate(v).astype(np.int64) for v in (found_i, found_j, found_s))
+        if not len(pair):
+            continue
+        i, j = i[pair], j[pair]
+        starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
+        hits = np.asarray(test(i[starts], j[starts], step[starts]), dtype=bool)
+        settled_i.append(i[starts][hits])
+        settled_j.append(j[starts][hits])
+        settled_s.append(step[starts][hits])
+        open_pairs = np.zeros(int(pair.max()) + 1, dtype=bool)
+        open_pairs[pair[starts][~hits]] = True
+        later = np.flatnonzero(open_pairs[pair] & ~starts)
+        later = later[refine(i[later], j[later], step[later])]
+        rest_i.append(i[later])
+        rest_j.append(j[later])
+        rest_s.append(step[later])
+    i, j, step = (np.concatenate(v).astype(np.int64) for v in (rest_i, rest_j, rest_s))
+    if len(i):
+        keys = i * (int(j.max()) + 1) + j
+        found = _rounds(keys, lambda k: test(i[k], j[k], step[k]))
+        starts = np.r_[True, keys[found][1:] != keys[found][:-1]]  # one step per pair
+        settled_i.append(i[found][starts])
+        settled_j.append(j[found][starts])
+        settled_s.append(step[found][starts])
+    return tuple(np.concatenate(v).astype(np.int64) for v in (settled_i, settled_j, settled_s))
 
 
 @dataclass(frozen=True, eq=False)
@@ -237,6 +275,8 @@ class MotionShapes:
         Body frame centre of each grown outline's box.
     radii : ndarray, shape (B,)
         Radius of the disc about the centre that holds the grown outline.
+    extents : ndarray, shape (B, 2)
+        Half width and half height of the grown outline's box (body frame).
     paths : ndarray, shape (B, S, 2)
         World position of each centre at every step.
     poses : ndarray, shape (B, S, 3)
@@ -253,6 +293,7 @@ class MotionShapes:
     polygons: np.ndarray
     centres: np.ndarray
     radii: np.ndarray
+    extents: np.ndarray
     paths: np.ndarray
     poses: np.ndarray
     grow: dict[str, float]
@@ -283,13 +324,14 @@ class MotionShapes:
             grown.append(grown_outline(outline, grow[body]))
         centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
         radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
+        extents = np.array([(g.max(axis=0) - g.min(axis=0)) / 2 for g in grown]).reshape(-1, 2)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
         paths = np.stack([sweep(c[None, :], p)[:, 0, :] for c, p in zip(centres, poses)]) if bodies else \
             np.zeros((0, 0, 2))
         polygons = np.empty(len(bodies), dtype=object)
         polygons[:] = [shapely.polygons(g) for g in grown]
         shapely.prepare(polygons)
-        return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, paths,
+        return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
                    poses, grow, float(reach))
 
     @property
@@ -324,6 +366,23 @@ class MotionShapes:
         """A ``STRtree`` over ``geometries.ravel()``."""
         return shapely.STRtree(self.geometries.ravel())
 
+    def _boxes_meet(self, a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Whether the boxes of bodies ``a`` and ``b`` (shape (K,) each) can meet at steps ``s``.
+
+        Each box, turned into the other body's frame, is held by an axis-aligned box there: when that
+        misses the other's box (either way round), so do the outlines.
+        """
+        meet = np.ones(len(a), dtype=bool)
+        for seen, moving in ((a, b), (b, a)):
+            fixed, other = self.poses[seen, s], self.poses[moving, s]
+            turn = np.radians(other[:, 0] - fixed[:, 0])
+            cos, sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
+            centre = _local(_placed(self.centres[moving], other), fixed)
+            extent = self.extents[moving]
+            held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
+            meet &= (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+        return meet
+
     # -- the searches -------------------------------------------------------------------------------------------
 
     def close_pairs(self) -> dict[tuple[str, str], int]:
@@ -334,33 +393,32 @@ class MotionShapes:
         dict of (str, str) to int
             Keyed by the pair (in the order of ``bodies``), a step where it happens.
         """
-        count = len(self.bodies)
         boxes = _swept_boxes(self.paths, self.radii)
         first, second = _box_pairs(boxes, boxes)
         keep = first < second
-        first, second, step = _meeting_steps(self.paths, self.radii, self.paths, self.radii, first[keep],
-                                             second[keep])
-        def test(indices: np.ndarray) -> np.ndarray:
-            # the second body in the first's frame, then the first's prepared outline against it
-            a, b, s = first[indices], second[indices], step[indices]
-            result = np.zeros(len(indices), dtype=bool)
-            order = np.argsort(b, kind="stable")
-            bounds = np.flatnonzero(np.r_[True, b[order][1:] != b[order][:-1], True])
-            for begin, end in zip(bounds[:-1], bounds[1:]):
-                chosen = order[begin:end]
-                body = int(b[chosen[0]])
-                outline = self.outlines[body]
-                moving, seen = self.poses[body, s[chosen]], self.poses[a[chosen], s[chosen]]
-                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
-                result[chosen] = shapely.intersects(self.polygons[a[chosen]],
-                                                    shapely.polygons(sweep(outline, relative)))
-            return result
 
-        found = _rounds(first * count + second, test)
-        result: dict[tuple[str, str], int] = {}
-        for a, b, s in zip(first[found].tolist(), second[found].tolist(), step[found].tolist()):
-            result.setdefault((self.bodies[a], self.bodies[b]), s)
-        return result
+        flat = np.concatenate(self.outlines) if self.outlines else np.zeros((0, 2))
+        sizes = np.array([len(outline) for outline in self.outlines], dtype=np.int64)
+        offsets = np.r_[0, np.cumsum(sizes)[:-1]]
+
+        def test(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            # the second body in the first's frame (all entries at once, outlines of any size), then the
+            # first's prepared outline against it
+            if not len(a):
+                return np.zeros(0, dtype=bool)
+            moving, seen = self.poses[b, s], self.poses[a, s]
+            relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+            entry = np.repeat(np.arange(len(a)), sizes[b])
+            vertex = np.arange(len(entry)) - np.repeat(np.cumsum(sizes[b]) - sizes[b], sizes[b]) + offsets[b][entry]
+            placed = _placed(flat[vertex], relative[entry])
+            rings = shapely.linearrings(placed, indices=entry)
+            return shapely.intersects(self.polygons[a], shapely.polygons(rings))
+
+        first, second, step = _meeting(self.paths, self.radii, self.paths, self.radii, first[keep], second[keep],
+                                       self._boxes_meet, test)
+        order = np.lexsort((second, first))
+        return {(self.bodies[a], self.bodies[b]): s
+                for a, b, s in zip(first[order].tolist(), second[order].tolist(), step[order].tolist())}
 
     def near_paths(self, paths: dict[str, np.ndarray], distance: float) -> dict[str, set[str]]:
         """The bodies whose grown outlines come within ``distance`` of each moving point.
@@ -384,18 +442,19 @@ class MotionShapes:
         moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
         steps = np.hypot(moves[..., 0], moves[..., 1])
         reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
-        count = len(self.bodies)
         point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
-        point, body, step = _meeting_steps(coordinates, reach, self.paths, self.radii, point, body)
 
-        def test(indices: np.ndarray) -> np.ndarray:
-            g, b, s = point[indices], body[indices], step[indices]
+        def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            # the point in the body's frame, within its box grown by the reach
+            offset = np.abs(_local(coordinates[g, s], self.poses[b, s]) - self.centres[b])
+            return (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+
+        def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             local = _local(coordinates[g, s], self.poses[b, s])
             return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
 
-        found = _rounds(point * count + body, test)
+        point, body, _ = _meeting(coordinates, reach, self.paths, self.radii, point, body, in_box, test)
         near: dict[str, set[str]] = {name: set() for name in names}
-        for g, b in zip(point[found].tolist(), body[found].tolist()):
+        for g, b in zip(point.tolist(), body.tolist()):
             near[names[g]].add(self.bodies[b])
         return near
-
