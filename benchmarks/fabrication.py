@@ -61,9 +61,13 @@ def peak_memory(mechanism) -> float:
         tracemalloc.stop()
 
 
+_CPU: list[float] = []  # CPU milliseconds of the last timed runs (this process's own, whatever the load)
+
+
 def _ms(function):
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     result = function()
+    _CPU.append((time.process_time() - cpu) * 1e3)
     return (time.perf_counter() - start) * 1e3, result
 
 
@@ -72,9 +76,10 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> dict:
     first, mechanism = _ms(lambda: synthesis_design(character))
     layout_first, plan = _ms(lambda: plan_fabrication(mechanism))
     count = max(1, min(repeats, int(budget_s * 1e3 // max(first + layout_first, 1e-3))))
-    designs, layouts, checks, stages = [], [], [], []
+    designs, layouts, checks, stages, cpus = [], [], [], [], []
     check = None
     for _ in range(count):
+        _CPU.clear()
         elapsed, mechanism = _ms(lambda: synthesis_design(character))
         designs.append(elapsed)
         elapsed, plan = _ms(lambda: plan_fabrication(mechanism))
@@ -82,9 +87,11 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> dict:
         stages.append(plan.timings)
         elapsed, check = _ms(lambda: check_plan(plan))
         checks.append(elapsed)
+        cpus.append(sum(_CPU))
     stage = {key: statistics.median(s[key] for s in stages) * 1e3 for key in ("parts", "collisions", "layers")}
     return {"name": name, "bodies": len(mechanism.bodies), "design": statistics.median(designs),
             "layout": statistics.median(layouts), "check": statistics.median(checks), "stages": stage,
+            "cpu": statistics.median(cpus),
             "figures": check.figures(), "problems": check.counts(), "runs": count, "peak_mb": peak_memory(mechanism)}
 
 
@@ -107,7 +114,8 @@ def main(argv: list[str] | None = None) -> int:
     load = os.getloadavg()
     print("design (chacra.synthesis.design) + layout (plan_fabrication) + check (check_plan), ms, median")
     print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
-    header = (f"{'case':<15}{'bodies':>7}{'design':>9}{'layout':>9}{'check':>8}{'total':>9}  "
+    print("cpu = CPU time of design + layout + check in this process (less sensitive to the load than the rest)")
+    header = (f"{'case':<15}{'bodies':>7}{'design':>9}{'layout':>9}{'check':>8}{'total':>9}{'cpu':>8}  "
               f"{'parts':>7}{'collide':>8}{'layers':>8}  {'layers/lb':>9}{'pins':>6}{'rings':>6}{'peak MB':>9}"
               f"{'kB/body':>8}  problems; target")
     print(header)
@@ -119,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
         figures, stages = r["figures"], r["stages"]
         problems = ", ".join(f"{k} {v}" for k, v in r["problems"].items()) or "none"
         print(f"{r['name']:<15}{r['bodies']:>7}{r['design']:>9.1f}{r['layout']:>9.1f}{r['check']:>8.1f}"
-              f"{total:>9.1f}  {stages['parts']:>7.1f}{stages['collisions']:>8.1f}{stages['layers']:>8.1f}  "
+              f"{total:>9.1f}{r['cpu']:>8.1f}  {stages['parts']:>7.1f}{stages['collisions']:>8.1f}{stages['layers']:>8.1f}  "
               f"{figures['layers']:>4}/{figures['lower_bound']:<4}{figures['pins']:>6}{figures['spacer_rings']:>6}"
               f"{r['peak_mb']:>9.1f}{r['peak_mb'] * 1e3 / r['bodies']:>8.1f}  {problems}; {verdict}")
     for line in refused:
@@ -136,7 +144,7 @@ def _print_growth(by_name: dict) -> None:
     limit = 100 / 30
     print()
     print("growth (chains of 30 and 100 parts):")
-    for label, value in (("total", lambda r: r["design"] + r["layout"] + r["check"]),
+    for label, value in (("total", lambda r: r["design"] + r["layout"] + r["check"]), ("cpu", lambda r: r["cpu"]),
                          ("design", lambda r: r["design"]), ("layout", lambda r: r["layout"]),
                          ("check", lambda r: r["check"]), ("peak memory", lambda r: r["peak_mb"])):
         ratio = value(large) / max(value(small), 1e-9)

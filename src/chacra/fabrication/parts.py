@@ -138,14 +138,18 @@ def generated_outline(points: np.ndarray, settings: FabricationSettings) -> np.n
     if len(points) == 0:
         points = np.zeros((1, 2))
     hub = points[_hub(points)]
-    spokes = [Point(hub).buffer(radius, quad_segs=quarter)]
-    for point in points:
-        if np.hypot(*(point - hub)) > 1e-9:
-            spokes.append(LineString([hub, point]).buffer(radius, quad_segs=quarter))
-    shape = shapely.union_all(spokes)
-    if len(spokes) > 2:  # round the corners where the arms meet
-        shape = shape.buffer(radius, quad_segs=quarter).buffer(-radius, quad_segs=quarter)
-        shape = shapely.union(shape, shapely.union_all(spokes))
+    others = [point for point in points if np.hypot(*(point - hub)) > 1e-9]
+    disc = Point(hub).buffer(radius, quad_segs=quarter)
+    if not others:
+        return polygon_of(disc)
+    spokes = shapely.buffer(shapely.linestrings([[hub, point] for point in others]), radius, quad_segs=quarter)
+    shape = shapely.union_all(np.r_[np.array([disc], dtype=object), spokes])
+    if len(others) > 1:
+        # round the corners where the arms meet: close the slots (grow by the radius, shrink back). The slots
+        # grown by the radius are the spokes' lines grown by twice the radius, far cheaper to make from the lines
+        skeleton = shapely.multilinestrings([[hub, point] for point in others])
+        closed = skeleton.buffer(2 * radius, quad_segs=quarter).buffer(-radius, quad_segs=quarter)
+        shape = shapely.union(closed, shape)  # the slots themselves, whole (their arcs are inscribed)
     return polygon_of(shape)
 
 
