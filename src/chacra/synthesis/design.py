@@ -26,7 +26,7 @@ from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Connection
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -464,8 +464,31 @@ class _Designer:
         self.holes = _poles(character)
         self.active: dict[str, Placement] = {}  # the placement being tried for each part on the current path
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
+        self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
+        self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
 
     # -- connectors ------------------------------------------------------
+    def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
+                      reach: float | None) -> AttachPoints:
+        """:func:`_attach_points` of a connection's connector, computed once per lever reach.
+
+        Every rocker tried on the parent asks for the same points (read only), so they are kept.
+        """
+        key = (connection.child, id(connector), reach)
+        found = self.attach_cache.get(key)
+        if found is None or found[0] is not connector:
+            found = (connector, _attach_points(self.character, connector, frame_a, frame_b,
+                                               self.holes[connection.child], reach))
+            self.attach_cache[key] = found
+        return found[1]
+
+    def samples(self, component: str, count: int) -> np.ndarray:
+        """Regular samples of a component's outline (complex, (m,)), computed once per component."""
+        key = (component, count)
+        if key not in self.sample_cache:
+            self.sample_cache[key] = to_complex(regular_samples(self.character.component(component).outline, count))
+        return self.sample_cache[key]
+
     def connectors_for(self, connection: Connection, stage: int) -> list[Connector]:
         """Stage 0: the exact pin (when the pole is in both regions); stage 1: two-bar couplings."""
         key = (connection.child, stage)
@@ -661,8 +684,7 @@ class _Designer:
                     if connector.kind != "pin" and _nearest(np.array([connector.pivot, connector.second_pivot]),
                                                             taken).min() < self.minimum:
                         continue  # its bars would pivot too close to the parent's own holes
-                    points = _attach_points(self.character, connector, frame_a, frame_b,
-                                            self.holes[connection.child], reach)
+                    points = self.attach_points(connection, connector, frame_a, frame_b, reach)
                     if not len(points.attach_a):
                         continue
                     # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
@@ -708,7 +730,7 @@ class _Designer:
         keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent) & (coupler > _RELAXED_ARM)
         end_a, end_b = o + arm * direction_a * np.where(flip, -1, 1), o + arm * direction_b * np.where(flip, -1, 1)
         joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        shortest = np.minimum.reduce([np.nan_to_num(arm), coupler, points.clearance, np.abs(end_a - joint_a)])
+        shortest = np.minimum.reduce([finite(arm), coupler, points.clearance, np.abs(end_a - joint_a)])
         at_poses = np.minimum(_sine(x_a - end_a, x_a - connector.pivot), _sine(x_b - end_b, x_b - connector.pivot))
         comfortable = _COMFORTABLE * self.hardware.min_hole_distance
         rank = np.minimum(shortest, comfortable) / comfortable + at_poses  # arms first, then transmission
@@ -780,7 +802,7 @@ class _Designer:
         child_holes = list(self.holes[component]) + [placement.connector.tip]
         if placement.connector.kind != "pin":
             child_holes.append(placement.connector.second_tip)
-        pivots = to_complex(regular_samples(child_outline, _ATTACH_SAMPLES))
+        pivots = self.samples(component, _ATTACH_SAMPLES)
         pivot_levers = np.zeros(len(pivots))
         if self.options.levers:
             extra = apply(invert(frame_a), around)
@@ -800,7 +822,7 @@ class _Designer:
             parent_holes += [h for h in (above.attach_child, above.rocker_pivot) if h is not None]
         if placement.connector.second_pivot is not None:
             parent_holes.append(placement.connector.second_pivot)
-        anchors = to_complex(regular_samples(parent_outline, _ATTACH_SAMPLES))
+        anchors = self.samples(parent, _ATTACH_SAMPLES)
         anchor_levers = np.zeros(len(anchors))
         if self.options.levers:
             outside = _outside(parent_outline, around)

@@ -12,7 +12,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "drive_rotor", "circle_meet"]
+__all__ = ["RotorMotion", "drive_rotor", "circle_meet", "finite"]
+
+_LARGEST = np.finfo(float).max
+
+
+def finite(values: np.ndarray, nan: float = 0.0) -> np.ndarray:
+    """``numpy.nan_to_num(values, nan=nan)`` for float arrays, at a fraction of its cost: NaN becomes
+    ``nan``, infinities the largest finite floats."""
+    result = np.where(values == values, values, nan)  # NaN alone differs from itself
+    return np.clip(result, -_LARGEST, _LARGEST, out=result)
 
 
 def circle_meet(first_centre, first_radius, second_centre, second_radius, branch):
@@ -28,7 +37,7 @@ def circle_meet(first_centre, first_radius, second_centre, second_radius, branch
         height = np.sqrt(np.maximum(height_squared, 0.0))
         meeting = first_centre + span * (along + 1j * branch * height)
         sine = span_squared * height / (first_radius * second_radius)
-    return meeting, np.nan_to_num(height_squared, nan=-1.0), np.nan_to_num(sine, nan=0.0)
+    return meeting, finite(height_squared, nan=-1.0), finite(sine, nan=0.0)
 
 
 def side_of(first_centre, second_centre, point):
