@@ -329,13 +329,13 @@ def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, fram
                                             branch, min_transmission_deg)
     good &= np.abs(arrival - at_b[second]) < 1e-6 * (1 + np.abs(at_b[second]))
     crossing = _crossing(pivots[first], at_a[first], pivots[second], at_a[second])
+    chosen = np.nonzero(good)[0]
     found = []
-    for k in np.nonzero(good)[0]:
+    for k in chosen[np.argsort(_two_bar_ranks(margin[chosen], sweep[chosen]), kind="stable")].tolist():
         kind = "cross" if crossing[k] else "parallel"
         found.append(Connector(kind, connection.parent, connection.child, complex(pivots[first[k]]),
                                complex(tips[first[k]]), float(sweep[k]), complex(pivots[second[k]]),
                                complex(tips[second[k]]), float(branch[k]), float(margin[k])))
-    found.sort(key=_two_bar_rank)
     return found
 
 
@@ -431,10 +431,9 @@ def _approximate_two_bars(connection: Connection, regions: ConnectionRegions, fr
     return found
 
 
-def _two_bar_rank(connector: Connector) -> float:
+def _two_bar_ranks(margin_deg: np.ndarray, sweep: np.ndarray) -> np.ndarray:
     """Lower is better: good transmission, and a first bar that turns little (a trimmer can drive it)."""
-    sweep_deg = math.degrees(abs(connector.sweep))
-    return -min(connector.margin_deg, 60.0) + max(sweep_deg - 40.0, 0.0)
+    return -np.minimum(margin_deg, 60.0) + np.maximum(np.degrees(np.abs(sweep)) - 40.0, 0.0)
 
 
 def find_connectors(character: Character, connection: Connection, *, rng: np.random.Generator | None = None,
