@@ -181,7 +181,7 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
     return found
 
 
-_PAIRS_AT_ONCE = 8192  # pairs whose steps are compared at a time: memory bounded by this times the steps
+_ENTRIES_AT_ONCE = 1 << 16  # pairs times steps compared at a time: a few MB, whatever the mechanism
 
 
 def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
@@ -228,8 +228,9 @@ def _meeting(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radi
     empty = np.zeros(0, dtype=np.int64)
     settled_i, settled_j, settled_s = [empty], [empty], [empty]
     rest_i, rest_j, rest_s = [empty], [empty], [empty]
-    for begin in range(0, len(first), _PAIRS_AT_ONCE):
-        i, j = first[begin:begin + _PAIRS_AT_ONCE], second[begin:begin + _PAIRS_AT_ONCE]
+    at_once = max(1, _ENTRIES_AT_ONCE // max(paths_a.shape[1], 1))  # pairs
+    for begin in range(0, len(first), at_once):
+        i, j = first[begin:begin + at_once], second[begin:begin + at_once]
         gap = paths_a[i] - paths_b[j]  # (k, S, 2)
         pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (radii_a[i] + radii_b[j])[:, None] + 1e-9)
         if not len(pair):
@@ -404,15 +405,19 @@ class MotionShapes:
         def test(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             # the second body in the first's frame (all entries at once, outlines of any size), then the
             # first's prepared outline against it
-            if not len(a):
-                return np.zeros(0, dtype=bool)
-            moving, seen = self.poses[b, s], self.poses[a, s]
-            relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
-            entry = np.repeat(np.arange(len(a)), sizes[b])
-            vertex = np.arange(len(entry)) - np.repeat(np.cumsum(sizes[b]) - sizes[b], sizes[b]) + offsets[b][entry]
-            placed = _placed(flat[vertex], relative[entry])
-            rings = shapely.linearrings(placed, indices=entry)
-            return shapely.intersects(self.polygons[a], shapely.polygons(rings))
+            result = np.zeros(len(a), dtype=bool)
+            # a few thousand entries at a time: their vertices, not all of them, are in memory at once
+            at_once = max(1, _ENTRIES_AT_ONCE // max(int(sizes.max()), 1))
+            for begin in range(0, len(a), at_once):
+                first_body, body, step = a[begin:begin + at_once], b[begin:begin + at_once], s[begin:begin + at_once]
+                moving, seen = self.poses[body, step], self.poses[first_body, step]
+                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+                entry = np.repeat(np.arange(len(body)), sizes[body])
+                vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
+                          + offsets[body][entry])
+                rings = shapely.linearrings(_placed(flat[vertex], relative[entry]), indices=entry)
+                result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
+            return result
 
         first, second, step = _meeting(self.paths, self.radii, self.paths, self.radii, first[keep], second[keep],
                                        self._boxes_meet, test)
