@@ -28,7 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "pose_rows", "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "pose_rows", "step_motion",
+           "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -85,6 +86,31 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
 _HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
+
+
+def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
+    """:func:`grown_outline` of many outlines at once (the same shapes), shape (m, 2) each."""
+    if not outlines:
+        return []
+    polygons = _polygons(outlines)
+    invalid = np.flatnonzero(~shapely.is_valid(polygons))
+    if len(invalid):
+        polygons[invalid] = shapely.buffer(polygons[invalid], 0)
+    grown = shapely.simplify(shapely.buffer(polygons, np.asarray(grows, dtype=float) + _SIMPLIFY, quad_segs=3),
+                             _SIMPLIFY, preserve_topology=True)
+    result = []
+    for shape in grown:
+        if shape.geom_type == "MultiPolygon":
+            shape = max(shape.geoms, key=lambda g: g.area)
+        result.append(np.asarray(shape.exterior.coords, dtype=float)[:-1])
+    return result
+
+
+def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
+    """Polygons of outlines of any sizes (shape (n, 2) each, open or closed), made at once: shape (N,)."""
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(outlines)), sizes))
+    return np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)
 
 
 def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
@@ -317,20 +343,21 @@ class MotionShapes:
             Bodies whose outline is a disc about their origin (gears): they move only as their origin does.
         """
         bodies = tuple(outlines)
-        grow, grown = {}, []
-        for body in bodies:
-            outline = np.asarray(outlines[body], dtype=float)
+        grow = {}
+        shapes = [np.asarray(outlines[body], dtype=float) for body in bodies]
+        for body, outline in zip(bodies, shapes):
             moving = np.zeros((1, 2)) if body in round_bodies else outline
             grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
-            grown.append(grown_outline(outline, grow[body]))
+        grown = grown_outlines(shapes, [grow[body] for body in bodies])
         centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
         radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
         extents = np.array([(g.max(axis=0) - g.min(axis=0)) / 2 for g in grown]).reshape(-1, 2)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
-        paths = np.stack([sweep(c[None, :], p)[:, 0, :] for c, p in zip(centres, poses)]) if bodies else \
-            np.zeros((0, 0, 2))
-        polygons = np.empty(len(bodies), dtype=object)
-        polygons[:] = [shapely.polygons(g) for g in grown]
+        angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
+        cos, sin = np.cos(angle), np.sin(angle)
+        paths = np.stack([cos * centres[:, :1] - sin * centres[:, 1:] + poses[..., 1],
+                          sin * centres[:, :1] + cos * centres[:, 1:] + poses[..., 2]], axis=-1)
+        polygons = _polygons(grown)
         shapely.prepare(polygons)
         return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
                    poses, grow, float(reach))
