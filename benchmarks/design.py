@@ -80,6 +80,8 @@ class Timing:
         Levers added (tabs carrying a pin beyond a part's outline).
     fabrication_problems : int
         Problems the fabrication check found in the design (0: it can be cut and assembled).
+    cpu_ms : float
+        Median CPU time of design + verify in this process (less sensitive to the machine's load).
     """
 
     name: str
@@ -94,6 +96,7 @@ class Timing:
     shortest_arm_mm: float = float("nan")
     levers: int = 0
     fabrication_problems: int = 0
+    cpu_ms: float = float("nan")
 
     @property
     def total_ms(self) -> float:
@@ -113,19 +116,22 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
     first = design_first + verify_first
     # a slow case gets fewer repeats (at least one): the budget bounds the whole case
     count = max(1, min(repeats, int(budget_s * 1e3 // max(first, 1e-3))))
-    designs, verifies, unfabricated, searches = [], [], [], []
+    designs, verifies, unfabricated, searches, cpus = [], [], [], [], []
     for _ in range(count):
+        cpu = time.process_time()
         elapsed, mechanism = _milliseconds(lambda: chacra.design(character, allow_unbuildable=True))
         designs.append(elapsed)
         elapsed, report = _milliseconds(lambda: chacra.verify(mechanism, character))
         verifies.append(elapsed)
+        cpus.append((time.process_time() - cpu) * 1e3)
         unfabricated.append(_milliseconds(lambda: synthesis_design(character))[0])
         searches.append(_milliseconds(lambda: synthesize(character))[0])
     _, built = design_with_report(character)
     _, _, check = design_checked(character, allow_unbuildable=True)
     return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
                   statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok),
-                  built.shortest_arm_mm, len(built.levers), len(check.problems) if check is not None else 0)
+                  built.shortest_arm_mm, len(built.levers), len(check.problems) if check is not None else 0,
+                  statistics.median(cpus))
 
 
 def _verdict(value: float, target: float) -> str:
@@ -133,7 +139,7 @@ def _verdict(value: float, target: float) -> str:
 
 
 def _print_table(timings: list[Timing]) -> None:
-    header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'d+v/part':>10}{'no fab':>9}"
+    header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'cpu':>8}{'d+v/part':>10}{'no fab':>9}"
               f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}{'fab':>5}  {'ok':<4}target (design + verify)")
     print(header)
     print("-" * len(header))
@@ -143,7 +149,7 @@ def _print_table(timings: list[Timing]) -> None:
         # fabrication layout (layers, physical parts) is a later stage, timed in "design"
         # issue 10: the targets include the fabrication layout (d+v = chacra.design + chacra.verify)
         note = _verdict(t.total_ms, target) if target is not None else ""
-        print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}"
+        print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}{t.cpu_ms:>8.1f}"
               f"{t.total_ms / t.parts:>10.2f}{t.unfabricated_ms:>9.1f}{t.synthesize_ms:>9.1f}{t.first_ms:>9.1f}"
               f"{t.repeats:>6}{t.shortest_arm_mm:>8.2f}{t.levers:>7}{t.fabrication_problems:>5}  "
               f"{'yes' if t.ok else 'NO':<4}{note}")
@@ -156,7 +162,8 @@ def _print_growth(chains: dict[int, Timing]) -> None:
     limit = 100 / 30
     print()
     print("growth (chains of 30 and 100 parts):")
-    for label, value in (("design + verify", lambda t: t.total_ms), ("design", lambda t: t.design_ms),
+    for label, value in (("design + verify", lambda t: t.total_ms), ("cpu, d + v", lambda t: t.cpu_ms),
+                         ("design", lambda t: t.design_ms),
                          ("verify", lambda t: t.verify_ms), ("no fabrication", lambda t: t.unfabricated_ms),
                          ("search alone", lambda t: t.synthesize_ms)):
         ratio = value(large) / value(small)
@@ -190,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
     print("milliseconds; design = chacra.design (search, assembly, its own verification, fabrication layout); "
           "verify = chacra.verify of the result;")
-    print("no fab = chacra.synthesis.design (the same without the fabrication layout); search = synthesize alone")
+    print("no fab = chacra.synthesis.design (the same without the fabrication layout); search = synthesize alone;")
+    print("cpu = CPU time of design + verify in this process (less sensitive to the load than the wall-clock figures)")
     print()
     _print_table(timings + list(chains.values()))
     _print_growth(chains)
