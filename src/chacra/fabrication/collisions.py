@@ -277,11 +277,11 @@ def _meeting(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radi
     i, j, step = (np.concatenate(v).astype(np.int64) for v in (rest_i, rest_j, rest_s))
     if len(i):
         keys = i * (int(j.max()) + 1) + j
-        found = _rounds(keys, lambda k: test(i[k], j[k], step[k]))
-        starts = np.r_[True, keys[found][1:] != keys[found][:-1]]  # one step per pair
-        settled_i.append(i[found][starts])
-        settled_j.append(j[found][starts])
-        settled_s.append(step[found][starts])
+        found = np.flatnonzero(_rounds(keys, lambda k: test(i[k], j[k], step[k])))
+        found = found[np.r_[True, keys[found][1:] != keys[found][:-1]][:len(found)]]  # one step per pair
+        settled_i.append(i[found])
+        settled_j.append(j[found])
+        settled_s.append(step[found])
     return tuple(np.concatenate(v).astype(np.int64) for v in (settled_i, settled_j, settled_s))
 
 

@@ -1,0 +1,73 @@
+"""The collision search in the bodies' own frames against a brute force over every step in the world frame."""
+
+import numpy as np
+import shapely
+
+from chacra.fabrication.collisions import MotionShapes, step_motion, sweep
+
+_STEPS = 48
+
+
+def _motion(seed: int, bodies: int) -> tuple[dict, dict]:
+    """Rectangles and slender bars turning and sliding past each other, some close, some touching, some apart."""
+    rng = np.random.default_rng(seed)
+    outlines, rows = {}, {}
+    phase = np.linspace(0.0, 2 * np.pi, _STEPS, endpoint=False)
+    for b in range(bodies):
+        width, height = rng.uniform(4.0, 40.0), rng.uniform(2.0, 12.0)
+        outlines[f"b{b}"] = np.array([[0, 0], [width, 0], [width, height], [0, height]], dtype=float) - [2.0, 1.0]
+        centre = rng.uniform(-40.0, 40.0, size=2)
+        swing = rng.uniform(0.0, 25.0)
+        rows[f"b{b}"] = np.column_stack([rng.uniform(-60, 60) * np.sin(phase + rng.uniform(0, 6)),
+                                         centre[0] + swing * np.cos(phase), centre[1] + swing * np.sin(phase)])
+    return outlines, rows
+
+
+def _world(shapes: MotionShapes, body: str) -> np.ndarray:
+    index = shapes.bodies.index(body)
+    return shapely.polygons(sweep(shapes.outlines[index], shapes.rows[body]))
+
+
+def test_close_pairs_are_those_a_brute_force_finds():
+    for seed in range(4):
+        outlines, rows = _motion(seed, 9)
+        shapes = MotionShapes.build(outlines, rows, clearance=1.0, reach=5.0)
+        found = shapes.close_pairs()
+        placed = {body: _world(shapes, body) for body in shapes.bodies}
+        expected = set()
+        for i, first in enumerate(shapes.bodies):
+            for second in shapes.bodies[i + 1:]:
+                if shapely.intersects(placed[first], placed[second]).any():
+                    expected.add((first, second))
+        assert set(found) == expected, seed
+        assert expected and len(expected) < 36  # some pairs meet, some never do
+        for (first, second), step in found.items():  # the step given is one where they meet
+            assert shapely.intersects(placed[first][step], placed[second][step])
+
+
+def test_near_paths_are_those_a_brute_force_finds():
+    for seed in range(4):
+        outlines, rows = _motion(seed, 7)
+        shapes = MotionShapes.build(outlines, rows, clearance=1.0, reach=5.0)
+        rng = np.random.default_rng(100 + seed)
+        phase = np.linspace(0.0, 2 * np.pi, _STEPS, endpoint=False)
+        paths = {f"p{k}": np.column_stack([rng.uniform(-40, 40) + 20 * np.cos(phase + k),
+                                           rng.uniform(-40, 40) + 20 * np.sin(2 * phase)]) for k in range(6)}
+        near = shapes.near_paths(paths, 2.0)
+        for name, path in paths.items():
+            reach = 2.0 + step_motion(path[:, None, :]) / 2
+            points = shapely.points(path)
+            expected = {body for body in shapes.bodies if shapely.dwithin(_world(shapes, body), points, reach).any()}
+            assert near[name] == expected, (seed, name)
+
+
+def test_nothing_meets_where_the_discs_meet_but_the_outlines_never_do():
+    # two thin bars side by side that turn the same way: their discs always overlap, the bars never touch
+    bar = np.array([[-20.0, -1.0], [20.0, -1.0], [20.0, 1.0], [-20.0, 1.0]])
+    angle = 15.0 * np.sin(np.linspace(0.0, 2 * np.pi, _STEPS, endpoint=False))
+    turn = np.column_stack([angle, np.zeros(_STEPS), np.zeros(_STEPS)])
+    shifted = turn.copy()
+    shifted[:, 1:] = np.column_stack([-np.sin(np.radians(angle)), np.cos(np.radians(angle))]) * 6.0
+    shapes = MotionShapes.build({"a": bar, "b": bar}, {"a": turn, "b": shifted}, clearance=1.0)
+    assert shapes.close_pairs() == {}
+    assert shapes.near_paths({"pin": np.tile([[0.0, 3.0]], (_STEPS, 1))}, 0.1) == {"pin": set()}
