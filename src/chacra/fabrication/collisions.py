@@ -1,11 +1,14 @@
 """Where parts meet during the motion: every body's outline at every motor step, tested at once.
 
-All the steps are laid side by side in one plane (step ``k`` shifted by ``k``
-times a stride wider than the whole mechanism), so that one ``STRtree`` query
-finds every pair of parts whose boxes meet at some step. The exact shapely
-predicates then run vectorized, in rounds: a pair found to collide at one
-step is settled and never tested again, so the cost goes to the pairs that
-come close without touching.
+Every body keeps one grown outline in its own frame, with the disc about its
+centre that holds it. Two bodies (or a body and a pin) can only meet at a step
+where their discs do, which numpy finds for all the steps at once from the
+bodies' poses alone; only those entries get an exact shapely predicate, in the
+frame of one of the two (a rigid motion keeps distances), against its outline
+prepared once. The predicates run vectorized, in rounds: a pair found to meet
+at one step is settled and never tested again, so the cost goes to the pairs
+that come close without touching. Memory grows with the bodies times the steps
+and with the entries tested, never with the steps times the vertices.
 
 The outlines are first grown by half the clearance and by half the largest
 distance their points move from one checked step to the next (then simplified
@@ -17,6 +20,7 @@ between two checked steps are caught at one of them.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -24,7 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "pose_rows", "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "pose_rows", "step_motion",
+           "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -79,17 +84,87 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
     return np.asarray(grown.exterior.coords, dtype=float)[:-1]
 
 
-def step_motion(points: np.ndarray) -> float:
+_CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
+_HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
+
+
+def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
+    """:func:`grown_outline` of many outlines at once (the same shapes), shape (m, 2) each."""
+    if not outlines:
+        return []
+    polygons = _polygons(outlines)
+    invalid = np.flatnonzero(~shapely.is_valid(polygons))
+    if len(invalid):
+        polygons[invalid] = shapely.buffer(polygons[invalid], 0)
+    grown = shapely.simplify(shapely.buffer(polygons, np.asarray(grows, dtype=float) + _SIMPLIFY, quad_segs=3),
+                             _SIMPLIFY, preserve_topology=True)
+    result = []
+    for shape in grown:
+        if shape.geom_type == "MultiPolygon":
+            shape = max(shape.geoms, key=lambda g: g.area)
+        result.append(np.asarray(shape.exterior.coords, dtype=float)[:-1])
+    return result
+
+
+def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
+    """Polygons of outlines of any sizes (shape (n, 2) each, open or closed), made at once: shape (N,)."""
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(outlines)), sizes))
+    return np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)
+
+
+def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
     """Largest distance a point moves from one step to the next (the last step leads back to the first).
 
     Parameters
     ----------
-    points : ndarray, shape (S, n, 2)
+    points : ndarray, shape (S, n, 2), or (n, 2) body-frame points with ``rows``
+        World points at every step; or body-frame points, placed at ``rows`` a few at a time (and only
+        the vertices of their convex hull, where a rigid motion moves a polygon's points the farthest).
+    rows : ndarray, shape (S, 3), optional
+        Pose rows ``[rotation_deg, tx, ty]``.
     """
-    if len(points) < 2:
+    points = np.asarray(points, dtype=float)
+    if rows is None:
+        if len(points) < 2:
+            return 0.0
+        moves = np.diff(np.concatenate([points, points[:1]]), axis=0)
+        return float(np.max(np.hypot(moves[..., 0], moves[..., 1])))
+    if len(rows) < 2 or not len(points):
         return 0.0
-    moves = np.diff(np.concatenate([points, points[:1]]), axis=0)
-    return float(np.max(np.hypot(moves[..., 0], moves[..., 1])))
+    if len(points) > _HULL_ABOVE:  # a rigid motion moves a polygon's points the farthest at its hull's vertices
+        hull = shapely.convex_hull(shapely.multipoints(points))
+        if hull.geom_type == "Polygon":
+            points = np.asarray(hull.exterior.coords, dtype=float)[:-1]
+    angle = np.radians(rows[:, 0])
+    # a point x moves by (R' - R) x + (t' - t) from one step to the next
+    cos, sin = np.cos(angle), np.sin(angle)
+    following = np.r_[1:len(rows), 0]
+    d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
+    d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
+    largest = 0.0
+    for begin in range(0, len(points), _CHUNK):
+        x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
+        move_x = d_cos * x - d_sin * y + d_x
+        move_y = d_sin * x + d_cos * y + d_y
+        largest = max(largest, float(np.max(move_x * move_x + move_y * move_y)))
+    return float(np.sqrt(largest))
+
+
+def _placed(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Body-frame points (n, 2), each at its own pose row (n, 3): world points, shape (n, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
+                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
+
+
+def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """World points (n, 2), each seen in the frame of a body at its own pose row (n, 3): shape (n, 2)."""
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
 def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
@@ -132,35 +207,129 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
     return found
 
 
+_ENTRIES_AT_ONCE = 1 << 16  # pairs times steps compared at a time: a few MB, whatever the mechanism
+
+
+def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Boxes ``[x0, y0, x1, y1]`` that hold discs of ``radii`` (shape (N,)) about ``paths`` (N, S, 2) at every step."""
+    low, high = paths.min(axis=1), paths.max(axis=1)
+    return np.column_stack([low - radii[:, None], high + radii[:, None]])
+
+
+def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``."""
+    if not len(first) or not len(second):
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    tree = shapely.STRtree(shapely.box(*second.T))
+    i, j = tree.query(shapely.box(*first.T))
+    order = np.lexsort((j, i))
+    return i[order].astype(np.int64), j[order].astype(np.int64)
+
+
+def _meeting(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radii_b: np.ndarray,
+             first: np.ndarray, second: np.ndarray, refine, test) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs ``(first[k], second[k])`` that meet at some step by ``test``, with a step where they do.
+
+    An entry (a pair at a step) gets the exact ``test`` only where the pair's discs meet. Each pair's
+    first such entry is tested at once: most pairs that meet (parts pinned together) are settled there;
+    the other entries of the rest, where ``refine`` keeps them, go through :func:`_rounds`.
+
+    Parameters
+    ----------
+    paths_a, paths_b : ndarray, shape (N, S, 2) and (M, S, 2)
+        Centres of the discs at every step.
+    radii_a, radii_b : ndarray, shape (N,) and (M,)
+    first, second : ndarray of int, shape (K,)
+        Pairs to compare.
+    refine : callable
+        ``refine(i, j, step) -> ndarray of bool``: a finer test of the entries whose discs meet.
+    test : callable
+        ``test(i, j, step) -> ndarray of bool``: the exact predicate on entries.
+
+    Returns
+    -------
+    tuple of three ndarray of int
+        ``i``, ``j`` and a step of every pair that meets.
+    """
+    empty = np.zeros(0, dtype=np.int64)
+    settled_i, settled_j, settled_s = [empty], [empty], [empty]
+    rest_i, rest_j, rest_s = [empty], [empty], [empty]
+    at_once = max(1, _ENTRIES_AT_ONCE // max(paths_a.shape[1], 1))  # pairs
+    for begin in range(0, len(first), at_once):
+        i, j = first[begin:begin + at_once], second[begin:begin + at_once]
+        gap = paths_a[i] - paths_b[j]  # (k, S, 2)
+        pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (radii_a[i] + radii_b[j])[:, None] + 1e-9)
+        if not len(pair):
+            continue
+        i, j = i[pair], j[pair]
+        starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
+        hits = np.asarray(test(i[starts], j[starts], step[starts]), dtype=bool)
+        settled_i.append(i[starts][hits])
+        settled_j.append(j[starts][hits])
+        settled_s.append(step[starts][hits])
+        open_pairs = np.zeros(int(pair.max()) + 1, dtype=bool)
+        open_pairs[pair[starts][~hits]] = True
+        later = np.flatnonzero(open_pairs[pair] & ~starts)
+        later = later[refine(i[later], j[later], step[later])]
+        rest_i.append(i[later])
+        rest_j.append(j[later])
+        rest_s.append(step[later])
+    i, j, step = (np.concatenate(v).astype(np.int64) for v in (rest_i, rest_j, rest_s))
+    if len(i):
+        keys = i * (int(j.max()) + 1) + j
+        found = np.flatnonzero(_rounds(keys, lambda k: test(i[k], j[k], step[k])))
+        found = found[np.r_[True, keys[found][1:] != keys[found][:-1]][:len(found)]]  # one step per pair
+        settled_i.append(i[found])
+        settled_j.append(j[found])
+        settled_s.append(step[found])
+    return tuple(np.concatenate(v).astype(np.int64) for v in (settled_i, settled_j, settled_s))
+
+
 @dataclass(frozen=True, eq=False)
 class MotionShapes:
-    """Every body's grown outline at every checked step, in one plane.
+    """Every body's grown outline in its own frame, and where it is at every checked step.
 
     Attributes
     ----------
     bodies : tuple of str
     rows : dict of str to ndarray of shape (S, 3)
         Pose rows at the checked steps.
-    geometries : ndarray of shapely Polygon, shape (B, S)
-        Body ``b`` at step ``s`` grown by ``grow[b]``, shifted by ``s * stride`` along x.
+    outlines : tuple of ndarray of shape (m, 2)
+        Body ``b``'s outline grown by ``grow[b]``, in its own frame.
+    polygons : ndarray of shapely Polygon, shape (B,)
+        The same, prepared for repeated predicates.
+    centres : ndarray, shape (B, 2)
+        Body frame centre of each grown outline's box.
+    radii : ndarray, shape (B,)
+        Radius of the disc about the centre that holds the grown outline.
+    extents : ndarray, shape (B, 2)
+        Half width and half height of the grown outline's box (body frame).
+    paths : ndarray, shape (B, S, 2)
+        World position of each centre at every step.
+    poses : ndarray, shape (B, S, 3)
+        ``rows`` stacked in the order of ``bodies``.
     grow : dict of str to float
         How much each outline was grown: half the clearance and half its motion between steps.
-    stride : float
-    tree : shapely.STRtree
-        Over ``geometries.ravel()``.
+    reach : float
+        The largest distance that will be asked about (sets ``stride``).
     """
 
     bodies: tuple[str, ...]
     rows: dict[str, np.ndarray]
-    geometries: np.ndarray
+    outlines: tuple[np.ndarray, ...]
+    polygons: np.ndarray
+    centres: np.ndarray
+    radii: np.ndarray
+    extents: np.ndarray
+    paths: np.ndarray
+    poses: np.ndarray
     grow: dict[str, float]
-    stride: float
-    tree: shapely.STRtree
+    reach: float = 0.0
 
     @classmethod
     def build(cls, outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], clearance: float = 0.0,
               reach: float = 0.0, round_bodies: frozenset[str] = frozenset()) -> MotionShapes:
-        """Place ``outlines`` (body frame, shape (n, 2) each), grown, at every row of ``rows`` (shape (S, 3) each).
+        """Grow ``outlines`` (body frame, shape (n, 2) each) and follow them over ``rows`` (shape (S, 3) each).
 
         Parameters
         ----------
@@ -169,34 +338,80 @@ class MotionShapes:
         clearance : float
             Grown outlines meet when the parts come closer than this.
         reach : float
-            The largest distance that will be asked about, so that the steps never see each other.
+            The largest distance that will be asked about.
         round_bodies : frozenset of str
             Bodies whose outline is a disc about their origin (gears): they move only as their origin does.
         """
         bodies = tuple(outlines)
         grow = {}
-        placed = {}
-        for body in bodies:
-            outline = np.asarray(outlines[body], dtype=float)
+        shapes = [np.asarray(outlines[body], dtype=float) for body in bodies]
+        for body, outline in zip(bodies, shapes):
             moving = np.zeros((1, 2)) if body in round_bodies else outline
-            grow[body] = clearance / 2 + step_motion(sweep(moving, rows[body])) / 2
-            placed[body] = sweep(grown_outline(outline, grow[body]), rows[body])
-        low = min(float(p[..., 0].min()) for p in placed.values())
-        high = max(float(p[..., 0].max()) for p in placed.values())
-        stride = (high - low) + 2 * reach + 10.0
-        steps = len(next(iter(rows.values())))
-        shift = (stride * np.arange(steps))[:, None]
-        geometries = np.empty((len(bodies), steps), dtype=object)
-        for b, body in enumerate(bodies):
-            coordinates = placed[body]
-            coordinates[..., 0] += shift
-            geometries[b] = shapely.polygons(coordinates)
-        return cls(bodies, {body: rows[body] for body in bodies}, geometries, grow, stride,
-                   shapely.STRtree(geometries.ravel()))
+            grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
+        grown = grown_outlines(shapes, [grow[body] for body in bodies])
+        centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
+        extents = np.array([(g.max(axis=0) - g.min(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
+        angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
+        cos, sin = np.cos(angle), np.sin(angle)
+        paths = np.stack([cos * centres[:, :1] - sin * centres[:, 1:] + poses[..., 1],
+                          sin * centres[:, :1] + cos * centres[:, 1:] + poses[..., 2]], axis=-1)
+        polygons = _polygons(grown)
+        shapely.prepare(polygons)
+        return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
+                   poses, grow, float(reach))
 
     @property
     def steps(self) -> int:
-        return self.geometries.shape[1]
+        return self.poses.shape[1] if len(self.bodies) else 0
+
+    # -- the old single-plane view, built only when asked for ---------------------------------------------------
+
+    @cached_property
+    def stride(self) -> float:
+        """Shift along x between two steps in :attr:`geometries`, wider than the whole mechanism."""
+        low = float(np.min(self.paths[..., 0] - self.radii[:, None]))
+        high = float(np.max(self.paths[..., 0] + self.radii[:, None]))
+        return (high - low) + 2 * self.reach + 10.0
+
+    @cached_property
+    def geometries(self) -> np.ndarray:
+        """Body ``b`` at step ``s`` grown, shifted by ``s * stride`` along x: shapely Polygons, shape (B, S).
+
+        Built on first use (its memory is the steps times the vertices): the searches here do without it.
+        """
+        geometries = np.empty((len(self.bodies), self.steps), dtype=object)
+        shift = (self.stride * np.arange(self.steps))[:, None]
+        for b, outline in enumerate(self.outlines):
+            coordinates = sweep(outline, self.poses[b])
+            coordinates[..., 0] += shift
+            geometries[b] = shapely.polygons(coordinates)
+        return geometries
+
+    @cached_property
+    def tree(self) -> shapely.STRtree:
+        """A ``STRtree`` over ``geometries.ravel()``."""
+        return shapely.STRtree(self.geometries.ravel())
+
+    def _boxes_meet(self, a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Whether the boxes of bodies ``a`` and ``b`` (shape (K,) each) can meet at steps ``s``.
+
+        Each box, turned into the other body's frame, is held by an axis-aligned box there: when that
+        misses the other's box (either way round), so do the outlines.
+        """
+        meet = np.ones(len(a), dtype=bool)
+        for seen, moving in ((a, b), (b, a)):
+            fixed, other = self.poses[seen, s], self.poses[moving, s]
+            turn = np.radians(other[:, 0] - fixed[:, 0])
+            cos, sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
+            centre = _local(_placed(self.centres[moving], other), fixed)
+            extent = self.extents[moving]
+            held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
+            meet &= (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+        return meet
+
+    # -- the searches -------------------------------------------------------------------------------------------
 
     def close_pairs(self) -> dict[tuple[str, str], int]:
         """Pairs of bodies whose grown outlines meet at some step (the parts come closer than the clearance).
@@ -206,19 +421,36 @@ class MotionShapes:
         dict of (str, str) to int
             Keyed by the pair (in the order of ``bodies``), a step where it happens.
         """
-        flat = self.geometries.ravel()
-        first, second = self.tree.query(flat)  # boxes that meet
-        steps = self.steps
-        body_a, step = np.divmod(first, steps)
-        body_b = second // steps
-        keep = body_a < body_b
-        first, second, body_a, body_b, step = first[keep], second[keep], body_a[keep], body_b[keep], step[keep]
-        pair = body_a * len(self.bodies) + body_b
-        found = _rounds(pair, lambda k: shapely.intersects(flat[first[k]], flat[second[k]]))
-        result: dict[tuple[str, str], int] = {}
-        for a, b, s in zip(body_a[found].tolist(), body_b[found].tolist(), step[found].tolist()):
-            result[(self.bodies[a], self.bodies[b])] = s
-        return result
+        boxes = _swept_boxes(self.paths, self.radii)
+        first, second = _box_pairs(boxes, boxes)
+        keep = first < second
+
+        flat = np.concatenate(self.outlines) if self.outlines else np.zeros((0, 2))
+        sizes = np.array([len(outline) for outline in self.outlines], dtype=np.int64)
+        offsets = np.r_[0, np.cumsum(sizes)[:-1]]
+
+        def test(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            # the second body in the first's frame (all entries at once, outlines of any size), then the
+            # first's prepared outline against it
+            result = np.zeros(len(a), dtype=bool)
+            # a few thousand entries at a time: their vertices, not all of them, are in memory at once
+            at_once = max(1, _ENTRIES_AT_ONCE // max(int(sizes.max()), 1))
+            for begin in range(0, len(a), at_once):
+                first_body, body, step = a[begin:begin + at_once], b[begin:begin + at_once], s[begin:begin + at_once]
+                moving, seen = self.poses[body, step], self.poses[first_body, step]
+                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+                entry = np.repeat(np.arange(len(body)), sizes[body])
+                vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
+                          + offsets[body][entry])
+                rings = shapely.linearrings(_placed(flat[vertex], relative[entry]), indices=entry)
+                result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
+            return result
+
+        first, second, step = _meeting(self.paths, self.radii, self.paths, self.radii, first[keep], second[keep],
+                                       self._boxes_meet, test)
+        order = np.lexsort((second, first))
+        return {(self.bodies[a], self.bodies[b]): s
+                for a, b, s in zip(first[order].tolist(), second[order].tolist(), step[order].tolist())}
 
     def near_paths(self, paths: dict[str, np.ndarray], distance: float) -> dict[str, set[str]]:
         """The bodies whose grown outlines come within ``distance`` of each moving point.
@@ -236,23 +468,25 @@ class MotionShapes:
         dict of str to set of str
         """
         names = list(paths)
-        if not names:
-            return {}
-        coordinates = np.stack([paths[name] for name in names]).copy()  # (G, S, 2)
-        reach = distance + np.array([step_motion(coordinates[g][:, None, :]) for g in range(len(names))]) / 2
-        coordinates[..., 0] += (self.stride * np.arange(self.steps))[None, :]
-        flat_points = coordinates.reshape(-1, 2)
-        point_reach = np.repeat(reach, self.steps)
-        boxes = shapely.box(flat_points[:, 0] - point_reach, flat_points[:, 1] - point_reach,
-                            flat_points[:, 0] + point_reach, flat_points[:, 1] + point_reach)
-        first, second = self.tree.query(boxes)
-        path_index = first // self.steps
-        body_index = second // self.steps
-        points = shapely.points(flat_points)
-        flat = self.geometries.ravel()
-        pair = path_index * len(self.bodies) + body_index
-        found = _rounds(pair, lambda k: shapely.dwithin(flat[second[k]], points[first[k]], point_reach[first[k]]))
+        if not names or not self.bodies:
+            return {name: set() for name in names}
+        coordinates = np.stack([np.asarray(paths[name], dtype=float) for name in names])  # (G, S, 2)
+        moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
+        steps = np.hypot(moves[..., 0], moves[..., 1])
+        reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
+        point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
+
+        def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            # the point in the body's frame, within its box grown by the reach
+            offset = np.abs(_local(coordinates[g, s], self.poses[b, s]) - self.centres[b])
+            return (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+
+        def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            local = _local(coordinates[g, s], self.poses[b, s])
+            return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
+
+        point, body, _ = _meeting(coordinates, reach, self.paths, self.radii, point, body, in_box, test)
         near: dict[str, set[str]] = {name: set() for name in names}
-        for g, b in zip(path_index[found].tolist(), body_index[found].tolist()):
+        for g, b in zip(point.tolist(), body.tolist()):
             near[names[g]].add(self.bodies[b])
         return near
