@@ -60,9 +60,25 @@ def test_no_connector_for_a_slide(make_two_parts):
 def test_no_connector_for_a_turn_about_a_point_outside_the_regions(make_two_parts):
     error = design_error(make_two_parts(Transform(30.0, (400.0, 50.0)), half=5.0))
     assert str(error) == (
-        "connection base -> arm: no connector reaches pose b: the child turns about (106.7, 771.4), outside the "
-        "regions, and no two bars between the regions carry it there (the parts move 399 mm apart); enlarge the "
-        "regions or bring pose b closer")
+        "connection base -> arm: no connector reaches pose b: the child turns about the point (106.7, 771.4), "
+        "which lies outside the regions, and no two bars between the regions carry it there (the regions move "
+        "399 mm between the poses); enlarge the regions or bring pose b closer")
+
+
+def test_parts_drawn_apart_are_told_so(make_two_parts):
+    from dataclasses import replace
+
+    from chacra.geometry import Transform as Move
+
+    character = make_two_parts(Transform(20.0, (0.0, 40.0)), explicit=False)
+    far = Move(0.0, (500.0, 0.0))
+    arm = next(c for c in character.components if c.id == "arm")
+    moved = replace(arm, outline=far.apply(arm.outline))
+    character = replace(character, components=tuple(moved if c.id == "arm" else c for c in character.components))
+    error = design_error(character)
+    assert str(error).startswith("connection base -> arm: no connector reaches pose b: arm does not touch base in "
+                                 "pose a (they are ")
+    assert str(error).endswith(" mm apart); draw arm overlapping base where they join, or mark where they may join")
 
 
 def test_no_connector_with_the_default_regions(make_two_parts):

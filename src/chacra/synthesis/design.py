@@ -31,7 +31,7 @@ from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
-from chacra.synthesis.regions import connection_regions
+from chacra.synthesis.regions import DEFAULT_REACH, connection_regions
 from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
@@ -203,6 +203,13 @@ class Structure:
 
 def no_connector_reason(character: Character, connection: Connection, regions, pole) -> tuple[str, str]:
     """Why no connector reaches pose b, and what to change."""
+    parent, child = connection.parent, connection.child
+    if regions.default:  # parts drawn apart: the likely cause, in the drawing's terms
+        gap = shapely.distance(shapely.Polygon(character.outline_in_pose(parent, "a")),
+                               shapely.Polygon(character.outline_in_pose(child, "a")))
+        if gap > DEFAULT_REACH:
+            return (f"no connector reaches pose b: {child} does not touch {parent} in pose a (they are {gap:.0f} mm "
+                    f"apart)", f"draw {child} overlapping {parent} where they join, or mark where they may join")
     frame_a, frame_b = relative_frames(character, connection)
     hull = regions.child.convex_hull
     centre = complex(hull.centroid.x, hull.centroid.y) if not hull.is_empty else 0j
@@ -210,8 +217,9 @@ def no_connector_reason(character: Character, connection: Connection, regions, p
     if pole is None:
         detail = f"the child slides {moved:.0f} mm without turning, and no two parallel bars fit in the regions"
     else:
-        detail = (f"the child turns about ({pole.real:.1f}, {pole.imag:.1f}), outside the regions, and no two "
-                  f"bars between the regions carry it there (the parts move {moved:.0f} mm apart)")
+        detail = (f"the child turns about the point ({pole.real:.1f}, {pole.imag:.1f}), which lies outside the "
+                  f"regions, and no two bars between the regions carry it there (the regions move {moved:.0f} mm "
+                  "between the poses)")
     return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
 
 
