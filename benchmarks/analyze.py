@@ -8,12 +8,13 @@ figures):
   whole :func:`chacra.analyze` call: the masses of the parts as cut, the
   motion, the equilibrium with gravity and pin friction, the bar loads and the
   play; target at most 50 ms;
-- a chain of 30 parts (:func:`chacra.examples.chain_character`, designed the
-  same way); target at most 200 ms. Its driving arms are short (a few mm for
-  60 mm links), and with the default friction of 0.3 friction locks it: the
-  analysis ends in a :class:`~chacra.analysis.statics.FrictionLockError`, which
-  is timed as it is (it has done all the work but the bars and the play); the
-  frictionless analysis, which does everything, is timed too;
+- a chain of 30 parts (:func:`chacra.examples.chain_character` with the links of
+  ``benchmarks/design.py``, 80 x 30 mm turning 20 degrees: the default links are
+  too narrow for 3 mm pins), designed the same way; target at most 200 ms. When
+  friction locks it, the analysis ends in a
+  :class:`~chacra.analysis.statics.FrictionLockError`, which is timed as it is
+  (it has done all the work but the bars and the play); the frictionless
+  analysis, which does everything, is timed too;
 - as a baseline in the same process, the gravity multipliers alone: one dense
   ``numpy.linalg.solve`` of the transposed Jacobian per step, against the
   batched block-triangular solve that replaces it (both with the motion and
@@ -38,6 +39,7 @@ import numpy as np
 import chacra
 from chacra.analysis.statics import FrictionLockError, jacobians
 from chacra.examples import chain_character, example, example_names
+from design import CHAIN_LINK  # the benchmarks' one chain (benchmarks/design.py, run from this folder)
 from chacra.kinematics import Kinematics, motor_angles
 from chacra.threads import single_threaded
 
@@ -88,7 +90,8 @@ def main(argv=None) -> int:
 
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} ({os.cpu_count()} cores)")
     dragon = chacra.design(example("dragon-neck"))
-    chain = chacra.design(chain_character(30))
+    # such a chain is refused as too floppy to drive (issue 10): written anyway, it is the size to time
+    chain = chacra.design(chain_character(30, **CHAIN_LINK), allow_unbuildable=True)
     chacra.analyze(dragon)  # imports and first-call set-up
 
     rows = []
