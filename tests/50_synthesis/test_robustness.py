@@ -56,11 +56,10 @@ def test_the_stiffer_safety_angles_tried_lie_in_the_range():
     assert _stiffer_alphas(design_options(alpha=30.0, alpha_min=30.0, alpha_max=40.0)) == [35.0, 40.0]
 
 
-def _floppy(monkeypatch, drives: bool):
-    """Every design counts as floppy; MuJoCo says ``drives`` of each."""
+def _floppy(monkeypatch, drives: bool, ratio: float = WANDER_LIMIT + 5.0):
+    """Every design counts as floppy (``ratio``); MuJoCo says ``drives`` of each."""
     report = sys.modules["chacra.synthesis.report"]
-    monkeypatch.setattr(report, "wander_ratio", lambda mechanism, tolerance, motor_b=None: (WANDER_LIMIT + 5.0,
-                                                                                          "part2"))
+    monkeypatch.setattr(report, "wander_ratio", lambda mechanism, tolerance, motor_b=None: (ratio, "part2"))
     runs = []
 
     def driven(character, mechanism):
@@ -96,3 +95,29 @@ def test_when_no_design_drives_it_is_refused_naming_the_connection_of_the_floppi
     # --allow-unbuildable writes it anyway
     mechanism, report = design_with_report(character, design_options(allow_unbuildable=True))
     assert report.verification.ok and math.isfinite(report.shortest_arm_mm)
+
+
+def test_a_hopeless_design_is_refused_without_driving_it(monkeypatch):
+    from chacra.synthesis.report import HOPELESS_WANDER
+
+    runs = _floppy(monkeypatch, drives=True, ratio=HOPELESS_WANDER + 1.0)
+    character = random_chain(5001, count=3)
+    with pytest.raises(DesignError) as raised:
+        design_with_report(character)
+    assert runs == []  # a long chain's MuJoCo run would take minutes
+    tolerance = verify(chacra.design(character, fabricate=False, allow_unbuildable=True), character).tolerance_mm
+    assert str(raised.value) == (
+        f"connection part1 -> part2: every mechanism found is too floppy to drive: 0.1 mm of play in the pins lets "
+        f"part2 wander {(HOPELESS_WANDER + 1.0) * tolerance:.0f} mm, {HOPELESS_WANDER + 1.0:.0f} times the "
+        f"{tolerance:.1f} mm tolerance; turn the parts more between the poses, use fewer parts in the chain, or "
+        f"raise --alpha")
+
+
+def test_the_bodies_driven_are_bounded(monkeypatch):
+    from chacra.synthesis import report
+
+    monkeypatch.setattr(report, "DRIVEN_BODIES", 1)
+    runs = _floppy(monkeypatch, drives=True)
+    with pytest.raises(DesignError):
+        design_with_report(random_chain(5001, count=3))
+    assert runs == []

@@ -237,6 +237,14 @@ def _driven(character: Character, mechanism: Mechanism):
         return None
 
 
+#: a candidate whose parts wander more than this many pose tolerances is refused without driving it in MuJoCo:
+#: a bound on the work, not a measured limit (of the 239 designs measured, 11 of the 20 beyond 40 did not
+#: drive, and a long chain's run takes minutes)
+HOPELESS_WANDER = 4 * WANDER_LIMIT
+#: the most bodies driven in MuJoCo, over all the candidates of one design (a few seconds of simulation)
+DRIVEN_BODIES = 240
+
+
 def _stiffest(character: Character, options: DesignOptions):
     """The first design, or when its parts wander too far through the pins' clearance, a stiffer one.
 
@@ -260,11 +268,16 @@ def _stiffest(character: Character, options: DesignOptions):
             return trial
         tried.append((ratio, part, trial))
     tried.sort(key=lambda entry: entry[0])
-    driving = []
+    driving, driven, work = [], False, 0
     for ratio, part, trial in tried:
+        # bounded work: a hopeless candidate is not driven, nor one past the budget of bodies driven
+        work += len(trial[1].bodies)
+        if ratio > HOPELESS_WANDER or work > DRIVEN_BODIES:
+            break
         run = _driven(character, trial[1])
         if run is None:  # no MuJoCo: the least floppy
             return tried[0][2]
+        driven = True
         if run.ok:
             driving.append((run.largest_deviation_mm / run.tolerance_mm, trial))
     if driving:  # the parts as cut weigh more than the bare bars: the one with the most room
@@ -273,11 +286,12 @@ def _stiffest(character: Character, options: DesignOptions):
     if options.allow_unbuildable:
         return trial
     connection = (character.parent_connection(part) if part is not None else None) or character.connections[0]
-    wander = ratio * trial[2].tolerance_mm
+    tolerance = trial[2].tolerance_mm
+    why = (f"and driven it leaves its motion by more than the {tolerance:.1f} mm tolerance" if driven else
+           f"{ratio:.0f} times the {tolerance:.1f} mm tolerance")
     raise DesignError(connection.parent, connection.child,
                       f"every mechanism found is too floppy to drive: {REFERENCE_CLEARANCE:g} mm of play in "
-                      f"the pins lets {part} wander {wander:.0f} mm, and driven it leaves its motion by more "
-                      f"than the {trial[2].tolerance_mm:.1f} mm tolerance",
+                      f"the pins lets {part} wander {ratio * tolerance:.0f} mm, {why}",
                       "turn the parts more between the poses, use fewer parts in the chain, or raise {alpha}")
 
 
