@@ -258,7 +258,8 @@ def _stiffest(character: Character, options: DesignOptions):
     if ratio <= WANDER_LIMIT:
         return first
     tried = [(ratio, part, first)]
-    for alpha in _stiffer_alphas(options):
+    # other safety angles stiffen a design a little (from 25 or 40 under 20), not a hopeless one: not tried
+    for alpha in _stiffer_alphas(options) if ratio <= HOPELESS_WANDER else ():
         try:
             trial = _attempt(character, dataclasses.replace(options, alpha_deg=alpha))
         except DesignError:
