@@ -27,12 +27,14 @@ from chacra.render.shapes import body_shapes, place, pose_rows
 from chacra.synthesis import DesignReport
 from chacra.wording import OPTION_WORDS, phrase
 
-__all__ = ["STEPS", "BuildOptions", "build", "motor_view", "report_view", "scene_view", "simulate_view"]
+__all__ = ["STEPS", "BuildOptions", "build", "cut_views", "motor_view", "report_view", "scene_view", "simulate_view"]
 
 #: Options that both the design and the fabrication take (the hardware the arms are sized for).
 _BOTH = frozenset({"pin", "hole", "thickness"})
 #: Motor steps of the animation shown in the page.
 STEPS = 360
+#: Most vertices of an outline as cut sent to the page (a part's outline is simplified down to it).
+CUT_VERTICES = 400
 
 
 @dataclass(frozen=True)
@@ -351,6 +353,61 @@ def scene_view(mechanism: Mechanism, motion: Motion) -> dict[str, Any]:
                        "findings": [finding.describe() for finding in motion.findings]}}
 
 
+def _bounded(outline: np.ndarray, limit: int = CUT_VERTICES) -> list:
+    """``outline`` (shape (n, 2)) rounded to 0.01 mm, simplified until it has at most ``limit`` vertices."""
+    import shapely
+
+    points = np.asarray(outline, dtype=float)
+    tolerance = 0.01
+    while len(points) > limit:
+        # the simplest shape within the tolerance; a looser one until it is small enough (a few steps at most)
+        simpler = shapely.Polygon(points).simplify(tolerance, preserve_topology=True)
+        points = np.asarray(simpler.exterior.coords, dtype=float)[:-1]
+        tolerance *= 2
+    return _rounded(points, 2)
+
+
+def cut_views(plan, mechanism: Mechanism) -> dict[str, dict[str, Any]]:
+    """The outline as cut of every character part that the cut sheets cut otherwise than sketched.
+
+    A component keeps its sketched outline in the mechanism file (the character's shape); the
+    fabrication widens it where a hole lies too near its edge or outside it (a lever's tab,
+    :func:`chacra.fabrication.parts.physical_parts`) and may cut clearance slots through it.
+
+    Parameters
+    ----------
+    plan : FabricationPlan
+        The fabrication laid out (:func:`chacra.fabrication.plan.plan_fabrication`).
+    mechanism : Mechanism
+        ``plan.mechanism``: components with their sketched outline.
+
+    Returns
+    -------
+    dict
+        Body id -> ``outline`` (the outline as cut in the body's frame, at most :data:`CUT_VERTICES`
+        vertices, 0.01 mm), ``slots`` (outlines of its clearance slots), ``widened`` (one entry a pin
+        widened around: ``pin``, its ``joints``, ``at`` in the body's frame and ``outside``, whether the
+        pin lies outside the sketch: a tab carries it). Only parts widened or slotted are listed.
+    """
+    import shapely
+
+    joints_of = {pin.id: list(pin.joints) for pin in getattr(plan, "pins", ())}
+    sketches = {body.id: body.outline for body in mechanism.bodies
+                if body.role == "component" and body.outline is not None and len(body.outline) >= 3}
+    views = {}
+    for part in plan.parts:
+        if part.body not in sketches or not (part.widened or part.slots):
+            continue
+        sketch = shapely.Polygon(np.asarray(sketches[part.body], dtype=float)).buffer(0)
+        centres = {hole.pin: hole.centre for hole in part.holes}
+        widened = [{"pin": pin, "joints": joints_of.get(pin, []), "at": _rounded(centres[pin], 2),
+                    "outside": not sketch.covers(shapely.Point(centres[pin]))}
+                   for pin in part.widened if pin in centres]
+        views[part.body] = {"outline": _bounded(part.outline), "widened": widened,
+                            "slots": [_bounded(slot.outline) for slot in part.slots]}
+    return views
+
+
 def simulate_view(mechanism: Mechanism, steps: int = STEPS) -> dict[str, Any]:
     """Simulate one turn of ``mechanism`` and describe how to draw it."""
     return scene_view(mechanism, simulate(mechanism, steps=steps))
@@ -371,7 +428,8 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
     -------
     dict
         ``mechanism`` (the mechanism file's content, ready to cut), ``report``
-        (:func:`report_view`), ``scene`` (:func:`scene_view`) and ``options``
+        (:func:`report_view`), ``scene`` (:func:`scene_view`; a character part cut otherwise than
+        sketched has its outline as cut under ``cut``, :func:`cut_views`) and ``options``
         (the options the build used).
 
     Raises
@@ -403,8 +461,14 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
     plan = plan_fabrication(mechanism, settings)
     mechanism = plan.mechanism
     motion = simulate(mechanism, steps=STEPS)
+    scene = scene_view(mechanism, motion)
+    # the character's parts as they are cut (a lever's tab, bosses, slots): the scene draws the sketch
+    cuts = cut_views(plan, mechanism)
+    for body in scene["bodies"]:
+        if body["id"] in cuts:
+            body["cut"] = cuts[body["id"]]
     return {"mechanism": json.loads(mechanism_to_json(mechanism)),
             "report": report_view(report, mechanism, motion, problems=plan,
                                   motor=motor_view(mechanism, keywords),
                                   allow_unbuildable=bool(keywords.get("allow_unbuildable"))),
-            "scene": scene_view(mechanism, motion), "options": dict(options.values)}
+            "scene": scene, "options": dict(options.values)}
