@@ -15,6 +15,34 @@ export function describeBody(body) {
   return `${body.id} · ${body.label} · ${layer}`;
 }
 
+/** What the cut sheets cut beyond a part's sketch: its tabs and bosses, and how the part is cut. */
+export function describeCut(body) {
+  const cut = body?.cut;
+  if (!cut) return "";
+  const tabs = cut.widened.filter((w) => w.outside).map((w) => w.pin);
+  const bosses = cut.widened.filter((w) => !w.outside).map((w) => w.pin);
+  const words = [];
+  if (tabs.length) words.push(`cut with a tab carrying ${tabs.join(", ")} beyond the drawing`);
+  if (bosses.length) words.push(`${words.length ? "a boss" : "cut with a boss"} around ${bosses.join(", ")}`);
+  if (cut.slots.length) words.push(`${cut.slots.length} clearance slot${cut.slots.length > 1 ? "s" : ""}`);
+  return words.join(", ");
+}
+
+/**
+ * A character part as it is cut, over its sketch: what the cut adds (a lever's tab, a boss) filled in the
+ * part's colour, the outline as cut dashed, and its clearance slots. In the body's group: it moves with the part.
+ */
+function drawCut(body, group) {
+  const cut = el("g", { class: "mech-cut", "data-cut": body.id }, group);
+  // the outline as cut less the sketch (even-odd): only what the cut adds is filled, the sketch is not covered twice
+  el("path", { class: "mech-tab", d: `${pathData(body.cut.outline)} ${pathData(body.shape)}`, "fill-rule": "evenodd",
+    fill: body.fill, stroke: "none", "fill-opacity": Math.max(body.opacity, 0.75), "data-fill": body.fill }, cut);
+  el("path", { class: "mech-cut-edge", d: pathData(body.cut.outline), fill: "none", stroke: body.edge }, cut);
+  for (const slot of body.cut.slots) el("path", { class: "mech-slot", d: pathData(slot), stroke: body.edge }, cut);
+  const title = el("title", {}, cut);
+  title.textContent = `${body.id} as cut: ${describeCut(body)}`;
+}
+
 export class Player {
   constructor(app) {
     this.app = app;
@@ -29,6 +57,7 @@ export class Player {
     this.step = 0;
     this.position = 0;
     this.groups = [];
+    this.cutEdges = [];
     this.pins = [];
     this.onFirstFrame = null;
     this.motor = null;
@@ -50,7 +79,7 @@ export class Player {
     this.steps = scene.motion.steps;
     this.poses = scene.motion.poses;
     this.layer.replaceChildren();
-    this.groups = []; this.pins = []; this.labels = [];
+    this.groups = []; this.pins = []; this.labels = []; this.cutEdges = [];
     const outside = new Set((report?.items || []).filter((i) => i.kind === "outside").flatMap((i) => i.parts));
     this.traceGroup = el("g", { class: "mech-traces", "data-traces": "" }, this.layer);
     this.traceGroup.style.display = this.tracesOn() ? "" : "none";
@@ -64,12 +93,19 @@ export class Player {
         "data-fill": body.fill, "data-opacity": body.opacity }, group);
       const title = el("title", {}, group);
       title.textContent = describeBody(body);
+      if (body.cut) drawCut(body, group);
       for (const pin of body.pins) {
         this.pins.push(el("circle", { class: `mech-pin${pin.motor ? " motor" : ""}`, cx: pin.at[0], cy: pin.at[1], r: 2,
           "data-motor": pin.motor ? "1" : null, "data-joint": pin.joint }, group));
         if (pin.motor) motor = { body, pin };
       }
       this.groups.push([group, this.poses[body.id]]);
+    }
+    // the outlines as cut again above every part (thin, dashed): a lever's tab is seen where a bar covers it
+    this.cutEdges = [];
+    for (const body of scene.bodies.filter((b) => b.cut)) {
+      const edge = el("path", { class: "mech-cut-over", d: pathData(body.cut.outline), stroke: body.edge, "data-body": body.id }, this.layer);
+      this.cutEdges.push([edge, this.poses[body.id]]);
     }
     // the motor, drawn above every part so that it is always seen: a ring in the motor's colour
     this.motorMark = null;
@@ -123,7 +159,10 @@ export class Player {
       path.setAttribute("fill", fill ?? path.dataset.fill);
       // coloured by a figure, every part is seen whole: the building blocks' see-through look would mix the colours
       path.setAttribute("fill-opacity", fill ? 0.92 : path.dataset.opacity);
-      group.querySelector("title").textContent = this.describe(this.scene.bodies.find((b) => b.id === group.dataset.body));
+      // a tab is of the part: coloured with it
+      const tab = group.querySelector(".mech-tab");
+      if (tab) tab.setAttribute("fill", fill ?? tab.dataset.fill);
+      group.querySelector(":scope > title").textContent = this.describe(this.scene.bodies.find((b) => b.id === group.dataset.body));
     }
     renderLegend(this.legend, this.motor, this.colouring);
   }
@@ -132,7 +171,8 @@ export class Player {
   describe(body) {
     if (!body) return "";
     const forces = describeForces(this.motor, this.colouring, body.id);
-    return forces ? `${describeBody(body)} · ${forces}` : describeBody(body);
+    const cut = describeCut(body);
+    return [describeBody(body), cut, forces].filter(Boolean).join(" · ");
   }
 
   tracesOn() { return Boolean(document.getElementById("traces")?.checked); }
@@ -172,12 +212,13 @@ export class Player {
       group.classList.toggle("highlight", Boolean(any) && hit);
     }
     for (const pin of this.pins) pin.classList.toggle("highlight", pins.has(pin.dataset.joint));
+    for (const [edge] of this.cutEdges || []) edge.classList.toggle("highlight", Boolean(any) && parts.has(edge.dataset.body));
   }
 
   clear() {
     this.pause();
     this.layer.replaceChildren();
-    this.groups = []; this.pins = []; this.motorMark = null; this.motorRings = null;
+    this.groups = []; this.pins = []; this.cutEdges = []; this.motorMark = null; this.motorRings = null;
     this.loaded = false;
     this.bar.hidden = true;
     this.colourCard.hidden = true;
@@ -199,6 +240,10 @@ export class Player {
     for (const [group, rows] of this.groups) {
       const row = rows[this.step];
       group.setAttribute("transform", `translate(${row[1]} ${row[2]}) rotate(${row[0]})`);
+    }
+    for (const [edge, rows] of this.cutEdges) {
+      const row = rows[this.step];
+      edge.setAttribute("transform", `translate(${row[1]} ${row[2]}) rotate(${row[0]})`);
     }
     if (this.motorMark) {
       const row = this.motorMark[1][this.step];
