@@ -87,7 +87,7 @@ def test_the_dragon_necks_lever_tab_is_drawn_and_moves_with_its_part(tab):
     assert np.hypot(at_half["x"] - at_a["x"], at_half["y"] - at_a["y"]) > 3  # it moved
     assert _tab_changes_pixels(tab, "neck2", at_half["x"], at_half["y"]) > 40
     # its outline as cut is drawn again above the bars (a bar pinned on the tab hides it), moving along
-    over = tab.page.locator("#layer-mechanism > .mech-cut-over[data-body=neck2]")
+    over = tab.page.locator("#layer-mechanism > .mech-cut-over[data-cut-over=neck2]")
     assert over.count() == 1
     assert over.get_attribute("transform") == tab.page.locator("#layer-mechanism [data-body=neck2].mech").get_attribute("transform")
     tab.shot("10-3-lever-tab-scrubbed")
@@ -102,5 +102,5 @@ def test_the_dragon_necks_lever_tab_is_drawn_and_moves_with_its_part(tab):
     tab.page.wait_for_selector("#layer-mechanism.highlighting [data-body=neck2].highlight [data-cut=neck2]")
     assert tab.js("getComputedStyle(document.querySelector('[data-cut=neck2] .mech-cut-edge')).strokeWidth") == "2.5px"
     assert over.get_attribute("class") == "mech-cut-over highlight"
-    assert tab.page.locator("#layer-mechanism > .mech-cut-over[data-body=head].highlight").count() == 0
+    assert tab.page.locator("#layer-mechanism > .mech-cut-over[data-cut-over=head].highlight").count() == 0
     tab.shot("10-3-lever-row-highlighted")

@@ -104,7 +104,7 @@ export class Player {
     // the outlines as cut again above every part (thin, dashed): a lever's tab is seen where a bar covers it
     this.cutEdges = [];
     for (const body of scene.bodies.filter((b) => b.cut)) {
-      const edge = el("path", { class: "mech-cut-over", d: pathData(body.cut.outline), stroke: body.edge, "data-body": body.id }, this.layer);
+      const edge = el("path", { class: "mech-cut-over", d: pathData(body.cut.outline), stroke: body.edge, "data-cut-over": body.id }, this.layer);
       this.cutEdges.push([edge, this.poses[body.id]]);
     }
     // the motor, drawn above every part so that it is always seen: a ring in the motor's colour
@@ -212,7 +212,7 @@ export class Player {
       group.classList.toggle("highlight", Boolean(any) && hit);
     }
     for (const pin of this.pins) pin.classList.toggle("highlight", pins.has(pin.dataset.joint));
-    for (const [edge] of this.cutEdges || []) edge.classList.toggle("highlight", Boolean(any) && parts.has(edge.dataset.body));
+    for (const [edge] of this.cutEdges || []) edge.classList.toggle("highlight", Boolean(any) && parts.has(edge.dataset.cutOver));
   }
 
   clear() {
