@@ -8,6 +8,7 @@ import pytest
 
 import chacra.app.designer.exports as exports
 import chacra.fabrication.outputs as outputs
+from support.jobs import finish
 
 
 def _mechanism(client, name="excavator"):
@@ -15,19 +16,10 @@ def _mechanism(client, name="excavator"):
     return client.post("/api/build", json={"document": document}).json()["mechanism"]
 
 
-def _finish(client, job, timeout=60):
-    deadline = time.monotonic() + timeout
-    while job["state"] == "running":
-        assert time.monotonic() < deadline, job
-        time.sleep(0.05)
-        job = client.get(f"/api/jobs/{job['id']}").json()
-    return job
-
-
 def test_an_export_job_reports_progress_and_gives_each_output(client):
     started = client.post("/api/jobs/export", json={"mechanism": _mechanism(client), "outputs": ["svg", "gif", "cutsheets"]})
     assert started.status_code == 202
-    job = _finish(client, started.json())
+    job = finish(client, started.json())
     assert job["state"] == "done" and job["progress"] == 1.0
     names = [o["name"] for o in job["outputs"]]
     assert names[:2] == ["SVG animation", "GIF animation"]
@@ -44,7 +36,7 @@ def test_one_failing_output_loses_no_other(client, monkeypatch):
         raise AttributeError("'Part' object has no attribute 'solid'")
 
     monkeypatch.setattr(outputs, "part_stl", broken)  # the export chacra export makes (one path)
-    job = _finish(client, client.post("/api/jobs/export", json={"mechanism": _mechanism(client),
+    job = finish(client, client.post("/api/jobs/export", json={"mechanism": _mechanism(client),
                                                                 "outputs": ["cutsheets"]}).json())
     assert job["state"] == "done"
     failed = [o for o in job["outputs"] if not o["ok"]]
@@ -70,7 +62,7 @@ def test_a_job_can_be_cancelled(client, monkeypatch):
     job = client.post("/api/jobs/export", json={"mechanism": _mechanism(client), "outputs": ["gif"]}).json()
     time.sleep(0.1)
     assert client.delete(f"/api/jobs/{job['id']}").status_code == 200
-    job = _finish(client, job)
+    job = finish(client, job)
     assert job["state"] == "cancelled" and not job["outputs"]
 
 

@@ -6,7 +6,6 @@ whether the built-in examples pass it: the check is the one function every path 
 """
 
 import io
-import time
 import zipfile
 
 import pytest
@@ -14,6 +13,7 @@ import pytest
 import chacra.fabrication.check as check_module
 import chacra.fabrication.outputs as outputs_module
 from chacra.fabrication.problems import Problem
+from support.jobs import finish
 
 #: The problem the check is made to find: a real part of the Excavator, worded as the check words it.
 PROBLEM = Problem("part boom", "in layer 1 passes over motor shaft at motor angle 0.0 degrees",
@@ -37,15 +37,6 @@ def _failing(monkeypatch, problems=(PROBLEM,)):
 @pytest.fixture
 def excavator(client):
     return client.get("/api/examples/excavator").json()["document"]
-
-
-def _finish(client, job, timeout=60):
-    deadline = time.monotonic() + timeout
-    while job["state"] == "running":
-        assert time.monotonic() < deadline, job
-        time.sleep(0.05)
-        job = client.get(f"/api/jobs/{job['id']}").json()
-    return job
 
 
 def test_a_build_whose_parts_fail_the_check_says_so(client, excavator, monkeypatch):
@@ -116,7 +107,7 @@ def test_built_anyway_the_cut_sheets_list_the_problems_in_their_guide(client, ex
     started = client.post("/api/jobs/export", json={"mechanism": mechanism, "outputs": ["cutsheets"],
                                                    "allow_unbuildable": True})
     assert started.status_code == 202, started.text
-    job = _finish(client, started.json())
+    job = finish(client, started.json())
     assert job["state"] == "done" and all(o["ok"] for o in job["outputs"]), job
     archive = zipfile.ZipFile(io.BytesIO(client.get(f"/api/jobs/{job['id']}/outputs/0").content))
     guide = next(name for name in archive.namelist() if name.endswith("-assembly.pdf"))

@@ -7,17 +7,7 @@ import io
 import numpy as np
 import shapely
 from PIL import Image
-
-
-
-def open_built(tab, name="dragon-neck"):
-    """The example opened from the gallery and built."""
-    tab.open()
-    tab.page.click("#open-gallery")
-    tab.page.click(f"#gallery [data-example={name}]")
-    tab.page.wait_for_function("window.chacra.store.doc.components.length > 0")
-    tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")
+from support.browser import open_built
 
 
 def _lever_pin(tab, part="neck2"):

@@ -6,15 +6,7 @@ import re
 from chacra.app.design import design_checked
 from chacra.formats import load_character
 from chacra.examples import example
-
-
-def open_built(tab, name="dragon-neck"):
-    tab.open()
-    tab.page.click("#open-gallery")
-    tab.page.click(f"#gallery [data-example={name}]")
-    tab.page.wait_for_function("window.chacra.store.doc.components.length > 0")
-    tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+from support.browser import open_built
 
 
 def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
