@@ -246,42 +246,64 @@ class _Search:
 
     # -- one greedy run --------------------------------------------------------------------------------------------
 
-    def _evaluate(self, layer_of: dict[str, int], node: str, layer: int, insert: bool) -> tuple[int, int]:
+    def _context(self, position: dict, node: str) -> list[tuple[list, bool, list, int | None]]:
+        """The placed neighbours of ``node`` along its pins, read once for all the places ``node`` is tried at.
+
+        One entry per pin of ``node``: the values of its other placed seats, whether ``node`` is a seat, the
+        (value, weight) of its other placed obstacles, and the weight of ``node`` as an obstacle (None if not one).
+        """
+        context = []
+        for pin in self.pins_of[node]:
+            seats, own_seat = [], False
+            for seat in self.pin_seats[pin]:
+                if seat == node:
+                    own_seat = True
+                else:
+                    value = position.get(seat)
+                    if value is not None:
+                        seats.append(value)
+            obstacles, own_weight = [], None
+            for obstacle in self.pin_obstacles[pin]:
+                if obstacle == node:
+                    own_weight = self.weight.get((pin, obstacle), 1)
+                else:
+                    value = position.get(obstacle)
+                    if value is not None:
+                        obstacles.append((value, self.weight.get((pin, obstacle), 1)))
+            context.append((seats, own_seat, obstacles, own_weight))
+        return context
+
+    def _evaluate(self, layer_of: dict[str, int], node: str, layer: int, insert: bool,
+                  context: list | None = None) -> tuple[int, int]:
         """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
 
         A pin is blocked when a part other than its own sits in a layer it passes through.
+        ``context`` is :meth:`_context` of ``layer_of`` and ``node`` (read here when not given).
         """
         reach = self.constraints.reach
+        if context is None:
+            context = self._context(layer_of, node)
         blocked = span = 0
-        for pin in self.pins_of[node]:
-            low = high = None
-            taken = []
-            for seat in self.pin_seats[pin]:
-                if seat == node:
-                    value = layer
-                else:
-                    value = layer_of.get(seat)
-                    if value is None:
-                        continue
-                    if insert and value >= layer:
-                        value += 1
-                taken.append(value)
-                low = value if low is None or value < low else low
-                high = value if high is None or value > high else high
-            if low is None:
+        for seats, own_seat, obstacles, own_weight in context:
+            if insert:
+                taken = [value + 1 if value >= layer else value for value in seats]
+            else:
+                taken = list(seats)
+            if own_seat:
+                taken.append(layer)
+            if not taken:
                 continue
+            low, high = min(taken), max(taken)
             span += high - low
-            for obstacle in self.pin_obstacles[pin]:
-                if obstacle == node:
-                    value = layer
-                else:
-                    value = layer_of.get(obstacle)
-                    if value is None:
-                        continue
-                    if insert and value >= layer:
-                        value += 1
-                if low - reach <= value <= high + reach and value not in taken:
-                    blocked += self.weight.get((pin, obstacle), 1)
+            low -= reach
+            high += reach
+            for value, weight in obstacles:
+                if insert and value >= layer:
+                    value += 1
+                if low <= value <= high and value not in taken:
+                    blocked += weight
+            if own_weight is not None and low <= layer <= high and layer not in taken:
+                blocked += own_weight
         return blocked, span
 
     def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
@@ -299,13 +321,14 @@ class _Search:
             if node == self.ground:
                 continue
             best = None
+            context = self._context(layer_of, node)
             for layer in range(1, len(classes) + 1):
                 for insert in (False, True):
                     if not insert and layer == len(classes):
                         continue
                     if not insert and classes[layer] & self.neighbours[node]:
                         continue
-                    blocked, span = self._evaluate(layer_of, node, layer, insert)
+                    blocked, span = self._evaluate(layer_of, node, layer, insert, context)
                     cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
                     if best is None or cost < best[0]:
                         best = (cost, layer, insert)
@@ -325,14 +348,6 @@ class _Search:
         return layer_of, len(classes), span, blocked_total
 
     # -- repair ----------------------------------------------------------------------------------------------------
-
-    def _pin_violations(self, pin: str, position: dict[str, float]) -> int:
-        """Obstacles of ``pin`` inside the layers it crosses (not sharing a layer with one of its parts)."""
-        seats = [position[s] for s in self.pin_seats[pin]]
-        low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
-        taken = set(seats)
-        return sum(self.weight.get((pin, o), 1) for o in self.pin_obstacles[pin]
-                   if low <= position[o] <= high and position[o] not in taken)
 
     def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
         found = []
@@ -382,8 +397,8 @@ class _Search:
                         continue
                     tried.add(node)
                     here = position[node]
-                    affected = self.pins_of[node]
-                    before = sum(self._pin_violations(p, position) for p in affected)
+                    context = self._context(position, node)
+                    before = self._evaluate(position, node, here, False, context)[0]
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
@@ -392,9 +407,7 @@ class _Search:
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
-                        position[node] = value
-                        after = sum(self._pin_violations(p, position) for p in affected)
-                        position[node] = here
+                        after = self._evaluate(position, node, value, False, context)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
                         cost = (total - before + after, count, abs(value - here))
                         if best is None or cost < best[0]:
