@@ -246,63 +246,75 @@ class _Search:
 
     # -- one greedy run --------------------------------------------------------------------------------------------
 
-    def _context(self, position: dict, node: str) -> list[tuple[list, bool, list, int | None]]:
+    def _context(self, position: dict, node: str) -> list[tuple]:
         """The placed neighbours of ``node`` along its pins, read once for all the places ``node`` is tried at.
 
-        One entry per pin of ``node``: the values of its other placed seats, whether ``node`` is a seat, the
-        (value, weight) of its other placed obstacles, and the weight of ``node`` as an obstacle (None if not one).
+        One entry per pin of ``node``: the lowest and highest value of its other placed seats (None when
+        none is placed), their values, whether ``node`` is a seat, the (value, weight) of its other placed
+        obstacles outside those values (a part in a layer of the pin's own never blocks it), and the weight
+        of ``node`` as an obstacle (None if not one).
         """
         context = []
         for pin in self.pins_of[node]:
-            seats, own_seat = [], False
+            seats, own_seat = set(), False
             for seat in self.pin_seats[pin]:
                 if seat == node:
                     own_seat = True
                 else:
                     value = position.get(seat)
                     if value is not None:
-                        seats.append(value)
+                        seats.add(value)
             obstacles, own_weight = [], None
             for obstacle in self.pin_obstacles[pin]:
                 if obstacle == node:
                     own_weight = self.weight.get((pin, obstacle), 1)
                 else:
                     value = position.get(obstacle)
-                    if value is not None:
+                    if value is not None and value not in seats:
                         obstacles.append((value, self.weight.get((pin, obstacle), 1)))
-            context.append((seats, own_seat, obstacles, own_weight))
+            low, high = (min(seats), max(seats)) if seats else (None, None)
+            context.append((low, high, seats, own_seat, obstacles, own_weight))
         return context
 
-    def _evaluate(self, layer_of: dict[str, int], node: str, layer: int, insert: bool,
+    def _evaluate(self, layer_of: dict[str, int], node: str, layer, insert: bool,
                   context: list | None = None) -> tuple[int, int]:
         """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
 
         A pin is blocked when a part other than its own sits in a layer it passes through.
-        ``context`` is :meth:`_context` of ``layer_of`` and ``node`` (read here when not given).
+        ``context`` is :meth:`_context` of ``layer_of`` and ``node`` (read here when not given). A new layer
+        moves every value from ``layer`` up by one, which keeps their order and leaves none at ``layer``.
         """
         reach = self.constraints.reach
         if context is None:
             context = self._context(layer_of, node)
         blocked = span = 0
-        for seats, own_seat, obstacles, own_weight in context:
-            if insert:
-                taken = [value + 1 if value >= layer else value for value in seats]
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if low is None:
+                if not own_seat:
+                    continue
+                low = high = layer
             else:
-                taken = list(seats)
-            if own_seat:
-                taken.append(layer)
-            if not taken:
-                continue
-            low, high = min(taken), max(taken)
+                if insert:
+                    if low >= layer:
+                        low += 1
+                    if high >= layer:
+                        high += 1
+                if own_seat:
+                    if layer < low:
+                        low = layer
+                    if layer > high:
+                        high = layer
             span += high - low
             low -= reach
             high += reach
             for value, weight in obstacles:
                 if insert and value >= layer:
                     value += 1
-                if low <= value <= high and value not in taken:
+                elif own_seat and value == layer:
+                    continue  # in the layer of the node, a seat of the pin
+                if low <= value <= high:
                     blocked += weight
-            if own_weight is not None and low <= layer <= high and layer not in taken:
+            if own_weight is not None and low <= layer <= high and (insert or layer not in seats):
                 blocked += own_weight
         return blocked, span
 
