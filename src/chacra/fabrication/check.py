@@ -104,8 +104,15 @@ def _wall_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
     loss = _loss(settings)
     holes = part.holes
     subject = f"part {part.body}"
+    if len(holes) < 2:
+        return found
+    centres = np.array([hole.centre for hole in holes], dtype=float).reshape(-1, 2)
+    apart = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1))
+    diameters = np.array([hole.diameter for hole in holes], dtype=float)
+    # the pairs near enough to look at; those far apart by a margin pass whatever the rounding
+    near = apart < (diameters[:, None] + diameters[None]) / 2 + settings.min_wall + 2 * loss + 1.0
     for i in range(len(holes)):
-        for j in range(i + 1, len(holes)):
+        for j in np.flatnonzero(near[i, i + 1:]) + i + 1:
             first, second = holes[i], holes[j]
             distance = float(np.hypot(*(np.asarray(first.centre) - np.asarray(second.centre))))
             radii = (first.diameter + second.diameter) / 2
@@ -167,9 +174,29 @@ def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
     return found
 
 
+_APART = 1e-3  # mm: holes at least this far from each other and from the outline leave a part whole
+
+
+def _whole(outline: Polygon, part: Part) -> bool:
+    """Whether the holes of a part (not a gear) surely leave it in one piece: a valid outline, and discs apart
+    from each other and inside the outline by a margin (their cut polygons are inscribed in them)."""
+    if part.role == "gear" or not part.holes or not outline.is_valid:
+        return False
+    centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
+    radii = np.array([hole.diameter / 2 for hole in part.holes])
+    if not np.all(shapely.contains_xy(outline, centres[:, 0], centres[:, 1])):
+        return False
+    if np.any(shapely.distance(outline.exterior, shapely.points(centres)) - radii < _APART):
+        return False
+    apart = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1)) - radii[:, None] - radii[None]
+    return bool(np.all(apart[np.triu_indices(len(radii), 1)] >= _APART))
+
+
 def _solid_problems(part: Part) -> list[Problem]:
     """A part that falls apart or vanishes once its holes are cut."""
     outline = Polygon(np.asarray(part.outline, dtype=float))
+    if _whole(outline, part):  # no boolean cut needed: the holes only pierce it
+        return []
     holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
     material = outline.difference(shapely.union_all(holes)) if holes else outline
     pieces = [piece for piece in shapely.get_parts(material) if piece.geom_type == "Polygon" and piece.area > 1e-6]
@@ -281,6 +308,7 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float),
                                    holes=[np.asarray(slot.outline, dtype=float) for slot in part.slots])
                 for part in plan.parts}
+    shapely.prepare(list(polygons.values()))
     reach = {part.body: float(np.max(np.hypot(part.outline[:, 0], part.outline[:, 1]))) for part in plan.parts}
     in_layer: dict[int, list[str]] = {}
     for part in plan.parts:
@@ -303,8 +331,9 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                 if body in pin.bodies:
                     continue
                 local = _local(occupant.path, rows[body])
-                distance = shapely.distance(polygons[body], shapely.points(local))
-                step = _first(distance < occupant.radius + clearance - _EPSILON)
+                # the prepared polygon answers "this near?" without measuring every distance
+                step = _first(shapely.dwithin(polygons[body], shapely.points(local),
+                                              occupant.radius + clearance - _EPSILON))
                 if step is None:
                     continue
                 where = f"at motor angle {degrees[step]:.1f} degrees"
@@ -350,11 +379,12 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             continue
         a = sweep(np.asarray(plan.part(first).outline, dtype=float), rows[first])
         b = sweep(np.asarray(plan.part(second).outline, dtype=float), rows[second])
-        distance = shapely.distance(shapely.polygons(a), shapely.polygons(b))
-        step = _first(distance < clearance - _EPSILON)
+        first_polygons, second_polygons = shapely.polygons(a), shapely.polygons(b)
+        step = _first(shapely.dwithin(first_polygons, second_polygons, clearance - _EPSILON))
         if step is None:
             continue
-        touching = "overlap" if distance[step] <= 0 else f"come {distance[step]:.1f} mm apart"
+        distance = float(shapely.distance(first_polygons[step], second_polygons[step]))
+        touching = "overlap" if distance <= 0 else f"come {distance:.1f} mm apart"
         layers_found.append(Problem(
             f"parts {first} and {second}", f"in layer {layers[first]} {touching} at motor angle "
                                            f"{degrees[step]:.1f} degrees ({clearance:g} mm of clearance needed)",
