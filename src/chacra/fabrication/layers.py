@@ -243,8 +243,25 @@ class _Search:
             for node in self.pin_seats[pin] + self.pin_obstacles[pin]:
                 self.pins_of[node].add(pin)
         self.ground = node_of[constraints.ground]
+        self._around_cache: dict[str, list] = {}
 
     # -- one greedy run --------------------------------------------------------------------------------------------
+
+    def _around(self, node: str) -> list[tuple[list[str], bool, list[tuple[str, int]], int | None]]:
+        """Per pin of ``node``: its other seats, whether ``node`` is a seat, its other obstacles with their
+        weights, and the weight of ``node`` as an obstacle (None if not one); worked out once per node."""
+        found = self._around_cache.get(node)
+        if found is None:
+            found = []
+            for pin in self.pins_of[node]:
+                seats = self.pin_seats[pin]
+                obstacles = self.pin_obstacles[pin]
+                found.append(([seat for seat in seats if seat != node], node in seats,
+                              [(obstacle, self.weight.get((pin, obstacle), 1)) for obstacle in obstacles
+                               if obstacle != node],
+                              self.weight.get((pin, node), 1) if node in obstacles else None))
+            self._around_cache[node] = found
+        return found
 
     def _context(self, position: dict, node: str) -> list[tuple]:
         """The placed neighbours of ``node`` along its pins, read once for all the places ``node`` is tried at.
@@ -255,23 +272,17 @@ class _Search:
         of ``node`` as an obstacle (None if not one).
         """
         context = []
-        for pin in self.pins_of[node]:
-            seats, own_seat = set(), False
-            for seat in self.pin_seats[pin]:
-                if seat == node:
-                    own_seat = True
-                else:
-                    value = position.get(seat)
-                    if value is not None:
-                        seats.add(value)
-            obstacles, own_weight = [], None
-            for obstacle in self.pin_obstacles[pin]:
-                if obstacle == node:
-                    own_weight = self.weight.get((pin, obstacle), 1)
-                else:
-                    value = position.get(obstacle)
-                    if value is not None and value not in seats:
-                        obstacles.append((value, self.weight.get((pin, obstacle), 1)))
+        for others, own_seat, obstacles_of, own_weight in self._around(node):
+            seats = set()
+            for seat in others:
+                value = position.get(seat)
+                if value is not None:
+                    seats.add(value)
+            obstacles = []
+            for obstacle, weight in obstacles_of:
+                value = position.get(obstacle)
+                if value is not None and value not in seats:
+                    obstacles.append((value, weight))
             low, high = (min(seats), max(seats)) if seats else (None, None)
             context.append((low, high, seats, own_seat, obstacles, own_weight))
         return context
