@@ -345,16 +345,20 @@ class _Search:
                 continue
             best = None
             context = self._context(layer_of, node)
-            for layer in range(1, len(classes) + 1):
-                for insert in (False, True):
-                    if not insert and layer == len(classes):
-                        continue
-                    if not insert and classes[layer] & self.neighbours[node]:
-                        continue
-                    blocked, span = self._evaluate(layer_of, node, layer, insert, context)
-                    cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
-                    if best is None or cost < best[0]:
-                        best = (cost, layer, insert)
+            # compact: any existing layer beats every new one, so new ones are scored only when none is free
+            for inserts in ((False,), (True,)) if compact else ((False, True),):
+                for layer in range(1, len(classes) + 1):
+                    for insert in inserts:
+                        if not insert and layer == len(classes):
+                            continue
+                        if not insert and classes[layer] & self.neighbours[node]:
+                            continue
+                        blocked, span = self._evaluate(layer_of, node, layer, insert, context)
+                        cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
+                        if best is None or cost < best[0]:
+                            best = (cost, layer, insert)
+                if best is not None:
+                    break
             cost, layer, insert = best
             blocked_total += cost[0]
             if insert:
