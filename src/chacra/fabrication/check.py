@@ -320,13 +320,22 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
         if bodies:
             origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
             reaches = np.array([reach[body] for body in bodies])
+            # the box each body's outline stays in over the motion (a margin over its reach)
+            box_low = origins.min(axis=1) - reaches[:, None] - 1.0
+            box_high = origins.max(axis=1) + reaches[:, None] + 1.0
         for occupant in items:
             pin = occupant.pin
             if not bodies:
                 break
-            # bodies whose outline (a disc of its reach about its origin) ever comes near: the exact test for those
-            gap = np.hypot(*(occupant.path[None, :, :] - origins).transpose(2, 0, 1)).min(axis=1) - reaches
-            for index in np.flatnonzero(gap - occupant.radius < clearance):
+            # bodies whose outline (a disc of its reach about its origin) ever comes near: the exact test for those;
+            # a body whose box the occupant's never meets is far from it at every step
+            margin = occupant.radius + clearance
+            meets = np.all((box_low <= occupant.path.max(axis=0) + margin)
+                           & (box_high >= occupant.path.min(axis=0) - margin), axis=1)
+            candidates = np.flatnonzero(meets)
+            gap = (np.hypot(*(occupant.path[None, :, :] - origins[candidates]).transpose(2, 0, 1)).min(axis=1)
+                   - reaches[candidates])
+            for index in candidates[gap - occupant.radius < clearance]:
                 body = bodies[index]
                 if body in pin.bodies:
                     continue
@@ -354,20 +363,27 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             paths = np.stack([item.path for item in items])  # (K, S, 2)
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
+            low, high = paths.min(axis=1), paths.max(axis=1)  # (K, 2): the box each path stays in
             for i in range(len(items) - 1):
-                apart = np.hypot(*(paths[i + 1:] - paths[i][None]).transpose(2, 0, 1))  # (K - i - 1, S)
                 need = radii[i] + radii[i + 1:] + clearance
-                close = apart < need[:, None] - _EPSILON
-                for j in np.flatnonzero(close.any(axis=1) & (spacer[i] | spacer[i + 1:])):
+                # only pairs with a ring whose boxes come near (a margin over the need) can meet
+                near = ((spacer[i] | spacer[i + 1:])
+                        & np.all(low[i + 1:] <= high[i] + need[:, None] + 1.0, axis=1)
+                        & np.all(high[i + 1:] >= low[i] - need[:, None] - 1.0, axis=1))
+                others = np.flatnonzero(near)
+                apart = np.hypot(*(paths[i + 1 + others] - paths[i][None]).transpose(2, 0, 1))  # (N, S)
+                close = apart < need[others][:, None] - _EPSILON
+                for k in np.flatnonzero(close.any(axis=1)):
+                    j = others[k]
                     first, second = items[i], items[i + 1 + j]
-                    step = int(np.argmax(close[j]))
+                    step = int(np.argmax(close[k]))
                     what = (f"the spacer rings of {first.pin.id} and {second.pin.id}"
                             if first.spacer and second.spacer
                             else f"{(second if first.spacer else first).pin.id} and the spacer ring of "
                                  f"{(first if first.spacer else second).pin.id}")
                     spacers_found.append(Problem(
                         f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
-                                          f"{apart[j, step]:.1f} mm apart, {need[j]:.1f} mm needed)",
+                                          f"{apart[k, step]:.1f} mm apart, {need[j]:.1f} mm needed)",
                         "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
                         parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id,
                         motor_deg=float(degrees[step])))
