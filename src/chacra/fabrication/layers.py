@@ -376,15 +376,20 @@ class _Search:
 
     # -- repair ----------------------------------------------------------------------------------------------------
 
+    def _pin_violations(self, pin: str, position: dict[str, float]) -> list[tuple[str, str]]:
+        """The (pin, obstacle) pairs of one pin: obstacles inside the layers it crosses, not in one of its own."""
+        obstacles = self.pin_obstacles[pin]
+        if not obstacles:
+            return []
+        seats = [position[s] for s in self.pin_seats[pin]]
+        low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
+        taken = set(seats)
+        return [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
+
     def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
         found = []
-        for pin, obstacles in self.pin_obstacles.items():
-            if not obstacles:
-                continue
-            seats = [position[s] for s in self.pin_seats[pin]]
-            low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
-            taken = set(seats)
-            found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
+        for pin in self.pin_obstacles:
+            found += self._pin_violations(pin, position)
         return found
 
     def _weight(self, violations: list[tuple[str, str]]) -> int:
@@ -406,10 +411,12 @@ class _Search:
             occupants.setdefault(value, set()).add(node)
         ground = position[self.ground]
         tried_places = 0
+        # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
+        by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
         for _ in range(moves):
             if tried_places >= budget:
                 break
-            violations = self._violations(position)
+            violations = [pair for found in by_pin.values() for pair in found]
             if not violations:
                 break
             total = self._weight(violations)
@@ -451,6 +458,8 @@ class _Search:
                 del occupants[position[node]]
             position[node] = value
             occupants.setdefault(value, set()).add(node)
+            for pin in self.pins_of[node]:
+                by_pin[pin] = self._pin_violations(pin, position)
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
