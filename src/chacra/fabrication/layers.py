@@ -243,45 +243,90 @@ class _Search:
             for node in self.pin_seats[pin] + self.pin_obstacles[pin]:
                 self.pins_of[node].add(pin)
         self.ground = node_of[constraints.ground]
+        self._around_cache: dict[str, list] = {}
 
     # -- one greedy run --------------------------------------------------------------------------------------------
 
-    def _evaluate(self, layer_of: dict[str, int], node: str, layer: int, insert: bool) -> tuple[int, int]:
+    def _around(self, node: str) -> list[tuple[list[str], bool, list[tuple[str, int]], int | None]]:
+        """Per pin of ``node``: its other seats, whether ``node`` is a seat, its other obstacles with their
+        weights, and the weight of ``node`` as an obstacle (None if not one); worked out once per node."""
+        found = self._around_cache.get(node)
+        if found is None:
+            found = []
+            for pin in self.pins_of[node]:
+                seats = self.pin_seats[pin]
+                obstacles = self.pin_obstacles[pin]
+                found.append(([seat for seat in seats if seat != node], node in seats,
+                              [(obstacle, self.weight.get((pin, obstacle), 1)) for obstacle in obstacles
+                               if obstacle != node],
+                              self.weight.get((pin, node), 1) if node in obstacles else None))
+            self._around_cache[node] = found
+        return found
+
+    def _context(self, position: dict, node: str) -> list[tuple]:
+        """The placed neighbours of ``node`` along its pins, read once for all the places ``node`` is tried at.
+
+        One entry per pin of ``node``: the lowest and highest value of its other placed seats (None when
+        none is placed), their values, whether ``node`` is a seat, the (value, weight) of its other placed
+        obstacles outside those values (a part in a layer of the pin's own never blocks it), and the weight
+        of ``node`` as an obstacle (None if not one).
+        """
+        context = []
+        for others, own_seat, obstacles_of, own_weight in self._around(node):
+            seats = set()
+            for seat in others:
+                value = position.get(seat)
+                if value is not None:
+                    seats.add(value)
+            obstacles = []
+            for obstacle, weight in obstacles_of:
+                value = position.get(obstacle)
+                if value is not None and value not in seats:
+                    obstacles.append((value, weight))
+            low, high = (min(seats), max(seats)) if seats else (None, None)
+            context.append((low, high, seats, own_seat, obstacles, own_weight))
+        return context
+
+    def _evaluate(self, layer_of: dict[str, int], node: str, layer, insert: bool,
+                  context: list | None = None) -> tuple[int, int]:
         """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
 
         A pin is blocked when a part other than its own sits in a layer it passes through.
+        ``context`` is :meth:`_context` of ``layer_of`` and ``node`` (read here when not given). A new layer
+        moves every value from ``layer`` up by one, which keeps their order and leaves none at ``layer``.
         """
         reach = self.constraints.reach
+        if context is None:
+            context = self._context(layer_of, node)
         blocked = span = 0
-        for pin in self.pins_of[node]:
-            low = high = None
-            taken = []
-            for seat in self.pin_seats[pin]:
-                if seat == node:
-                    value = layer
-                else:
-                    value = layer_of.get(seat)
-                    if value is None:
-                        continue
-                    if insert and value >= layer:
-                        value += 1
-                taken.append(value)
-                low = value if low is None or value < low else low
-                high = value if high is None or value > high else high
+        for low, high, seats, own_seat, obstacles, own_weight in context:
             if low is None:
-                continue
+                if not own_seat:
+                    continue
+                low = high = layer
+            else:
+                if insert:
+                    if low >= layer:
+                        low += 1
+                    if high >= layer:
+                        high += 1
+                if own_seat:
+                    if layer < low:
+                        low = layer
+                    if layer > high:
+                        high = layer
             span += high - low
-            for obstacle in self.pin_obstacles[pin]:
-                if obstacle == node:
-                    value = layer
-                else:
-                    value = layer_of.get(obstacle)
-                    if value is None:
-                        continue
-                    if insert and value >= layer:
-                        value += 1
-                if low - reach <= value <= high + reach and value not in taken:
-                    blocked += self.weight.get((pin, obstacle), 1)
+            low -= reach
+            high += reach
+            for value, weight in obstacles:
+                if insert and value >= layer:
+                    value += 1
+                elif own_seat and value == layer:
+                    continue  # in the layer of the node, a seat of the pin
+                if low <= value <= high:
+                    blocked += weight
+            if own_weight is not None and low <= layer <= high and (insert or layer not in seats):
+                blocked += own_weight
         return blocked, span
 
     def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
@@ -299,16 +344,21 @@ class _Search:
             if node == self.ground:
                 continue
             best = None
-            for layer in range(1, len(classes) + 1):
-                for insert in (False, True):
-                    if not insert and layer == len(classes):
-                        continue
-                    if not insert and classes[layer] & self.neighbours[node]:
-                        continue
-                    blocked, span = self._evaluate(layer_of, node, layer, insert)
-                    cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
-                    if best is None or cost < best[0]:
-                        best = (cost, layer, insert)
+            context = self._context(layer_of, node)
+            # compact: any existing layer beats every new one, so new ones are scored only when none is free
+            for inserts in ((False,), (True,)) if compact else ((False, True),):
+                for layer in range(1, len(classes) + 1):
+                    for insert in inserts:
+                        if not insert and layer == len(classes):
+                            continue
+                        if not insert and classes[layer] & self.neighbours[node]:
+                            continue
+                        blocked, span = self._evaluate(layer_of, node, layer, insert, context)
+                        cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
+                        if best is None or cost < best[0]:
+                            best = (cost, layer, insert)
+                if best is not None:
+                    break
             cost, layer, insert = best
             blocked_total += cost[0]
             if insert:
@@ -326,23 +376,20 @@ class _Search:
 
     # -- repair ----------------------------------------------------------------------------------------------------
 
-    def _pin_violations(self, pin: str, position: dict[str, float]) -> int:
-        """Obstacles of ``pin`` inside the layers it crosses (not sharing a layer with one of its parts)."""
+    def _pin_violations(self, pin: str, position: dict[str, float]) -> list[tuple[str, str]]:
+        """The (pin, obstacle) pairs of one pin: obstacles inside the layers it crosses, not in one of its own."""
+        obstacles = self.pin_obstacles[pin]
+        if not obstacles:
+            return []
         seats = [position[s] for s in self.pin_seats[pin]]
         low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
         taken = set(seats)
-        return sum(self.weight.get((pin, o), 1) for o in self.pin_obstacles[pin]
-                   if low <= position[o] <= high and position[o] not in taken)
+        return [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
 
     def _violations(self, position: dict[str, float]) -> list[tuple[str, str]]:
         found = []
-        for pin, obstacles in self.pin_obstacles.items():
-            if not obstacles:
-                continue
-            seats = [position[s] for s in self.pin_seats[pin]]
-            low, high = min(seats) - self.constraints.reach, max(seats) + self.constraints.reach
-            taken = set(seats)
-            found += [(pin, o) for o in obstacles if low <= position[o] <= high and position[o] not in taken]
+        for pin in self.pin_obstacles:
+            found += self._pin_violations(pin, position)
         return found
 
     def _weight(self, violations: list[tuple[str, str]]) -> int:
@@ -364,10 +411,12 @@ class _Search:
             occupants.setdefault(value, set()).add(node)
         ground = position[self.ground]
         tried_places = 0
+        # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
+        by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
         for _ in range(moves):
             if tried_places >= budget:
                 break
-            violations = self._violations(position)
+            violations = [pair for found in by_pin.values() for pair in found]
             if not violations:
                 break
             total = self._weight(violations)
@@ -382,8 +431,8 @@ class _Search:
                         continue
                     tried.add(node)
                     here = position[node]
-                    affected = self.pins_of[node]
-                    before = sum(self._pin_violations(p, position) for p in affected)
+                    context = self._context(position, node)
+                    before = self._evaluate(position, node, here, False, context)[0]
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
@@ -392,9 +441,7 @@ class _Search:
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
-                        position[node] = value
-                        after = sum(self._pin_violations(p, position) for p in affected)
-                        position[node] = here
+                        after = self._evaluate(position, node, value, False, context)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
                         cost = (total - before + after, count, abs(value - here))
                         if best is None or cost < best[0]:
@@ -411,6 +458,8 @@ class _Search:
                 del occupants[position[node]]
             position[node] = value
             occupants.setdefault(value, set()).add(node)
+            for pin in self.pins_of[node]:
+                by_pin[pin] = self._pin_violations(pin, position)
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
