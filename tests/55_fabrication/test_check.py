@@ -174,7 +174,7 @@ def test_verify_and_export_refuse_a_file_with_problems(tmp_path, capsys):
     capsys.readouterr()
     # export keeps sound layers only: it lays the parts out anew, and they pass
     assert main(["export", str(path), "-o", str(tmp_path / "out")]) == 0
-    assert "assigned new ones" not in capsys.readouterr().err
+    assert "laid out in new layers" not in capsys.readouterr().err
 
 
 def test_the_check_takes_the_hardware_of_the_settings():

@@ -137,4 +137,4 @@ def test_sound_layers_of_a_file_are_kept_and_unsound_ones_replaced(designed):
     flat = replace(mechanism, bodies=tuple(replace(b, layer=0) for b in mechanism.bodies))
     redone = plan_fabrication(flat)
     assert redone.layers == kept.layers
-    assert any(p.subject == "layers" and "assigned new ones" in p.reason for p in redone.problems)
+    assert any(p.subject == "layers" and p.reason.startswith("laid out in new layers: the file's layers do not suit") for p in redone.problems)

@@ -243,8 +243,8 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
             layering = Layering(dict(existing), count, largest_clique(search_nodes, neighbours), span, 0,
                                 time.perf_counter() - mark)
         else:
-            notes.append(Problem("layers", f"the mechanism's layers do not fit these settings ({found[0]}); "
-                                           "assigned new ones", severity="note"))
+            notes.append(Problem("layers", f"laid out in new layers: the file's layers do not suit these pins and "
+                                           f"plates ({found[0]})", severity="note"))
     paths = pin_paths(mechanism, groups, rows)
     # what neither the layers nor a slot can avoid, the check reports
     layering, slotted, failed = _layers_and_slots(constraints, layering, {part.body: part for part in parts}, paths,
