@@ -60,9 +60,9 @@ def test_no_connector_for_a_slide(make_two_parts):
 def test_no_connector_for_a_turn_about_a_point_outside_the_regions(make_two_parts):
     error = design_error(make_two_parts(Transform(30.0, (400.0, 50.0)), half=5.0))
     assert str(error) == (
-        "connection base -> arm: no connector reaches pose b: the child turns about the point (106.7, 771.4), "
-        "which lies outside the regions, and no two bars between the regions carry it there (the regions move "
-        "399 mm between the poses); enlarge the regions or bring pose b closer")
+        "connection base -> arm: no connector reaches pose b: the child turns about (106.7, 771.4), outside the "
+        "regions, and no two bars between the regions carry it there (the parts move 399 mm apart); enlarge the "
+        "regions or bring pose b closer")
 
 
 def test_parts_drawn_apart_are_told_so(make_two_parts):

@@ -217,9 +217,8 @@ def no_connector_reason(character: Character, connection: Connection, regions, p
     if pole is None:
         detail = f"the child slides {moved:.0f} mm without turning, and no two parallel bars fit in the regions"
     else:
-        detail = (f"the child turns about the point ({pole.real:.1f}, {pole.imag:.1f}), which lies outside the "
-                  f"regions, and no two bars between the regions carry it there (the regions move {moved:.0f} mm "
-                  "between the poses)")
+        detail = (f"the child turns about ({pole.real:.1f}, {pole.imag:.1f}), outside the regions, and no two "
+                  f"bars between the regions carry it there (the parts move {moved:.0f} mm apart)")
     return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
 
 
