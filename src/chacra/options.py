@@ -19,7 +19,7 @@ from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError
 from chacra.limits import MAX_SEED
 
-__all__ = ["DESIGN_DEFAULTS", "DesignDefaults", "OPTIONS", "Option", "check_together", "option"]
+__all__ = ["DESIGN_DEFAULTS", "DesignDefaults", "OPTIONS", "Option", "check_together", "flag", "option"]
 
 
 @dataclass(frozen=True)
@@ -152,9 +152,14 @@ def option(key: str) -> Option:
     return _BY_KEY[key]
 
 
+def flag(key: str) -> str:
+    """The command line's option of ``key``: ``"--alpha-min"`` for ``"alpha_min"``."""
+    return f"--{key.replace('_', '-')}"
+
+
 def _name(key: str, source: str) -> tuple[str, str]:
     """Where a refusal points: the key within the page's options, or the command line's option."""
-    return (source, key) if source != "--" else (f"--{key.replace('_', '-')}", "")
+    return (source, key) if source != "--" else (flag(key), "")
 
 
 def check_together(chosen: dict[str, Any], source: str = "options") -> None:
@@ -176,5 +181,5 @@ def check_together(chosen: dict[str, Any], source: str = "options") -> None:
         raise FormatError(*_name(error.field, source), error.reason) from None
     low, high = chosen.get("alpha_min", _D.alpha_min), chosen.get("alpha_max", _D.alpha_max)
     if low > high:
-        largest = "--alpha-max" if source == "--" else "the largest safety angle"
+        largest = flag("alpha_max") if source == "--" else "the largest safety angle"
         raise FormatError(*_name("alpha_min", source), f"must not be above {largest} ({high:g}°), got {low:g}")

@@ -6,9 +6,9 @@ import zipfile
 
 import pytest
 
-import chacra.app.designer.exports as exports
 import chacra.fabrication.outputs as outputs
 from support.jobs import finish
+from support.slow import slow_frames
 
 
 def _mechanism(client, name="excavator"):
@@ -52,13 +52,7 @@ def test_one_failing_output_loses_no_other(client, monkeypatch):
 
 
 def test_a_job_can_be_cancelled(client, monkeypatch):
-    real = exports.show_step
-
-    def slow(*args, **kwargs):
-        time.sleep(0.2)
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(exports, "show_step", slow)
+    slow_frames(monkeypatch)
     job = client.post("/api/jobs/export", json={"mechanism": _mechanism(client), "outputs": ["gif"]}).json()
     time.sleep(0.1)
     assert client.delete(f"/api/jobs/{job['id']}").status_code == 200

@@ -5,9 +5,9 @@ import io
 import time
 import zipfile
 
-import chacra.app.designer.exports as exports
 import chacra.fabrication.check as check_module
 import chacra.fabrication.outputs as outputs
+from support.slow import slow_frames
 
 
 def built(tab):
@@ -52,13 +52,7 @@ def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, 
 
 
 def test_a_long_export_can_be_cancelled(tab, monkeypatch):
-    real = exports.show_step
-
-    def slow(*args, **kwargs):
-        time.sleep(0.2)
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(exports, "show_step", slow)
+    slow_frames(monkeypatch)
     built(tab)
     downloads = []
     tab.page.on("download", lambda d: downloads.append(d))

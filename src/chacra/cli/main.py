@@ -22,7 +22,7 @@ from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
 from chacra.hardware import DEFAULT_HARDWARE
-from chacra.options import DESIGN_DEFAULTS, check_together, option
+from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
 __all__ = ["main", "build_parser"]
 
@@ -192,12 +192,12 @@ def hardware_from_arguments(arguments):
     """
     from chacra.hardware import Hardware, HardwareError
 
-    for flag, value in (("--pin", arguments.pin), ("--hole", arguments.hole), ("--clearance", arguments.clearance),
-                        ("--thickness", arguments.thickness)):
+    for key in ("pin", "hole", "clearance", "thickness"):
+        value = getattr(arguments, key)
         if value is not None and not (math.isfinite(value) and value > 0):
-            raise FormatError(flag, "", f"must be more than 0 mm, got {value:g}")
-        if value is not None and flag != "--clearance":  # the designer's ranges (chacra.options)
-            option(flag[2:]).check(value, flag, "")
+            raise FormatError(flag(key), "", f"must be more than 0 mm, got {value:g}")
+        if value is not None and key != "clearance":  # the designer's ranges (chacra.options)
+            option(key).check(value, flag(key), "")
     try:
         if arguments.clearance is not None:
             return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)
@@ -213,7 +213,7 @@ def _design(arguments) -> int:
     # the designer's Build options check the same table with the same words (chacra.options)
     chosen = {key: getattr(arguments, key) for key in ("alpha", "alpha_min", "alpha_max", "min_transmission")}
     for key, value in chosen.items():
-        option(key).check(value, f"--{key.replace('_', '-')}", "")
+        option(key).check(value, flag(key), "")
     check_together(chosen, "--")
     if arguments.max_torque is not None:  # steered by the motor's torque (chacra.app.steering)
         return analyze_command.design_within_torque(arguments)

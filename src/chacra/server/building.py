@@ -20,7 +20,7 @@ from chacra.app.designer import (
 from chacra.app.designer.exports import file_stem
 from chacra.app.designer.options import options_table
 from chacra.errors import FormatError
-from chacra.server.documents import document_of, source_name
+from chacra.server.documents import document_of, export_request, source_name
 from chacra.server.limits import read_json
 from chacra.server.responses import NotFound, api, download, json_response
 
@@ -62,12 +62,7 @@ async def export_route(request: Request) -> Response:
     if kind not in _EXPORTS:
         raise NotFound(f"no export named '{kind}'; choose one of {', '.join(_EXPORTS)}")
     body = await read_json(request)
-    settings = body.get("settings")
-    if settings is not None and not isinstance(settings, dict):
-        raise FormatError("request", "settings", "expected an object")
-    allow = body.get("allow_unbuildable", False)
-    if not isinstance(allow, bool):
-        raise FormatError("request", "allow_unbuildable", "expected true or false")
+    settings, allow = export_request(body)
     mechanism = await run_in_threadpool(parse_mechanism_document, document_of(body, "mechanism"), "<mechanism>")
     make, suffix, media_type = _EXPORTS[kind]
     if kind in _CHECKED:

@@ -16,7 +16,7 @@ from chacra.server.limits import MAX_UPLOAD_BYTES, read_body, read_json
 from chacra.server.projects import slug
 from chacra.server.responses import api, download, json_response
 
-__all__ = ["routes", "source_name", "document_of"]
+__all__ = ["routes", "source_name", "document_of", "export_request"]
 
 _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 
@@ -27,6 +27,17 @@ def source_name(value: Any, default: str = "<document>") -> str:
         return default
     value = value.encode("utf-8", "replace").decode("utf-8")  # a lone surrogate becomes '?'
     return _CONTROL.sub("", value).strip()[:120] or default
+
+
+def export_request(body: dict[str, Any]) -> tuple[dict[str, Any] | None, bool]:
+    """An export request's fabrication ``settings`` (an object, or None) and its ``allow_unbuildable`` flag."""
+    settings = body.get("settings")
+    if settings is not None and not isinstance(settings, dict):
+        raise FormatError("request", "settings", "expected an object")
+    allow = body.get("allow_unbuildable", False)
+    if not isinstance(allow, bool):
+        raise FormatError("request", "allow_unbuildable", "expected true or false")
+    return settings, allow
 
 
 def document_of(body: dict[str, Any], key: str = "document") -> dict[str, Any]:

@@ -21,7 +21,7 @@ from chacra.app.designer import parse_mechanism_document
 from chacra.app.designer.exports import EXPORT_NAMES, export_work, refuse_unbuildable
 from chacra.app.jobs import JobBoard
 from chacra.errors import FormatError
-from chacra.server.documents import document_of
+from chacra.server.documents import document_of, export_request
 from chacra.server.limits import read_json
 from chacra.server.responses import NotFound, api, download, json_response
 
@@ -44,12 +44,7 @@ async def start_export(request: Request) -> Response:
     outputs = body.get("outputs")
     if not isinstance(outputs, list) or not all(isinstance(kind, str) for kind in outputs):
         raise FormatError("request", "outputs", f"expected a list of outputs from {', '.join(EXPORT_NAMES)}")
-    settings = body.get("settings")
-    if settings is not None and not isinstance(settings, dict):
-        raise FormatError("request", "settings", "expected an object")
-    allow = body.get("allow_unbuildable", False)
-    if not isinstance(allow, bool):
-        raise FormatError("request", "allow_unbuildable", "expected true or false")
+    settings, allow = export_request(body)
     mechanism = await run_in_threadpool(parse_mechanism_document, document_of(body, "mechanism"), "<mechanism>")
     work = export_work(mechanism, outputs, settings, allow)  # checks the outputs' names first
     await run_in_threadpool(refuse_unbuildable, mechanism, outputs, settings, allow)
