@@ -10,6 +10,7 @@ import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
+from chacra.app.pictures import drawn_as_cut
 from chacra.analysis import DynamicsReport, VerifyReport, verify, verify_dynamics
 from chacra.errors import ChacraError, FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
@@ -41,9 +42,10 @@ def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Pat
     prefix.parent.mkdir(parents=True, exist_ok=True)
     paths = {suffix: prefix.with_name(prefix.name + suffix) for suffix in (".motion.json", ".svg", ".gif", ".mp4")}
     write_atomic(paths[".motion.json"], motion.to_json())
-    write_atomic(paths[".svg"], animated_svg(mechanism, motion))
-    write_atomic(paths[".gif"], gif_bytes(mechanism, motion))
-    video = mp4_bytes(mechanism, motion)
+    drawn = drawn_as_cut(mechanism)  # a lever's pin on its tab, not beside its part
+    write_atomic(paths[".svg"], animated_svg(drawn, motion))
+    write_atomic(paths[".gif"], gif_bytes(drawn, motion))
+    video = mp4_bytes(drawn, motion)
     if video is not None:
         write_atomic(paths[".mp4"], video)
     return SimulationOutputs(paths[".motion.json"], paths[".svg"], paths[".gif"],

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from chacra.app.jobs import Cancelled, JobOutput
+from chacra.app.pictures import drawn_as_cut
 from chacra.errors import ChacraError, FormatError
 from chacra.fabrication.outputs import slug
 from chacra.fabrication.plan import plan_fabrication
@@ -81,14 +82,14 @@ def mechanism_file(mechanism: Mechanism) -> bytes:
 
 def animation_svg(mechanism: Mechanism) -> bytes:
     """One motor turn as an animated SVG (plays in a browser, no script)."""
-    return animated_svg(mechanism, simulate(mechanism, steps=EXPORT_STEPS))
+    return animated_svg(drawn_as_cut(mechanism), simulate(mechanism, steps=EXPORT_STEPS))
 
 
 def animation_gif(mechanism: Mechanism) -> bytes:
     """One motor turn as an animated GIF."""
     motion = simulate(mechanism, steps=EXPORT_STEPS)
     with _RASTER:
-        return gif_bytes(mechanism, motion)
+        return gif_bytes(drawn_as_cut(mechanism), motion)
 
 
 def cut_sheets(mechanism: Mechanism, settings: dict[str, Any] | None = None, allow_unbuildable: bool = False) -> bytes:
@@ -190,7 +191,7 @@ def _blitted_frames(mechanism: Mechanism, motion, steps, size_px, job=None) -> n
     the time of drawing every frame whole, the same picture but for the trails,
     which lie under every part here.
     """
-    scene = build_scene(mechanism, motion, size_px)
+    scene = build_scene(drawn_as_cut(mechanism), motion, size_px)
     moving = [*scene.polygons.values(), *(pin.rim for pin in scene.pins), *(pin.centre for pin in scene.pins)]
     for artist in (*moving, scene.angle_text):
         artist.set_animated(True)
