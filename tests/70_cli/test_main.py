@@ -696,7 +696,7 @@ def test_main_in_process(folder, capsys, monkeypatch):
 
 
 def test_rendering_failure_leaves_no_partial_file(folder, capsys, monkeypatch):
-    import chacra.app.jobs as jobs
+    import chacra.render as render  # the jobs load the renderers when they write pictures
 
     monkeypatch.chdir(folder)
     assert main(["simulate", MECHANISM, "--steps", "12", "-o", "anim"]) == 0
@@ -706,7 +706,7 @@ def test_rendering_failure_leaves_no_partial_file(folder, capsys, monkeypatch):
     def broken_gif(mechanism, motion):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(jobs, "gif_bytes", broken_gif)
+    monkeypatch.setattr(render, "gif_bytes", broken_gif)
     assert main(["simulate", MECHANISM, "--steps", "24", "-o", "anim"]) == 1
     error = capsys.readouterr().err
     assert error.startswith("error: ") and "No space left on device" in error and len(error.splitlines()) == 1

@@ -10,14 +10,12 @@ import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
-from chacra.app.pictures import drawn_as_cut
 from chacra.analysis import DynamicsReport, VerifyReport, verify, verify_dynamics
 from chacra.errors import ChacraError, FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
 from chacra.model import Mechanism, Motion
 from chacra.options import DESIGN_DEFAULTS
-from chacra.render import animated_svg, gif_bytes, mp4_bytes
 from chacra.synthesis import DesignReport
 from chacra.synthesis.report import out_of_phase_character
 
@@ -38,6 +36,10 @@ class SimulationOutputs:
 
 def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Path) -> SimulationOutputs:
     """Write ``PREFIX.motion.json``, ``PREFIX.svg``, ``PREFIX.gif`` and, when possible, ``PREFIX.mp4``."""
+    # the renderers (matplotlib) load here, not with the module: designing and verifying do not need them
+    from chacra.app.pictures import drawn_as_cut
+    from chacra.render import animated_svg, gif_bytes, mp4_bytes
+
     prefix = Path(prefix)
     prefix.parent.mkdir(parents=True, exist_ok=True)
     paths = {suffix: prefix.with_name(prefix.name + suffix) for suffix in (".motion.json", ".svg", ".gif", ".mp4")}
