@@ -11,7 +11,7 @@ from chacra.fabrication.collisions import MotionShapes, collision_outline, pose_
 from chacra.fabrication.layers import Constraints, Layering, assign_layers, largest_clique, layer_constraints, \
     layering_problems, local_path, pin_crossings, pin_paths
 from chacra.fabrication.parts import Hole, Part, physical_parts, ring
-from chacra.fabrication.slots import fit_slot, slot_radius
+from chacra.fabrication.slots import fit_slot, hole_in_the_way, slot_cut, slot_radius
 from chacra.fabrication.pins import Pin, PinGroup, pin_groups, plan_pins
 from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
@@ -120,13 +120,21 @@ def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: di
     """
     parts = dict(parts)
     known = {} if known is None else known
+    # a pin's cut through a part is the same whatever slots the part has already; a part's shrunk outline
+    # the same for every pin tried in it
+    cuts, inner = known.setdefault("cuts", {}), known.setdefault("inner", {})
     failed = []
     for pin, body in crossings:
         key = (pin, body, tuple(slot.pin for slot in parts[body].slots))
         if key not in known:
-            diameter = settings.motor_shaft if pin in motor else settings.pin
-            known[key] = fit_slot(parts[body], local_path(paths[pin], rows[body]), slot_radius(diameter, settings),
-                                  pin, settings)
+            radius = slot_radius(settings.motor_shaft if pin in motor else settings.pin, settings)
+            path = local_path(paths[pin], rows[body])
+            if hole_in_the_way(parts[body], path, radius, settings):  # no slot fits: no need to cut one
+                known[key] = None, f"a slot for {pin} leaves too little wall to a hole"
+            else:
+                if (pin, body) not in cuts:
+                    cuts[(pin, body)] = slot_cut(path, radius, settings)
+                known[key] = fit_slot(parts[body], path, radius, pin, settings, cut=cuts[(pin, body)], inner=inner)
         part, reason = known[key]
         if part is None:
             failed.append((pin, body, reason))

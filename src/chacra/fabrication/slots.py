@@ -23,7 +23,7 @@ from shapely.geometry import Point, Polygon
 from chacra.fabrication.parts import Part, Slot, polygon_of
 from chacra.fabrication.settings import FabricationSettings
 
-__all__ = ["fit_slot", "slot_radius"]
+__all__ = ["fit_slot", "hole_in_the_way", "slot_cut", "slot_radius"]
 
 _EPSILON = 1e-6  # mm
 _MARGIN = 0.1  # mm: the slot's edge stands this much beyond the clearance the check asks for
@@ -50,12 +50,83 @@ def _swept(points: np.ndarray, radius: float, quarter: int):
     return shapely.union_all(shapely.buffer(strokes, radius, quad_segs=quarter))
 
 
+def _shrunk(outline: Polygon, coordinates: np.ndarray, rim: float, quarter: int, cache: dict | None):
+    """``outline`` shrunk by ``rim`` (made once per outline when a ``cache`` is given)."""
+    if cache is None:
+        return outline.buffer(-rim, quad_segs=quarter)
+    key = (np.asarray(coordinates, dtype=float).tobytes(), rim, quarter)
+    found = cache.get(key)
+    if found is None:
+        found = cache[key] = outline.buffer(-rim, quad_segs=quarter)
+        shapely.prepare(found)
+    return found
+
+
 def _generated(part: Part) -> bool:
     return part.role not in ("component", "gear")
 
 
+def slot_cut(path: np.ndarray, radius: float, settings: FabricationSettings):
+    """The region a clearance slot cuts along ``path`` and how far the pin travels along it.
+
+    Parameters
+    ----------
+    path : ndarray, shape (S, 2)
+        The pin's centre in the part's frame at every checked step (one cycle, closed).
+    radius : float
+        Half the slot's width (:func:`slot_radius`).
+    settings : FabricationSettings
+
+    Returns
+    -------
+    cut : shapely Polygon (or MultiPolygon)
+        Within the slot's width (circumscribed, with its margin) of the path.
+    length : float
+        Half the length of the closed path (a path there and back), mm.
+    """
+    points = np.asarray(path, dtype=float).reshape(-1, 2)
+    quarter = settings.arc_segments(radius)
+    width = radius / np.cos(np.pi / (4 * quarter)) + _MARGIN  # circumscribed: never narrower than asked
+    points = np.vstack([points, points[:1]])  # the cycle closes
+    length = float(np.sum(np.hypot(*np.diff(points, axis=0).T))) / 2  # a path there and back
+    return _swept(points, width, quarter), length
+
+
+_SURE = 1e-3  # mm: :func:`hole_in_the_way` leaves this much to the rounding of the cut's arcs
+
+
+def hole_in_the_way(part: Part, path: np.ndarray, radius: float, settings: FabricationSettings) -> bool:
+    """Whether a slot along ``path`` surely leaves too little wall to one of the part's holes.
+
+    A quick test from the path alone, before the slot is cut: every path point lies within ``_STEP`` of
+    the simplified path, whose strokes the cut holds with their width (less the arcs' rounding) about
+    them, so the cut comes at least that near every hole the path passes. When this is True,
+    :func:`fit_slot` finds no slot (for this or an earlier reason); when False it may still find none.
+
+    Parameters
+    ----------
+    part : Part
+    path : ndarray, shape (S, 2)
+        The pin's centre in the part's frame at every checked step.
+    radius : float
+        Half the slot's width (:func:`slot_radius`).
+    settings : FabricationSettings
+    """
+    if not part.holes:
+        return False
+    points = np.asarray(path, dtype=float).reshape(-1, 2)
+    quarter = settings.arc_segments(radius)
+    width = radius / np.cos(np.pi / (4 * quarter)) + _MARGIN
+    held = width * np.cos(np.pi / (4 * quarter)) - _STEP - _SURE  # the cut holds this disc about every point
+    centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
+    halves = np.array([hole.diameter / 2 for hole in part.holes])
+    nearest = np.min(np.hypot(points[None, :, 0] - centres[:, None, 0], points[None, :, 1] - centres[:, None, 1]),
+                     axis=1)
+    return bool(np.any(np.maximum(nearest - held, 0.0) - halves < settings.min_wall - _EPSILON - _SURE))
+
+
 def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
-             settings: FabricationSettings) -> tuple[Part | None, str]:
+             settings: FabricationSettings, *, cut=None, inner=None) -> tuple[Part | None, str]:
     """The part with a clearance slot for ``pin`` along ``path``, or None and why it does not fit.
 
     Parameters
@@ -74,13 +145,17 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
         With the slot added (and, for a generated part, its outline widened around it).
     reason : str
         Why no slot fits ("" when one does).
+
+    Other Parameters
+    ----------------
+    cut : tuple, optional
+        :func:`slot_cut` of ``path``, ``radius`` and ``settings`` when already made (a plan tries one
+        pin's slot in one part several times).
+    inner : dict, optional
+        A cache of the parts' outlines shrunk by the rim, keyed by the outline's bytes: filled here.
     """
-    points = np.asarray(path, dtype=float).reshape(-1, 2)
     quarter = settings.arc_segments(radius)
-    width = radius / np.cos(np.pi / (4 * quarter)) + _MARGIN  # circumscribed: never narrower than asked
-    points = np.vstack([points, points[:1]])  # the cycle closes
-    length = float(np.sum(np.hypot(*np.diff(points, axis=0).T))) / 2  # a path there and back
-    cut = _swept(points, width, quarter)
+    cut, length = slot_cut(path, radius, settings) if cut is None else cut
     if cut.geom_type != "Polygon" or len(cut.interiors):
         return None, f"{pin} goes round inside it"
     outline = Polygon(part.outline)
@@ -88,7 +163,7 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
         root = float(np.min(np.hypot(part.outline[:, 0], part.outline[:, 1])))
         if not Point(0.0, 0.0).buffer(root - settings.rim, quad_segs=32).contains(cut):
             return None, f"a slot for {pin} would cut its teeth"
-    elif not outline.buffer(-settings.rim, quad_segs=quarter).contains(cut):
+    elif not _shrunk(outline, part.outline, settings.rim, quarter, inner).contains(cut):
         rim = settings.rim / np.cos(np.pi / (4 * quarter)) + _MARGIN
         grown = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
         if not _generated(part) and grown.area - outline.area > _SKETCHED_GROWTH * outline.area:
