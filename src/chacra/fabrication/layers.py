@@ -42,6 +42,7 @@ _LARGE_ORDERS = 4  # ... only this many are tried
 _REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
 _REPAIRED = 6  # the best greedy runs that are repaired
 _EPSILON = 1e-6  # mm: as the fabrication check's
+_PAIRS_AT_ONCE = 2048  # (pin, body) pairs whose steps pins_inside tests at once: memory bounded
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,17 +168,53 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     radii : dict of str to float
         For every pin, the distance below which a part is over it (its radius and the clearance).
     """
-    polygons: dict[str, Polygon] = {}
-    found = {}
-    for pin, bodies in candidates.items():
-        found[pin] = set()
-        for body in bodies:
-            if body not in polygons:
-                polygons[body] = Polygon(np.asarray(outlines[body], dtype=float))
-                shapely.prepare(polygons[body])  # many points are tested against each outline
-            points = shapely.points(local_path(paths[pin], rows[body]))
-            if np.any(shapely.dwithin(polygons[body], points, radii[pin] - _EPSILON)):
-                found[pin].add(body)
+    found: dict[str, set[str]] = {pin: set() for pin in candidates}
+    pairs = [(pin, body) for pin, bodies in candidates.items() for body in sorted(bodies)]
+    if not pairs:
+        return found
+    bodies = sorted({body for _, body in pairs})
+    pins = list(candidates)
+    polygons = np.array([Polygon(np.asarray(outlines[body], dtype=float)) for body in bodies], dtype=object)
+    shapely.prepare(polygons)  # many points are tested against each outline
+    bounds = shapely.bounds(polygons)  # (B, 4)
+    # every body's pose and every pin's path at all steps; the turns per body, as local_path makes them
+    angles = [np.radians(np.asarray(rows[body], dtype=float)[:, 0]) for body in bodies]
+    cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
+    origins = np.stack([np.asarray(rows[body], dtype=float)[:, 1:3] for body in bodies])  # (B, S, 2)
+    tracks = np.stack([np.asarray(paths[pin], dtype=float) for pin in pins])  # (G, S, 2)
+    pin_index, body_index = {pin: g for g, pin in enumerate(pins)}, {body: b for b, body in enumerate(bodies)}
+    g = np.array([pin_index[pin] for pin, _ in pairs])
+    b = np.array([body_index[body] for _, body in pairs])
+    limit = np.array([radii[pin] for pin in pins])[g] - _EPSILON  # (P,)
+    hit = np.zeros(len(pairs), dtype=bool)
+    for begin in range(0, len(pairs), _PAIRS_AT_ONCE):
+        part = slice(begin, begin + _PAIRS_AT_ONCE)
+        gi, bi = g[part], b[part]
+        dx, dy = tracks[gi, :, 0] - origins[bi, :, 0], tracks[gi, :, 1] - origins[bi, :, 1]  # (P, S)
+        x, y = cos[bi] * dx + sin[bi] * dy, -sin[bi] * dx + cos[bi] * dy
+        # a point within the limit of an outline is within it of the outline's box: the others need no test
+        box = bounds[bi]
+        out_x = np.maximum(np.maximum(box[:, 0:1] - x, x - box[:, 2:3]), 0.0)
+        out_y = np.maximum(np.maximum(box[:, 1:2] - y, y - box[:, 3:4]), 0.0)
+        gap = np.hypot(out_x, out_y)
+        near = gap <= limit[part, None] + 1e-9
+        # first the point nearest the box of each pair (most pairs that meet are settled there), then the rest
+        rows_near = np.flatnonzero(near.any(axis=1))
+        first = np.argmin(np.where(near[rows_near], gap[rows_near], np.inf), axis=1)
+        met = shapely.dwithin(polygons[bi[rows_near]], shapely.points(x[rows_near, first], y[rows_near, first]),
+                              limit[part][rows_near])
+        settled = np.zeros(len(bi), dtype=bool)
+        settled[rows_near[met]] = True
+        near[settled] = False
+        near[rows_near, first] = False
+        pair, step = np.nonzero(near)
+        if len(pair):
+            met = shapely.dwithin(polygons[bi[pair]], shapely.points(x[pair, step], y[pair, step]), limit[part][pair])
+            settled[pair[met]] = True
+        hit[part] = settled
+    for (pin, body), inside in zip(pairs, hit.tolist()):
+        if inside:
+            found[pin].add(body)
     return found
 
 
