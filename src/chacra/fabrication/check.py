@@ -295,6 +295,52 @@ def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> 
     return f"{layers} and {slot}: {change}; thinner pins ({{pin}}) need smaller slots"
 
 
+_OCCUPANTS_AT_ONCE = 256  # occupants of a layer compared with its bodies at once: memory bounded
+
+
+def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
+               polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float):
+    """The bodies of a layer that pass over its occupants (pins and rings): (body index, occupant, the
+    occupant's path in the body's frame, the first step), by occupant then body.
+
+    A body whose box over the motion (a disc of its reach about its origin, with a margin) never meets the
+    occupant's, or whose disc never comes near it, is far from it at every step; of the rest, only the steps
+    where the occupant is near the outline's box get the exact test.
+    """
+    if not bodies or not items:
+        return
+    origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
+    reaches = np.array([reach[body] for body in bodies])
+    box_low = origins.min(axis=1) - reaches[:, None] - 1.0
+    box_high = origins.max(axis=1) + reaches[:, None] + 1.0
+    for begin in range(0, len(items), _OCCUPANTS_AT_ONCE):
+        chunk = items[begin:begin + _OCCUPANTS_AT_ONCE]
+        paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
+        radii = np.array([occupant.radius for occupant in chunk])
+        margins = (radii + clearance)[:, None, None]
+        meets = np.all((box_low[None] <= paths.max(axis=1)[:, None] + margins)
+                       & (box_high[None] >= paths.min(axis=1)[:, None] - margins), axis=2)  # (K, B)
+        which, index = np.nonzero(meets)
+        gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
+        near = gap - radii[which] < clearance
+        for k, b in zip(which[near].tolist(), index[near].tolist()):
+            occupant, body = chunk[k], bodies[b]
+            if body in occupant.pin.bodies:
+                continue
+            local = _local(occupant.path, rows[body])
+            limit = occupant.radius + clearance - _EPSILON
+            low_x, low_y, high_x, high_y = bounds[body]
+            out_x = np.maximum(np.maximum(low_x - local[:, 0], local[:, 0] - high_x), 0.0)
+            out_y = np.maximum(np.maximum(low_y - local[:, 1], local[:, 1] - high_y), 0.0)
+            tested = np.flatnonzero(np.hypot(out_x, out_y) <= limit + 1e-9)  # the others are farther
+            if not len(tested):
+                continue
+            # the prepared polygon answers "this near?" without measuring every distance
+            step = _first(shapely.dwithin(polygons[body], shapely.points(local[tested]), limit))
+            if step is not None:
+                yield b, occupant, local, int(tested[step])
+
+
 def motion_problems(plan: FabricationPlan) -> list[Problem]:
     """Parts over pins and spacers, spacer rings that meet, and parts of one layer that collide, over the motion."""
     settings, motion = plan.settings, plan.motion
@@ -315,50 +361,25 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
         in_layer.setdefault(layers[part.body], []).append(part.body)
     pins_found, spacers_found, layers_found = [], [], []
 
+    bounds = dict(zip(polygons, shapely.bounds(list(polygons.values()))))  # (4,) each: the outlines' boxes
     for layer, items in sorted(occupants.items()):
         bodies = [body for body in in_layer.get(layer, ())]
-        if bodies:
-            origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
-            reaches = np.array([reach[body] for body in bodies])
-            # the box each body's outline stays in over the motion (a margin over its reach)
-            box_low = origins.min(axis=1) - reaches[:, None] - 1.0
-            box_high = origins.max(axis=1) + reaches[:, None] + 1.0
-        for occupant in items:
-            pin = occupant.pin
-            if not bodies:
-                break
-            # bodies whose outline (a disc of its reach about its origin) ever comes near: the exact test for those;
-            # a body whose box the occupant's never meets is far from it at every step
-            margin = occupant.radius + clearance
-            meets = np.all((box_low <= occupant.path.max(axis=0) + margin)
-                           & (box_high >= occupant.path.min(axis=0) - margin), axis=1)
-            candidates = np.flatnonzero(meets)
-            gap = (np.hypot(*(occupant.path[None, :, :] - origins[candidates]).transpose(2, 0, 1)).min(axis=1)
-                   - reaches[candidates])
-            for index in candidates[gap - occupant.radius < clearance]:
-                body = bodies[index]
-                if body in pin.bodies:
-                    continue
-                local = _local(occupant.path, rows[body])
-                # the prepared polygon answers "this near?" without measuring every distance
-                step = _first(shapely.dwithin(polygons[body], shapely.points(local),
-                                              occupant.radius + clearance - _EPSILON))
-                if step is None:
-                    continue
-                where = f"at motor angle {degrees[step]:.1f} degrees"
-                span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
-                if occupant.spacer:
-                    problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
-                                                      f"{where} ({span})",
-                                      "the mechanism needs longer arms there so that its pins stand apart",
-                                      kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
-                                      motor_deg=float(degrees[step]))
-                    spacers_found.append(problem)
-                else:
-                    problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
-                                      _pin_hint(plan, body, pin, local), kind="pin", parts=(body,) + pin.bodies,
-                                      pin=pin.id, motor_deg=float(degrees[step]))
-                    pins_found.append(problem)
+        for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance):
+            body, pin = bodies[index], occupant.pin
+            where = f"at motor angle {degrees[step]:.1f} degrees"
+            span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
+            if occupant.spacer:
+                problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
+                                                  f"{where} ({span})",
+                                  "the mechanism needs longer arms there so that its pins stand apart",
+                                  kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
+                                  motor_deg=float(degrees[step]))
+                spacers_found.append(problem)
+            else:
+                problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
+                                  _pin_hint(plan, body, pin, local), kind="pin", parts=(body,) + pin.bodies,
+                                  pin=pin.id, motor_deg=float(degrees[step]))
+                pins_found.append(problem)
         if len(items) > 1:  # rings (and pin ends) of one layer against each other, all pairs at once
             paths = np.stack([item.path for item in items])  # (K, S, 2)
             radii = np.array([item.radius for item in items])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -64,12 +65,16 @@ class FabricationPlan:
     def errors(self) -> tuple[Problem, ...]:
         return tuple(p for p in self.problems if p.severity == "error")
 
+    @cached_property
+    def _numbers(self) -> dict[str, int]:
+        numbers: dict[str, int] = {}
+        for index, part in enumerate(self.parts):
+            numbers.setdefault(part.body, index + 1)  # the first part of a body, as a search in order finds
+        return numbers
+
     def number(self, body: str) -> int:
         """The part number (from 1) of a body."""
-        for index, part in enumerate(self.parts):
-            if part.body == body:
-                return index + 1
-        raise KeyError(body)
+        return self._numbers[body]
 
     def part(self, body: str) -> Part:
         return self.parts[self.number(body) - 1]
