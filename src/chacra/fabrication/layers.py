@@ -247,6 +247,22 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
                        obstacles, reach=-crossed.start, passes=passes)
 
 
+def _span_floor(context: list[tuple]) -> tuple[int, list[tuple[int, int]]]:
+    """The least pin span a node's pins can have wherever it goes, and the ranges of its pins' placed seats.
+
+    ``context`` is :meth:`_Search._context`'s. Placed at layer ``v`` (in a layer or a new one), the node's
+    pins span at least the first value plus ``v``'s distance to every range.
+    """
+    base, ranges = 0, []
+    for low, high, _, own_seat, _, _ in context:
+        if low is None:
+            continue
+        base += high - low
+        if own_seat:
+            ranges.append((low, high))
+    return base, ranges
+
+
 class _Search:
     """Greedy placement of super-nodes (bodies that share a layer) into ordered layers."""
 
@@ -382,14 +398,33 @@ class _Search:
                 continue
             best = None
             context = self._context(layer_of, node)
+            base, ranges = _span_floor(context)
             # compact: any existing layer beats every new one, so new ones are scored only when none is free
             for inserts in ((False,), (True,)) if compact else ((False, True),):
+                options, floors = [], []
                 for layer in range(1, len(classes) + 1):
                     for insert in inserts:
                         if not insert and layer == len(classes):
                             continue
                         if not insert and classes[layer] & self.neighbours[node]:
                             continue
+                        # no place costs less than its floor (no pin blocked, the span of the pins around it)
+                        span = base
+                        for low, high in ranges:
+                            if layer < low:
+                                span += low - layer
+                            elif layer > high:
+                                span += layer - high
+                        options.append((layer, insert))
+                        floors.append((insert, 0, span, layer) if compact else (0, insert, span, layer))
+                if options:
+                    # the place of the lowest floor first, then the others in order; a place whose floor is
+                    # above the best cost so far cannot win (every cost differs: each names its place)
+                    first = min(range(len(options)), key=floors.__getitem__)
+                    for k in [first] + list(range(first)) + list(range(first + 1, len(options))):
+                        if best is not None and floors[k] > best[0]:
+                            continue
+                        layer, insert = options[k]
                         blocked, span = self._evaluate(layer_of, node, layer, insert, context)
                         cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
                         if best is None or cost < best[0]:
