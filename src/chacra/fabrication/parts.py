@@ -26,7 +26,8 @@ from chacra.fabrication.problems import Problem
 from chacra.fabrication.settings import FabricationSettings
 from chacra.model import Body, Mechanism
 
-__all__ = ["Hole", "Slot", "Part", "physical_parts", "generated_outline", "driven_body", "ring", "polygon_of"]
+__all__ = ["Hole", "Slot", "Part", "physical_parts", "generated_outline", "generated_outlines", "driven_body", "ring",
+           "polygon_of"]
 
 _WALL_SLACK = 1e-3  # mm^2: a boss that sticks out of the outline by less than this needs no widening
 
@@ -176,6 +177,51 @@ def generated_outline(points: np.ndarray, settings: FabricationSettings) -> np.n
     return polygon_of(shape)
 
 
+def generated_outlines(point_sets: list[np.ndarray], settings: FabricationSettings) -> list[np.ndarray]:
+    """:func:`generated_outline` of many parts at once (the same outlines), shape (n, 2) each.
+
+    Parameters
+    ----------
+    point_sets : list of ndarray, shape (k, 2) each
+        Every part's pins (body frame).
+    settings : FabricationSettings
+    """
+    radius = settings.slot_width / 2
+    quarter = settings.arc_segments(radius)
+    hubs, spokes, owners = [], [], []
+    for index, points in enumerate(point_sets):
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(points) == 0:
+            points = np.zeros((1, 2))
+        hub = points[_hub(points)]
+        hubs.append(hub)
+        for point in points:
+            if np.hypot(*(point - hub)) > 1e-9:
+                spokes.append([hub, point])
+                owners.append(index)
+    if not hubs:
+        return []
+    discs = shapely.buffer(shapely.points(np.array(hubs)), radius, quad_segs=quarter)
+    owners = np.array(owners, dtype=np.int64)
+    counts = np.bincount(owners, minlength=len(hubs))
+    # one row per part: its disc, then its spokes (a row's missing places are None, which a union skips)
+    table = np.full((len(hubs), 1 + int(counts.max(initial=0))), None, dtype=object)
+    table[:, 0] = discs
+    if len(spokes):
+        lines = shapely.linestrings(np.array(spokes))
+        column = np.arange(len(owners)) - np.repeat(np.cumsum(counts) - counts, counts)[:len(owners)] + 1
+        table[owners, column] = shapely.buffer(lines, radius, quad_segs=quarter)
+    shapes = np.asarray(shapely.union_all(table, axis=1), dtype=object).reshape(-1)
+    plates = np.flatnonzero(counts > 1)
+    if len(plates):
+        # round the corners where the arms meet, as generated_outline does
+        skeletons = np.array([shapely.multilinestrings([spokes[k] for k in np.flatnonzero(owners == plate)])
+                              for plate in plates], dtype=object)
+        closed = shapely.buffer(shapely.buffer(skeletons, 2 * radius, quad_segs=quarter), -radius, quad_segs=quarter)
+        shapes[plates] = shapely.union(closed, shapes[plates])
+    return [polygon_of(shape) if count else polygon_of(disc) for shape, count, disc in zip(shapes, counts, discs)]
+
+
 def driven_body(mechanism: Mechanism) -> str:
     """The body that the motor's shaft turns: the motor joint's body that is not the ground."""
     joint = mechanism.joint(mechanism.motor)
@@ -220,19 +266,23 @@ def _valid(outline: Polygon, subject: str) -> Polygon:
         raise FabricationError(subject, str(error), "draw the part with some area") from None
 
 
+def _sketched(body: Body) -> bool:
+    return body.outline is not None and len(body.outline) >= 3
+
+
 def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mechanism,
-          settings: FabricationSettings, problems: list[Problem]) -> Part:
+          settings: FabricationSettings, problems: list[Problem], generated: np.ndarray | None = None) -> Part:
     holes = []
     for group, point in seats:
         diameter, kind = _hole_diameter(group, body.id, driven_body(mechanism), settings)
         holes.append(Hole(np.asarray(point, dtype=float), diameter, group.id, kind))
     points = np.array([hole.centre for hole in holes]).reshape(-1, 2)
     subject = f"part {body.id}"
-    sketched = body.outline is not None and len(body.outline) >= 3
+    sketched = _sketched(body)
     if sketched:
         outline = _valid(Polygon(np.asarray(body.outline, dtype=float)), subject)
     else:
-        outline = _valid(Polygon(generated_outline(points, settings)), subject)
+        outline = _valid(Polygon(generated_outline(points, settings) if generated is None else generated), subject)
     # a generated slot or plate is at least a slot's radius wide around every one of its pins
     roomy = not sketched and all(h.diameter / 2 + settings.min_wall <= settings.slot_width / 2 for h in holes)
     quarter = settings.arc_segments(settings.boss_radius)
@@ -273,5 +323,11 @@ def physical_parts(mechanism: Mechanism, groups: tuple[PinGroup, ...],
         for seat in group.seats:
             seats[seat.body].append((group, seat.point))
     problems: list[Problem] = []
-    parts = tuple(_part(body, seats[body.id], mechanism, settings, problems) for body in mechanism.bodies)
+    # the bars and plates the design adds, made all at once
+    unsketched = [body for body in mechanism.bodies if not _sketched(body)]
+    made = generated_outlines([np.array([np.asarray(point, dtype=float) for _, point in seats[body.id]]).reshape(-1, 2)
+                               for body in unsketched], settings)
+    generated = dict(zip((body.id for body in unsketched), made))
+    parts = tuple(_part(body, seats[body.id], mechanism, settings, problems, generated.get(body.id))
+                  for body in mechanism.bodies)
     return parts, tuple(problems)
