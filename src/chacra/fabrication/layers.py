@@ -401,32 +401,25 @@ class _Search:
             base, ranges = _span_floor(context)
             # compact: any existing layer beats every new one, so new ones are scored only when none is free
             for inserts in ((False,), (True,)) if compact else ((False, True),):
-                options, floors = [], []
                 for layer in range(1, len(classes) + 1):
+                    # no place costs less than its floor (no pin blocked, the span of the pins around it): one
+                    # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
+                    span = base
+                    for low, high in ranges:
+                        if layer < low:
+                            span += low - layer
+                        elif layer > high:
+                            span += layer - high
                     for insert in inserts:
                         if not insert and layer == len(classes):
                             continue
                         if not insert and classes[layer] & self.neighbours[node]:
                             continue
-                        # no place costs less than its floor (no pin blocked, the span of the pins around it)
-                        span = base
-                        for low, high in ranges:
-                            if layer < low:
-                                span += low - layer
-                            elif layer > high:
-                                span += layer - high
-                        options.append((layer, insert))
-                        floors.append((insert, 0, span, layer) if compact else (0, insert, span, layer))
-                if options:
-                    # the place of the lowest floor first, then the others in order; a place whose floor is
-                    # above the best cost so far cannot win (every cost differs: each names its place)
-                    first = min(range(len(options)), key=floors.__getitem__)
-                    for k in [first] + list(range(first)) + list(range(first + 1, len(options))):
-                        if best is not None and floors[k] > best[0]:
+                        if best is not None and ((insert, 0, span, layer) if compact
+                                                 else (0, insert, span, layer)) > best[0]:
                             continue
-                        layer, insert = options[k]
-                        blocked, span = self._evaluate(layer_of, node, layer, insert, context)
-                        cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
+                        blocked, span_here = self._evaluate(layer_of, node, layer, insert, context)
+                        cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
                         if best is None or cost < best[0]:
                             best = (cost, layer, insert)
                 if best is not None:
