@@ -452,7 +452,8 @@ class MotionShapes:
         return {(self.bodies[a], self.bodies[b]): s
                 for a, b, s in zip(first[order].tolist(), second[order].tolist(), step[order].tolist())}
 
-    def near_paths(self, paths: dict[str, np.ndarray], distance: float) -> dict[str, set[str]]:
+    def near_paths(self, paths: dict[str, np.ndarray], distance: float,
+                   among: dict[str, set[str]] | None = None) -> dict[str, set[str]]:
         """The bodies whose grown outlines come within ``distance`` of each moving point.
 
         The distance is grown, for each point, by half of how far it moves from one step to the next.
@@ -462,6 +463,8 @@ class MotionShapes:
         paths : dict of str to ndarray of shape (S, 2)
             World position of each point (a pin) at every checked step.
         distance : float
+        among : dict of str to set of str, optional
+            For each point, the only bodies to look at (e.g. those found near it at a larger distance).
 
         Returns
         -------
@@ -475,6 +478,13 @@ class MotionShapes:
         steps = np.hypot(moves[..., 0], moves[..., 1])
         reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
         point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
+        if among is not None:
+            index = {name: b for b, name in enumerate(self.bodies)}
+            allowed = np.zeros((len(names), len(self.bodies)), dtype=bool)
+            for g, name in enumerate(names):
+                allowed[g, [index[other] for other in among.get(name, ()) if other in index]] = True
+            keep = allowed[point, body]
+            point, body = point[keep], body[keep]
 
         def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             # the point in the body's frame, within its box grown by the reach

@@ -234,14 +234,17 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
     # the bare pin (the motor's shaft is no thicker than a pin at the defaults) blocks a layer; a ring only
     # where no part of its layer passes, so the parts near a ring's reach are kept apart for the pins' plan
     shank = max(settings.pin, settings.motor_shaft) / 2 + settings.motion_clearance / 2
-    near = shapes.near_paths(paths, shank)
+    ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
+    # what comes within the smaller distance of a pin is among what comes within the larger: looked for there only
+    far = shapes.near_paths(paths, max(shank, ring))
+    close = shapes.near_paths(paths, min(shank, ring), among=far)
+    near, around = (close, far) if shank <= ring else (far, close)
     obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
     if outlines is not None:
         radii = {group.id: (settings.motor_shaft if group.motor else settings.pin) / 2 + settings.motion_clearance
                  for group in groups}
         obstacles = pins_inside(outlines, shapes.rows, paths, obstacles, radii)
-    ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
-    passes = {pin: bodies - set(seats[pin]) for pin, bodies in shapes.near_paths(paths, ring).items()}
+    passes = {pin: bodies - set(seats[pin]) for pin, bodies in around.items()}
     crossed = layers_crossed(0, 0, settings)
     return Constraints(tuple(body.id for body in mechanism.bodies), mechanism.ground, conflicts, same, seats,
                        obstacles, reach=-crossed.start, passes=passes)
