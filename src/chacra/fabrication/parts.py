@@ -128,6 +128,9 @@ def polygon_of(geometry) -> np.ndarray:
     ValueError
         When the geometry holds no area at all (it collapsed to lines or points).
     """
+    if (isinstance(geometry, Polygon) and not shapely.get_num_interior_rings(geometry) and geometry.area > 0):
+        # one piece, no holes (the usual case): its exterior, as the general way below finds it
+        return shapely.get_coordinates(shapely.orient_polygons(geometry).exterior)[:-1]
     pieces = [piece for piece in shapely.get_parts(geometry) if piece.geom_type in ("Polygon", "MultiPolygon")]
     pieces = [part for piece in pieces for part in shapely.get_parts(piece) if part.area > 0]
     if not pieces:
