@@ -133,7 +133,47 @@ def _wall_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
     return found
 
 
-def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
+@dataclass(frozen=True, eq=False)
+class _Measures:
+    """A part's outline as a polygon and where its holes sit in it, measured for all parts at once.
+
+    Attributes
+    ----------
+    polygon : Polygon
+        The outline (without holes or slots).
+    valid : bool
+    inside : ndarray of bool, shape (k,)
+        Whether each hole's centre lies inside the outline.
+    distance : ndarray, shape (k,)
+        Each hole's centre's distance to the outline's edge.
+    """
+
+    polygon: Polygon
+    valid: bool
+    inside: np.ndarray
+    distance: np.ndarray
+
+
+def _measures(parts: list[Part]) -> list[_Measures]:
+    """:class:`_Measures` of every part: the same predicates and distances as one by one, in a few calls."""
+    if not parts:
+        return []
+    outlines = [np.asarray(part.outline, dtype=float) for part in parts]
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(parts)), sizes))
+    polygons = np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)
+    valid = shapely.is_valid(polygons)
+    owners = np.array([index for index, part in enumerate(parts) for _ in part.holes], dtype=np.int64)
+    centres = np.array([hole.centre for part in parts for hole in part.holes], dtype=float).reshape(-1, 2)
+    points = shapely.points(centres)
+    inside = shapely.contains(polygons[owners], points)
+    distance = shapely.distance(shapely.get_exterior_ring(polygons)[owners], points)
+    bounds = np.r_[0, np.cumsum([len(part.holes) for part in parts])]
+    return [_Measures(polygons[k], bool(valid[k]), inside[bounds[k]:bounds[k + 1]], distance[bounds[k]:bounds[k + 1]])
+            for k in range(len(parts))]
+
+
+def _rim_problems(part: Part, settings: FabricationSettings, measures: _Measures | None = None) -> list[Problem]:
     found = []
     loss = _loss(settings)
     subject = f"part {part.body}"
@@ -156,13 +196,10 @@ def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
                                  f"the crank pin must sit at most {max(furthest, 0.0):.1f} mm from the gear's centre: "
                                  "use a larger gear or a shorter crank", kind="rim", parts=(part.body,), pin=hole.pin))
         return found
-    polygon = Polygon(outline)
-    boundary = polygon.exterior
-    for hole in part.holes:
-        centre = Point(hole.centre)
+    measures = measures or _measures([part])[0]
+    for hole, inside, distance in zip(part.holes, measures.inside.tolist(), measures.distance.tolist()):
         radius = hole.diameter / 2
-        distance = float(boundary.distance(centre))
-        rim = (distance if polygon.contains(centre) else -distance) - radius - loss
+        rim = (distance if inside else -distance) - radius - loss
         if rim >= settings.rim - _EPSILON:
             continue
         if rim < 0:
@@ -177,25 +214,32 @@ def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
 _APART = 1e-3  # mm: holes at least this far from each other and from the outline leave a part whole
 
 
-def _whole(outline: Polygon, part: Part) -> bool:
-    """Whether the holes of a part (not a gear) surely leave it in one piece: a valid outline, and discs apart
-    from each other and inside the outline by a margin (their cut polygons are inscribed in them)."""
-    if part.role == "gear" or not part.holes or not outline.is_valid:
+def _whole(measures: _Measures, part: Part) -> bool:
+    """Whether the holes of a part surely leave it in one piece: a valid outline, and discs apart from each
+    other and inside the outline by a margin (their cut polygons are inscribed in them).
+
+    (A valid outline less discs inside it and apart is one piece, a gear's too.)
+    """
+    if not part.holes or not measures.valid:
+        return False
+    if not np.all(measures.inside):
+        return False
+    radii = np.array([hole.diameter / 2 for hole in part.holes])
+    if np.any(measures.distance - radii < _APART):
         return False
     centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
-    radii = np.array([hole.diameter / 2 for hole in part.holes])
-    if not np.all(shapely.contains_xy(outline, centres[:, 0], centres[:, 1])):
-        return False
-    if np.any(shapely.distance(outline.exterior, shapely.points(centres)) - radii < _APART):
-        return False
-    apart = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1)) - radii[:, None] - radii[None]
-    return bool(np.all(apart[np.triu_indices(len(radii), 1)] >= _APART))
+    for i in range(len(radii) - 1):  # every pair of holes apart
+        gaps = np.hypot(*(centres[i + 1:] - centres[i]).T) - radii[i] - radii[i + 1:]
+        if np.any(gaps < _APART):
+            return False
+    return True
 
 
-def _solid_problems(part: Part) -> list[Problem]:
+def _solid_problems(part: Part, measures: _Measures | None = None) -> list[Problem]:
     """A part that falls apart or vanishes once its holes are cut."""
-    outline = Polygon(np.asarray(part.outline, dtype=float))
-    if _whole(outline, part):  # no boolean cut needed: the holes only pierce it
+    measures = measures or _measures([part])[0]
+    outline = measures.polygon
+    if _whole(measures, part):  # no boolean cut needed: the holes only pierce it
         return []
     holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
     material = outline.difference(shapely.union_all(holes)) if holes else outline
@@ -220,12 +264,13 @@ def part_problems(parts, settings: FabricationSettings) -> list[Problem]:
     settings : FabricationSettings
     """
     walls, rims, solids = [], [], []
-    for part in parts:
+    parts = list(parts)
+    for part, measures in zip(parts, _measures(parts)):
         walls += _wall_problems(part, settings)
-        found = _rim_problems(part, settings)
+        found = _rim_problems(part, settings, measures)
         rims += found
         if not found:  # a hole through the edge explains the pieces it cuts off
-            solids += _solid_problems(part)
+            solids += _solid_problems(part, measures)
     return walls + rims + solids
 
 
