@@ -341,6 +341,7 @@ def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> 
 
 
 _OCCUPANTS_AT_ONCE = 256  # occupants of a layer compared with its bodies at once: memory bounded
+_RING_PAIRS_AT_ONCE = 1 << 16  # pairs of a layer's rings and pin ends compared at once: memory bounded
 
 
 def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
@@ -358,6 +359,10 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
     reaches = np.array([reach[body] for body in bodies])
     box_low = origins.min(axis=1) - reaches[:, None] - 1.0
     box_high = origins.max(axis=1) + reaches[:, None] + 1.0
+    # each body's turn at every step, as _local makes it for one body
+    angles = [np.radians(rows[body][:, 0]) for body in bodies]
+    cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
+    outline_boxes = np.array([bounds[body] for body in bodies], dtype=float).reshape(-1, 4)
     for begin in range(0, len(items), _OCCUPANTS_AT_ONCE):
         chunk = items[begin:begin + _OCCUPANTS_AT_ONCE]
         paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
@@ -368,22 +373,29 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         which, index = np.nonzero(meets)
         gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
         near = gap - radii[which] < clearance
-        for k, b in zip(which[near].tolist(), index[near].tolist()):
-            occupant, body = chunk[k], bodies[b]
-            if body in occupant.pin.bodies:
-                continue
-            local = _local(occupant.path, rows[body])
-            limit = occupant.radius + clearance - _EPSILON
-            low_x, low_y, high_x, high_y = bounds[body]
-            out_x = np.maximum(np.maximum(low_x - local[:, 0], local[:, 0] - high_x), 0.0)
-            out_y = np.maximum(np.maximum(low_y - local[:, 1], local[:, 1] - high_y), 0.0)
-            tested = np.flatnonzero(np.hypot(out_x, out_y) <= limit + 1e-9)  # the others are farther
-            if not len(tested):
-                continue
+        which, index = which[near], index[near]
+        own = [set(occupant.pin.bodies) for occupant in chunk]
+        keep = np.array([bodies[b] not in own[k] for k, b in zip(which.tolist(), index.tolist())], dtype=bool)
+        which, index = which[keep], index[keep]
+        if not len(which):
+            continue
+        # the occupants' paths in the bodies' frames, all pairs at once
+        dx, dy = paths[which, :, 0] - origins[index, :, 0], paths[which, :, 1] - origins[index, :, 1]
+        local_x = cos[index] * dx + sin[index] * dy
+        local_y = -sin[index] * dx + cos[index] * dy
+        limits = radii[which] + clearance - _EPSILON
+        box = outline_boxes[index]
+        out_x = np.maximum(np.maximum(box[:, 0:1] - local_x, local_x - box[:, 2:3]), 0.0)
+        out_y = np.maximum(np.maximum(box[:, 1:2] - local_y, local_y - box[:, 3:4]), 0.0)
+        within = np.hypot(out_x, out_y) <= limits[:, None] + 1e-9  # the other steps are farther from the outline
+        for p in np.flatnonzero(within.any(axis=1)).tolist():
+            k, b = int(which[p]), int(index[p])
+            tested = np.flatnonzero(within[p])
+            local = np.column_stack([local_x[p], local_y[p]])
             # the prepared polygon answers "this near?" without measuring every distance
-            step = _first(shapely.dwithin(polygons[body], shapely.points(local[tested]), limit))
+            step = _first(shapely.dwithin(polygons[bodies[b]], shapely.points(local[tested]), limits[p]))
             if step is not None:
-                yield b, occupant, local, int(tested[step])
+                yield b, chunk[k], local, int(tested[step])
 
 
 def motion_problems(plan: FabricationPlan) -> list[Problem]:
@@ -430,18 +442,24 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
             low, high = paths.min(axis=1), paths.max(axis=1)  # (K, 2): the box each path stays in
-            for i in range(len(items) - 1):
-                need = radii[i] + radii[i + 1:] + clearance
+            count = len(items)
+            for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
+                # the pairs (i, j), i < j, of some rows i at once, in the order of i then j
+                rows_i = np.arange(begin, min(begin + max(1, _RING_PAIRS_AT_ONCE // count), count - 1))
+                first_of = np.repeat(rows_i, count - 1 - rows_i)
+                second_of = np.arange(len(first_of)) - np.repeat(np.cumsum(count - 1 - rows_i) - (count - 1 - rows_i),
+                                                                 count - 1 - rows_i) + first_of + 1
+                need = radii[first_of] + radii[second_of] + clearance
                 # only pairs with a ring whose boxes come near (a margin over the need) can meet
-                near = ((spacer[i] | spacer[i + 1:])
-                        & np.all(low[i + 1:] <= high[i] + need[:, None] + 1.0, axis=1)
-                        & np.all(high[i + 1:] >= low[i] - need[:, None] - 1.0, axis=1))
-                others = np.flatnonzero(near)
-                apart = np.hypot(*(paths[i + 1 + others] - paths[i][None]).transpose(2, 0, 1))  # (N, S)
-                close = apart < need[others][:, None] - _EPSILON
+                near = ((spacer[first_of] | spacer[second_of])
+                        & np.all(low[second_of] <= high[first_of] + need[:, None] + 1.0, axis=1)
+                        & np.all(high[second_of] >= low[first_of] - need[:, None] - 1.0, axis=1))
+                first_of, second_of, need = first_of[near], second_of[near], need[near]
+                apart = np.hypot(*(paths[second_of] - paths[first_of]).transpose(2, 0, 1))  # (N, S)
+                close = apart < need[:, None] - _EPSILON
                 for k in np.flatnonzero(close.any(axis=1)):
-                    j = others[k]
-                    first, second = items[i], items[i + 1 + j]
+                    i, j = int(first_of[k]), int(second_of[k])
+                    first, second = items[i], items[j]
                     step = int(np.argmax(close[k]))
                     what = (f"the spacer rings of {first.pin.id} and {second.pin.id}"
                             if first.spacer and second.spacer
@@ -449,7 +467,7 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                                  f"{(first if first.spacer else second).pin.id}")
                     spacers_found.append(Problem(
                         f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
-                                          f"{apart[k, step]:.1f} mm apart, {need[j]:.1f} mm needed)",
+                                          f"{apart[k, step]:.1f} mm apart, {need[k]:.1f} mm needed)",
                         "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
                         parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id,
                         motor_deg=float(degrees[step])))
