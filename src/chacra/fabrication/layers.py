@@ -334,6 +334,8 @@ class _Search:
                 value = position.get(seat)
                 if value is not None:
                     seats.add(value)
+            if not seats and not own_seat:
+                continue  # a pin none of whose parts is placed yet, that the node only passes over: it counts nowhere
             obstacles = []
             for obstacle, weight in obstacles_of:
                 value = position.get(obstacle)
@@ -531,6 +533,10 @@ class _Search:
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
+    def blocked(self, layer_of: dict[str, int]) -> int:
+        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`."""
+        return self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+
     def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
         """Pins blocked, layers and pin span of layers by node."""
         blocked = self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
@@ -627,7 +633,7 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     compact = large if compact is None else compact
     for order in search.orders(rng):
         layer_of, count, span, _ = search.run(order, compact=compact)
-        blocked = search.score(layer_of)[0]  # the pins blocked in the end (a later new layer can move a part)
+        blocked = search.blocked(layer_of)  # the pins blocked in the end (a later new layer can move a part)
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
