@@ -404,6 +404,8 @@ class _Search:
             best = None
             context = self._context(layer_of, node)
             base, ranges = _span_floor(context)
+            neighbours = self.neighbours[node]
+            top = len(classes)
             # compact: any existing layer beats every new one, so new ones are scored only when none is free
             for inserts in ((False,), (True,)) if compact else ((False, True),):
                 for layer in range(1, len(classes) + 1):
@@ -416,9 +418,7 @@ class _Search:
                         elif layer > high:
                             span += layer - high
                     for insert in inserts:
-                        if not insert and layer == len(classes):
-                            continue
-                        if not insert and classes[layer] & self.neighbours[node]:
+                        if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
                             continue
                         if best is not None and ((insert, 0, span, layer) if compact
                                                  else (0, insert, span, layer)) > best[0]:
