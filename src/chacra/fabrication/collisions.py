@@ -167,6 +167,18 @@ def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
+def _placed_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """:func:`_placed` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
+    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
+                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
+
+
+def _local_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """:func:`_local` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
+    dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
+
+
 def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
     """Test candidate entries a few per pair at a time, never again once their pair is settled.
 
@@ -362,6 +374,12 @@ class MotionShapes:
         return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
                    poses, grow, float(reach))
 
+    @cached_property
+    def turns(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cosine and sine of every body's turn at every step, shape (B, S) each (made once, looked up after)."""
+        angle = np.radians(self.poses[..., 0])
+        return np.cos(angle), np.sin(angle)
+
     @property
     def steps(self) -> int:
         return self.poses.shape[1] if len(self.bodies) else 0
@@ -405,7 +423,9 @@ class MotionShapes:
             fixed, other = self.poses[seen, s], self.poses[moving, s]
             turn = np.radians(other[:, 0] - fixed[:, 0])
             cos, sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
-            centre = _local(_placed(self.centres[moving], other), fixed)
+            cos_table, sin_table = self.turns
+            centre = _local_turned(_placed_turned(self.centres[moving], other, cos_table[moving, s], sin_table[moving, s]),
+                                   fixed, cos_table[seen, s], sin_table[seen, s])
             extent = self.extents[moving]
             held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
             meet &= (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
@@ -438,11 +458,16 @@ class MotionShapes:
             for begin in range(0, len(a), at_once):
                 first_body, body, step = a[begin:begin + at_once], b[begin:begin + at_once], s[begin:begin + at_once]
                 moving, seen = self.poses[body, step], self.poses[first_body, step]
-                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+                cos_table, sin_table = self.turns
+                relative = np.column_stack([moving[:, 0] - seen[:, 0],
+                                            _local_turned(moving[:, 1:], seen, cos_table[first_body, step],
+                                                          sin_table[first_body, step])])
                 entry = np.repeat(np.arange(len(body)), sizes[body])
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
-                rings = shapely.linearrings(_placed(flat[vertex], relative[entry]), indices=entry)
+                turn = np.radians(relative[:, 0])  # each entry's turn once, for all its vertices
+                rings = shapely.linearrings(_placed_turned(flat[vertex], relative[entry], np.cos(turn)[entry],
+                                                           np.sin(turn)[entry]), indices=entry)
                 result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
             return result
 
@@ -488,11 +513,12 @@ class MotionShapes:
 
         def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             # the point in the body's frame, within its box grown by the reach
-            offset = np.abs(_local(coordinates[g, s], self.poses[b, s]) - self.centres[b])
+            offset = np.abs(_local_turned(coordinates[g, s], self.poses[b, s], *(table[b, s] for table in self.turns))
+                            - self.centres[b])
             return (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
 
         def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            local = _local(coordinates[g, s], self.poses[b, s])
+            local = _local_turned(coordinates[g, s], self.poses[b, s], *(table[b, s] for table in self.turns))
             return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
 
         point, body, _ = _meeting(coordinates, reach, self.paths, self.radii, point, body, in_box, test)
