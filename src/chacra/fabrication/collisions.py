@@ -511,18 +511,49 @@ class MotionShapes:
             keep = allowed[point, body]
             point, body = point[keep], body[keep]
 
-        def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            # the point in the body's frame, within its box grown by the reach
-            offset = np.abs(_local_turned(coordinates[g, s], self.poses[b, s], *(table[b, s] for table in self.turns))
-                            - self.centres[b])
-            return (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+        cos_table, sin_table = self.turns
+
+        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            return _local_turned(coordinates[g, s], self.poses[b, s], cos_table[b, s], sin_table[b, s])
 
         def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            local = _local_turned(coordinates[g, s], self.poses[b, s], *(table[b, s] for table in self.turns))
-            return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
+            return shapely.dwithin(self.polygons[b], shapely.points(local(g, b, s)), reach[g])
 
-        point, body, _ = _meeting(coordinates, reach, self.paths, self.radii, point, body, in_box, test)
+        # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
+        # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
+        # leaves open, the entries where the point is within the body's box grown by the reach: the one
+        # nearest the box first, then the others at once
+        met = np.zeros(len(point), dtype=bool)
+        at_once = max(1, _ENTRIES_AT_ONCE // max(coordinates.shape[1], 1))
+        for begin in range(0, len(point), at_once):
+            i, j = point[begin:begin + at_once], body[begin:begin + at_once]
+            gap = coordinates[i] - self.paths[j]  # (k, S, 2)
+            pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (reach[i] + self.radii[j])[:, None] + 1e-9)
+            if not len(pair):
+                continue
+            starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
+            hits = np.asarray(test(i[pair[starts]], j[pair[starts]], step[starts]), dtype=bool)
+            settled = np.zeros(len(i), dtype=bool)
+            settled[pair[starts][hits]] = True
+            later = np.flatnonzero(~settled[pair] & ~starts)
+            pair, step = pair[later], step[later]
+            g, b = i[pair], j[pair]
+            offset = np.abs(local(g, b, step) - self.centres[b])
+            inside = (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+            outside = (offset[inside] - self.extents[b][inside]).max(axis=1)  # how far out of the box
+            pair, step = pair[inside], step[inside]
+            if len(pair):
+                order = np.lexsort((outside, pair))  # by pair, the nearest the box first
+                pair, step = pair[order], step[order]
+                first = np.r_[True, pair[1:] != pair[:-1]]
+                found = np.asarray(test(i[pair[first]], j[pair[first]], step[first]), dtype=bool)
+                settled[pair[first][found]] = True
+                rest = np.flatnonzero(~first & ~settled[pair])
+                if len(rest):
+                    found = np.asarray(test(i[pair[rest]], j[pair[rest]], step[rest]), dtype=bool)
+                    settled[pair[rest][found]] = True
+            met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
-        for g, b in zip(point.tolist(), body.tolist()):
+        for g, b in zip(point[met].tolist(), body[met].tolist()):
             near[names[g]].add(self.bodies[b])
         return near
