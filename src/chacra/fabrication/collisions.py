@@ -167,6 +167,13 @@ def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
+def _take(table: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """``table[first, second]`` of an array of shape (N, S, ...), by flat index (two index arrays into an
+    array of three dimensions take numpy's slow way): the same values."""
+    count, steps = table.shape[:2]
+    return table.reshape(count * steps, *table.shape[2:])[np.asarray(first) * steps + np.asarray(second)]
+
+
 def _placed_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
     """:func:`_placed` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
     return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
@@ -419,16 +426,23 @@ class MotionShapes:
         misses the other's box (either way round), so do the outlines.
         """
         meet = np.ones(len(a), dtype=bool)
-        for seen, moving in ((a, b), (b, a)):
-            fixed, other = self.poses[seen, s], self.poses[moving, s]
-            turn = np.radians(other[:, 0] - fixed[:, 0])
-            cos, sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
-            cos_table, sin_table = self.turns
-            centre = _local_turned(_placed_turned(self.centres[moving], other, cos_table[moving, s], sin_table[moving, s]),
-                                   fixed, cos_table[seen, s], sin_table[seen, s])
+        cos_table, sin_table = self.turns
+        # the turn between the two, one way round: the other way has the same cosine and sine up to their signs
+        turn = np.radians(_take(self.poses, b, s)[:, 0] - _take(self.poses, a, s)[:, 0])
+        turn_cos, turn_sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
+        left = np.arange(len(a))  # the entries still open: the second way round is tested on those left
+        for seen_all, moving_all in ((a, b), (b, a)):
+            seen, moving, step = seen_all[left], moving_all[left], s[left]
+            fixed, other = _take(self.poses, seen, step), _take(self.poses, moving, step)
+            cos, sin = turn_cos[left], turn_sin[left]
+            centre = _local_turned(_placed_turned(self.centres[moving], other, _take(cos_table, moving, step),
+                                                  _take(sin_table, moving, step)),
+                                   fixed, _take(cos_table, seen, step), _take(sin_table, seen, step))
             extent = self.extents[moving]
             held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
-            meet &= (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            kept = (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            meet[left[~kept]] = False
+            left = left[kept]
         return meet
 
     # -- the searches -------------------------------------------------------------------------------------------
@@ -457,11 +471,11 @@ class MotionShapes:
             at_once = max(1, _ENTRIES_AT_ONCE // max(int(sizes.max()), 1))
             for begin in range(0, len(a), at_once):
                 first_body, body, step = a[begin:begin + at_once], b[begin:begin + at_once], s[begin:begin + at_once]
-                moving, seen = self.poses[body, step], self.poses[first_body, step]
+                moving, seen = _take(self.poses, body, step), _take(self.poses, first_body, step)
                 cos_table, sin_table = self.turns
                 relative = np.column_stack([moving[:, 0] - seen[:, 0],
-                                            _local_turned(moving[:, 1:], seen, cos_table[first_body, step],
-                                                          sin_table[first_body, step])])
+                                            _local_turned(moving[:, 1:], seen, _take(cos_table, first_body, step),
+                                                          _take(sin_table, first_body, step))])
                 entry = np.repeat(np.arange(len(body)), sizes[body])
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
@@ -514,7 +528,8 @@ class MotionShapes:
         cos_table, sin_table = self.turns
 
         def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            return _local_turned(coordinates[g, s], self.poses[b, s], cos_table[b, s], sin_table[b, s])
+            return _local_turned(_take(coordinates, g, s), _take(self.poses, b, s), _take(cos_table, b, s),
+                                 _take(sin_table, b, s))
 
         def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             return shapely.dwithin(self.polygons[b], shapely.points(local(g, b, s)), reach[g])
