@@ -363,6 +363,7 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
     angles = [np.radians(rows[body][:, 0]) for body in bodies]
     cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
     outline_boxes = np.array([bounds[body] for body in bodies], dtype=float).reshape(-1, 4)
+    origin_x, origin_y = np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1])  # (B, S)
     for begin in range(0, len(items), _OCCUPANTS_AT_ONCE):
         chunk = items[begin:begin + _OCCUPANTS_AT_ONCE]
         paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
@@ -380,7 +381,8 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         if not len(which):
             continue
         # the occupants' paths in the bodies' frames, all pairs at once
-        dx, dy = paths[which, :, 0] - origins[index, :, 0], paths[which, :, 1] - origins[index, :, 1]
+        dx = np.ascontiguousarray(paths[..., 0])[which] - origin_x[index]
+        dy = np.ascontiguousarray(paths[..., 1])[which] - origin_y[index]
         local_x = cos[index] * dx + sin[index] * dy
         local_y = -sin[index] * dx + cos[index] * dy
         limits = radii[which] + clearance - _EPSILON

@@ -182,6 +182,9 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
     origins = np.stack([np.asarray(rows[body], dtype=float)[:, 1:3] for body in bodies])  # (B, S, 2)
     tracks = np.stack([np.asarray(paths[pin], dtype=float) for pin in pins])  # (G, S, 2)
+    # x and y apart, each contiguous: one index array into two dimensions takes numpy's quick way
+    track_x, track_y = np.ascontiguousarray(tracks[..., 0]), np.ascontiguousarray(tracks[..., 1])
+    origin_x, origin_y = np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1])
     pin_index, body_index = {pin: g for g, pin in enumerate(pins)}, {body: b for b, body in enumerate(bodies)}
     g = np.array([pin_index[pin] for pin, _ in pairs])
     b = np.array([body_index[body] for _, body in pairs])
@@ -190,7 +193,7 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     for begin in range(0, len(pairs), _PAIRS_AT_ONCE):
         part = slice(begin, begin + _PAIRS_AT_ONCE)
         gi, bi = g[part], b[part]
-        dx, dy = tracks[gi, :, 0] - origins[bi, :, 0], tracks[gi, :, 1] - origins[bi, :, 1]  # (P, S)
+        dx, dy = track_x[gi] - origin_x[bi], track_y[gi] - origin_y[bi]  # (P, S)
         x, y = cos[bi] * dx + sin[bi] * dy, -sin[bi] * dx + cos[bi] * dy
         # a point within the limit of an outline is within it of the outline's box: the others need no test
         box = bounds[bi]
