@@ -133,7 +133,47 @@ def _wall_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
     return found
 
 
-def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
+@dataclass(frozen=True, eq=False)
+class _Measures:
+    """A part's outline as a polygon and where its holes sit in it, measured for all parts at once.
+
+    Attributes
+    ----------
+    polygon : Polygon
+        The outline (without holes or slots).
+    valid : bool
+    inside : ndarray of bool, shape (k,)
+        Whether each hole's centre lies inside the outline.
+    distance : ndarray, shape (k,)
+        Each hole's centre's distance to the outline's edge.
+    """
+
+    polygon: Polygon
+    valid: bool
+    inside: np.ndarray
+    distance: np.ndarray
+
+
+def _measures(parts: list[Part]) -> list[_Measures]:
+    """:class:`_Measures` of every part: the same predicates and distances as one by one, in a few calls."""
+    if not parts:
+        return []
+    outlines = [np.asarray(part.outline, dtype=float) for part in parts]
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(parts)), sizes))
+    polygons = np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)
+    valid = shapely.is_valid(polygons)
+    owners = np.array([index for index, part in enumerate(parts) for _ in part.holes], dtype=np.int64)
+    centres = np.array([hole.centre for part in parts for hole in part.holes], dtype=float).reshape(-1, 2)
+    points = shapely.points(centres)
+    inside = shapely.contains(polygons[owners], points)
+    distance = shapely.distance(shapely.get_exterior_ring(polygons)[owners], points)
+    bounds = np.r_[0, np.cumsum([len(part.holes) for part in parts])]
+    return [_Measures(polygons[k], bool(valid[k]), inside[bounds[k]:bounds[k + 1]], distance[bounds[k]:bounds[k + 1]])
+            for k in range(len(parts))]
+
+
+def _rim_problems(part: Part, settings: FabricationSettings, measures: _Measures | None = None) -> list[Problem]:
     found = []
     loss = _loss(settings)
     subject = f"part {part.body}"
@@ -156,13 +196,10 @@ def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
                                  f"the crank pin must sit at most {max(furthest, 0.0):.1f} mm from the gear's centre: "
                                  "use a larger gear or a shorter crank", kind="rim", parts=(part.body,), pin=hole.pin))
         return found
-    polygon = Polygon(outline)
-    boundary = polygon.exterior
-    for hole in part.holes:
-        centre = Point(hole.centre)
+    measures = measures or _measures([part])[0]
+    for hole, inside, distance in zip(part.holes, measures.inside.tolist(), measures.distance.tolist()):
         radius = hole.diameter / 2
-        distance = float(boundary.distance(centre))
-        rim = (distance if polygon.contains(centre) else -distance) - radius - loss
+        rim = (distance if inside else -distance) - radius - loss
         if rim >= settings.rim - _EPSILON:
             continue
         if rim < 0:
@@ -177,25 +214,32 @@ def _rim_problems(part: Part, settings: FabricationSettings) -> list[Problem]:
 _APART = 1e-3  # mm: holes at least this far from each other and from the outline leave a part whole
 
 
-def _whole(outline: Polygon, part: Part) -> bool:
-    """Whether the holes of a part (not a gear) surely leave it in one piece: a valid outline, and discs apart
-    from each other and inside the outline by a margin (their cut polygons are inscribed in them)."""
-    if part.role == "gear" or not part.holes or not outline.is_valid:
+def _whole(measures: _Measures, part: Part) -> bool:
+    """Whether the holes of a part surely leave it in one piece: a valid outline, and discs apart from each
+    other and inside the outline by a margin (their cut polygons are inscribed in them).
+
+    (A valid outline less discs inside it and apart is one piece, a gear's too.)
+    """
+    if not part.holes or not measures.valid:
+        return False
+    if not np.all(measures.inside):
+        return False
+    radii = np.array([hole.diameter / 2 for hole in part.holes])
+    if np.any(measures.distance - radii < _APART):
         return False
     centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
-    radii = np.array([hole.diameter / 2 for hole in part.holes])
-    if not np.all(shapely.contains_xy(outline, centres[:, 0], centres[:, 1])):
-        return False
-    if np.any(shapely.distance(outline.exterior, shapely.points(centres)) - radii < _APART):
-        return False
-    apart = np.hypot(*(centres[:, None, :] - centres[None, :, :]).transpose(2, 0, 1)) - radii[:, None] - radii[None]
-    return bool(np.all(apart[np.triu_indices(len(radii), 1)] >= _APART))
+    for i in range(len(radii) - 1):  # every pair of holes apart
+        gaps = np.hypot(*(centres[i + 1:] - centres[i]).T) - radii[i] - radii[i + 1:]
+        if np.any(gaps < _APART):
+            return False
+    return True
 
 
-def _solid_problems(part: Part) -> list[Problem]:
+def _solid_problems(part: Part, measures: _Measures | None = None) -> list[Problem]:
     """A part that falls apart or vanishes once its holes are cut."""
-    outline = Polygon(np.asarray(part.outline, dtype=float))
-    if _whole(outline, part):  # no boolean cut needed: the holes only pierce it
+    measures = measures or _measures([part])[0]
+    outline = measures.polygon
+    if _whole(measures, part):  # no boolean cut needed: the holes only pierce it
         return []
     holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
     material = outline.difference(shapely.union_all(holes)) if holes else outline
@@ -220,12 +264,13 @@ def part_problems(parts, settings: FabricationSettings) -> list[Problem]:
     settings : FabricationSettings
     """
     walls, rims, solids = [], [], []
-    for part in parts:
+    parts = list(parts)
+    for part, measures in zip(parts, _measures(parts)):
         walls += _wall_problems(part, settings)
-        found = _rim_problems(part, settings)
+        found = _rim_problems(part, settings, measures)
         rims += found
         if not found:  # a hole through the edge explains the pieces it cuts off
-            solids += _solid_problems(part)
+            solids += _solid_problems(part, measures)
     return walls + rims + solids
 
 
@@ -295,6 +340,66 @@ def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> 
     return f"{layers} and {slot}: {change}; thinner pins ({{pin}}) need smaller slots"
 
 
+_OCCUPANTS_AT_ONCE = 256  # occupants of a layer compared with its bodies at once: memory bounded
+_RING_PAIRS_AT_ONCE = 1 << 16  # pairs of a layer's rings and pin ends compared at once: memory bounded
+
+
+def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
+               polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float):
+    """The bodies of a layer that pass over its occupants (pins and rings): (body index, occupant, the
+    occupant's path in the body's frame, the first step), by occupant then body.
+
+    A body whose box over the motion (a disc of its reach about its origin, with a margin) never meets the
+    occupant's, or whose disc never comes near it, is far from it at every step; of the rest, only the steps
+    where the occupant is near the outline's box get the exact test.
+    """
+    if not bodies or not items:
+        return
+    origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
+    reaches = np.array([reach[body] for body in bodies])
+    box_low = origins.min(axis=1) - reaches[:, None] - 1.0
+    box_high = origins.max(axis=1) + reaches[:, None] + 1.0
+    # each body's turn at every step, as _local makes it for one body
+    angles = [np.radians(rows[body][:, 0]) for body in bodies]
+    cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
+    outline_boxes = np.array([bounds[body] for body in bodies], dtype=float).reshape(-1, 4)
+    origin_x, origin_y = np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1])  # (B, S)
+    for begin in range(0, len(items), _OCCUPANTS_AT_ONCE):
+        chunk = items[begin:begin + _OCCUPANTS_AT_ONCE]
+        paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
+        radii = np.array([occupant.radius for occupant in chunk])
+        margins = (radii + clearance)[:, None, None]
+        meets = np.all((box_low[None] <= paths.max(axis=1)[:, None] + margins)
+                       & (box_high[None] >= paths.min(axis=1)[:, None] - margins), axis=2)  # (K, B)
+        which, index = np.nonzero(meets)
+        gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
+        near = gap - radii[which] < clearance
+        which, index = which[near], index[near]
+        own = [set(occupant.pin.bodies) for occupant in chunk]
+        keep = np.array([bodies[b] not in own[k] for k, b in zip(which.tolist(), index.tolist())], dtype=bool)
+        which, index = which[keep], index[keep]
+        if not len(which):
+            continue
+        # the occupants' paths in the bodies' frames, all pairs at once
+        dx = np.ascontiguousarray(paths[..., 0])[which] - origin_x[index]
+        dy = np.ascontiguousarray(paths[..., 1])[which] - origin_y[index]
+        local_x = cos[index] * dx + sin[index] * dy
+        local_y = -sin[index] * dx + cos[index] * dy
+        limits = radii[which] + clearance - _EPSILON
+        box = outline_boxes[index]
+        out_x = np.maximum(np.maximum(box[:, 0:1] - local_x, local_x - box[:, 2:3]), 0.0)
+        out_y = np.maximum(np.maximum(box[:, 1:2] - local_y, local_y - box[:, 3:4]), 0.0)
+        within = np.hypot(out_x, out_y) <= limits[:, None] + 1e-9  # the other steps are farther from the outline
+        for p in np.flatnonzero(within.any(axis=1)).tolist():
+            k, b = int(which[p]), int(index[p])
+            tested = np.flatnonzero(within[p])
+            local = np.column_stack([local_x[p], local_y[p]])
+            # the prepared polygon answers "this near?" without measuring every distance
+            step = _first(shapely.dwithin(polygons[bodies[b]], shapely.points(local[tested]), limits[p]))
+            if step is not None:
+                yield b, chunk[k], local, int(tested[step])
+
+
 def motion_problems(plan: FabricationPlan) -> list[Problem]:
     """Parts over pins and spacers, spacer rings that meet, and parts of one layer that collide, over the motion."""
     settings, motion = plan.settings, plan.motion
@@ -315,67 +420,48 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
         in_layer.setdefault(layers[part.body], []).append(part.body)
     pins_found, spacers_found, layers_found = [], [], []
 
+    bounds = dict(zip(polygons, shapely.bounds(list(polygons.values()))))  # (4,) each: the outlines' boxes
     for layer, items in sorted(occupants.items()):
         bodies = [body for body in in_layer.get(layer, ())]
-        if bodies:
-            origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
-            reaches = np.array([reach[body] for body in bodies])
-            # the box each body's outline stays in over the motion (a margin over its reach)
-            box_low = origins.min(axis=1) - reaches[:, None] - 1.0
-            box_high = origins.max(axis=1) + reaches[:, None] + 1.0
-        for occupant in items:
-            pin = occupant.pin
-            if not bodies:
-                break
-            # bodies whose outline (a disc of its reach about its origin) ever comes near: the exact test for those;
-            # a body whose box the occupant's never meets is far from it at every step
-            margin = occupant.radius + clearance
-            meets = np.all((box_low <= occupant.path.max(axis=0) + margin)
-                           & (box_high >= occupant.path.min(axis=0) - margin), axis=1)
-            candidates = np.flatnonzero(meets)
-            gap = (np.hypot(*(occupant.path[None, :, :] - origins[candidates]).transpose(2, 0, 1)).min(axis=1)
-                   - reaches[candidates])
-            for index in candidates[gap - occupant.radius < clearance]:
-                body = bodies[index]
-                if body in pin.bodies:
-                    continue
-                local = _local(occupant.path, rows[body])
-                # the prepared polygon answers "this near?" without measuring every distance
-                step = _first(shapely.dwithin(polygons[body], shapely.points(local),
-                                              occupant.radius + clearance - _EPSILON))
-                if step is None:
-                    continue
-                where = f"at motor angle {degrees[step]:.1f} degrees"
-                span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
-                if occupant.spacer:
-                    problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
-                                                      f"{where} ({span})",
-                                      "the mechanism needs longer arms there so that its pins stand apart",
-                                      kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
-                                      motor_deg=float(degrees[step]))
-                    spacers_found.append(problem)
-                else:
-                    problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
-                                      _pin_hint(plan, body, pin, local), kind="pin", parts=(body,) + pin.bodies,
-                                      pin=pin.id, motor_deg=float(degrees[step]))
-                    pins_found.append(problem)
+        for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance):
+            body, pin = bodies[index], occupant.pin
+            where = f"at motor angle {degrees[step]:.1f} degrees"
+            span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
+            if occupant.spacer:
+                problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
+                                                  f"{where} ({span})",
+                                  "the mechanism needs longer arms there so that its pins stand apart",
+                                  kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
+                                  motor_deg=float(degrees[step]))
+                spacers_found.append(problem)
+            else:
+                problem = Problem(f"part {body}", f"in layer {layer} passes over {pin.id} {where} ({span})",
+                                  _pin_hint(plan, body, pin, local), kind="pin", parts=(body,) + pin.bodies,
+                                  pin=pin.id, motor_deg=float(degrees[step]))
+                pins_found.append(problem)
         if len(items) > 1:  # rings (and pin ends) of one layer against each other, all pairs at once
             paths = np.stack([item.path for item in items])  # (K, S, 2)
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
             low, high = paths.min(axis=1), paths.max(axis=1)  # (K, 2): the box each path stays in
-            for i in range(len(items) - 1):
-                need = radii[i] + radii[i + 1:] + clearance
+            count = len(items)
+            for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
+                # the pairs (i, j), i < j, of some rows i at once, in the order of i then j
+                rows_i = np.arange(begin, min(begin + max(1, _RING_PAIRS_AT_ONCE // count), count - 1))
+                first_of = np.repeat(rows_i, count - 1 - rows_i)
+                second_of = np.arange(len(first_of)) - np.repeat(np.cumsum(count - 1 - rows_i) - (count - 1 - rows_i),
+                                                                 count - 1 - rows_i) + first_of + 1
+                need = radii[first_of] + radii[second_of] + clearance
                 # only pairs with a ring whose boxes come near (a margin over the need) can meet
-                near = ((spacer[i] | spacer[i + 1:])
-                        & np.all(low[i + 1:] <= high[i] + need[:, None] + 1.0, axis=1)
-                        & np.all(high[i + 1:] >= low[i] - need[:, None] - 1.0, axis=1))
-                others = np.flatnonzero(near)
-                apart = np.hypot(*(paths[i + 1 + others] - paths[i][None]).transpose(2, 0, 1))  # (N, S)
-                close = apart < need[others][:, None] - _EPSILON
+                near = ((spacer[first_of] | spacer[second_of])
+                        & np.all(low[second_of] <= high[first_of] + need[:, None] + 1.0, axis=1)
+                        & np.all(high[second_of] >= low[first_of] - need[:, None] - 1.0, axis=1))
+                first_of, second_of, need = first_of[near], second_of[near], need[near]
+                apart = np.hypot(*(paths[second_of] - paths[first_of]).transpose(2, 0, 1))  # (N, S)
+                close = apart < need[:, None] - _EPSILON
                 for k in np.flatnonzero(close.any(axis=1)):
-                    j = others[k]
-                    first, second = items[i], items[i + 1 + j]
+                    i, j = int(first_of[k]), int(second_of[k])
+                    first, second = items[i], items[j]
                     step = int(np.argmax(close[k]))
                     what = (f"the spacer rings of {first.pin.id} and {second.pin.id}"
                             if first.spacer and second.spacer
@@ -383,7 +469,7 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                                  f"{(first if first.spacer else second).pin.id}")
                     spacers_found.append(Problem(
                         f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
-                                          f"{apart[k, step]:.1f} mm apart, {need[j]:.1f} mm needed)",
+                                          f"{apart[k, step]:.1f} mm apart, {need[k]:.1f} mm needed)",
                         "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
                         parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id,
                         motor_deg=float(degrees[step])))

@@ -167,6 +167,25 @@ def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
+def _take(table: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """``table[first, second]`` of an array of shape (N, S, ...), by flat index (two index arrays into an
+    array of three dimensions take numpy's slow way): the same values."""
+    count, steps = table.shape[:2]
+    return table.reshape(count * steps, *table.shape[2:])[np.asarray(first) * steps + np.asarray(second)]
+
+
+def _placed_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """:func:`_placed` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
+    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
+                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
+
+
+def _local_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
+    """:func:`_local` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
+    dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
+    return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
+
+
 def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
     """Test candidate entries a few per pair at a time, never again once their pair is settled.
 
@@ -362,6 +381,12 @@ class MotionShapes:
         return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
                    poses, grow, float(reach))
 
+    @cached_property
+    def turns(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cosine and sine of every body's turn at every step, shape (B, S) each (made once, looked up after)."""
+        angle = np.radians(self.poses[..., 0])
+        return np.cos(angle), np.sin(angle)
+
     @property
     def steps(self) -> int:
         return self.poses.shape[1] if len(self.bodies) else 0
@@ -401,14 +426,23 @@ class MotionShapes:
         misses the other's box (either way round), so do the outlines.
         """
         meet = np.ones(len(a), dtype=bool)
-        for seen, moving in ((a, b), (b, a)):
-            fixed, other = self.poses[seen, s], self.poses[moving, s]
-            turn = np.radians(other[:, 0] - fixed[:, 0])
-            cos, sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
-            centre = _local(_placed(self.centres[moving], other), fixed)
+        cos_table, sin_table = self.turns
+        # the turn between the two, one way round: the other way has the same cosine and sine up to their signs
+        turn = np.radians(_take(self.poses, b, s)[:, 0] - _take(self.poses, a, s)[:, 0])
+        turn_cos, turn_sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
+        left = np.arange(len(a))  # the entries still open: the second way round is tested on those left
+        for seen_all, moving_all in ((a, b), (b, a)):
+            seen, moving, step = seen_all[left], moving_all[left], s[left]
+            fixed, other = _take(self.poses, seen, step), _take(self.poses, moving, step)
+            cos, sin = turn_cos[left], turn_sin[left]
+            centre = _local_turned(_placed_turned(self.centres[moving], other, _take(cos_table, moving, step),
+                                                  _take(sin_table, moving, step)),
+                                   fixed, _take(cos_table, seen, step), _take(sin_table, seen, step))
             extent = self.extents[moving]
             held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
-            meet &= (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            kept = (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            meet[left[~kept]] = False
+            left = left[kept]
         return meet
 
     # -- the searches -------------------------------------------------------------------------------------------
@@ -437,12 +471,17 @@ class MotionShapes:
             at_once = max(1, _ENTRIES_AT_ONCE // max(int(sizes.max()), 1))
             for begin in range(0, len(a), at_once):
                 first_body, body, step = a[begin:begin + at_once], b[begin:begin + at_once], s[begin:begin + at_once]
-                moving, seen = self.poses[body, step], self.poses[first_body, step]
-                relative = np.column_stack([moving[:, 0] - seen[:, 0], _local(moving[:, 1:], seen)])
+                moving, seen = _take(self.poses, body, step), _take(self.poses, first_body, step)
+                cos_table, sin_table = self.turns
+                relative = np.column_stack([moving[:, 0] - seen[:, 0],
+                                            _local_turned(moving[:, 1:], seen, _take(cos_table, first_body, step),
+                                                          _take(sin_table, first_body, step))])
                 entry = np.repeat(np.arange(len(body)), sizes[body])
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
-                rings = shapely.linearrings(_placed(flat[vertex], relative[entry]), indices=entry)
+                turn = np.radians(relative[:, 0])  # each entry's turn once, for all its vertices
+                rings = shapely.linearrings(_placed_turned(flat[vertex], relative[entry], np.cos(turn)[entry],
+                                                           np.sin(turn)[entry]), indices=entry)
                 result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
             return result
 
@@ -452,7 +491,8 @@ class MotionShapes:
         return {(self.bodies[a], self.bodies[b]): s
                 for a, b, s in zip(first[order].tolist(), second[order].tolist(), step[order].tolist())}
 
-    def near_paths(self, paths: dict[str, np.ndarray], distance: float) -> dict[str, set[str]]:
+    def near_paths(self, paths: dict[str, np.ndarray], distance: float,
+                   among: dict[str, set[str]] | None = None) -> dict[str, set[str]]:
         """The bodies whose grown outlines come within ``distance`` of each moving point.
 
         The distance is grown, for each point, by half of how far it moves from one step to the next.
@@ -462,6 +502,8 @@ class MotionShapes:
         paths : dict of str to ndarray of shape (S, 2)
             World position of each point (a pin) at every checked step.
         distance : float
+        among : dict of str to set of str, optional
+            For each point, the only bodies to look at (e.g. those found near it at a larger distance).
 
         Returns
         -------
@@ -475,18 +517,58 @@ class MotionShapes:
         steps = np.hypot(moves[..., 0], moves[..., 1])
         reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
         point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
+        if among is not None:
+            index = {name: b for b, name in enumerate(self.bodies)}
+            allowed = np.zeros((len(names), len(self.bodies)), dtype=bool)
+            for g, name in enumerate(names):
+                allowed[g, [index[other] for other in among.get(name, ()) if other in index]] = True
+            keep = allowed[point, body]
+            point, body = point[keep], body[keep]
 
-        def in_box(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            # the point in the body's frame, within its box grown by the reach
-            offset = np.abs(_local(coordinates[g, s], self.poses[b, s]) - self.centres[b])
-            return (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+        cos_table, sin_table = self.turns
+
+        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
+            return _local_turned(_take(coordinates, g, s), _take(self.poses, b, s), _take(cos_table, b, s),
+                                 _take(sin_table, b, s))
 
         def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            local = _local(coordinates[g, s], self.poses[b, s])
-            return shapely.dwithin(self.polygons[b], shapely.points(local), reach[g])
+            return shapely.dwithin(self.polygons[b], shapely.points(local(g, b, s)), reach[g])
 
-        point, body, _ = _meeting(coordinates, reach, self.paths, self.radii, point, body, in_box, test)
+        # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
+        # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
+        # leaves open, the entries where the point is within the body's box grown by the reach: the one
+        # nearest the box first, then the others at once
+        met = np.zeros(len(point), dtype=bool)
+        at_once = max(1, _ENTRIES_AT_ONCE // max(coordinates.shape[1], 1))
+        for begin in range(0, len(point), at_once):
+            i, j = point[begin:begin + at_once], body[begin:begin + at_once]
+            gap = coordinates[i] - self.paths[j]  # (k, S, 2)
+            pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (reach[i] + self.radii[j])[:, None] + 1e-9)
+            if not len(pair):
+                continue
+            starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
+            hits = np.asarray(test(i[pair[starts]], j[pair[starts]], step[starts]), dtype=bool)
+            settled = np.zeros(len(i), dtype=bool)
+            settled[pair[starts][hits]] = True
+            later = np.flatnonzero(~settled[pair] & ~starts)
+            pair, step = pair[later], step[later]
+            g, b = i[pair], j[pair]
+            offset = np.abs(local(g, b, step) - self.centres[b])
+            inside = (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
+            outside = (offset[inside] - self.extents[b][inside]).max(axis=1)  # how far out of the box
+            pair, step = pair[inside], step[inside]
+            if len(pair):
+                order = np.lexsort((outside, pair))  # by pair, the nearest the box first
+                pair, step = pair[order], step[order]
+                first = np.r_[True, pair[1:] != pair[:-1]]
+                found = np.asarray(test(i[pair[first]], j[pair[first]], step[first]), dtype=bool)
+                settled[pair[first][found]] = True
+                rest = np.flatnonzero(~first & ~settled[pair])
+                if len(rest):
+                    found = np.asarray(test(i[pair[rest]], j[pair[rest]], step[rest]), dtype=bool)
+                    settled[pair[rest][found]] = True
+            met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
-        for g, b in zip(point.tolist(), body.tolist()):
+        for g, b in zip(point[met].tolist(), body[met].tolist()):
             near[names[g]].add(self.bodies[b])
         return near

@@ -42,6 +42,7 @@ _LARGE_ORDERS = 4  # ... only this many are tried
 _REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
 _REPAIRED = 6  # the best greedy runs that are repaired
 _EPSILON = 1e-6  # mm: as the fabrication check's
+_PAIRS_AT_ONCE = 2048  # (pin, body) pairs whose steps pins_inside tests at once: memory bounded
 
 
 @dataclass(frozen=True, eq=False)
@@ -167,17 +168,56 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     radii : dict of str to float
         For every pin, the distance below which a part is over it (its radius and the clearance).
     """
-    polygons: dict[str, Polygon] = {}
-    found = {}
-    for pin, bodies in candidates.items():
-        found[pin] = set()
-        for body in bodies:
-            if body not in polygons:
-                polygons[body] = Polygon(np.asarray(outlines[body], dtype=float))
-                shapely.prepare(polygons[body])  # many points are tested against each outline
-            points = shapely.points(local_path(paths[pin], rows[body]))
-            if np.any(shapely.dwithin(polygons[body], points, radii[pin] - _EPSILON)):
-                found[pin].add(body)
+    found: dict[str, set[str]] = {pin: set() for pin in candidates}
+    pairs = [(pin, body) for pin, bodies in candidates.items() for body in sorted(bodies)]
+    if not pairs:
+        return found
+    bodies = sorted({body for _, body in pairs})
+    pins = list(candidates)
+    polygons = np.array([Polygon(np.asarray(outlines[body], dtype=float)) for body in bodies], dtype=object)
+    shapely.prepare(polygons)  # many points are tested against each outline
+    bounds = shapely.bounds(polygons)  # (B, 4)
+    # every body's pose and every pin's path at all steps; the turns per body, as local_path makes them
+    angles = [np.radians(np.asarray(rows[body], dtype=float)[:, 0]) for body in bodies]
+    cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
+    origins = np.stack([np.asarray(rows[body], dtype=float)[:, 1:3] for body in bodies])  # (B, S, 2)
+    tracks = np.stack([np.asarray(paths[pin], dtype=float) for pin in pins])  # (G, S, 2)
+    # x and y apart, each contiguous: one index array into two dimensions takes numpy's quick way
+    track_x, track_y = np.ascontiguousarray(tracks[..., 0]), np.ascontiguousarray(tracks[..., 1])
+    origin_x, origin_y = np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1])
+    pin_index, body_index = {pin: g for g, pin in enumerate(pins)}, {body: b for b, body in enumerate(bodies)}
+    g = np.array([pin_index[pin] for pin, _ in pairs])
+    b = np.array([body_index[body] for _, body in pairs])
+    limit = np.array([radii[pin] for pin in pins])[g] - _EPSILON  # (P,)
+    hit = np.zeros(len(pairs), dtype=bool)
+    for begin in range(0, len(pairs), _PAIRS_AT_ONCE):
+        part = slice(begin, begin + _PAIRS_AT_ONCE)
+        gi, bi = g[part], b[part]
+        dx, dy = track_x[gi] - origin_x[bi], track_y[gi] - origin_y[bi]  # (P, S)
+        x, y = cos[bi] * dx + sin[bi] * dy, -sin[bi] * dx + cos[bi] * dy
+        # a point within the limit of an outline is within it of the outline's box: the others need no test
+        box = bounds[bi]
+        out_x = np.maximum(np.maximum(box[:, 0:1] - x, x - box[:, 2:3]), 0.0)
+        out_y = np.maximum(np.maximum(box[:, 1:2] - y, y - box[:, 3:4]), 0.0)
+        gap = np.hypot(out_x, out_y)
+        near = gap <= limit[part, None] + 1e-9
+        # first the point nearest the box of each pair (most pairs that meet are settled there), then the rest
+        rows_near = np.flatnonzero(near.any(axis=1))
+        first = np.argmin(np.where(near[rows_near], gap[rows_near], np.inf), axis=1)
+        met = shapely.dwithin(polygons[bi[rows_near]], shapely.points(x[rows_near, first], y[rows_near, first]),
+                              limit[part][rows_near])
+        settled = np.zeros(len(bi), dtype=bool)
+        settled[rows_near[met]] = True
+        near[settled] = False
+        near[rows_near, first] = False
+        pair, step = np.nonzero(near)
+        if len(pair):
+            met = shapely.dwithin(polygons[bi[pair]], shapely.points(x[pair, step], y[pair, step]), limit[part][pair])
+            settled[pair[met]] = True
+        hit[part] = settled
+    for (pin, body), inside in zip(pairs, hit.tolist()):
+        if inside:
+            found[pin].add(body)
     return found
 
 
@@ -197,17 +237,36 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
     # the bare pin (the motor's shaft is no thicker than a pin at the defaults) blocks a layer; a ring only
     # where no part of its layer passes, so the parts near a ring's reach are kept apart for the pins' plan
     shank = max(settings.pin, settings.motor_shaft) / 2 + settings.motion_clearance / 2
-    near = shapes.near_paths(paths, shank)
+    ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
+    # what comes within the smaller distance of a pin is among what comes within the larger: looked for there only
+    far = shapes.near_paths(paths, max(shank, ring))
+    close = shapes.near_paths(paths, min(shank, ring), among=far)
+    near, around = (close, far) if shank <= ring else (far, close)
     obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
     if outlines is not None:
         radii = {group.id: (settings.motor_shaft if group.motor else settings.pin) / 2 + settings.motion_clearance
                  for group in groups}
         obstacles = pins_inside(outlines, shapes.rows, paths, obstacles, radii)
-    ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
-    passes = {pin: bodies - set(seats[pin]) for pin, bodies in shapes.near_paths(paths, ring).items()}
+    passes = {pin: bodies - set(seats[pin]) for pin, bodies in around.items()}
     crossed = layers_crossed(0, 0, settings)
     return Constraints(tuple(body.id for body in mechanism.bodies), mechanism.ground, conflicts, same, seats,
                        obstacles, reach=-crossed.start, passes=passes)
+
+
+def _span_floor(context: list[tuple]) -> tuple[int, list[tuple[int, int]]]:
+    """The least pin span a node's pins can have wherever it goes, and the ranges of its pins' placed seats.
+
+    ``context`` is :meth:`_Search._context`'s. Placed at layer ``v`` (in a layer or a new one), the node's
+    pins span at least the first value plus ``v``'s distance to every range.
+    """
+    base, ranges = 0, []
+    for low, high, _, own_seat, _, _ in context:
+        if low is None:
+            continue
+        base += high - low
+        if own_seat:
+            ranges.append((low, high))
+    return base, ranges
 
 
 class _Search:
@@ -278,6 +337,8 @@ class _Search:
                 value = position.get(seat)
                 if value is not None:
                     seats.add(value)
+            if not seats and not own_seat:
+                continue  # a pin none of whose parts is placed yet, that the node only passes over: it counts nowhere
             obstacles = []
             for obstacle, weight in obstacles_of:
                 value = position.get(obstacle)
@@ -345,16 +406,28 @@ class _Search:
                 continue
             best = None
             context = self._context(layer_of, node)
+            base, ranges = _span_floor(context)
+            neighbours = self.neighbours[node]
+            top = len(classes)
             # compact: any existing layer beats every new one, so new ones are scored only when none is free
             for inserts in ((False,), (True,)) if compact else ((False, True),):
                 for layer in range(1, len(classes) + 1):
+                    # no place costs less than its floor (no pin blocked, the span of the pins around it): one
+                    # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
+                    span = base
+                    for low, high in ranges:
+                        if layer < low:
+                            span += low - layer
+                        elif layer > high:
+                            span += layer - high
                     for insert in inserts:
-                        if not insert and layer == len(classes):
+                        if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
                             continue
-                        if not insert and classes[layer] & self.neighbours[node]:
+                        if best is not None and ((insert, 0, span, layer) if compact
+                                                 else (0, insert, span, layer)) > best[0]:
                             continue
-                        blocked, span = self._evaluate(layer_of, node, layer, insert, context)
-                        cost = (insert, blocked, span, layer) if compact else (blocked, insert, span, layer)
+                        blocked, span_here = self._evaluate(layer_of, node, layer, insert, context)
+                        cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
                         if best is None or cost < best[0]:
                             best = (cost, layer, insert)
                 if best is not None:
@@ -463,6 +536,10 @@ class _Search:
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
+    def blocked(self, layer_of: dict[str, int]) -> int:
+        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`."""
+        return self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+
     def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
         """Pins blocked, layers and pin span of layers by node."""
         blocked = self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
@@ -559,7 +636,7 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     compact = large if compact is None else compact
     for order in search.orders(rng):
         layer_of, count, span, _ = search.run(order, compact=compact)
-        blocked = search.score(layer_of)[0]  # the pins blocked in the end (a later new layer can move a part)
+        blocked = search.blocked(layer_of)  # the pins blocked in the end (a later new layer can move a part)
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
