@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play"]
+__all__ = ["PLAY_BUDGET", "PlayResult", "part_vertices", "play", "worst_play"]
 
 #: steps x vertices x pins evaluated at most; beyond, the play is evaluated every k-th step
 PLAY_BUDGET = 150_000
@@ -89,7 +89,7 @@ def part_vertices(outline: np.ndarray) -> np.ndarray:
 
 
 def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
-         pose_b: int | None, detailed: set[int] | None = None) -> PlayResult:
+         pose_b: int | None, detailed: set[int] | None = None, others: bool = True) -> PlayResult:
     """Worst displacement of every body's vertices through the clearance of every pin.
 
     Parameters
@@ -108,6 +108,9 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
     detailed : set of int, optional
         The bodies (the character's parts) evaluated at every step, or every k-th for a large mechanism; the
         others (the bars and plates chacra adds) at a quarter of those steps. All bodies by default.
+    others : bool
+        Whether the bodies not ``detailed`` are evaluated at all; when not, their play is left 0 (for a caller
+        that looks at the detailed bodies only: the same figures for those, in less time).
     """
     bodies = angles.shape[1]
     free = [int(b) for b in system.free_bodies]
@@ -115,12 +118,15 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
     result = np.zeros((4, bodies))
     worst_step = np.zeros(bodies, dtype=int)
     evaluated: set[int] = set()
-    for group, coarser in (([b for b in free if b in detailed], 1), ([b for b in free if b not in detailed], 4)):
+    groups = [([b for b in free if b in detailed], 1)]
+    if others:
+        groups.append(([b for b in free if b not in detailed], 4))
+    for group, coarser in groups:
         if not group:
             continue
         steps = angles.shape[0]
         work = steps * compiled.joint_count * sum(len(vertices[compiled.body_ids[b]]) for b in group)
-        stride = max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // max(_FEWEST_STEPS // coarser, 1)))
+        stride = _stride(steps, work, coarser)
         chosen = set(range(0, steps, stride)) | ({pose_b} if pose_b is not None else set())
         _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, sorted(chosen), result,
                   worst_step)
@@ -140,6 +146,11 @@ def play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.
     return PlayResult(result[0], worst_step, result[1], result[2], result[3], np.array(sorted(evaluated), dtype=int))
 
 
+def _stride(steps: int, work: int, coarser: int) -> int:
+    """Every how many steps a group of bodies is evaluated (``work``: steps x pins x vertices)."""
+    return max(1, min(max(math.ceil(work / PLAY_BUDGET), coarser), steps // max(_FEWEST_STEPS // coarser, 1)))
+
+
 def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, group, chosen, result, worst_step):
     """The play of the bodies ``group`` at the steps ``chosen``: the largest found so far into ``result`` and
     ``worst_step`` (and the values at pose B when it is one of them)."""
@@ -147,57 +158,132 @@ def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, g
     pins = compiled.joint_count
     chosen = np.asarray(chosen, dtype=int)
     sub = jacobian.at_steps(chosen) if len(chosen) < steps else jacobian
-    position = {int(b): k for k, b in enumerate(system.free_bodies)}
-    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
-    # rows of J^-1 at the pins' rows: (2P, S', 3G), d(theta, tx, ty of each body) / d(delta)
-    sensitivity = sub.inverse_rows(columns)[:2 * pins]
+    sensitivity = _sensitivity(sub, system, group, pins)
     influence = np.any(sensitivity != 0, axis=1).reshape(pins, 2, len(group), 3).any(axis=(1, 3))  # (P, G)
     where_b = None if pose_b is None or pose_b not in set(chosen.tolist()) else int(np.searchsorted(chosen, pose_b))
     for q, b in enumerate(group):
-        moved = np.flatnonzero(influence[:, q])  # the pins that move this body at all
-        if not len(moved):
+        body = _body_play(sensitivity, influence[:, q], q, vertices[compiled.body_ids[b]], angles[chosen, b],
+                          clearance, pins, len(chosen))
+        if body is None:
             continue
-        block = sensitivity[:, :, 3 * q:3 * q + 3].reshape(pins, 2, len(chosen), 3)[moved]  # (P', 2, S', 3)
-        rotation, shift_x, shift_y = block.transpose(3, 2, 0, 1)  # (S', P', 2) each
-        # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
-        # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
-        g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]  # (S', 1, P')
-        x0, x1 = shift_x[..., 0][:, None], shift_x[..., 1][:, None]
-        y0, y1 = shift_y[..., 0][:, None], shift_y[..., 1][:, None]
-        constant = 0.5 * (x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1)
-        turning = g0 * g0 + g1 * g1
-        along_x, along_y = y0 * g0 + y1 * g1, x0 * g0 + x1 * g1
-        fixed, across_x, across_y = x0 * y1 - x1 * y0, x0 * g1 - x1 * g0, g0 * y1 - g1 * y0
-        local = vertices[compiled.body_ids[b]]
-        if not len(local):
-            local = np.zeros((1, 2))
-        turned = angles[chosen, b][:, None]
-        c, s = np.cos(turned), np.sin(turned)
-        rx = (c * local[:, 0] - s * local[:, 1])[:, :, None]  # (S', V, 1)
-        ry = (s * local[:, 0] + c * local[:, 1])[:, :, None]
-        half = (0.5 * (rx * rx + ry * ry)) * turning  # (S', V, P')
-        half += constant
-        scratch = rx * along_x
-        half += scratch
-        np.multiply(ry, along_y, out=scratch)
-        half -= scratch
-        determinant = rx * across_x
-        determinant += fixed
-        np.multiply(ry, across_y, out=scratch)
-        determinant -= scratch
-        np.multiply(determinant, determinant, out=determinant)
-        largest = np.multiply(half, half, out=scratch)
-        largest -= determinant
-        np.maximum(largest, 0.0, out=largest)
-        np.sqrt(largest, out=largest)
-        largest += half
-        np.maximum(largest, 0.0, out=largest)
-        np.sqrt(largest, out=largest)
-        wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
-        turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
+        wander, turn = body
         worst = int(np.argmax(wander))
         if wander[worst] > result[0, b]:
             result[0, b], worst_step[b] = wander[worst], chosen[worst]
         result[1, b] = max(result[1, b], turn.max())
         if where_b is not None:
             result[2, b], result[3, b] = wander[where_b], turn[where_b]
+
+
+def _sensitivity(jacobian, system, group, pins: int) -> np.ndarray:
+    """Rows of J^-1 at the pins' rows: (2P, S', 3G), d(theta, tx, ty of each body of ``group``) / d(delta)."""
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
+    return jacobian.inverse_rows(columns)[:2 * pins]
+
+
+def _body_play(sensitivity, influence, q, local, turned, clearance, pins, count):
+    """The play (S',) of body ``q`` of the sensitivity's group at each of its steps, and its angular play (S',);
+    None when no pin moves it.
+
+    ``influence`` (P,): the pins that move it; ``local`` (V, 2) its vertices; ``turned`` (S',) its angles.
+    """
+    moved = np.flatnonzero(influence)  # the pins that move this body at all
+    if not len(moved):
+        return None
+    block = sensitivity[:, :, 3 * q:3 * q + 3].reshape(pins, 2, count, 3)[moved]  # (P', 2, S', 3)
+    rotation, shift_x, shift_y = block.transpose(3, 2, 0, 1)  # (S', P', 2) each
+    # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
+    # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
+    g0, g1 = rotation[..., 0][:, None], rotation[..., 1][:, None]  # (S', 1, P')
+    x0, x1 = shift_x[..., 0][:, None], shift_x[..., 1][:, None]
+    y0, y1 = shift_y[..., 0][:, None], shift_y[..., 1][:, None]
+    constant = 0.5 * (x0 * x0 + x1 * x1 + y0 * y0 + y1 * y1)
+    turning = g0 * g0 + g1 * g1
+    along_x, along_y = y0 * g0 + y1 * g1, x0 * g0 + x1 * g1
+    fixed, across_x, across_y = x0 * y1 - x1 * y0, x0 * g1 - x1 * g0, g0 * y1 - g1 * y0
+    if not len(local):
+        local = np.zeros((1, 2))
+    turned = turned[:, None]
+    c, s = np.cos(turned), np.sin(turned)
+    rx = (c * local[:, 0] - s * local[:, 1])[:, :, None]  # (S', V, 1)
+    ry = (s * local[:, 0] + c * local[:, 1])[:, :, None]
+    half = (0.5 * (rx * rx + ry * ry)) * turning  # (S', V, P')
+    half += constant
+    scratch = rx * along_x
+    half += scratch
+    np.multiply(ry, along_y, out=scratch)
+    half -= scratch
+    determinant = rx * across_x
+    determinant += fixed
+    np.multiply(ry, across_y, out=scratch)
+    determinant -= scratch
+    np.multiply(determinant, determinant, out=determinant)
+    largest = np.multiply(half, half, out=scratch)
+    largest -= determinant
+    np.maximum(largest, 0.0, out=largest)
+    np.sqrt(largest, out=largest)
+    largest += half
+    np.maximum(largest, 0.0, out=largest)
+    np.sqrt(largest, out=largest)
+    wander = clearance * largest.sum(axis=2).max(axis=1)  # (S',)
+    turn = clearance * np.hypot(rotation[..., 0], rotation[..., 1]).sum(axis=1)  # (S',)
+    return wander, turn
+
+
+#: relative margin on the bound of a body's play below which it cannot be the worst (far above rounding)
+_BOUND_MARGIN = 1e-9
+
+
+def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
+               parts: set[int]) -> tuple[float, int | None]:
+    """The largest play of the bodies ``parts`` and the body that has it: ``max(parts, key=play(...).play)``.
+
+    The same figure and body as :func:`play` with ``detailed=parts`` (the same values, computed by the same
+    code), in less time for a long chain: the play of each part is first bounded above, cheaply for all at
+    once, by ``c sum_j (||T_j||_F + |p| ||g_j||)`` (``M_j(p) = T_j + perp(R p) g_j^T``, the triangle
+    inequality), and a part whose bound is below the largest play already found cannot be the largest: it is
+    not evaluated. The parts are evaluated in the order of their bounds, largest first.
+
+    Returns
+    -------
+    play : float
+        mm; 0 when no pin moves any part.
+    body : int or None
+        Its index among the compiled bodies (None without parts).
+    """
+    if not parts:
+        return 0.0, None
+    steps = angles.shape[0]
+    pins = compiled.joint_count
+    free = [int(b) for b in system.free_bodies]
+    group = [b for b in free if b in parts]
+    work = steps * pins * sum(len(vertices[compiled.body_ids[b]]) for b in group)
+    order = list(parts)  # the order max() goes through them: its first of equal values is kept
+    if not group or _stride(steps, work, 1) > 1:  # sampled and refined: the general evaluation
+        result = play(jacobian, system, compiled, angles, vertices, clearance, None, parts, others=False)
+        worst = max(order, key=lambda k: result.play[k])
+        return float(result.play[worst]), worst
+    sensitivity = _sensitivity(jacobian, system, group, pins)  # all steps, as play evaluates them here
+    # per pin, step and part: ||T_j||_F (translations) and ||g_j|| (rotation), summed over the pins
+    squares = np.square(sensitivity).reshape(pins, 2, steps * len(group), 3)
+    squares = squares[:, 0] + squares[:, 1]  # (P, S G, 3)
+    rotation = np.sqrt(squares[..., 0]).sum(axis=0).reshape(steps, len(group))
+    translation = np.sqrt(squares[..., 1] + squares[..., 2]).sum(axis=0).reshape(steps, len(group))
+    reach = np.array([float(np.max(np.hypot(*vertices[compiled.body_ids[b]].T), initial=0.0)) for b in group])
+    bound = clearance * (translation + reach * rotation).max(axis=0)  # (G,)
+    values = {b: 0.0 for b in order}
+    largest = 0.0
+    for q in np.argsort(-bound, kind="stable"):
+        if bound[q] * (1.0 + _BOUND_MARGIN) < largest:
+            break  # this part and all after it stay below the largest found
+        b = group[q]
+        influence = np.any(sensitivity[:, :, 3 * q:3 * q + 3] != 0, axis=(1, 2)).reshape(pins, 2).any(axis=1)
+        body = _body_play(sensitivity, influence, q, vertices[compiled.body_ids[b]], angles[:, b], clearance,
+                          pins, steps)
+        if body is not None:
+            values[b] = float(body[0].max())
+            largest = max(largest, values[b])
+    # a part left out is below the largest found (its 0 here too): never the one chosen
+    worst = max(order, key=lambda k: values[k])
+    return values[worst], worst

@@ -166,13 +166,12 @@ class BatchedJacobian:
             else:
                 solved = _solve(self._diagonal[k], local)
             result[block.columns, :, :count] = solved.transpose(1, 0, 2)
+        # back to the order asked for: a gather along the last axis (np.take), several times faster than a
+        # scatter into it
+        inverse = np.argsort(order, kind="stable")
         if variables_first:
-            unordered = np.empty_like(result)
-            unordered[:, :, order] = result
-            return unordered
-        unordered = np.empty((self.steps, self.shape[1], len(rows)))
-        unordered[:, :, order] = result.transpose(1, 0, 2)
-        return unordered
+            return np.take(result, inverse, axis=2)
+        return np.take(result.transpose(1, 0, 2), inverse, axis=2)
 
     def inverse_rows(self, columns: np.ndarray) -> np.ndarray:
         """The rows ``columns`` (R,) of ``J^-1`` at every step, as (m, S, R): ``[r, s, q] = J^-1[columns[q], r]``.
@@ -213,9 +212,7 @@ class BatchedJacobian:
             else:
                 solved = _solve(self._diagonal[k].transpose(0, 2, 1), local)
             result[block.rows, :, :count] = solved.transpose(1, 0, 2)
-        unordered = np.empty_like(result)
-        unordered[:, :, order] = result
-        return unordered
+        return np.take(result, np.argsort(order, kind="stable"), axis=2)  # back to the order asked for
 
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""

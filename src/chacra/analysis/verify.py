@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 
 from chacra.errors import OpenJointsError
 from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
-from chacra.kinematics.newton import smallest_singular_value, solve_configuration
+from chacra.kinematics.newton import smallest_singular_values, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
@@ -243,14 +243,13 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
         angles = solver.body_angles(evaluation.rotation, motors)
         positions = np.stack([evaluation.translation.real, evaluation.translation.imag], axis=-1)
         states += [(system.state_from_poses(angles[:, k], positions[:, k]), float(motors[k])) for k in range(len(motors))]
-    smallest, where = math.inf, 0.0
-    for state, motor in states:
-        if not np.all(np.isfinite(state)):
-            continue
-        value = smallest_singular_value(system.jacobian(state))
-        if value < smallest:
-            smallest, where = value, math.degrees(motor)
-    return smallest, where
+    finite = [(state, motor) for state, motor in states if np.all(np.isfinite(state))]
+    if not finite:
+        return math.inf, 0.0
+    # all the Jacobians at once: one batched SVD (the same values as one per state)
+    values = smallest_singular_values(system, np.array([state for state, _ in finite]))
+    best = int(np.argmin(values))  # the first of equal values, as a loop keeping the strictly smaller would
+    return float(values[best]), math.degrees(finite[best][1])
 
 
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:

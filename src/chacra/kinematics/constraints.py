@@ -164,6 +164,75 @@ class ConstraintSystem:
         )
         return matrix.tocsc()
 
+    # -- the Jacobian at many states at once ------------------------------
+    def _batched_entries(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The entries of :meth:`jacobian` at every state (S, n): rows, columns (nnz,) and values (S, nnz).
+
+        The same entries in the same order as :meth:`jacobian`, computed for all states in one pass.
+        """
+        compiled = self.compiled
+        states = np.asarray(states, dtype=float).reshape(-1, self.n_variables)
+        count = states.shape[0]
+        angles = np.broadcast_to(compiled.angle_a, (count, compiled.body_count)).copy()
+        angles[:, self.free_bodies] = states[:, 0::3]
+        rows = [self._pin_rows, self._angle_rows]
+        columns = [self._pin_translation_columns, self._angle_columns]
+        values = [np.broadcast_to(self._pin_translation_values, (count, len(self._pin_translation_values))),
+                  np.broadcast_to(self._angle_values, (count, len(self._angle_values)))]
+        for bodies, points, sign in ((compiled.joint_body_a, compiled.joint_point_a, 1.0),
+                                     (compiled.joint_body_b, compiled.joint_point_b, -1.0)):
+            base = self.column[bodies]
+            keep = base >= 0
+            turned = angles[:, bodies[keep]]  # (S, k)
+            c, s = np.cos(turned), np.sin(turned)
+            px, py = points[keep, 0], points[keep, 1]
+            joints = np.nonzero(keep)[0]
+            # d(R p)/d(theta) = (-(R p)_y, (R p)_x), as in jacobian
+            rows += [2 * joints, 2 * joints + 1]
+            columns += [base[keep], base[keep]]
+            values += [-sign * (s * px + c * py), sign * (c * px - s * py)]
+        return np.concatenate(rows), np.concatenate(columns), np.concatenate(values, axis=1)
+
+    def _batched_compressed(self, states: np.ndarray) -> tuple[sparse.csc_matrix, np.ndarray]:
+        """The compressed (CSC) structure of :meth:`jacobian` and its data at every state, shape (S, nnz).
+
+        Bit for bit the data of :meth:`jacobian`: duplicate entries (a gear row naming a body twice) are
+        summed in the order they come, first plus second, as the sparse conversion sums them.
+        """
+        rows, columns, values = self._batched_entries(states)
+        shape = (self.n_equations, self.n_variables)
+        pattern = sparse.coo_matrix((np.ones(len(rows)), (rows, columns)), shape=shape).tocsc()
+        slot_keys = pattern.indices * shape[1] + np.repeat(np.arange(shape[1]), np.diff(pattern.indptr))
+        order = np.argsort(slot_keys, kind="stable")
+        slot = order[np.searchsorted(slot_keys[order], rows * shape[1] + columns)]  # each entry's place
+        by_slot = np.argsort(slot, kind="stable")
+        starts = np.flatnonzero(np.r_[True, np.diff(slot[by_slot]) != 0])
+        if len(starts) == len(slot):
+            data = values[:, by_slot]
+        else:
+            data = np.add.reduceat(values[:, by_slot], starts, axis=1)
+        return pattern, data
+
+    def dense_jacobians(self, states: np.ndarray) -> np.ndarray:
+        """The Jacobian ``dF/dx`` at every state (S, n) as dense matrices, shape (S, m, n).
+
+        Bit for bit the matrices of ``jacobian(state).toarray()`` (which adds the entries to zeros: a
+        -0.0 entry comes out +0.0, and LAPACK's results can tell them apart), built for all states at once.
+        """
+        pattern, data = self._batched_compressed(states)
+        rows, columns = self.n_equations, self.n_variables
+        flat = pattern.indices * columns + np.repeat(np.arange(columns), np.diff(pattern.indptr))
+        matrices = np.zeros((data.shape[0], rows * columns))
+        matrices[:, flat] = data + 0.0
+        return matrices.reshape(data.shape[0], rows, columns)
+
+    def sparse_jacobians(self, states: np.ndarray) -> list[sparse.csc_matrix]:
+        """:meth:`jacobian` at every state (S, n): S sparse matrices sharing one structure, bit for bit."""
+        pattern, data = self._batched_compressed(states)
+        shape = (self.n_equations, self.n_variables)
+        return [sparse.csc_matrix((data[k].copy(), pattern.indices.copy(), pattern.indptr.copy()), shape=shape)
+                for k in range(data.shape[0])]
+
 
 def _rotate(angles: np.ndarray, points: np.ndarray) -> np.ndarray:
     c, s = np.cos(angles), np.sin(angles)

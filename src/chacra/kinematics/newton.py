@@ -27,7 +27,7 @@ from chacra.tolerances import (
     SINGULAR_VALUE,
 )
 
-__all__ = ["solve_configuration", "trace_newton", "smallest_singular_value"]
+__all__ = ["solve_configuration", "trace_newton", "smallest_singular_value", "smallest_singular_values"]
 
 
 def _linear_step(jacobian, residual: np.ndarray) -> np.ndarray:
@@ -95,6 +95,25 @@ def smallest_singular_value(jacobian) -> float:
         if settled:
             break
     return float(1.0 / math.sqrt(estimate))
+
+
+def smallest_singular_values(system: ConstraintSystem, states: np.ndarray) -> np.ndarray:
+    """:func:`smallest_singular_value` of the system's Jacobian at every state (S, n), shape (S,).
+
+    The same values as one call per state: up to 120 columns one batched dense
+    SVD of the stacked Jacobians (LAPACK runs on each matrix as before, the
+    matrices are entry for entry those of :meth:`ConstraintSystem.jacobian`),
+    beyond that inverse iteration on each, with the sparse matrices built in one pass.
+    """
+    states = np.asarray(states, dtype=float).reshape(-1, system.n_variables)
+    rows, columns = system.n_equations, system.n_variables
+    if not len(states):
+        return np.zeros(0)
+    if columns <= _DENSE_SVD_COLUMNS:
+        if rows < columns or columns == 0:
+            return np.zeros(len(states))
+        return np.linalg.svd(system.dense_jacobians(states), compute_uv=False)[:, -1].astype(float)
+    return np.array([smallest_singular_value(matrix) for matrix in system.sparse_jacobians(states)])
 
 
 class _Tracer:

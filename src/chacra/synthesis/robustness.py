@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from chacra.analysis.play import part_vertices, play
+from chacra.analysis.play import part_vertices, worst_play
 from chacra.analysis.statics import jacobians
 from chacra.kinematics import Kinematics
 from chacra.model import Mechanism
@@ -81,9 +81,10 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts and bodies[body_id].outline is not None
                           else np.zeros((0, 2))) for k, body_id in enumerate(compiled.body_ids)}
     jacobian = jacobians(kinematics, trace.angles).factorize()
-    result = play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance, None, parts)
-    worst = max(parts, key=lambda k: result.play[k])
-    return float(result.play[worst]), compiled.body_ids[worst]
+    # the worst of the parts only (the figure and part of play(..., detailed=parts), without the bars' play or
+    # the parts that provably wander less)
+    distance, worst = worst_play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance, parts)
+    return float(distance), compiled.body_ids[worst]
 
 
 def wander_ratio(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None = None) -> tuple[float, str | None]:
