@@ -11,11 +11,19 @@ median of a few repeats after one warm-up run (its time is printed as
 "first"); a case whose single run is slow gets fewer repeats so that the
 whole benchmark stays within a few minutes.
 
-Targets (issues 3, 4 and 10), printed next to the figures, with the fabrication layout included:
+Targets (issues 3, 4, 10 and 11), printed next to the figures, with the fabrication layout included:
 
 - Dragon neck: design + verify + layout at most 150 ms;
 - Ballerina: design + verify + layout at most 300 ms;
 - 30-part chain: design + verify + layout at most 1 s;
+- 100-part chain: design + verify + layout at most 2 s (issue 11).
+
+The chains of 80 x 30 mm links turning 20 degrees are too floppy to drive (0.1 mm of play in the pins lets
+the last link wander far beyond the pose tolerance), and :func:`chacra.design` refuses them with a
+:class:`DesignError`: a correct verdict. So for a chain two figures are printed against its target: the
+time to the answer a user gets (the refusal, ``chacra.design(character)`` raising, or the design when it
+is built), in a table of its own with the search's share of it; and the design made anyway
+(``allow_unbuildable=True``) + verify + layout, in the main table like the examples.
 
 For every case it also prints the shortest arm (the two closest holes of any one part; with the default
 3 mm pins at least 5.2 mm) and the count of levers.
@@ -44,15 +52,16 @@ from chacra.examples import chain_character, example, example_names
 from chacra.errors import DesignError
 from chacra.synthesis import design as synthesis_design
 from chacra.synthesis import design_with_report, synthesize
+from chacra.synthesis.report import design_options
 
-__all__ = ["Timing", "time_case", "main"]
+__all__ = ["Answer", "Timing", "time_answer", "time_case", "main"]
 
 #: The chains' links: 80 mm long and 30 mm wide, turning 20 degrees. chain_character's default links
 #: (60 x 16 mm) are too narrow for a propagator with 3 mm pins: such a chain is refused (issue 10).
 CHAIN_LINK = {"link_length": 80.0, "link_width": 30.0, "turn_deg": 20.0}
 
-#: Design + verify targets in milliseconds.
-TARGETS_MS = {"dragon-neck": 150.0, "ballerina": 300.0, "chain-30": 1000.0}
+#: Design + verify (+ layout) targets in milliseconds; for a chain also the target of the time to its answer.
+TARGETS_MS = {"dragon-neck": 150.0, "ballerina": 300.0, "chain-30": 1000.0, "chain-100": 2000.0}
 CHAIN_SIZES = (6, 30, 100)
 
 
@@ -124,14 +133,82 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
         elapsed, report = _milliseconds(lambda: chacra.verify(mechanism, character))
         verifies.append(elapsed)
         cpus.append((time.process_time() - cpu) * 1e3)
-        unfabricated.append(_milliseconds(lambda: synthesis_design(character))[0])
+        unfabricated.append(_milliseconds(lambda: synthesis_design(character, allow_unbuildable=True))[0])
         searches.append(_milliseconds(lambda: synthesize(character))[0])
-    _, built = design_with_report(character)
+    # allow_unbuildable: a chain too floppy to drive is refused without it (timed by time_answer)
+    _, built = design_with_report(character, design_options(allow_unbuildable=True))
     _, _, check = design_checked(character, allow_unbuildable=True)
     return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
                   statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok),
                   built.shortest_arm_mm, len(built.levers), len(check.problems) if check is not None else 0,
                   statistics.median(cpus))
+
+
+@dataclass(frozen=True)
+class Answer:
+    """The time to the answer a user gets from :func:`chacra.design` (no ``allow_unbuildable``), milliseconds.
+
+    Attributes
+    ----------
+    name : str
+    parts : int
+    refused : str or None
+        The refusal (the DesignError's message) or None when the design was built.
+    wall_ms, cpu_ms : float
+        Medians of the call, until it returns or raises.
+    search_ms : float
+        Median CPU time of the search alone (:func:`chacra.synthesis.synthesize`): the rest of the answer
+        is assembly, verification and the robustness check (and the layout when it is built).
+    repeats : int
+    """
+
+    name: str
+    parts: int
+    refused: str | None
+    wall_ms: float
+    cpu_ms: float
+    search_ms: float
+    repeats: int
+
+
+def time_answer(name: str, character, repeats: int, budget_s: float) -> Answer:
+    """Time ``chacra.design(character)`` to its answer, the design or its refusal, and the search alone."""
+    def answer():
+        try:
+            chacra.design(character)
+        except DesignError as error:
+            return str(error)
+        return None
+
+    start = time.process_time()
+    refused = answer()  # warm-up
+    first = (time.process_time() - start) * 1e3
+    count = max(1, min(repeats, int(budget_s * 1e3 // max(first, 1e-3))))
+    walls, cpus, searches = [], [], []
+    for _ in range(count):
+        cpu = time.process_time()
+        walls.append(_milliseconds(answer)[0])
+        cpus.append((time.process_time() - cpu) * 1e3)
+        cpu = time.process_time()
+        synthesize(character)
+        searches.append((time.process_time() - cpu) * 1e3)
+    return Answer(name, len(character.components), refused, statistics.median(walls), statistics.median(cpus),
+                  statistics.median(searches), count)
+
+
+def _print_answers(answers: list[Answer]) -> None:
+    header = (f"{'case':<16}{'parts':>6}{'answer':>10}{'wall':>9}{'cpu':>9}{'search':>9}{'rest':>9}{'runs':>6}  "
+              f"target (cpu to the answer)")
+    print(header)
+    print("-" * len(header))
+    for a in answers:
+        target = TARGETS_MS.get(a.name)
+        note = _verdict(a.cpu_ms, target) if target is not None else ""
+        print(f"{a.name:<16}{a.parts:>6}{'refused' if a.refused else 'designed':>10}{a.wall_ms:>9.1f}{a.cpu_ms:>9.1f}"
+              f"{a.search_ms:>9.1f}{a.cpu_ms - a.search_ms:>9.1f}{a.repeats:>6}  {note}")
+    for a in answers:
+        if a.refused:
+            print(f"  {a.name}: {a.refused}")
 
 
 def _verdict(value: float, target: float) -> str:
@@ -140,7 +217,8 @@ def _verdict(value: float, target: float) -> str:
 
 def _print_table(timings: list[Timing]) -> None:
     header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'cpu':>8}{'d+v/part':>10}{'no fab':>9}"
-              f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}{'fab':>5}  {'ok':<4}target (design + verify)")
+              f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}{'fab':>5}  {'ok':<4}"
+              f"target (design + verify + layout)")
     print(header)
     print("-" * len(header))
     for t in timings:
@@ -184,24 +262,32 @@ def main(argv: list[str] | None = None) -> int:
 
     names = example_names() if arguments.examples is None else arguments.examples
     timings = [time_case(name, example(name), arguments.repeats, arguments.budget) for name in names]
-    chains = {}
+    chains, answers = {}, []
     for n in arguments.chains:
-        # a chain that cannot be built is reported, not timed
-        try:
-            chains[n] = time_case(f"chain-{n}", chain_character(n, **CHAIN_LINK), arguments.repeats,
-                                  arguments.budget)
-        except DesignError as error:
-            print(f"chain-{n}: refused: {error}")
+        character = chain_character(n, **CHAIN_LINK)
+        # the answer a user gets (a floppy chain's refusal), then the design made anyway, verified and laid out
+        answers.append(time_answer(f"chain-{n}", character, arguments.repeats, arguments.budget))
+        chains[n] = time_case(f"chain-{n}", character, arguments.repeats, arguments.budget)
     load = os.getloadavg()
     print("chacra design + verify (median of the timed runs, after one warm-up run)")
     print(f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after the runs")
     print("milliseconds; design = chacra.design (search, assembly, its own verification, fabrication layout); "
           "verify = chacra.verify of the result;")
     print("no fab = chacra.synthesis.design (the same without the fabrication layout); search = synthesize alone;")
-    print("cpu = CPU time of design + verify in this process (less sensitive to the load than the wall-clock figures)")
+    print("cpu = CPU time of design + verify in this process (less sensitive to the load than the wall-clock figures);")
+    print("every run passes allow_unbuildable=True: a chain too floppy to drive is designed anyway (its answer "
+          "without it, the refusal, is timed below)")
     print()
     _print_table(timings + list(chains.values()))
     _print_growth(chains)
+    if answers:
+        print()
+        print("chains: time to the answer a user gets, chacra.design(character) without allow_unbuildable "
+              "(the refusal of a chain too floppy to drive, or the design);")
+        print("wall and cpu = medians of the call until it returns or raises; search = CPU of the search alone "
+              "(synthesize); rest = cpu - search (assembly, verification, robustness, layout)")
+        print()
+        _print_answers(answers)
     return 0
 
 
