@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 
 from chacra.errors import OpenJointsError
 from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
-from chacra.kinematics.newton import smallest_singular_values, solve_configuration
+from chacra.kinematics.newton import least_singular_value, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
@@ -246,10 +246,10 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
     finite = [(state, motor) for state, motor in states if np.all(np.isfinite(state))]
     if not finite:
         return math.inf, 0.0
-    # all the Jacobians at once: one batched SVD (the same values as one per state)
-    values = smallest_singular_values(system, np.array([state for state, _ in finite]))
-    best = int(np.argmin(values))  # the first of equal values, as a loop keeping the strictly smaller would
-    return float(values[best]), math.degrees(finite[best][1])
+    # all the Jacobians at once, the exact SVD only where the smallest may be (the same value and the first
+    # state that has it, as a loop over the states keeping the strictly smaller would find)
+    value, best = least_singular_value(system, np.array([state for state, _ in finite]))
+    return value, math.degrees(finite[best][1])
 
 
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:

@@ -27,7 +27,8 @@ from chacra.tolerances import (
     SINGULAR_VALUE,
 )
 
-__all__ = ["solve_configuration", "trace_newton", "smallest_singular_value", "smallest_singular_values"]
+__all__ = ["solve_configuration", "trace_newton", "smallest_singular_value", "smallest_singular_values",
+           "least_singular_value"]
 
 
 def _linear_step(jacobian, residual: np.ndarray) -> np.ndarray:
@@ -114,6 +115,78 @@ def smallest_singular_values(system: ConstraintSystem, states: np.ndarray) -> np
             return np.zeros(len(states))
         return np.linalg.svd(system.dense_jacobians(states), compute_uv=False)[:, -1].astype(float)
     return np.array([smallest_singular_value(matrix) for matrix in system.sparse_jacobians(states)])
+
+
+#: Ritz vectors of the subspace iteration that brackets each state's smallest singular value
+_RITZ_VECTORS = 8
+_RITZ_ITERATIONS = 2
+#: relative margin on both ends of the brackets (far above the rounding of a well-conditioned inverse)
+_BRACKET_MARGIN = 1e-6
+#: a condition number (||J||_F ||J^-1||_F) beyond which the inverse is not trusted: every state gets its SVD
+_BRACKET_CONDITION = 1e8
+#: columns from which bracketing pays: the batched inverse and the iteration cost about half the SVDs they
+#: save at 105 columns (the Ballerina: 21 -> 14 ms for 38 states), as much as they save at 69 (the Dragon neck)
+_BRACKETED_COLUMNS = 80
+
+
+def least_singular_value(system: ConstraintSystem, states: np.ndarray) -> tuple[float, int]:
+    """The smallest of :func:`smallest_singular_values` over the states (S, n) and the first state that has it.
+
+    The same value and state as ``values.min()`` and ``values.argmin()``, with fewer SVDs for small square
+    systems: each state's smallest singular value is first bracketed, ``L <= sigma <= U``, from the inverse
+    Jacobian ``X`` (``sigma = 1 / sqrt(lambda_max(X^T X))``): a few steps of subspace iteration on ``X^T X``
+    give Ritz values ``theta_1 >= theta_2 >= ...``, each at most the eigenvalue of its rank (Cauchy's
+    interlacing), so ``lambda_max <= trace(X^T X) - theta_2 - ... - theta_k`` (``L``), while the top Ritz
+    vector ``x`` gives ``U = |J x| / |x|``. Only the states with ``L`` at most the smallest ``U`` can have the
+    smallest value: they alone get the exact SVD (the very LAPACK call of one state). Ill-conditioned or
+    singular Jacobians, and any other shape, get the SVD of every state.
+
+    Returns
+    -------
+    value : float
+    index : int
+        Into ``states``; (inf, -1) without states.
+    """
+    states = np.asarray(states, dtype=float).reshape(-1, system.n_variables)
+    if not len(states):
+        return math.inf, -1
+    rows, columns = system.n_equations, system.n_variables
+    if rows != columns or not _BRACKETED_COLUMNS <= columns <= _DENSE_SVD_COLUMNS or len(states) < 3:
+        values = smallest_singular_values(system, states)
+        best = int(np.argmin(values))
+        return float(values[best]), best
+    matrices = system.dense_jacobians(states)
+    candidates = _bracketed_candidates(matrices)
+    values = np.linalg.svd(matrices[candidates], compute_uv=False)[:, -1]
+    best = int(np.argmin(values))  # candidates in order: the first of equal values
+    return float(values[best]), int(candidates[best])
+
+
+def _bracketed_candidates(matrices: np.ndarray) -> np.ndarray:
+    """The states (indices, in order) of square matrices (S, n, n) that may have the smallest singular value."""
+    everyone = np.arange(matrices.shape[0])
+    try:
+        inverse = np.linalg.inv(matrices)
+    except np.linalg.LinAlgError:  # exactly singular somewhere
+        return everyone
+    squares = np.einsum("sij,sij->s", inverse, inverse)  # trace(X^T X) = |X|_F^2
+    size = np.sqrt(np.einsum("sij,sij->s", matrices, matrices))
+    if not np.all(np.isfinite(squares)) or np.any(size * np.sqrt(squares) > _BRACKET_CONDITION):
+        return everyone
+    count, n = matrices.shape[0], matrices.shape[1]
+    k = min(_RITZ_VECTORS, n)
+    basis = np.broadcast_to(np.random.default_rng(0).standard_normal((n, k)), (count, n, k))
+    for _ in range(_RITZ_ITERATIONS):
+        basis, _ = np.linalg.qr(np.swapaxes(inverse, 1, 2) @ (inverse @ basis))
+    images = inverse @ basis  # X V
+    ritz, vectors = np.linalg.eigh(np.swapaxes(images, 1, 2) @ images)  # ascending
+    largest = squares - ritz[:, :-1].sum(axis=1)  # >= lambda_max(X^T X)
+    lower = 1.0 / np.sqrt(np.maximum(largest, 1e-300))
+    direction = images @ vectors[:, :, -1:]  # ~ X v_1
+    upper = (np.linalg.norm(matrices @ direction, axis=(1, 2)) / np.linalg.norm(direction, axis=(1, 2)))
+    if not np.all(np.isfinite(lower)) or not np.all(np.isfinite(upper)):
+        return everyone
+    return np.flatnonzero(lower * (1.0 - _BRACKET_MARGIN) <= upper.min() * (1.0 + _BRACKET_MARGIN))
 
 
 class _Tracer:
