@@ -148,20 +148,34 @@ class _Targets:
             self.pose_b.append(target_b.apply(hull))
         extent_points = np.vstack(self.pose_a) if self.pose_a else np.zeros((1, 2))
         self.extent = float(np.max(extent_points.max(axis=0) - extent_points.min(axis=0)))
+        # every body's vertices in one array, with the body of each: one pass over all of them per step
+        self._owner = np.concatenate([np.full(len(local), body) for body, local in zip(self.bodies, self.local)]
+                                     ) if self.bodies else np.zeros(0, dtype=int)
+        local = np.vstack(self.local) if self.bodies else np.zeros((0, 2))
+        self._points = local[:, 0] + 1j * local[:, 1]
+        self._goals = {id(goal): self._complex(goal) for goal in (self.pose_a, self.pose_b)}
+
+    def _complex(self, goal: list[np.ndarray]) -> np.ndarray:
+        points = np.vstack(goal) if goal else np.zeros((0, 2))
+        return points[:, 0] + 1j * points[:, 1]
 
     def error(self, angles: np.ndarray, positions: np.ndarray, goal: list[np.ndarray]) -> np.ndarray:
-        """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,)."""
+        """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,).
+
+        The largest over all the bodies' vertices at once (the very numbers of one body at a time: each
+        vertex's distance is computed alike, and a maximum does not depend on the order).
+        """
         worst = np.zeros(angles.shape[0])
-        for body, local, target in zip(self.bodies, self.local, goal):
-            points = local[:, 0] + 1j * local[:, 1]
-            goal_points = target[:, 0] + 1j * target[:, 1]
-            block = max(1, _ERROR_BLOCK // len(points))  # steps at a time: memory bounded, not steps x vertices
-            for start in range(0, angles.shape[0], block):
-                steps = slice(start, start + block)
-                rotation = np.exp(1j * angles[steps, body])[:, None]
-                placed = (positions[steps, body, 0] + 1j * positions[steps, body, 1])[:, None] + rotation * points
-                distance = np.abs(placed - goal_points).max(axis=1)
-                worst[steps] = np.maximum(worst[steps], distance)
+        if not len(self._points):
+            return worst
+        goal_points = self._goals[id(goal)] if id(goal) in self._goals else self._complex(goal)
+        owner, points = self._owner, self._points
+        block = max(1, _ERROR_BLOCK // len(points))  # steps at a time: memory bounded, not steps x vertices
+        for start in range(0, angles.shape[0], block):
+            steps = slice(start, start + block)
+            rotation = np.exp(1j * angles[steps][:, owner])
+            placed = (positions[steps][:, owner, 0] + 1j * positions[steps][:, owner, 1]) + rotation * points
+            worst[steps] = np.maximum(worst[steps], np.abs(placed - goal_points).max(axis=1))
         return worst
 
 
