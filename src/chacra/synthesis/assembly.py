@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import cmath
+import functools
 import math
 
 import numpy as np
@@ -143,7 +144,7 @@ class _Assembler:
             turn_b = turn_a + math.degrees(rates[k] * self.structure.motor_b)
             self.builder.add_body(body_id, "gear", Transform(turn_a, (float(centre[0]), float(centre[1]))),
                                   Transform(turn_b, (float(centre[0]), float(centre[1]))),
-                                  outline=spur_gear_outline(gear.teeth, gear.module))
+                                  outline=_gear_outline(gear.teeth, gear.module))
             joints.append(self.builder.pin(root, body_id, centre))
             if gear.limb is not None:
                 self.gear_of[gear.limb] = body_id
@@ -170,6 +171,18 @@ class _Assembler:
                 order.append(connection.child)
                 frontier.append(connection.child)
         return order
+
+
+@functools.lru_cache(maxsize=256)
+def _cached_gear_outline(teeth: int, module: float) -> np.ndarray:
+    outline = spur_gear_outline(teeth, module)
+    outline.flags.writeable = False
+    return outline
+
+
+def _gear_outline(teeth: int, module: float) -> np.ndarray:
+    """:func:`spur_gear_outline` of a gear, drawn once per size (a few hundred points each): a copy."""
+    return _cached_gear_outline(int(teeth), float(module)).copy()
 
 
 def assemble(character: Character, structure: Structure) -> Mechanism:
