@@ -30,7 +30,6 @@ This is a script, not a test: timings depend on the machine and its load
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 import os
 import statistics
