@@ -200,6 +200,19 @@ class ConstraintSystem:
         summed in the order they come, first plus second, as the sparse conversion sums them.
         """
         rows, columns, values = self._batched_entries(states)
+        pattern, by_slot, starts = self._compressed_structure(rows, columns)
+        if len(starts) == len(by_slot):
+            data = values[:, by_slot]
+        else:
+            data = np.add.reduceat(values[:, by_slot], starts, axis=1)
+        return pattern, data
+
+    def _compressed_structure(self, rows: np.ndarray, columns: np.ndarray):
+        """The CSC pattern of the entries (rows, columns), the entries ordered by their place in it, and where
+        each place's entries start; computed once (the structure does not change with the state)."""
+        cached = getattr(self, "_compressed", None)
+        if cached is not None:
+            return cached
         shape = (self.n_equations, self.n_variables)
         pattern = sparse.coo_matrix((np.ones(len(rows)), (rows, columns)), shape=shape).tocsc()
         slot_keys = pattern.indices * shape[1] + np.repeat(np.arange(shape[1]), np.diff(pattern.indptr))
@@ -207,11 +220,8 @@ class ConstraintSystem:
         slot = order[np.searchsorted(slot_keys[order], rows * shape[1] + columns)]  # each entry's place
         by_slot = np.argsort(slot, kind="stable")
         starts = np.flatnonzero(np.r_[True, np.diff(slot[by_slot]) != 0])
-        if len(starts) == len(slot):
-            data = values[:, by_slot]
-        else:
-            data = np.add.reduceat(values[:, by_slot], starts, axis=1)
-        return pattern, data
+        self._compressed = (pattern, by_slot, starts)
+        return self._compressed
 
     def dense_jacobians(self, states: np.ndarray) -> np.ndarray:
         """The Jacobian ``dF/dx`` at every state (S, n) as dense matrices, shape (S, m, n).
