@@ -162,8 +162,8 @@ def _evaluate(jacobian, system, compiled, angles, vertices, clearance, pose_b, g
     influence = np.any(sensitivity != 0, axis=1).reshape(pins, 2, len(group), 3).any(axis=(1, 3))  # (P, G)
     where_b = None if pose_b is None or pose_b not in set(chosen.tolist()) else int(np.searchsorted(chosen, pose_b))
     for q, b in enumerate(group):
-        body = _body_play(sensitivity, influence[:, q], q, vertices[compiled.body_ids[b]], angles[chosen, b],
-                          clearance, pins, len(chosen))
+        body = _body_play(sensitivity[:, :, 3 * q:3 * q + 3], influence[:, q], vertices[compiled.body_ids[b]],
+                          angles[chosen, b], clearance, pins, len(chosen))
         if body is None:
             continue
         wander, turn = body
@@ -182,16 +182,16 @@ def _sensitivity(jacobian, system, group, pins: int) -> np.ndarray:
     return jacobian.inverse_rows(columns)[:2 * pins]
 
 
-def _body_play(sensitivity, influence, q, local, turned, clearance, pins, count):
-    """The play (S',) of body ``q`` of the sensitivity's group at each of its steps, and its angular play (S',);
-    None when no pin moves it.
+def _body_play(sensitivity, influence, local, turned, clearance, pins, count):
+    """The play (S',) of a body at each of its steps, and its angular play (S',); None when no pin moves it.
 
-    ``influence`` (P,): the pins that move it; ``local`` (V, 2) its vertices; ``turned`` (S',) its angles.
+    ``sensitivity`` (2P, S', 3): its rows of J^-1 at the pins' rows; ``influence`` (P,): the pins that move
+    it; ``local`` (V, 2) its vertices; ``turned`` (S',) its angles.
     """
     moved = np.flatnonzero(influence)  # the pins that move this body at all
     if not len(moved):
         return None
-    block = sensitivity[:, :, 3 * q:3 * q + 3].reshape(pins, 2, count, 3)[moved]  # (P', 2, S', 3)
+    block = sensitivity.reshape(pins, 2, count, 3)[moved]  # (P', 2, S', 3)
     rotation, shift_x, shift_y = block.transpose(3, 2, 0, 1)  # (S', P', 2) each
     # ||M_j(p)||_2 from the entries' invariants: half the squared Frobenius norm is quadratic in the point,
     # the determinant linear; a few numbers per pin and step, then a few in-place operations per vertex
@@ -264,12 +264,17 @@ def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[st
         result = play(jacobian, system, compiled, angles, vertices, clearance, None, parts, others=False)
         worst = max(order, key=lambda k: result.play[k])
         return float(result.play[worst]), worst
-    sensitivity = _sensitivity(jacobian, system, group, pins)  # all steps, as play evaluates them here
+    # all steps, as play evaluates them here; the columns as solved (in block order), read through ``places``
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
+    solved, places = jacobian.inverse_rows_unordered(columns)
+    sensitivity = solved[:2 * pins]
+    places = places.reshape(-1, 3)  # (G, 3): where each part's theta, tx, ty rows are
     # per pin, step and part: ||T_j||_F (translations) and ||g_j|| (rotation), summed over the pins
-    squares = np.square(sensitivity).reshape(pins, 2, steps * len(group), 3)
-    squares = squares[:, 0] + squares[:, 1]  # (P, S G, 3)
-    rotation = np.sqrt(squares[..., 0]).sum(axis=0).reshape(steps, len(group))
-    translation = np.sqrt(squares[..., 1] + squares[..., 2]).sum(axis=0).reshape(steps, len(group))
+    squares = np.square(sensitivity).reshape(pins, 2, steps, -1)
+    squares = squares[:, 0] + squares[:, 1]  # (P, S, 3G)
+    rotation = np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0)  # (S, G)
+    translation = np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]).sum(axis=0)
     reach = np.array([float(np.max(np.hypot(*vertices[compiled.body_ids[b]].T), initial=0.0)) for b in group])
     bound = clearance * (translation + reach * rotation).max(axis=0)  # (G,)
     values = {b: 0.0 for b in order}
@@ -278,9 +283,9 @@ def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[st
         if bound[q] * (1.0 + _BOUND_MARGIN) < largest:
             break  # this part and all after it stay below the largest found
         b = group[q]
-        influence = np.any(sensitivity[:, :, 3 * q:3 * q + 3] != 0, axis=(1, 2)).reshape(pins, 2).any(axis=1)
-        body = _body_play(sensitivity, influence, q, vertices[compiled.body_ids[b]], angles[:, b], clearance,
-                          pins, steps)
+        rows = sensitivity[:, :, places[q]]  # (2P, S, 3): the same numbers as play's
+        influence = np.any(rows != 0, axis=(1, 2)).reshape(pins, 2).any(axis=1)
+        body = _body_play(rows, influence, vertices[compiled.body_ids[b]], angles[:, b], clearance, pins, steps)
         if body is not None:
             values[b] = float(body[0].max())
             largest = max(largest, values[b])

@@ -181,9 +181,16 @@ class BatchedJacobian:
         sorted by their block (last first) each block works on the columns of the
         blocks after it only.
         """
+        result, places = self.inverse_rows_unordered(columns)
+        return np.take(result, places, axis=2)  # back to the order asked for
+
+    def inverse_rows_unordered(self, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`inverse_rows` as it is solved, the columns in the order of their blocks, and where each is:
+        ``result[:, :, places[q]]`` is the row ``columns[q]`` of ``J^-1`` (saves putting a large result in order
+        for a caller that reads it by column)."""
         columns = np.asarray(columns, dtype=int)
         if self.blocks is None:
-            return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy()
+            return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy(), np.arange(len(columns))
         position = np.empty(self.shape[1], dtype=int)
         for k, block in enumerate(self.blocks):
             position[block.columns] = k
@@ -212,7 +219,7 @@ class BatchedJacobian:
             else:
                 solved = _solve(self._diagonal[k].transpose(0, 2, 1), local)
             result[block.rows, :, :count] = solved.transpose(1, 0, 2)
-        return np.take(result, np.argsort(order, kind="stable"), axis=2)  # back to the order asked for
+        return result, np.argsort(order, kind="stable")
 
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""
