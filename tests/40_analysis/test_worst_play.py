@@ -56,3 +56,12 @@ def test_a_sampled_evaluation_gives_the_worst_play_of_play_too(designs):
 def test_without_parts_nothing_wanders(designs):
     inputs = _inputs(designs["fish-tail"], 49)
     assert worst_play(*inputs[:5], 0.1, set()) == (0.0, None)
+
+
+def test_the_rows_as_solved_are_the_inverse_rows_read_through_their_places(designs):
+    jacobian, system = _inputs(designs["chain-12"], 8)[:2]
+    columns = np.array([5, 0, 3, system.n_variables - 1, 1, 7])
+    solved, places = jacobian.inverse_rows_unordered(columns)
+    expected = np.linalg.inv(jacobian.dense())[:, columns, :].transpose(2, 0, 1)
+    np.testing.assert_allclose(solved[:, :, places], expected, atol=1e-9)
+    assert np.array_equal(solved[:, :, places], jacobian.inverse_rows(columns))
