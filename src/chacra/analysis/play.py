@@ -231,8 +231,10 @@ def _body_play(sensitivity, influence, local, turned, clearance, pins, count):
     return wander, turn
 
 
-#: relative margin on the bound of a body's play below which it cannot be the worst (far above rounding)
-_BOUND_MARGIN = 1e-9
+#: relative margin on the bound of a body's play below which it cannot be the worst: far above rounding (the
+#: evaluated ``sqrt(h + sqrt(h^2 - det^2))`` may err by about sqrt(eps) where ``h^2 ~ det^2``, but there the
+#: bound exceeds the norm by sqrt(2))
+_BOUND_MARGIN = 1e-6
 
 
 def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[str, np.ndarray], clearance: float,
