@@ -139,7 +139,8 @@ def least_singular_value(system: ConstraintSystem, states: np.ndarray) -> tuple[
     interlacing), so ``lambda_max <= trace(X^T X) - theta_2 - ... - theta_k`` (``L``), while the top Ritz
     vector ``x`` gives ``U = |J x| / |x|``. Only the states with ``L`` at most the smallest ``U`` can have the
     smallest value: they alone get the exact SVD (the very LAPACK call of one state). Ill-conditioned or
-    singular Jacobians, and any other shape, get the SVD of every state.
+    singular Jacobians, fewer than 80 columns (where the SVDs cost no more than the brackets), fewer than 3
+    states and any other shape get the SVD (or the inverse iteration) of every state.
 
     Returns
     -------
