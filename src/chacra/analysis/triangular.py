@@ -166,13 +166,12 @@ class BatchedJacobian:
             else:
                 solved = _solve(self._diagonal[k], local)
             result[block.columns, :, :count] = solved.transpose(1, 0, 2)
+        # back to the order asked for: a gather along the last axis (np.take), several times faster than a
+        # scatter into it
+        inverse = np.argsort(order, kind="stable")
         if variables_first:
-            unordered = np.empty_like(result)
-            unordered[:, :, order] = result
-            return unordered
-        unordered = np.empty((self.steps, self.shape[1], len(rows)))
-        unordered[:, :, order] = result.transpose(1, 0, 2)
-        return unordered
+            return np.take(result, inverse, axis=2)
+        return np.take(result.transpose(1, 0, 2), inverse, axis=2)
 
     def inverse_rows(self, columns: np.ndarray) -> np.ndarray:
         """The rows ``columns`` (R,) of ``J^-1`` at every step, as (m, S, R): ``[r, s, q] = J^-1[columns[q], r]``.
@@ -182,9 +181,16 @@ class BatchedJacobian:
         sorted by their block (last first) each block works on the columns of the
         blocks after it only.
         """
+        result, places = self.inverse_rows_unordered(columns)
+        return np.take(result, places, axis=2)  # back to the order asked for
+
+    def inverse_rows_unordered(self, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`inverse_rows` as it is solved, the columns in the order of their blocks, and where each is:
+        ``result[:, :, places[q]]`` is the row ``columns[q]`` of ``J^-1`` (saves putting a large result in order
+        for a caller that reads it by column)."""
         columns = np.asarray(columns, dtype=int)
         if self.blocks is None:
-            return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy()
+            return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy(), np.arange(len(columns))
         position = np.empty(self.shape[1], dtype=int)
         for k, block in enumerate(self.blocks):
             position[block.columns] = k
@@ -213,9 +219,7 @@ class BatchedJacobian:
             else:
                 solved = _solve(self._diagonal[k].transpose(0, 2, 1), local)
             result[block.rows, :, :count] = solved.transpose(1, 0, 2)
-        unordered = np.empty_like(result)
-        unordered[:, :, order] = result
-        return unordered
+        return result, np.argsort(order, kind="stable")
 
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""

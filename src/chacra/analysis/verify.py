@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 
 from chacra.errors import OpenJointsError
 from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
-from chacra.kinematics.newton import smallest_singular_value, solve_configuration
+from chacra.kinematics.newton import least_singular_value, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
@@ -148,20 +148,34 @@ class _Targets:
             self.pose_b.append(target_b.apply(hull))
         extent_points = np.vstack(self.pose_a) if self.pose_a else np.zeros((1, 2))
         self.extent = float(np.max(extent_points.max(axis=0) - extent_points.min(axis=0)))
+        # every body's vertices in one array, with the body of each: one pass over all of them per step
+        self._owner = np.concatenate([np.full(len(local), body) for body, local in zip(self.bodies, self.local)]
+                                     ) if self.bodies else np.zeros(0, dtype=int)
+        local = np.vstack(self.local) if self.bodies else np.zeros((0, 2))
+        self._points = local[:, 0] + 1j * local[:, 1]
+        self._goals = {id(goal): self._complex(goal) for goal in (self.pose_a, self.pose_b)}
+
+    def _complex(self, goal: list[np.ndarray]) -> np.ndarray:
+        points = np.vstack(goal) if goal else np.zeros((0, 2))
+        return points[:, 0] + 1j * points[:, 1]
 
     def error(self, angles: np.ndarray, positions: np.ndarray, goal: list[np.ndarray]) -> np.ndarray:
-        """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,)."""
+        """Largest vertex distance to ``goal`` for poses (S, B) and (S, B, 2); shape (S,).
+
+        The largest over all the bodies' vertices at once (the very numbers of one body at a time: each
+        vertex's distance is computed alike, and a maximum does not depend on the order).
+        """
         worst = np.zeros(angles.shape[0])
-        for body, local, target in zip(self.bodies, self.local, goal):
-            points = local[:, 0] + 1j * local[:, 1]
-            goal_points = target[:, 0] + 1j * target[:, 1]
-            block = max(1, _ERROR_BLOCK // len(points))  # steps at a time: memory bounded, not steps x vertices
-            for start in range(0, angles.shape[0], block):
-                steps = slice(start, start + block)
-                rotation = np.exp(1j * angles[steps, body])[:, None]
-                placed = (positions[steps, body, 0] + 1j * positions[steps, body, 1])[:, None] + rotation * points
-                distance = np.abs(placed - goal_points).max(axis=1)
-                worst[steps] = np.maximum(worst[steps], distance)
+        if not len(self._points):
+            return worst
+        goal_points = self._goals[id(goal)] if id(goal) in self._goals else self._complex(goal)
+        owner, points = self._owner, self._points
+        block = max(1, _ERROR_BLOCK // len(points))  # steps at a time: memory bounded, not steps x vertices
+        for start in range(0, angles.shape[0], block):
+            steps = slice(start, start + block)
+            rotation = np.exp(1j * angles[steps][:, owner])
+            placed = (positions[steps][:, owner, 0] + 1j * positions[steps][:, owner, 1]) + rotation * points
+            worst[steps] = np.maximum(worst[steps], np.abs(placed - goal_points).max(axis=1))
         return worst
 
 
@@ -243,14 +257,13 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
         angles = solver.body_angles(evaluation.rotation, motors)
         positions = np.stack([evaluation.translation.real, evaluation.translation.imag], axis=-1)
         states += [(system.state_from_poses(angles[:, k], positions[:, k]), float(motors[k])) for k in range(len(motors))]
-    smallest, where = math.inf, 0.0
-    for state, motor in states:
-        if not np.all(np.isfinite(state)):
-            continue
-        value = smallest_singular_value(system.jacobian(state))
-        if value < smallest:
-            smallest, where = value, math.degrees(motor)
-    return smallest, where
+    finite = [(state, motor) for state, motor in states if np.all(np.isfinite(state))]
+    if not finite:
+        return math.inf, 0.0
+    # all the Jacobians at once, the exact SVD only where the smallest may be (the same value and the first
+    # state that has it, as a loop over the states keeping the strictly smaller would find)
+    value, best = least_singular_value(system, np.array([state for state, _ in finite]))
+    return value, math.degrees(finite[best][1])
 
 
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:
