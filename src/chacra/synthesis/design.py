@@ -27,7 +27,7 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, screen_columns, screen_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -488,6 +488,7 @@ class _Designer:
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
+        self.column_cache: dict[tuple[int, int], np.ndarray] = {}  # see screen_columns
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -503,6 +504,13 @@ class _Designer:
                                                self.holes[connection.child], reach))
             self.attach_cache[key] = found
         return found[1]
+
+    def screen_columns(self, samples: int, pose_b_index: int) -> np.ndarray:
+        """:func:`screen_columns` of the search's motor samples, computed once."""
+        key = (samples, pose_b_index)
+        if key not in self.column_cache:
+            self.column_cache[key] = screen_columns(samples, pose_b_index)
+        return self.column_cache[key]
 
     def samples(self, component: str, count: int) -> np.ndarray:
         """Regular samples of a component's outline (complex, (m,)), computed once per component."""
@@ -746,42 +754,82 @@ class _Designer:
         direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
         arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
         flip = arm < 0
+        arm = np.abs(arm)
+        with np.errstate(invalid="ignore"):  # NaN arms are not kept
+            keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent)
+        # from here on only the rows kept so far (the same values, computed on fewer rows)
+        rows = np.flatnonzero(keep)
+        gamma, turn, x_a, x_b, arm, flip, direction_a = (v[rows] for v in (gamma, turn, x_a, x_b, arm, flip,
+                                                                           direction_a))
         gamma = np.where(flip, gamma + math.pi, gamma)
         turn = np.where(flip, -turn, turn)
-        arm = np.abs(arm)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
-        keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent) & (coupler > _RELAXED_ARM)
-        end_a, end_b = o + arm * direction_a * np.where(flip, -1, 1), o + arm * direction_b * np.where(flip, -1, 1)
+        keep = coupler > _RELAXED_ARM
+        sign = np.where(flip, -1, 1)
+        end_a = o + arm * direction_a * sign
         joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        shortest = np.minimum.reduce([finite(arm), coupler, points.clearance, np.abs(end_a - joint_a)])
-        at_poses = np.minimum(_sine(x_a - end_a, x_a - connector.pivot), _sine(x_b - end_b, x_b - connector.pivot))
-        comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-        rank = np.minimum(shortest, comfortable) / comfortable + at_poses  # arms first, then transmission
-        keep = _preselect(keep, shortest, rank, self.minimum, _SIMULATED_ARMS)
-        if not keep.any():
+        clearance = points.clearance[rows]
+        shortest = np.minimum(np.minimum(arm, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        long_enough = keep & (shortest >= self.minimum)
+        if long_enough.any():
+            chosen = np.flatnonzero(long_enough)
+            if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
+                end_b = o + arm[chosen] * direction_b[rows[chosen]] * sign[chosen]
+                at_poses = np.minimum(_sine(x_a[chosen] - end_a[chosen], x_a[chosen] - connector.pivot),
+                                      _sine(x_b[chosen] - end_b, x_b[chosen] - connector.pivot))
+                comfortable = _COMFORTABLE * self.hardware.min_hole_distance
+                rank = np.minimum(shortest[chosen], comfortable) / comfortable + at_poses
+                threshold = np.partition(rank, -_SIMULATED_ARMS)[-_SIMULATED_ARMS]
+                chosen = chosen[rank >= threshold]
+        else:
+            # none is long enough: the longest are simulated only to tell how short they fall (note_short),
+            # and those no longer than the longest found before cannot change what it tells
+            chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
+            known = self.short.get(connection.child)
+            chosen = chosen[shortest[chosen] > (known.longest if known is not None else 0.0)]
+        if not len(chosen):
             return []
-        gamma, turn, x_a, x_b, arm, coupler, shortest = (v[keep] for v in (gamma, turn, x_a, x_b, arm, coupler,
-                                                                            shortest))
-        points = points.take(keep)
-        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        gamma, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, turn, x_a, x_b, arm, coupler,
+                                                                              shortest))
+        points = points.take(rows[chosen])
         pivot = np.full(len(x_a), connector.pivot)
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index)
-        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        reach = arm * turn  # the arm's end is o + reach * (bar M's direction)
+        # an exact screen on a few motor samples first: only the rows it keeps are simulated over the turn
+        columns = self.screen_columns(len(rocker.direction), pose_b_index)
+        minimum_margin = self.options.min_transmission_deg
+        screened = screen_rotor(pivot, x_a, x_b, o + reach[:, None] * rocker.direction[None, columns], coupler,
+                                pose_b_index, columns, minimum_margin)
+        if not screened.all():
+            gamma, turn, x_a, x_b, arm, coupler, shortest, pivot, reach = (
+                v[screened] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, pivot, reach))
+            points = points.take(screened)
+        if not len(x_a):
+            return []
+        arm_end = o + reach[:, None] * rocker.direction[None, :]
+        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        valid = motion.valid & (motion.margin_deg >= minimum_margin)
         self.note_short(connection, shortest, valid)
         ok = valid & (shortest >= self.minimum)
-        progress = motion.sweep / motion.sweep[:, pose_b_index: pose_b_index + 1]
+        if not ok.any():
+            return []
+        # only the rows that work are scored (the others are never chosen)
+        gamma, turn, x_a, x_b, arm, coupler, shortest, sweep, margin = (
+            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, motion.sweep, motion.margin_deg))
+        points = points.take(ok)
+        progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
-        scores = (_score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
+        scores = (_score(margin, shortest, self.hardware.min_hole_distance, coupler, self.extent,
                          connector.kind == "pin") - _LAG_COST * lag
                   - _lever_penalty(points.lever, shortest, self.hardware.min_hole_distance))
+        ok = np.ones(len(scores), dtype=bool)
         results = []
         for k in _top(ok, scores, self.options.breadth):
-            frames = connector_frames(connector, frame_a, motion.sweep[k])
+            frames = connector_frames(connector, frame_a, sweep[k])
             results.append(Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
                                      complex(points.rocker_pivots[k]), complex(o), float(arm[k]),
                                      complex(rocker.direction[0] * turn[k]), float(gamma[k]), float(coupler[k]),
-                                     frames, float(motion.margin_deg[k]), progress[k], float(scores[k]),
+                                     frames, float(margin[k]), progress[k], float(scores[k]),
                                      shortest_arm=float(shortest[k]), lever_mm=float(points.lever[k]),
                                      attach_child=(complex(points.rocker_pivots[k]) if connector.kind == "pin"
                                                    else None)))

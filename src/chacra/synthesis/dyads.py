@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "drive_rotor", "circle_meet", "finite"]
+__all__ = ["RotorMotion", "drive_rotor", "screen_rotor", "screen_columns", "circle_meet", "finite"]
 
 _LARGEST = np.finfo(float).max
 
@@ -47,8 +47,11 @@ def side_of(first_centre, second_centre, point):
 
 def _unwrapped(angles: np.ndarray) -> np.ndarray:
     """Angles (N, S) made continuous along axis 1 (cheaper than numpy.unwrap)."""
-    steps = np.diff(angles, axis=1)
-    steps -= (2 * np.pi) * np.round(steps / (2 * np.pi))
+    steps = angles[:, 1:] - angles[:, :-1]
+    turns = steps / (2 * np.pi)
+    np.rint(turns, out=turns)
+    turns *= 2 * np.pi
+    steps -= turns
     result = np.empty_like(angles)
     result[:, 0] = angles[:, 0]
     np.cumsum(steps, axis=1, out=result[:, 1:])
@@ -77,7 +80,8 @@ class RotorMotion:
     branch: np.ndarray
 
 
-def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9) -> RotorMotion:
+def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
+                min_margin_deg: float | None = None) -> RotorMotion:
     """Drive rotors through bars of length ``coupler`` from arm ends ``arm_end``.
 
     Parameters
@@ -89,22 +93,131 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     coupler : array, shape (N,)
     pose_b_index : int
         The sample at which the motor reaches pose b.
+    min_margin_deg : float, optional
+        When given, only rows that may be valid with at least this margin get their sweep (the others
+        are marked not valid, their sweep NaN): rows that fail to close, miss a pose, keep a smaller
+        margin, or whose rotor clearly turns both ways on its way to pose b (or back) are not unwrapped.
+        ``valid & (margin_deg >= min_margin_deg)`` and the sweep of those rows are the same as without.
     """
     pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
     radius = np.abs(x_a - pivot)
     branch = side_of(pivot, arm_end[:, :1], x_a)
-    x, height_squared, sine = circle_meet(pivot, radius, arm_end, coupler[:, None], branch)
+    # circle_meet, without its arrays made finite: NaN and infinities give the same verdicts (a NaN
+    # height fails to close either way; sines are >= 0 or NaN, and a NaN minimum becomes 0 as before)
+    span = arm_end - pivot
+    span_squared = np.abs(span)
+    span_squared *= span_squared
+    with np.errstate(divide="ignore", invalid="ignore"):
+        along = (0.5 * (radius ** 2 - coupler[:, None] ** 2)) / span_squared
+        along += 0.5
+        height_squared = radius ** 2 / span_squared
+        height_squared -= along ** 2
+        height = np.maximum(height_squared, 0.0)
+        np.sqrt(height, out=height)
+        x = pivot + span * (along + 1j * branch * height)
+        sine = span_squared * height
+        sine /= radius * coupler[:, None]
     closes = height_squared.min(axis=1) > 0
     scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
     arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
     starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
-    sweep = _unwrapped(np.angle((x - pivot) / (x_a - pivot)))
+    least = sine.min(axis=1)
+    least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
+    margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
+    valid = closes & arrives & starts
+    rows = None
+    if min_margin_deg is not None:
+        valid &= margin >= min_margin_deg
+        valid[valid] = ~_turns_both_ways(x[valid] - pivot[valid], radius[valid, 0], pose_b_index)
+        rows = np.flatnonzero(valid)
+        x, x_a, pivot = x[rows], x_a[rows], pivot[rows]
+    turned = (x - pivot) / (x_a - pivot)
+    sweep = _unwrapped(np.arctan2(turned.imag, turned.real))
     total = sweep[:, pose_b_index]
-    direction = np.sign(total)[:, None]
-    forward = np.diff(sweep[:, : pose_b_index + 1], axis=1) * direction
-    backward = np.diff(sweep[:, pose_b_index:], axis=1) * direction
+    steps = sweep[:, 1:] - sweep[:, :-1]
+    steps *= np.sign(total)[:, None]
     slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
-    monotonic = (forward >= -slack).all(axis=1) & (backward <= slack).all(axis=1)
-    margin = np.degrees(np.arcsin(np.clip(sine.min(axis=1), 0.0, 1.0)))
-    valid = closes & arrives & starts & monotonic & (np.abs(total) > 1e-6)
+    monotonic = (steps[:, :pose_b_index] >= -slack).all(axis=1) & (steps[:, pose_b_index:] <= slack).all(axis=1)
+    moves = monotonic & (np.abs(total) > 1e-6)
+    if rows is not None:
+        valid[rows] = moves
+        full = np.full(arm_end.shape, np.nan)
+        full[rows] = sweep
+        sweep = full
+    else:
+        valid &= moves
     return RotorMotion(valid, margin, sweep, branch[:, 0])
+
+
+def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int) -> np.ndarray:
+    """Rows (N,) whose rotor clearly turns one way and the other way between pose a and pose b (or back).
+
+    ``offsets`` (N, S) are the attachment point less the pivot, ``radius`` (N,) their length. A step's
+    cross product has the sign of its turn and is at most ``|turn| radius^2``: a step whose cross
+    product exceeds ``1e-7 radius^2`` turns by more than 1e-7 radians, far beyond the slack of
+    :func:`drive_rotor`'s monotonic test (1e-9 of the sweep), so such rows can never pass it.
+    """
+    cross = offsets.real[:, :-1] * offsets.imag[:, 1:]
+    cross -= offsets.imag[:, :-1] * offsets.real[:, 1:]
+    cross[:, pose_b_index:] *= -1.0  # on the way back the rotor turns the other way
+    clear = 1e-7 * (radius * radius)[:, None]
+    return (cross > clear).any(axis=1) & (cross < -clear).any(axis=1)
+
+
+def screen_columns(samples: int, pose_b_index: int, count: int = 8) -> np.ndarray:
+    """About ``count`` motor samples of ``samples`` for :func:`screen_rotor`: sample 0, pose b, and evenly between."""
+    stride = max(1, samples // count)
+    return np.unique(np.concatenate([np.arange(0, samples, stride), [pose_b_index]]))
+
+
+def screen_rotor(pivot, x_a, x_b, arm_end_at, coupler, pose_b_index: int, columns: np.ndarray,
+                 min_margin_deg: float) -> np.ndarray:
+    """Rows that :func:`drive_rotor` may find valid with a margin of at least ``min_margin_deg``.
+
+    A cheap, exact screen on a few motor samples: a rotor that fails to close at one of them, misses
+    pose a or pose b, or has a transmission angle below the minimum at one of them fails over the
+    whole turn too (the smallest sine over some samples is never below the smallest over all).
+    Rows it keeps still need :func:`drive_rotor` (the monotonic motion is not screened).
+
+    Parameters
+    ----------
+    pivot, x_a, x_b, coupler : shape (N,)
+        As for :func:`drive_rotor`.
+    arm_end_at : complex array, shape (N, C)
+        The arm's end at the motor samples ``columns``.
+    columns : int array, shape (C,)
+        Increasing motor samples, the first 0, one of them ``pose_b_index`` (see :func:`screen_columns`).
+    min_margin_deg : float
+
+    Returns
+    -------
+    ndarray of bool, shape (N,)
+        False only where :func:`drive_rotor` gives ``not (valid & (margin_deg >= min_margin_deg))``.
+    """
+    offset_a = x_a - pivot
+    radius = np.abs(offset_a)[:, None]
+    span = arm_end_at - pivot[:, None]
+    # the side of the line from the pivot to the arm's end in pose a that x_a lies on (as side_of)
+    branch = np.where((np.conj(span[:, 0]) * offset_a).imag >= 0, 1.0, -1.0)[:, None]
+    span_squared = np.abs(span)
+    span_squared *= span_squared
+    with np.errstate(divide="ignore", invalid="ignore"):  # as drive_rotor, on the columns
+        along = (0.5 * (radius ** 2 - coupler[:, None] ** 2)) / span_squared
+        along += 0.5
+        height_squared = radius ** 2 / span_squared
+        height_squared -= along ** 2
+        height = np.maximum(height_squared, 0.0)
+        np.sqrt(height, out=height)
+        sine = span_squared * height
+        sine /= radius * coupler[:, None]
+        at = [0, int(np.searchsorted(columns, pose_b_index))]
+        x = pivot[:, None] + span[:, at] * (along[:, at] + 1j * branch * height[:, at])
+    scale = 1e-6 * (1.0 + np.abs(x_b))
+    arrives = np.abs(x[:, 1] - x_b) < scale
+    starts = np.abs(x[:, 0] - x_a) < scale
+    least = sine.min(axis=1)
+    # the margin as drive_rotor computes it from a minimum that can only be larger here (NaN: not
+    # closing, refused below either way); a hair of slack keeps rounding in arcsin from ever refusing
+    # a row drive_rotor would keep
+    margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
+    return (height_squared.min(axis=1) > 0) & arrives & starts & (margin >= min_margin_deg - 1e-9)
