@@ -52,6 +52,11 @@ _PIVOT_SAMPLES = 60
 _ARM_ANGLES = 36  # offsets tried all around when no interval of offsets works whole
 _ARM_FRACTIONS = (0.5, 0.25, 0.75)  # where in the interval of offsets (low to high) arm K is tried
 _TWO_BAR_CANDIDATES = 3
+# the offsets of arm K from bar M tried all around, (offsets, 1): half a step off bar M's direction, so that an arm
+# never lies exactly along M or against it (a rocker whose three holes are in line is a degenerate plate)
+_OFFSETS = ((np.arange(_ARM_ANGLES) + 0.5) * (2 * math.pi / _ARM_ANGLES))[:, None]
+_OFFSET_TURNS = np.exp(1j * _OFFSETS)
+_FRACTIONS = np.array(_ARM_FRACTIONS)[:, None]
 _SMALL_GEARS = GearSpec(1.25, 20)  # the gears of a crowded root
 
 
@@ -701,9 +706,6 @@ class _Designer:
 
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
         frame_a, frame_b = relative_frames(self.character, connection)
-        # half a step off bar M's direction: an arm never lies exactly along M or against it (a rocker whose
-        # three holes are in line is a degenerate plate)
-        offsets = (np.arange(_ARM_ANGLES) + 0.5) * (2 * math.pi / _ARM_ANGLES)
         o = parent.rocker_pivot  # in the frame of the part that carries the rocker
         swing = float(np.angle(rocker.direction[pose_b_index] / rocker.direction[0]))
         results = []
@@ -722,16 +724,13 @@ class _Designer:
                     # the middle, and a quarter either side of it gives the search two alternatives
                     bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], points.attach_a,
                                          points.attach_b)
-                    gamma = (bounds.low + np.array(_ARM_FRACTIONS)[:, None] * (bounds.high - bounds.low)).ravel()
-                    usable = np.tile(bounds.finite, len(_ARM_FRACTIONS))  # else K passes through infinity
-                    tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(_ARM_FRACTIONS))[usable])
-                    found = self.evaluate_arms(connection, connector, o, gamma[usable], tiled, rocker, frame_a,
-                                               pose_b_index, parent.progress)
+                    gamma = bounds.low + _FRACTIONS * (bounds.high - bounds.low)  # (fractions, points)
+                    # K passes through infinity where the bounds are not finite
+                    found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
+                                               pose_b_index, parent.progress, usable=bounds.finite)
                     if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
                         # no interval gives a long enough arm K: also try offsets all around
-                        tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(offsets)))
-                        found += self.evaluate_arms(connection, connector, o,
-                                                    np.repeat(offsets, len(points.attach_a)), tiled, rocker,
+                        found += self.evaluate_arms(connection, connector, o, _OFFSETS, points, rocker,
                                                     frame_a, pose_b_index, parent.progress)
                     results += found
                     if max((p.shortest_arm for p in results), default=0.0) >= _SATISFIED * self.minimum:
@@ -748,19 +747,36 @@ class _Designer:
         return results[: self.options.breadth]
 
     def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
-                      parent_progress):
+                      parent_progress, usable=None):
+        """The best arms K on the rocker for a connector, at offsets ``gamma`` (k, n) or (k, 1) from bar M.
+
+        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) with offset ``gamma[j, i]``; where
+        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of ``gamma.ravel()``.
+        """
         x_a, x_b = points.attach_a, points.attach_b
-        turn = np.exp(1j * gamma)
+        count = len(x_a)
+        # rocker_arm_length on the grid: what depends on the point alone is computed once per point
+        turn = _OFFSET_TURNS if gamma is _OFFSETS else np.exp(1j * gamma)
         direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
-        arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
-        flip = arm < 0
-        arm = np.abs(arm)
-        with np.errstate(invalid="ignore"):  # NaN arms are not kept
+        v_a, v_b = x_a - o, x_b - o
+        numerator = np.abs(v_a) ** 2 - np.abs(v_b) ** 2
+        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            arm = np.where(np.abs(denominator) > 1e-12, numerator / denominator, np.nan)
+            flip = arm < 0
+            arm = np.abs(arm)
             keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent)
+        if usable is not None:
+            keep &= usable
         # from here on only the rows kept so far (the same values, computed on fewer rows)
         rows = np.flatnonzero(keep)
-        gamma, turn, x_a, x_b, arm, flip, direction_a = (v[rows] for v in (gamma, turn, x_a, x_b, arm, flip,
-                                                                           direction_a))
+        index, offset = rows % count, rows // count
+        if gamma.shape[1] == 1:
+            gamma, turn, direction_a, direction_b = (v[offset, 0] for v in (gamma, turn, direction_a, direction_b))
+        else:
+            gamma, turn, direction_a, direction_b = (v.ravel()[rows] for v in (gamma, turn, direction_a,
+                                                                              direction_b))
+        x_a, x_b, arm, flip = x_a[index], x_b[index], arm.ravel()[rows], flip.ravel()[rows]
         gamma = np.where(flip, gamma + math.pi, gamma)
         turn = np.where(flip, -turn, turn)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
@@ -768,13 +784,13 @@ class _Designer:
         sign = np.where(flip, -1, 1)
         end_a = o + arm * direction_a * sign
         joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        clearance = points.clearance[rows]
+        clearance = points.clearance[index]
         shortest = np.minimum(np.minimum(arm, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
         long_enough = keep & (shortest >= self.minimum)
         if long_enough.any():
             chosen = np.flatnonzero(long_enough)
             if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
-                end_b = o + arm[chosen] * direction_b[rows[chosen]] * sign[chosen]
+                end_b = o + arm[chosen] * direction_b[chosen] * sign[chosen]
                 at_poses = np.minimum(_sine(x_a[chosen] - end_a[chosen], x_a[chosen] - connector.pivot),
                                       _sine(x_b[chosen] - end_b, x_b[chosen] - connector.pivot))
                 comfortable = _COMFORTABLE * self.hardware.min_hole_distance
@@ -791,7 +807,7 @@ class _Designer:
             return []
         gamma, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, turn, x_a, x_b, arm, coupler,
                                                                               shortest))
-        points = points.take(rows[chosen])
+        points = points.take(index[chosen])
         pivot = np.full(len(x_a), connector.pivot)
         reach = arm * turn  # the arm's end is o + reach * (bar M's direction)
         # an exact screen on a few motor samples first: only the rows it keeps are simulated over the turn
