@@ -642,6 +642,11 @@ class _Designer:
             spec = self.crank_gear
             keep &= crank <= spec.crank_radius - 1.25 * spec.module - self.hardware.hole / 2 - self.hardware.wall
         keep = _preselect(keep, shortest, shortest, self.minimum)
+        if not (keep & (shortest >= self.minimum)).any():
+            # none is long enough: the longest are simulated only to tell how short they fall (note_short),
+            # and those no longer than the longest found before cannot change what it tells
+            known = self.short.get(connection.child)
+            keep &= shortest > (known.longest if known is not None else 0.0)
         if not keep.any():
             return []
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
@@ -651,23 +656,43 @@ class _Designer:
             motor = _half_turn_samples(motor_b, self.options.samples)
         else:
             motor = np.broadcast_to(motor, (len(o), len(motor)))
-        arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * turn[:, None] * motor)
         pivot = np.full(len(o), connector.pivot)
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, self.options.samples // 2)
-        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        pose_b_index = self.options.samples // 2
+        minimum_margin = self.options.min_transmission_deg
+        # an exact screen on a few motor samples first: only the rows it keeps are simulated over the turn
+        columns = self.screen_columns(motor.shape[1], pose_b_index)
+        reach = (crank * direction_a)[:, None]
+        screened = screen_rotor(pivot, x_a, x_b, o[:, None] + reach * np.exp(1j * turn[:, None] * motor[:, columns]),
+                                coupler, pose_b_index, columns, minimum_margin)
+        o, x_a, x_b, crank, coupler, direction_a, turn, shortest, pivot, reach, motor = (
+            v[screened] for v in (o, x_a, x_b, crank, coupler, direction_a, turn, shortest, pivot, reach, motor))
+        points = points.take(screened)
+        if not len(o):
+            return []
+        arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
+        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        valid = motion.valid & (motion.margin_deg >= minimum_margin)
         self.note_short(connection, shortest, valid)
         ok = valid & (shortest >= self.minimum)
-        scores = _score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
+        if not ok.any():
+            return []
+        # only the rows that work are scored (the others are never chosen)
+        o, x_a, x_b, crank, coupler, direction_a, turn, shortest, motor, sweep, margin = (
+            v[ok] for v in (o, x_a, x_b, crank, coupler, direction_a, turn, shortest, motor, motion.sweep,
+                            motion.margin_deg))
+        points = points.take(ok)
+        scores = _score(margin, shortest, self.hardware.min_hole_distance, coupler, self.extent,
                         connector.kind == "pin", compact=self.compact) - _lever_penalty(points.lever, shortest,
                                                                                    self.hardware.min_hole_distance)
-        progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
+        progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
+        ok = np.ones(len(scores), dtype=bool)
         results = []
         for k in _spread_top(ok, scores, o, limit):
-            frames = connector_frames(connector, frame_a, motion.sweep[k])
+            frames = connector_frames(connector, frame_a, sweep[k])
             placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
                                   complex(points.rocker_pivots[k]), complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
-                                  float(motion.margin_deg[k]), progress[k], float(scores[k]), float(turn[k]),
+                                  float(margin[k]), progress[k], float(scores[k]), float(turn[k]),
                                   float(shortest[k]), float(points.lever[k]),
                                   complex(points.rocker_pivots[k]) if connector.kind == "pin" else None)
             results.append((placement, np.array(motor[k])))
