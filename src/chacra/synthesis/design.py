@@ -27,7 +27,7 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, screen_columns, screen_rotor, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -493,7 +493,6 @@ class _Designer:
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
-        self.column_cache: dict[tuple[int, int], np.ndarray] = {}  # see screen_columns
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -509,13 +508,6 @@ class _Designer:
                                                self.holes[connection.child], reach))
             self.attach_cache[key] = found
         return found[1]
-
-    def screen_columns(self, samples: int, pose_b_index: int) -> np.ndarray:
-        """:func:`screen_columns` of the search's motor samples, computed once."""
-        key = (samples, pose_b_index)
-        if key not in self.column_cache:
-            self.column_cache[key] = screen_columns(samples, pose_b_index)
-        return self.column_cache[key]
 
     def samples(self, component: str, count: int) -> np.ndarray:
         """Regular samples of a component's outline (complex, (m,)), computed once per component."""
@@ -659,16 +651,7 @@ class _Designer:
         pivot = np.full(len(o), connector.pivot)
         pose_b_index = self.options.samples // 2
         minimum_margin = self.options.min_transmission_deg
-        # an exact screen on a few motor samples first: only the rows it keeps are simulated over the turn
-        columns = self.screen_columns(motor.shape[1], pose_b_index)
         reach = (crank * direction_a)[:, None]
-        screened = screen_rotor(pivot, x_a, x_b, o[:, None] + reach * np.exp(1j * turn[:, None] * motor[:, columns]),
-                                coupler, pose_b_index, columns, minimum_margin)
-        o, x_a, x_b, crank, coupler, direction_a, turn, shortest, pivot, reach, motor = (
-            v[screened] for v in (o, x_a, x_b, crank, coupler, direction_a, turn, shortest, pivot, reach, motor))
-        points = points.take(screened)
-        if not len(o):
-            return []
         arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
         motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         valid = motion.valid & (motion.margin_deg >= minimum_margin)
@@ -832,21 +815,10 @@ class _Designer:
             return []
         gamma, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, turn, x_a, x_b, arm, coupler,
                                                                               shortest))
-        points = points.take(index[chosen])
+        index = index[chosen]
         pivot = np.full(len(x_a), connector.pivot)
-        reach = arm * turn  # the arm's end is o + reach * (bar M's direction)
-        # an exact screen on a few motor samples first: only the rows it keeps are simulated over the turn
-        columns = self.screen_columns(len(rocker.direction), pose_b_index)
         minimum_margin = self.options.min_transmission_deg
-        screened = screen_rotor(pivot, x_a, x_b, o + reach[:, None] * rocker.direction[None, columns], coupler,
-                                pose_b_index, columns, minimum_margin)
-        if not screened.all():
-            gamma, turn, x_a, x_b, arm, coupler, shortest, pivot, reach = (
-                v[screened] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, pivot, reach))
-            points = points.take(screened)
-        if not len(x_a):
-            return []
-        arm_end = o + reach[:, None] * rocker.direction[None, :]
+        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
         motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         valid = motion.valid & (motion.margin_deg >= minimum_margin)
         self.note_short(connection, shortest, valid)
@@ -856,7 +828,7 @@ class _Designer:
         # only the rows that work are scored (the others are never chosen)
         gamma, turn, x_a, x_b, arm, coupler, shortest, sweep, margin = (
             v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, motion.sweep, motion.margin_deg))
-        points = points.take(ok)
+        points = points.take(index[ok])
         progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "drive_rotor", "screen_rotor", "screen_columns", "circle_meet", "finite"]
+__all__ = ["RotorMotion", "drive_rotor", "circle_meet", "finite"]
 
 _LARGEST = np.finfo(float).max
 
@@ -162,62 +162,3 @@ def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int)
     cross[:, pose_b_index:] *= -1.0  # on the way back the rotor turns the other way
     clear = 1e-7 * (radius * radius)[:, None]
     return (cross > clear).any(axis=1) & (cross < -clear).any(axis=1)
-
-
-def screen_columns(samples: int, pose_b_index: int, count: int = 8) -> np.ndarray:
-    """About ``count`` motor samples of ``samples`` for :func:`screen_rotor`: sample 0, pose b, and evenly between."""
-    stride = max(1, samples // count)
-    return np.unique(np.concatenate([np.arange(0, samples, stride), [pose_b_index]]))
-
-
-def screen_rotor(pivot, x_a, x_b, arm_end_at, coupler, pose_b_index: int, columns: np.ndarray,
-                 min_margin_deg: float) -> np.ndarray:
-    """Rows that :func:`drive_rotor` may find valid with a margin of at least ``min_margin_deg``.
-
-    A cheap, exact screen on a few motor samples: a rotor that fails to close at one of them, misses
-    pose a or pose b, or has a transmission angle below the minimum at one of them fails over the
-    whole turn too (the smallest sine over some samples is never below the smallest over all).
-    Rows it keeps still need :func:`drive_rotor` (the monotonic motion is not screened).
-
-    Parameters
-    ----------
-    pivot, x_a, x_b, coupler : shape (N,)
-        As for :func:`drive_rotor`.
-    arm_end_at : complex array, shape (N, C)
-        The arm's end at the motor samples ``columns``.
-    columns : int array, shape (C,)
-        Increasing motor samples, the first 0, one of them ``pose_b_index`` (see :func:`screen_columns`).
-    min_margin_deg : float
-
-    Returns
-    -------
-    ndarray of bool, shape (N,)
-        False only where :func:`drive_rotor` gives ``not (valid & (margin_deg >= min_margin_deg))``.
-    """
-    offset_a = x_a - pivot
-    radius = np.abs(offset_a)[:, None]
-    span = arm_end_at - pivot[:, None]
-    # the side of the line from the pivot to the arm's end in pose a that x_a lies on (as side_of)
-    branch = np.where((np.conj(span[:, 0]) * offset_a).imag >= 0, 1.0, -1.0)[:, None]
-    span_squared = np.abs(span)
-    span_squared *= span_squared
-    with np.errstate(divide="ignore", invalid="ignore"):  # as drive_rotor, on the columns
-        along = (0.5 * (radius ** 2 - coupler[:, None] ** 2)) / span_squared
-        along += 0.5
-        height_squared = radius ** 2 / span_squared
-        height_squared -= along ** 2
-        height = np.maximum(height_squared, 0.0)
-        np.sqrt(height, out=height)
-        sine = span_squared * height
-        sine /= radius * coupler[:, None]
-        at = [0, int(np.searchsorted(columns, pose_b_index))]
-        x = pivot[:, None] + span[:, at] * (along[:, at] + 1j * branch * height[:, at])
-    scale = 1e-6 * (1.0 + np.abs(x_b))
-    arrives = np.abs(x[:, 1] - x_b) < scale
-    starts = np.abs(x[:, 0] - x_a) < scale
-    least = sine.min(axis=1)
-    # the margin as drive_rotor computes it from a minimum that can only be larger here (NaN: not
-    # closing, refused below either way); a hair of slack keeps rounding in arcsin from ever refusing
-    # a row drive_rotor would keep
-    margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
-    return (height_squared.min(axis=1) > 0) & arrives & starts & (margin >= min_margin_deg - 1e-9)

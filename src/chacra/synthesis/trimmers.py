@@ -137,27 +137,36 @@ def arm_offsets(o, rocker_a, rocker_b, x_a, x_b) -> ArmOffsets:
     flips the sign of the K given by :func:`rocker_arm_length`, so exactly one
     of the two holds a K of positive length at its middle: that one is returned.
     """
-    o, rocker_a, rocker_b, x_a, x_b = np.broadcast_arrays(*(np.asarray(v, dtype=complex)
-                                                             for v in (o, rocker_a, rocker_b, x_a, x_b)))
+    o, rocker_a, rocker_b, x_a, x_b = (np.asarray(v, dtype=complex) for v in (o, rocker_a, rocker_b, x_a, x_b))
+    shape = np.broadcast_shapes(o.shape, rocker_a.shape, rocker_b.shape, x_a.shape, x_b.shape)
     toward_a, toward_b = x_a - o, x_b - o
-    gamma_a, gamma_b = np.angle(toward_a / rocker_a), np.angle(toward_b / rocker_b)
+    ratio_a, ratio_b = toward_a / rocker_a, toward_b / rocker_b
+    gamma_a, gamma_b = np.arctan2(ratio_a.imag, ratio_a.real), np.arctan2(ratio_b.imag, ratio_b.real)
     delta = _wrap(gamma_b - gamma_a)
     low = gamma_a + np.maximum(delta, 0.0)
     high = gamma_a + np.pi + np.minimum(delta, 0.0)
     middle = 0.5 * (low + high)
+    # rocker_arm_length at offset gamma, what does not depend on gamma computed once
+    numerator = np.abs(toward_a) ** 2 - np.abs(toward_b) ** 2
 
     def arm_at(gamma):
         turn = np.exp(1j * gamma)
-        return rocker_arm_length(o, rocker_a * turn, rocker_b * turn, x_a, x_b)
+        denominator = 2.0 * ((np.conj(rocker_a * turn) * toward_a).real - (np.conj(rocker_b * turn) * toward_b).real)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(np.abs(denominator) > 1e-12, numerator / denominator, np.nan)
 
     # K < 0 in the middle: the arm that works there points the other way, on the opposite interval
-    flip = arm_at(middle) < 0
+    first = arm_at(middle)
+    flip = first < 0
     low, high, middle = (np.where(flip, v + np.pi, v) for v in (low, high, middle))
-    arm = arm_at(middle)
+    arm = np.where(flip, arm_at(middle), first) if flip.any() else first  # unchanged where not flipped
     # K's length is (|v_a|^2 - |v_b|^2) / (2 f(gamma)) with f sinusoidal: it stays finite over the
     # interval (shorter than half a turn) exactly when f keeps its sign at both ends
-    denominator = 2.0 * (np.abs(toward_a) * np.cos(np.stack([low, high]) - gamma_a)
-                         - np.abs(toward_b) * np.cos(np.stack([low, high]) - gamma_b))
-    finite = np.isfinite(arm) & (np.sign(denominator[0]) == np.sign(denominator[1])) & (np.abs(delta) < np.pi)
+    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
+    at_low = 2.0 * (distance_a * np.cos(low - gamma_a) - distance_b * np.cos(low - gamma_b))
+    at_high = 2.0 * (distance_a * np.cos(high - gamma_a) - distance_b * np.cos(high - gamma_b))
+    finite = np.isfinite(arm) & (np.sign(at_low) == np.sign(at_high)) & (np.abs(delta) < np.pi)
     coupler = np.abs(o + arm * rocker_a * np.exp(1j * middle) - x_a)
+    low, high, middle, arm, coupler, finite = (np.broadcast_to(v, shape) if np.shape(v) != shape else v
+                                               for v in (low, high, middle, arm, coupler, finite))
     return ArmOffsets(low, high, _wrap(middle), arm, coupler, finite)
