@@ -100,17 +100,20 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
         ``valid & (margin_deg >= min_margin_deg)`` and the sweep of those rows are the same as without.
     """
     pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
-    radius = np.abs(x_a - pivot)
-    branch = side_of(pivot, arm_end[:, :1], x_a)
-    # circle_meet, without its arrays made finite: NaN and infinities give the same verdicts (a NaN
-    # height fails to close either way; sines are >= 0 or NaN, and a NaN minimum becomes 0 as before)
+    start = x_a - pivot
+    radius = np.abs(start)
     span = arm_end - pivot
+    # side_of(pivot, arm_end[:, :1], x_a), then circle_meet without its arrays made finite: NaN and
+    # infinities give the same verdicts (a NaN height fails to close either way; sines are >= 0 or NaN,
+    # and a NaN minimum becomes 0 as before)
+    branch = np.where((np.conj(span[:, :1]) * start).imag >= 0, 1.0, -1.0)
     span_squared = np.abs(span)
     span_squared *= span_squared
+    radius_squared = radius ** 2
     with np.errstate(divide="ignore", invalid="ignore"):
-        along = (0.5 * (radius ** 2 - coupler[:, None] ** 2)) / span_squared
+        along = (0.5 * (radius_squared - coupler[:, None] ** 2)) / span_squared
         along += 0.5
-        height_squared = radius ** 2 / span_squared
+        height_squared = radius_squared / span_squared
         height_squared -= along ** 2
         height = np.maximum(height_squared, 0.0)
         np.sqrt(height, out=height)
@@ -125,13 +128,15 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
     margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
     valid = closes & arrives & starts
+    offsets = x - pivot
     rows = None
     if min_margin_deg is not None:
         valid &= margin >= min_margin_deg
-        valid[valid] = ~_turns_both_ways(x[valid] - pivot[valid], radius[valid, 0], pose_b_index)
-        rows = np.flatnonzero(valid)
-        x, x_a, pivot = x[rows], x_a[rows], pivot[rows]
-    turned = (x - pivot) / (x_a - pivot)
+        valid &= ~_turns_both_ways(offsets, radius[:, 0], pose_b_index)
+        if not valid.all():
+            rows = np.flatnonzero(valid)
+            offsets, start = offsets[rows], start[rows]
+    turned = offsets / start
     sweep = _unwrapped(np.arctan2(turned.imag, turned.real))
     total = sweep[:, pose_b_index]
     steps = sweep[:, 1:] - sweep[:, :-1]
