@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
 from chacra.synthesis.trimmers import crank_directions, trimmer_lengths
@@ -142,3 +144,69 @@ def test_drive_rotor_is_vectorized_over_candidates():
         alone = drive_rotor(pivot[k:k + 1], x_a[k:k + 1], x_b[k:k + 1], arm_end[k:k + 1], coupler[k:k + 1], half)
         assert alone.valid[0]
         assert alone.margin_deg[0] == pytest.approx(motion.margin_deg[k], abs=1e-12)
+
+
+def _random_drives(seed: int, count: int, half: int, rocking: bool):
+    """Rotors about 0 driven by cranks (full turns) or rockers (a swing out and back) from random pivots.
+
+    Many of them do not close, miss pose b, turn back and forth or keep a thin transmission angle.
+    """
+    rng = np.random.default_rng(seed)
+    pivot = rng.normal(size=count) * 3 + 1j * rng.normal(size=count) * 3
+    x_a = pivot + rng.uniform(5, 40, count) * np.exp(1j * rng.uniform(0, 2 * math.pi, count))
+    turn = np.radians(rng.uniform(-60, 60, count))
+    x_b = pivot + (x_a - pivot) * np.exp(1j * turn)
+    o = rng.uniform(20, 90, count) * np.exp(1j * rng.uniform(0, 2 * math.pi, count))
+    crank, coupler = trimmer_lengths(np.abs(x_a - o), np.abs(x_b - o))
+    coupler = coupler * rng.choice([1.0, 1.0, 0.7, 1.3], count)  # some far off: they miss the poses
+    direction_a, direction_b = crank_directions(o, x_a, x_b)
+    if rocking:  # the arm swings to its pose-b direction and back, unevenly
+        swing = np.angle(direction_b / direction_a)
+        out = np.linspace(0, 1, half + 1) ** 1.5
+        phase = np.concatenate([out, out[::-1][1:]])[None, :] * swing[:, None]
+    else:
+        motor_b = np.mod(np.angle(direction_b / direction_a), 2 * math.pi)
+        forward = np.linspace(0, 1, half + 1)[None, :] * motor_b[:, None]
+        backward = motor_b[:, None] + np.linspace(0, 1, half + 1)[None, 1:] * (2 * math.pi - motor_b[:, None])
+        phase = np.concatenate([forward, backward], axis=1)
+    arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * phase)
+    return pivot, x_a, x_b, arm_end, coupler
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), count=st.integers(1, 60), half=st.sampled_from([10, 30, 60]),
+       rocking=st.booleans(), minimum=st.floats(0.0, 60.0))
+def test_drive_rotor_screen_keeps_every_row_that_works(seed, count, half, rocking, minimum):
+    """With min_margin_deg, the rows valid with that margin and their sweeps are exactly those without."""
+    pivot, x_a, x_b, arm_end, coupler = _random_drives(seed, count, half, rocking)
+    full = drive_rotor(pivot, x_a, x_b, arm_end, coupler, half)
+    screened = drive_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum)
+    works = full.valid & (full.margin_deg >= minimum)
+    np.testing.assert_array_equal(screened.valid & (screened.margin_deg >= minimum), works)
+    np.testing.assert_array_equal(screened.sweep[works], full.sweep[works])  # bit for bit
+    np.testing.assert_array_equal(screened.margin_deg, full.margin_deg)
+    np.testing.assert_array_equal(screened.branch, full.branch)
+    # rows the screen drops have no sweep
+    assert np.isnan(screened.sweep[~screened.valid]).all() or screened.valid.all()
+
+
+def test_drive_rotor_screen_drops_a_rotor_that_turns_back_before_pose_b():
+    """A rotor that closes, starts in pose a and reaches pose b but turns back on the way is not valid."""
+    half, o = 20, 10 + 60j
+    pivot, x_a = np.array([0j]), np.array([30 + 0j])
+    x_b = 30 * np.exp(1j * math.radians(20.0)) * np.ones(1)
+    crank, coupler = trimmer_lengths(abs(x_a[0] - o), abs(x_b[0] - o))
+    direction_a, direction_b = crank_directions(o, x_a[0], x_b[0])
+    motor_b = float(np.mod(np.angle(direction_b / direction_a), 2 * math.pi))
+    motor = np.concatenate([np.linspace(0, motor_b, half + 1), np.linspace(motor_b, 2 * math.pi, half + 1)[1:]])
+    arm_end = (o + crank * direction_a * np.exp(1j * motor))[None, :]
+    coupler = np.array([float(coupler)])
+    assert drive_rotor(pivot, x_a, x_b, arm_end, coupler, half).valid[0]
+    # the same arm positions, but the drive hesitates: it goes back two samples midway to pose b
+    order = np.r_[0:8, 6, 7, 8:half + 1, half + 3:2 * half + 1]
+    assert len(order) == 2 * half + 1
+    wobbling = arm_end[:, order]
+    plain = drive_rotor(pivot, x_a, x_b, wobbling, coupler, half)
+    screened = drive_rotor(pivot, x_a, x_b, wobbling, coupler, half, min_margin_deg=0.0)
+    assert not plain.valid[0] and not screened.valid[0]
+    assert np.isnan(screened.sweep[0]).all()  # dropped before its sweep was computed

@@ -132,7 +132,7 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     rows = None
     if min_margin_deg is not None:
         valid &= margin >= min_margin_deg
-        valid &= ~_turns_both_ways(offsets, radius[:, 0], pose_b_index)
+        valid[valid] = ~_turns_both_ways(offsets[valid], radius[valid, 0], pose_b_index)
         if not valid.all():
             rows = np.flatnonzero(valid)
             offsets, start = offsets[rows], start[rows]
