@@ -470,8 +470,10 @@ class _Shortfall:
 
 class _Designer:
     def __init__(self, character: Character, options: DesignOptions, relaxed: bool = False,
-                 crank_gear: GearSpec | None = None) -> None:
+                 crank_gear: GearSpec | None = None, shared: dict | None = None) -> None:
         self.character = character
+        # connectors found by another designer of the same character and options (see connectors_for)
+        self.shared = {} if shared is None else shared
         self.crank_gear = crank_gear or options.gears  # the gear each crank of a geared root must fit on
         self.options = options
         self.rng = np.random.default_rng(options.seed)
@@ -520,10 +522,20 @@ class _Designer:
         """Stage 0: the exact pin (when the pole is in both regions); stage 1: two-bar couplings."""
         key = (connection.child, stage)
         if key not in self.connectors:
-            regions = connection_regions(self.character, connection)
-            found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
-                                          min_transmission_deg=self.options.min_transmission_deg,
-                                          two_bars=stage == 1, min_bar=self.minimum)
+            # the connectors follow from the character, the options and the random generator's state: a
+            # designer that asks in the same state (the retry with small gears, as a rule) reuses them
+            # and leaves the generator where finding them would have
+            generator = self.rng.bit_generator
+            known = (connection.child, stage, self.minimum, repr(generator.state))
+            if known in self.shared:
+                regions, found, pole, after = self.shared[known]
+                generator.state = after
+            else:
+                regions = connection_regions(self.character, connection)
+                found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
+                                              min_transmission_deg=self.options.min_transmission_deg,
+                                              two_bars=stage == 1, min_bar=self.minimum)
+                self.shared[known] = (regions, found, pole, generator.state)
             self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
                                     else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
             if stage == 1 and not self.connectors[(connection.child, 0)] and not self.connectors[key]:
@@ -576,12 +588,11 @@ class _Designer:
         for reach in self.lever_reaches(connection, math.pi):
             for stage in (0, 1):
                 for connector in self.connectors_for(connection, stage):
-                    points = _attach_points(self.character, connector, frame_a, frame_b,
-                                            self.holes[connection.child], reach)
+                    points = self.attach_points(connection, connector, frame_a, frame_b, reach)
                     if not len(points.attach_a):
                         continue
                     if motor_b is None:
-                        pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
+                        pivots = self.samples(root.id, _PIVOT_SAMPLES)
                         picks = (np.repeat(pivots, len(points.attach_a)),
                                  np.tile(np.arange(len(points.attach_a)), len(pivots)),
                                  np.ones(len(pivots) * len(points.attach_a)))
@@ -1168,22 +1179,25 @@ def synthesize(character: Character, options: DesignOptions | None = None) -> St
         Naming the first connection that cannot be built, why, and what to change.
     """
     options = options or DesignOptions()
+    shared: dict = {}  # what the designers of this call find alike (see _Designer.connectors_for)
     try:
-        return _designed(character, options)
+        return _designed(character, options, shared=shared)
     except DesignError:
         if not options.allow_unbuildable:
             raise
-        return _designed(character, options, relaxed=True)
+        return _designed(character, options, relaxed=True, shared=shared)
 
 
-def _designed(character: Character, options: DesignOptions, relaxed: bool = False) -> Structure:
+def _designed(character: Character, options: DesignOptions, relaxed: bool = False,
+              shared: dict | None = None) -> Structure:
     """Design; a root whose gears clash is tried again with shorter cranks, which fit on smaller gears."""
+    shared = {} if shared is None else shared
     try:
-        return _Designer(character, options, relaxed).run()
+        return _Designer(character, options, relaxed, shared=shared).run()
     except DesignError as error:
         if len(character.children(character.root)) < 2 or "gears clashing" not in error.reason:
             raise
         try:
-            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS).run()
+            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS, shared=shared).run()
         except DesignError:
             raise error from None
