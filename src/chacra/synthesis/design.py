@@ -640,10 +640,11 @@ class _Designer:
         if connector.second_pivot is not None:
             root_holes.append(connector.second_pivot)
         shortest = np.minimum.reduce([crank, coupler, points.clearance, _nearest(o, root_holes)])
-        keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
+        keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3)
         if self.compact:  # the crank is a gear: its pin must keep a wall to the teeth
             spec = self.crank_gear
             keep &= crank <= spec.crank_radius - 1.25 * spec.module - self.hardware.hole / 2 - self.hardware.wall
+        keep[keep] = _monotonic_distance(connector, o[keep], x_a[keep])  # the costly test on the rows left
         keep = _preselect(keep, shortest, shortest, self.minimum)
         if not (keep & (shortest >= self.minimum)).any():
             # none is long enough: the longest are simulated only to tell how short they fall (note_short),
