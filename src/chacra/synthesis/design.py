@@ -272,9 +272,13 @@ def _nearest(points: np.ndarray, holes) -> np.ndarray:
     return np.abs(points[:, None] - holes[None, :]).min(axis=1)
 
 
-def _outside(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """How far each point (complex, (n,)) lies outside the polygon ``outline`` (0 inside)."""
-    return shapely.distance(shapely.Polygon(outline), shapely.points(points.real, points.imag))
+def _outside(outline: np.ndarray, points: np.ndarray, polygon: shapely.Polygon | None = None) -> np.ndarray:
+    """How far each point (complex, (n,)) lies outside the polygon ``outline`` (0 inside).
+
+    ``polygon``, when given, is ``shapely.Polygon(outline)`` made once by the caller.
+    """
+    polygon = shapely.Polygon(outline) if polygon is None else polygon
+    return shapely.distance(polygon, shapely.points(points.real, points.imag))
 
 
 def _longest_lever(outline: np.ndarray) -> float:
@@ -294,7 +298,8 @@ def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray
 
 
 def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
-                   holes: list[complex], lever_reach: float | None = None) -> AttachPoints:
+                   holes: list[complex], lever_reach: float | None = None,
+                   polygon: shapely.Polygon | None = None) -> AttachPoints:
     """Candidate points for bar L, each with how far it is from the rotor's other holes.
 
     Anywhere on the child for a pin (its other holes: the pin and the pins to its own children,
@@ -308,7 +313,7 @@ def _attach_points(character: Character, connector: Connector, frame_a: Frame, f
             lever = np.zeros(len(points))
         else:
             points = _lever_points(outline, connector.tip, lever_reach)
-            lever = _outside(outline, points)
+            lever = _outside(outline, points, polygon)
             usable = (lever > 0) & (lever <= _longest_lever(outline))
             points, lever = points[usable], lever[usable]
         clearance = np.minimum(np.abs(points - connector.tip), _nearest(points, holes))
@@ -495,6 +500,7 @@ class _Designer:
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
+        self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -507,9 +513,16 @@ class _Designer:
         found = self.attach_cache.get(key)
         if found is None or found[0] is not connector:
             found = (connector, _attach_points(self.character, connector, frame_a, frame_b,
-                                               self.holes[connection.child], reach))
+                                               self.holes[connection.child], reach,
+                                               self.polygon(connection.child)))
             self.attach_cache[key] = found
         return found[1]
+
+    def polygon(self, component: str) -> shapely.Polygon:
+        """The component's outline as a shapely polygon, made once per component."""
+        if component not in self.polygons:
+            self.polygons[component] = shapely.Polygon(self.character.component(component).outline)
+        return self.polygons[component]
 
     def samples(self, component: str, count: int) -> np.ndarray:
         """Regular samples of a component's outline (complex, (m,)), computed once per component."""
@@ -903,7 +916,7 @@ class _Designer:
         pivot_levers = np.zeros(len(pivots))
         if self.options.levers:
             extra = apply(invert(frame_a), around)
-            outside = _outside(child_outline, extra)
+            outside = _outside(child_outline, extra, self.polygon(component))
             extra, outside = extra[outside <= _longest_lever(child_outline)], outside[outside <= _longest_lever(child_outline)]
             pivots = np.concatenate([pivots, extra])
             pivot_levers = np.concatenate([pivot_levers, outside])
@@ -924,7 +937,7 @@ class _Designer:
         anchors = self.samples(parent, _ATTACH_SAMPLES)
         anchor_levers = np.zeros(len(anchors))
         if self.options.levers:
-            outside = _outside(parent_outline, around)
+            outside = _outside(parent_outline, around, self.polygon(parent))
             fits = outside <= _longest_lever(parent_outline)
             anchors = np.concatenate([anchors, around[fits]])
             anchor_levers = np.concatenate([anchor_levers, outside[fits]])
