@@ -8,7 +8,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
+from chacra.synthesis.trimmers import arm_offsets, crank_directions, offset_bounds, rocker_arm_length, trimmer_lengths
 
 coordinate = st.floats(-150.0, 150.0, allow_nan=False, allow_infinity=False)
 point = st.builds(complex, coordinate, coordinate)
@@ -210,3 +210,21 @@ def test_arm_offset_in_the_middle_never_lets_k_and_l_become_collinear():
         ok, sine, _ = rocker_drive(gamma)
         assert not ok
         assert (np.sign(sine) != np.sign(sine[0])).any()
+
+
+def test_offset_bounds_are_those_of_arm_offsets():
+    """offset_bounds gives arm_offsets' low, high and finite, value for value, without the rest."""
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        n = int(rng.integers(1, 50))
+        o = complex(*rng.normal(size=2) * 20)
+        rocker_a = cmath.exp(1j * rng.uniform(-3, 3))
+        rocker_b = rocker_a * cmath.exp(1j * rng.uniform(-1, 1))
+        x_a = (rng.normal(size=n) + 1j * rng.normal(size=n)) * 30
+        x_b = x_a * np.exp(1j * rng.uniform(-1, 1, n)) + rng.normal(size=n)
+        x_b[::5] = x_a[::5]  # K undefined: no turn between the poses
+        full = arm_offsets(o, rocker_a, rocker_b, x_a, x_b)
+        low, high, finite = offset_bounds(o, rocker_a, rocker_b, x_a, x_b)
+        np.testing.assert_array_equal(low, full.low)
+        np.testing.assert_array_equal(high, full.high)
+        np.testing.assert_array_equal(finite, full.finite)

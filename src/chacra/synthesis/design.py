@@ -27,12 +27,12 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import DEFAULT_REACH, connection_regions
-from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
+from chacra.synthesis.trimmers import crank_directions, offset_bounds, trimmer_lengths
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
@@ -755,12 +755,12 @@ class _Designer:
                         continue
                     # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
                     # the middle, and a quarter either side of it gives the search two alternatives
-                    bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], points.attach_a,
-                                         points.attach_b)
-                    gamma = bounds.low + _FRACTIONS * (bounds.high - bounds.low)  # (fractions, points)
+                    low, high, finite = offset_bounds(o, rocker.direction[0], rocker.direction[pose_b_index],
+                                                      points.attach_a, points.attach_b)
+                    gamma = low + _FRACTIONS * (high - low)  # (fractions, points)
                     # K passes through infinity where the bounds are not finite
                     found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
-                                               pose_b_index, parent.progress, usable=bounds.finite)
+                                               pose_b_index, parent.progress, usable=finite)
                     if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
                         # no interval gives a long enough arm K: also try offsets all around
                         found += self.evaluate_arms(connection, connector, o, _OFFSETS, points, rocker,

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["trimmer_lengths", "crank_directions", "rocker_arm_length", "ArmOffsets", "arm_offsets"]
+__all__ = ["trimmer_lengths", "crank_directions", "rocker_arm_length", "ArmOffsets", "arm_offsets",
+           "offset_bounds"]
 
 
 def trimmer_lengths(distance_a, distance_b):
@@ -139,6 +140,30 @@ def arm_offsets(o, rocker_a, rocker_b, x_a, x_b) -> ArmOffsets:
     """
     o, rocker_a, rocker_b, x_a, x_b = (np.asarray(v, dtype=complex) for v in (o, rocker_a, rocker_b, x_a, x_b))
     shape = np.broadcast_shapes(o.shape, rocker_a.shape, rocker_b.shape, x_a.shape, x_b.shape)
+    low, high, middle, arm, finite = _offsets(o, rocker_a, rocker_b, x_a, x_b)
+    coupler = np.abs(o + arm * rocker_a * np.exp(1j * middle) - x_a)
+    low, high, middle, arm, coupler, finite = (np.broadcast_to(v, shape) if np.shape(v) != shape else v
+                                               for v in (low, high, middle, arm, coupler, finite))
+    return ArmOffsets(low, high, _wrap(middle), arm, coupler, finite)
+
+
+def offset_bounds(o, rocker_a, rocker_b, x_a: np.ndarray, x_b: np.ndarray):
+    """The bounds of :func:`arm_offsets` and whether K stays finite between them, for arrays of points.
+
+    The same values as ``arm_offsets(...).low``, ``.high`` and ``.finite``, without the rest: ``o``,
+    ``rocker_a`` and ``rocker_b`` are complex scalars, ``x_a`` and ``x_b`` complex arrays (n,).
+
+    Returns
+    -------
+    low, high : ndarray (n,)
+    finite : ndarray of bool (n,)
+    """
+    low, high, _, _, finite = _offsets(o, rocker_a, rocker_b, x_a, x_b)
+    return low, high, finite
+
+
+def _offsets(o, rocker_a, rocker_b, x_a, x_b):
+    """low, high, middle (not wrapped), arm at the middle and finite, as described in :func:`arm_offsets`."""
     toward_a, toward_b = x_a - o, x_b - o
     ratio_a, ratio_b = toward_a / rocker_a, toward_b / rocker_b
     gamma_a, gamma_b = np.arctan2(ratio_a.imag, ratio_a.real), np.arctan2(ratio_b.imag, ratio_b.real)
@@ -147,7 +172,8 @@ def arm_offsets(o, rocker_a, rocker_b, x_a, x_b) -> ArmOffsets:
     high = gamma_a + np.pi + np.minimum(delta, 0.0)
     middle = 0.5 * (low + high)
     # rocker_arm_length at offset gamma, what does not depend on gamma computed once
-    numerator = np.abs(toward_a) ** 2 - np.abs(toward_b) ** 2
+    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
+    numerator = distance_a ** 2 - distance_b ** 2
 
     def arm_at(gamma):
         turn = np.exp(1j * gamma)
@@ -158,15 +184,14 @@ def arm_offsets(o, rocker_a, rocker_b, x_a, x_b) -> ArmOffsets:
     # K < 0 in the middle: the arm that works there points the other way, on the opposite interval
     first = arm_at(middle)
     flip = first < 0
-    low, high, middle = (np.where(flip, v + np.pi, v) for v in (low, high, middle))
-    arm = np.where(flip, arm_at(middle), first) if flip.any() else first  # unchanged where not flipped
+    if flip.any():
+        low, high, middle = (np.where(flip, v + np.pi, v) for v in (low, high, middle))
+        arm = np.where(flip, arm_at(middle), first)  # unchanged where not flipped
+    else:
+        arm = first
     # K's length is (|v_a|^2 - |v_b|^2) / (2 f(gamma)) with f sinusoidal: it stays finite over the
     # interval (shorter than half a turn) exactly when f keeps its sign at both ends
-    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
     at_low = 2.0 * (distance_a * np.cos(low - gamma_a) - distance_b * np.cos(low - gamma_b))
     at_high = 2.0 * (distance_a * np.cos(high - gamma_a) - distance_b * np.cos(high - gamma_b))
     finite = np.isfinite(arm) & (np.sign(at_low) == np.sign(at_high)) & (np.abs(delta) < np.pi)
-    coupler = np.abs(o + arm * rocker_a * np.exp(1j * middle) - x_a)
-    low, high, middle, arm, coupler, finite = (np.broadcast_to(v, shape) if np.shape(v) != shape else v
-                                               for v in (low, high, middle, arm, coupler, finite))
-    return ArmOffsets(low, high, _wrap(middle), arm, coupler, finite)
+    return low, high, middle, arm, finite
