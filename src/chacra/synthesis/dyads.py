@@ -8,6 +8,7 @@ about ``pivot`` and at distance L from the arm's end.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -132,7 +133,7 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     rows = None
     if min_margin_deg is not None:
         valid &= margin >= min_margin_deg
-        valid[valid] = ~_turns_both_ways(offsets[valid], radius[valid, 0], pose_b_index)
+        valid[valid] = ~_turns_both_ways(offsets[valid], radius[valid, 0], pose_b_index, monotonic_slack)
         if not valid.all():
             rows = np.flatnonzero(valid)
             offsets, start = offsets[rows], start[rows]
@@ -154,16 +155,23 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     return RotorMotion(valid, margin, sweep, branch[:, 0])
 
 
-def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int) -> np.ndarray:
+def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int, slack: float) -> np.ndarray:
     """Rows (N,) whose rotor clearly turns one way and the other way between pose a and pose b (or back).
 
     ``offsets`` (N, S) are the attachment point less the pivot, ``radius`` (N,) their length. A step's
-    cross product has the sign of its turn and is at most ``|turn| radius^2``: a step whose cross
-    product exceeds ``1e-7 radius^2`` turns by more than 1e-7 radians, far beyond the slack of
-    :func:`drive_rotor`'s monotonic test (1e-9 of the sweep), so such rows can never pass it.
+    cross product has the sign of its turn and is at most ``|turn| radius^2``. :func:`drive_rotor`'s
+    monotonic test allows steps against the motion of ``slack |total|``, and ``|total|`` (the unwrapped
+    turn to pose b, each step below half a turn) is below ``pi (S - 1)``: a row with one step whose cross
+    product exceeds twice that bound times ``radius^2`` and another as far below it turns clearly both
+    ways, whichever way its total goes, and can never pass that test.
     """
-    cross = offsets.real[:, :-1] * offsets.imag[:, 1:]
-    cross -= offsets.imag[:, :-1] * offsets.real[:, 1:]
-    cross[:, pose_b_index:] *= -1.0  # on the way back the rotor turns the other way
-    clear = 1e-7 * (radius * radius)[:, None]
-    return (cross > clear).any(axis=1) & (cross < -clear).any(axis=1)
+    real, imag = offsets.real, offsets.imag
+    cross = real[:, :-1] * imag[:, 1:]
+    cross -= imag[:, :-1] * real[:, 1:]
+    clear = (2.0 * slack * math.pi * offsets.shape[1] + 1e-12) * (1.0 + 1e-9) * (radius * radius)
+    if not 0 < pose_b_index < cross.shape[1]:  # no way out or no way back: one direction throughout
+        return (cross.max(axis=1, initial=-np.inf) > clear) & (cross.min(axis=1, initial=np.inf) < -clear)
+    out, back = cross[:, :pose_b_index], cross[:, pose_b_index:]  # on the way back the rotor turns the other way
+    ahead = (out.max(axis=1) > clear) | (back.min(axis=1) < -clear)
+    astern = (out.min(axis=1) < -clear) | (back.max(axis=1) > clear)
+    return ahead & astern
