@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, meet_rotor, side_of
 from chacra.synthesis.trimmers import crank_directions, trimmer_lengths
 
 
@@ -210,3 +210,22 @@ def test_drive_rotor_screen_drops_a_rotor_that_turns_back_before_pose_b():
     screened = drive_rotor(pivot, x_a, x_b, wobbling, coupler, half, min_margin_deg=0.0)
     assert not plain.valid[0] and not screened.valid[0]
     assert np.isnan(screened.sweep[0]).all()  # dropped before its sweep was computed
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), count=st.integers(1, 40), rocking=st.booleans(),
+       minimum=st.one_of(st.none(), st.floats(0.0, 50.0)))
+def test_meet_rotor_then_sweeps_is_drive_rotor(seed, count, rocking, minimum):
+    """drive_rotor is meet_rotor and the sweeps of its hopeful rows; sweeps of any rows, in any batches, agree."""
+    half = 30
+    pivot, x_a, x_b, arm_end, coupler = _random_drives(seed, count, half, rocking)
+    motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum)
+    meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum)
+    np.testing.assert_array_equal(meeting.margin_deg, motion.margin_deg)
+    np.testing.assert_array_equal(meeting.branch, motion.branch)
+    rows = np.flatnonzero(meeting.hopeful)
+    for batch in (rows, rows[::-1], rows[: len(rows) // 2]):
+        moves, sweep = meeting.sweeps(batch, half)
+        np.testing.assert_array_equal(moves, motion.valid[batch])
+        np.testing.assert_array_equal(sweep[moves], motion.sweep[batch][moves])
+    assert not motion.valid[~meeting.hopeful].any()

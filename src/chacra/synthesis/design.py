@@ -27,7 +27,7 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, side_of
+from chacra.synthesis.dyads import circle_meet, drive_rotor, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -678,30 +678,41 @@ class _Designer:
         minimum_margin = self.options.min_transmission_deg
         reach = (crank * direction_a)[:, None]
         arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
-        valid = motion.valid & (motion.margin_deg >= minimum_margin)
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
+        # not need the sweep, so only the best of them are unwrapped, best first, until enough are found
+        # far enough apart (as _spread_top picks among the rows that work)
+        candidates = np.flatnonzero(meeting.hopeful & (shortest >= self.minimum))
+        scores = (_score(meeting.margin_deg[candidates], shortest[candidates], self.hardware.min_hole_distance,
+                         coupler[candidates], self.extent, connector.kind == "pin", compact=self.compact)
+                  - _lever_penalty(points.lever[candidates], shortest[candidates], self.hardware.min_hole_distance))
+        order = np.argsort(-scores, kind="stable")
+        valid = np.zeros(len(o), dtype=bool)  # what is known to work (drive_rotor's valid, where computed)
+        if not len(candidates):  # none can be chosen: the sweeps only tell note_short the longest that works
+            rows = np.flatnonzero(meeting.hopeful)
+            valid[rows] = meeting.sweeps(rows, pose_b_index)[0]
+        chosen: list[tuple[int, np.ndarray]] = []  # (position in candidates, sweep)
+        position, chunk = 0, max(4 * limit, 16)
+        while position < len(order) and len(chosen) < limit:
+            batch = order[position: position + chunk]
+            position, chunk = position + chunk, 2 * chunk
+            moves, sweeps = meeting.sweeps(candidates[batch], pose_b_index)
+            valid[candidates[batch]] = moves
+            for j, moving, sweep in zip(batch.tolist(), moves.tolist(), sweeps):
+                if moving and all(abs(o[candidates[j]] - o[candidates[i]]) >= 6.0 for i, _ in chosen):
+                    chosen.append((j, sweep))
+                    if len(chosen) == limit:
+                        break
         self.note_short(connection, shortest, valid)
-        ok = valid & (shortest >= self.minimum)
-        if not ok.any():
-            return []
-        # only the rows that work are scored (the others are never chosen)
-        o, x_a, x_b, crank, coupler, direction_a, turn, shortest, motor, sweep, margin = (
-            v[ok] for v in (o, x_a, x_b, crank, coupler, direction_a, turn, shortest, motor, motion.sweep,
-                            motion.margin_deg))
-        points = points.take(ok)
-        scores = _score(margin, shortest, self.hardware.min_hole_distance, coupler, self.extent,
-                        connector.kind == "pin", compact=self.compact) - _lever_penalty(points.lever, shortest,
-                                                                                   self.hardware.min_hole_distance)
-        progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
-        ok = np.ones(len(scores), dtype=bool)
         results = []
-        for k in _spread_top(ok, scores, o, limit):
-            frames = connector_frames(connector, frame_a, sweep[k])
+        for j, sweep in chosen:
+            k = candidates[j]
+            frames = connector_frames(connector, frame_a, sweep)
             placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
                                   complex(points.rocker_pivots[k]), complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
-                                  float(margin[k]), progress[k], float(scores[k]), float(turn[k]),
-                                  float(shortest[k]), float(points.lever[k]),
+                                  float(meeting.margin_deg[k]), sweep / sweep[pose_b_index], float(scores[j]),
+                                  float(turn[k]), float(shortest[k]), float(points.lever[k]),
                                   complex(points.rocker_pivots[k]) if connector.kind == "pin" else None)
             results.append((placement, np.array(motor[k])))
         return results

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "drive_rotor", "circle_meet", "finite"]
+__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "finite"]
 
 _LARGEST = np.finfo(float).max
 
@@ -81,24 +81,57 @@ class RotorMotion:
     branch: np.ndarray
 
 
-def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
-                min_margin_deg: float | None = None) -> RotorMotion:
-    """Drive rotors through bars of length ``coupler`` from arm ends ``arm_end``.
+@dataclass(frozen=True, eq=False)
+class RotorMeeting:
+    """Where bar L holds N rotors at every motor sample: the first half of :func:`drive_rotor`.
 
-    Parameters
+    Attributes
     ----------
-    pivot, x_a, x_b : complex arrays, shape (N,)
-        Rotor pivot and attachment point in poses a and b (parent frame).
-    arm_end : complex array, shape (N, S)
-        The driving arm's end at every motor sample; sample 0 is pose a.
-    coupler : array, shape (N,)
-    pose_b_index : int
-        The sample at which the motor reaches pose b.
-    min_margin_deg : float, optional
-        When given, only rows that may be valid with at least this margin get their sweep (the others
-        are marked not valid, their sweep NaN): rows that fail to close, miss a pose, keep a smaller
-        margin, or whose rotor clearly turns both ways on its way to pose b (or back) are not unwrapped.
-        ``valid & (margin_deg >= min_margin_deg)`` and the sweep of those rows are the same as without.
+    hopeful : ndarray of bool, shape (N,)
+        Closes at every sample, starts in pose a and reaches pose b (with a minimum margin, also keeps
+        it and does not clearly turn both ways): the rows whose sweep may make them valid.
+    margin_deg : ndarray, shape (N,)
+        Smallest transmission angle at ``x`` over the cycle.
+    branch : ndarray, shape (N,)
+    offsets : complex ndarray, shape (N, S)
+        The attachment point less the rotor's pivot at every sample.
+    start : complex ndarray, shape (N, 1)
+        The same in pose a, ``x_a - pivot``.
+    """
+
+    hopeful: np.ndarray
+    margin_deg: np.ndarray
+    branch: np.ndarray
+    offsets: np.ndarray
+    start: np.ndarray
+
+    def sweeps(self, rows: np.ndarray, pose_b_index: int, monotonic_slack: float = 1e-9):
+        """The sweep of the rotors ``rows`` (int array, (n,)) and whether each moves monotonically between the poses.
+
+        Returns
+        -------
+        moves : ndarray of bool, shape (n,)
+            Its rotation from pose a runs one way to pose b (and more than a microradian), then back.
+        sweep : ndarray, shape (n, S)
+            Rotor rotation from pose a at each sample (radians), row by row the same for any ``rows``.
+        """
+        turned = self.offsets[rows] / self.start[rows]
+        sweep = _unwrapped(np.arctan2(turned.imag, turned.real))
+        total = sweep[:, pose_b_index]
+        steps = sweep[:, 1:] - sweep[:, :-1]
+        steps *= np.sign(total)[:, None]
+        slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
+        monotonic = ((steps[:, :pose_b_index] >= -slack).all(axis=1)
+                     & (steps[:, pose_b_index:] <= slack).all(axis=1))
+        return monotonic & (np.abs(total) > 1e-6), sweep
+
+
+def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
+               min_margin_deg: float | None = None) -> RotorMeeting:
+    """The first half of :func:`drive_rotor` (same parameters): where bar L holds each rotor, and its margin.
+
+    :func:`drive_rotor` is ``meet_rotor`` and then :meth:`RotorMeeting.sweeps` of the hopeful rows; a
+    caller that needs the sweeps of a few rows only (the best by margin, say) asks for those.
     """
     pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
     start = x_a - pivot
@@ -128,31 +161,44 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     least = sine.min(axis=1)
     least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
     margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
-    valid = closes & arrives & starts
+    hopeful = closes & arrives & starts
     offsets = x - pivot
-    rows = None
     if min_margin_deg is not None:
-        valid &= margin >= min_margin_deg
-        valid[valid] = ~_turns_both_ways(offsets[valid], radius[valid, 0], pose_b_index, monotonic_slack)
-        if not valid.all():
-            rows = np.flatnonzero(valid)
-            offsets, start = offsets[rows], start[rows]
-    turned = offsets / start
-    sweep = _unwrapped(np.arctan2(turned.imag, turned.real))
-    total = sweep[:, pose_b_index]
-    steps = sweep[:, 1:] - sweep[:, :-1]
-    steps *= np.sign(total)[:, None]
-    slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
-    monotonic = (steps[:, :pose_b_index] >= -slack).all(axis=1) & (steps[:, pose_b_index:] <= slack).all(axis=1)
-    moves = monotonic & (np.abs(total) > 1e-6)
-    if rows is not None:
-        valid[rows] = moves
-        full = np.full(arm_end.shape, np.nan)
-        full[rows] = sweep
-        sweep = full
-    else:
-        valid &= moves
-    return RotorMotion(valid, margin, sweep, branch[:, 0])
+        hopeful &= margin >= min_margin_deg
+        hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
+    return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
+
+
+def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
+                min_margin_deg: float | None = None) -> RotorMotion:
+    """Drive rotors through bars of length ``coupler`` from arm ends ``arm_end``.
+
+    Parameters
+    ----------
+    pivot, x_a, x_b : complex arrays, shape (N,)
+        Rotor pivot and attachment point in poses a and b (parent frame).
+    arm_end : complex array, shape (N, S)
+        The driving arm's end at every motor sample; sample 0 is pose a.
+    coupler : array, shape (N,)
+    pose_b_index : int
+        The sample at which the motor reaches pose b.
+    min_margin_deg : float, optional
+        When given, only rows that may be valid with at least this margin get their sweep (the others
+        are marked not valid, their sweep NaN): rows that fail to close, miss a pose, keep a smaller
+        margin, or whose rotor clearly turns both ways on its way to pose b (or back) are not unwrapped.
+        ``valid & (margin_deg >= min_margin_deg)`` and the sweep of those rows are the same as without.
+    """
+    meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_margin_deg)
+    valid = meeting.hopeful
+    if min_margin_deg is None or valid.all():
+        moves, sweep = meeting.sweeps(slice(None), pose_b_index, monotonic_slack)
+        return RotorMotion(valid & moves, meeting.margin_deg, sweep, meeting.branch)
+    rows = np.flatnonzero(valid)
+    moves, sweep = meeting.sweeps(rows, pose_b_index, monotonic_slack)
+    valid[rows] = moves
+    full = np.full(arm_end.shape, np.nan)
+    full[rows] = sweep
+    return RotorMotion(valid, meeting.margin_deg, full, meeting.branch)
 
 
 def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int, slack: float) -> np.ndarray:
