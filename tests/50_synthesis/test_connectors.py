@@ -312,3 +312,19 @@ def test_the_fold_over_rule():
     assert _folds(pivot, tip, second_pivot, second_tip).tolist() == [True]
     assert _folds(pivot, tip[:, :2], second_pivot, second_tip[:, :2]).tolist() == [False]
     assert _folds(pivot, tip[:, 2:], second_pivot, second_tip[:, 2:]).tolist() == [False]
+
+
+def test_find_connectors_limit_keeps_the_best_and_the_draws():
+    """With a limit, the first connectors are the same objects' values, and the generator ends in the same state."""
+    from chacra.examples import chain_character, example
+
+    for character in (example("dragon-neck"), chain_character(4, link_length=80.0, link_width=30.0)):
+        for connection in character.connections:
+            every_rng, limited_rng = np.random.default_rng(5), np.random.default_rng(5)
+            every, pole = find_connectors(character, connection, rng=every_rng)
+            limited, limited_pole = find_connectors(character, connection, rng=limited_rng, limit=2)
+            assert limited_pole == pole
+            two_bars = [c for c in every if c.kind != "pin"]
+            assert [c for c in limited if c.kind != "pin"] == two_bars[:2]
+            assert [c for c in limited if c.kind == "pin"] == [c for c in every if c.kind == "pin"]
+            assert limited_rng.bit_generator.state == every_rng.bit_generator.state

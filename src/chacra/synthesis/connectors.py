@@ -309,7 +309,8 @@ def _coupling_paths(pivot, tip_a, second_pivot, second_tip_a, sweep, branch, min
 
 def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, frame_a: Frame, frame_b: Frame,
                         rng: np.random.Generator, pairs: int, min_transmission_deg: float,
-                        min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None) -> list[Connector]:
+                        min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None,
+                        limit: int | None = None) -> list[Connector]:
     pivots, tips, at_a, at_b = _bars(regions, frame_a, frame_b, min_bar)
     pivot_spacing, tip_spacing = spacing or (min_bar, min_bar)
     count = len(pivots)
@@ -331,7 +332,7 @@ def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, fram
     crossing = _crossing(pivots[first], at_a[first], pivots[second], at_a[second])
     chosen = np.nonzero(good)[0]
     found = []
-    for k in chosen[np.argsort(_two_bar_ranks(margin[chosen], sweep[chosen]), kind="stable")].tolist():
+    for k in chosen[np.argsort(_two_bar_ranks(margin[chosen], sweep[chosen]), kind="stable")][:limit].tolist():
         kind = "cross" if crossing[k] else "parallel"
         found.append(Connector(kind, connection.parent, connection.child, complex(pivots[first[k]]),
                                complex(tips[first[k]]), float(sweep[k]), complex(pivots[second[k]]),
@@ -438,7 +439,8 @@ def _two_bar_ranks(margin_deg: np.ndarray, sweep: np.ndarray) -> np.ndarray:
 
 def find_connectors(character: Character, connection: Connection, *, rng: np.random.Generator | None = None,
                     pairs: int = 400, min_transmission_deg: float = 20.0, regions: ConnectionRegions | None = None,
-                    two_bars: bool = True, min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None):
+                    two_bars: bool = True, min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None,
+                    limit: int | None = None):
     """Candidate connectors for one connection, best first, with what was found about the motion.
 
     Parameters
@@ -458,6 +460,9 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
         two holes of one part (:attr:`chacra.hardware.Hardware.min_hole_distance`).
     spacing : (float, float), optional
         The least distance between the two bars' pivots and between their tips, when not ``min_bar``.
+    limit : int, optional
+        At most this many exact two-bar couplings are returned (the best; default: all). The random
+        draws, and so the generator's state afterwards, do not depend on it.
 
     Returns
     -------
@@ -475,7 +480,7 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
     found = [pin] if pin is not None else []
     if two_bars or pin is None:
         found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg,
-                                     min_bar, spacing)
+                                     min_bar, spacing, limit)
     if not found:
         budget = pose_b_tolerance(character.largest_extent())
         points = carried_points(character, connection.child)

@@ -547,7 +547,8 @@ class _Designer:
                 regions = connection_regions(self.character, connection)
                 found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
                                               min_transmission_deg=self.options.min_transmission_deg,
-                                              two_bars=stage == 1, min_bar=self.minimum)
+                                              two_bars=stage == 1, min_bar=self.minimum,
+                                              limit=_TWO_BAR_CANDIDATES)  # no more are ever tried
                 self.shared[known] = (regions, found, pole, generator.state)
             self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
                                     else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
