@@ -46,6 +46,7 @@ _OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
 _LEVER_DIRECTIONS = 16
 _LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
+_LEVER_UNITS = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))  # levers' directions
 _LEVER_LONGEST = (15.0, 0.3)  # a lever sticks out at most the larger of 15 mm and 0.3 times its part's size
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
@@ -293,8 +294,7 @@ def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray
     Which direction works depends on where the driving arm can sit, so every direction is offered;
     the caller keeps those beyond the outline.
     """
-    directions = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))
-    return np.concatenate([tip + directions * reach * factor for factor in _LEVER_REACH])
+    return np.concatenate([tip + _LEVER_UNITS * reach * factor for factor in _LEVER_REACH])
 
 
 def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
