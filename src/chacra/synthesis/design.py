@@ -806,11 +806,11 @@ class _Designer:
         v_a, v_b = x_a - o, x_b - o
         numerator = np.abs(v_a) ** 2 - np.abs(v_b) ** 2
         denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            arm = np.where(np.abs(denominator) > 1e-12, numerator / denominator, np.nan)
-            flip = arm < 0
-            arm = np.abs(arm)
-            keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent)
+        with np.errstate(divide="ignore", invalid="ignore"):  # K where the denominator does not vanish
+            ratio = numerator / denominator
+            size = np.abs(ratio)
+            # (a NaN or infinite K fails the comparisons)
+            keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
         if usable is not None:
             keep &= usable
         # from here on only the rows kept so far (the same values, computed on fewer rows)
@@ -821,8 +821,7 @@ class _Designer:
         else:
             gamma, turn, direction_a, direction_b = (v.ravel()[rows] for v in (gamma, turn, direction_a,
                                                                               direction_b))
-        x_a, x_b, arm, flip = x_a[index], x_b[index], arm.ravel()[rows], flip.ravel()[rows]
-        gamma = np.where(flip, gamma + math.pi, gamma)
+        x_a, x_b, arm, flip = x_a[index], x_b[index], size.ravel()[rows], ratio.ravel()[rows] < 0
         turn = np.where(flip, -turn, turn)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
         keep = coupler > _RELAXED_ARM
@@ -845,13 +844,16 @@ class _Designer:
         else:
             # none is long enough: the longest are simulated only to tell how short they fall (note_short),
             # and those no longer than the longest found before cannot change what it tells
-            chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
             known = self.short.get(connection.child)
+            if known is not None and known.longest >= self.minimum:
+                return []
+            chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
             chosen = chosen[shortest[chosen] > (known.longest if known is not None else 0.0)]
         if not len(chosen):
             return []
-        gamma, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, turn, x_a, x_b, arm, coupler,
-                                                                              shortest))
+        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, flip, turn, x_a, x_b, arm,
+                                                                                    coupler, shortest))
+        gamma = np.where(flip, gamma + math.pi, gamma)
         index = index[chosen]
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
