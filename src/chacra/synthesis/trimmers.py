@@ -167,7 +167,7 @@ def _offsets(o, rocker_a, rocker_b, x_a, x_b):
     toward_a, toward_b = x_a - o, x_b - o
     ratio_a, ratio_b = toward_a / rocker_a, toward_b / rocker_b
     gamma_a, gamma_b = np.arctan2(ratio_a.imag, ratio_a.real), np.arctan2(ratio_b.imag, ratio_b.real)
-    delta = _wrap(gamma_b - gamma_a)
+    delta = np.mod(gamma_b - gamma_a + math.pi, 2 * math.pi) - math.pi  # _wrap
     low = gamma_a + np.maximum(delta, 0.0)
     high = gamma_a + np.pi + np.minimum(delta, 0.0)
     middle = 0.5 * (low + high)
@@ -190,8 +190,8 @@ def _offsets(o, rocker_a, rocker_b, x_a, x_b):
     else:
         arm = first
     # K's length is (|v_a|^2 - |v_b|^2) / (2 f(gamma)) with f sinusoidal: it stays finite over the
-    # interval (shorter than half a turn) exactly when f keeps its sign at both ends
-    at_low = 2.0 * (distance_a * np.cos(low - gamma_a) - distance_b * np.cos(low - gamma_b))
-    at_high = 2.0 * (distance_a * np.cos(high - gamma_a) - distance_b * np.cos(high - gamma_b))
+    # interval (shorter than half a turn) exactly when f keeps its sign at both ends (f / 2 here: the same sign)
+    at_low = distance_a * np.cos(low - gamma_a) - distance_b * np.cos(low - gamma_b)
+    at_high = distance_a * np.cos(high - gamma_a) - distance_b * np.cos(high - gamma_b)
     finite = np.isfinite(arm) & (np.sign(at_low) == np.sign(at_high)) & (np.abs(delta) < np.pi)
     return low, high, middle, arm, finite
