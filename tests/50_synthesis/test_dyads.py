@@ -214,13 +214,13 @@ def test_drive_rotor_screen_drops_a_rotor_that_turns_back_before_pose_b():
 
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2 ** 31), count=st.integers(1, 40), rocking=st.booleans(),
-       minimum=st.one_of(st.none(), st.floats(0.0, 50.0)))
-def test_meet_rotor_then_sweeps_is_drive_rotor(seed, count, rocking, minimum):
+       minimum=st.one_of(st.none(), st.floats(0.0, 50.0)), both_ways=st.booleans())
+def test_meet_rotor_then_sweeps_is_drive_rotor(seed, count, rocking, minimum, both_ways):
     """drive_rotor is meet_rotor and the sweeps of its hopeful rows; sweeps of any rows, in any batches, agree."""
     half = 30
     pivot, x_a, x_b, arm_end, coupler = _random_drives(seed, count, half, rocking)
     motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum)
-    meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum)
+    meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=minimum, both_ways=both_ways)
     np.testing.assert_array_equal(meeting.margin_deg, motion.margin_deg)
     np.testing.assert_array_equal(meeting.branch, motion.branch)
     rows = np.flatnonzero(meeting.hopeful)

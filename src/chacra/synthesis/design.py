@@ -679,7 +679,8 @@ class _Designer:
         minimum_margin = self.options.min_transmission_deg
         reach = (crank * direction_a)[:, None]
         arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
-        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin,
+                             both_ways=False)  # few rows are swept
         # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
         # not need the sweep, so only the best of them are unwrapped, best first, until enough are found
         # far enough apart (as _spread_top picks among the rows that work)

@@ -89,7 +89,8 @@ class RotorMeeting:
     ----------
     hopeful : ndarray of bool, shape (N,)
         Closes at every sample, starts in pose a and reaches pose b (with a minimum margin, also keeps
-        it and does not clearly turn both ways): the rows whose sweep may make them valid.
+        it and, unless asked not to check, does not clearly turn both ways): the rows whose sweep may
+        make them valid.
     margin_deg : ndarray, shape (N,)
         Smallest transmission angle at ``x`` over the cycle.
     branch : ndarray, shape (N,)
@@ -127,11 +128,13 @@ class RotorMeeting:
 
 
 def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
-               min_margin_deg: float | None = None) -> RotorMeeting:
+               min_margin_deg: float | None = None, both_ways: bool = True) -> RotorMeeting:
     """The first half of :func:`drive_rotor` (same parameters): where bar L holds each rotor, and its margin.
 
     :func:`drive_rotor` is ``meet_rotor`` and then :meth:`RotorMeeting.sweeps` of the hopeful rows; a
-    caller that needs the sweeps of a few rows only (the best by margin, say) asks for those.
+    caller that needs the sweeps of a few rows only (the best by margin, say) asks for those, and may
+    pass ``both_ways=False``: rows that turn both ways are then left hopeful (their sweeps say they do
+    not move monotonically), which saves the screen when most rows are never swept.
     """
     pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
     start = x_a - pivot
@@ -165,6 +168,7 @@ def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_s
     offsets = x - pivot
     if min_margin_deg is not None:
         hopeful &= margin >= min_margin_deg
+    if min_margin_deg is not None and both_ways:
         hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
     return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
 
