@@ -501,6 +501,8 @@ class _Designer:
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
         self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
+        self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
+        self.pole_cache: dict[str, complex] = {}  # see pole
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -517,6 +519,13 @@ class _Designer:
                                                self.polygon(connection.child)))
             self.attach_cache[key] = found
         return found[1]
+
+    def relative_frames(self, connection: Connection) -> tuple[Frame, Frame]:
+        """:func:`relative_frames` of a connection (the child in the parent's frame in both poses), computed once."""
+        found = self.frame_cache.get(connection.child)
+        if found is None:
+            found = self.frame_cache[connection.child] = relative_frames(self.character, connection)
+        return found
 
     def polygon(self, component: str) -> shapely.Polygon:
         """The component's outline as a shapely polygon, made once per component."""
@@ -571,7 +580,7 @@ class _Designer:
         shortfall = self.short.get(connection.child)
         if shortfall is None or shortfall.longest <= 0 or shortfall.longest >= self.minimum:
             return
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         turn = _turn(frame_a, frame_b)
         hardware = self.hardware
         fix = cheapest_fix(shortfall.longest, turn, hardware)
@@ -597,7 +606,7 @@ class _Designer:
         at that motor angle are tried, turning either way, away from the motor's gear.
         """
         root = self.character.component(connection.parent)
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         results = []
         for reach in self.lever_reaches(connection, math.pi):
             for stage in (0, 1):
@@ -635,7 +644,7 @@ class _Designer:
         reaches: list[float | None] = [None]
         if not self.options.levers:
             return reaches
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         turn = abs(_turn(frame_a, frame_b))
         if turn < 1e-3:
             return reaches
@@ -751,7 +760,7 @@ class _Designer:
         return Rocker(child, found, direction, margin, alpha_deg, complex(r), levers)
 
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         o = parent.rocker_pivot  # in the frame of the part that carries the rocker
         swing = float(np.angle(rocker.direction[pose_b_index] / rocker.direction[0]))
         results = []
@@ -914,7 +923,7 @@ class _Designer:
         parent = placement.connection.parent
         rotation, translation = placement.frames
         alpha = math.radians(alpha_deg)
-        frame_a, frame_b = relative_frames(character, placement.connection)
+        frame_a, frame_b = self.relative_frames(placement.connection)
         theta = max(abs(_turn(frame_a, frame_b)), 1e-3)
         pole = self.pole(placement.connection)
         pin = complex(apply(frame_a, pole))  # the part's pin, parent frame, pose a
@@ -966,7 +975,7 @@ class _Designer:
         bar_n = np.minimum(d_a, d_b) - bar_m  # N is about as long as the pivots are apart, less M
         children = [self.pole(c) for c in character.children(component)]
         swing = math.sin(math.pi / 2 - alpha)
-        turns = [abs(_turn(*relative_frames(character, c))) for c in character.children(component)]
+        turns = [abs(_turn(*self.relative_frames(c))) for c in character.children(component)]
         reach = np.min([np.abs(pivots - c) * math.sin(max(t, 1e-3) / 2) / swing
                         for c, t in zip(children, turns)], axis=0) if children else np.full(len(pivots), np.inf)
         value = np.minimum(np.minimum(bar_m, bar_n), reach[:, None])
@@ -989,11 +998,16 @@ class _Designer:
 
     def pole(self, connection: Connection) -> complex:
         """The pole of a connection's displacement, in the child's frame (its pin, for a pin connector)."""
-        frame_a, frame_b = relative_frames(self.character, connection)
+        if connection.child in self.pole_cache:
+            return self.pole_cache[connection.child]
+        frame_a, frame_b = self.relative_frames(connection)
         rotation, translation = compose(frame_b, invert(frame_a))
         if abs(1 - rotation) < 1e-9:
-            return complex(np.mean(to_complex(self.character.component(connection.child).outline)))
-        return complex(apply(invert(frame_a), translation / (1 - rotation)))
+            pole = complex(np.mean(to_complex(self.character.component(connection.child).outline)))
+        else:
+            pole = complex(apply(invert(frame_a), translation / (1 - rotation)))
+        self.pole_cache[connection.child] = pole
+        return pole
 
     def rocker_options(self, component: str, placement: Placement, pose_b_index: int):
         """The rockers worth trying on ``component`` with their children's candidates, best first.
