@@ -27,7 +27,7 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, meet_rotor, side_of
+from chacra.synthesis.dyads import circle_meet, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -868,15 +868,20 @@ class _Designer:
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
-        valid = motion.valid & (motion.margin_deg >= minimum_margin)
+        # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        rows = np.flatnonzero(meeting.hopeful)
+        moves, sweep = meeting.sweeps(rows, pose_b_index)
+        valid = np.zeros(len(x_a), dtype=bool)
+        valid[rows[moves]] = True
         self.note_short(connection, shortest, valid)
-        ok = valid & (shortest >= self.minimum)
-        if not ok.any():
+        works = moves & (shortest[rows] >= self.minimum)
+        if not works.any():
             return []
         # only the rows that work are scored (the others are never chosen)
-        gamma, turn, x_a, x_b, arm, coupler, shortest, sweep, margin = (
-            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, motion.sweep, motion.margin_deg))
+        ok, sweep = rows[works], sweep[works]
+        gamma, turn, x_a, x_b, arm, coupler, shortest, margin = (
+            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, meeting.margin_deg))
         points = points.take(index[ok])
         progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
