@@ -27,12 +27,12 @@ from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, drive_rotor, finite, side_of
+from chacra.synthesis.dyads import circle_meet, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import DEFAULT_REACH, connection_regions
-from chacra.synthesis.trimmers import arm_offsets, crank_directions, rocker_arm_length, trimmer_lengths
+from chacra.synthesis.trimmers import crank_directions, offset_bounds, trimmer_lengths
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
@@ -46,12 +46,18 @@ _OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
 _LEVER_DIRECTIONS = 16
 _LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
+_LEVER_UNITS = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))  # levers' directions
 _LEVER_LONGEST = (15.0, 0.3)  # a lever sticks out at most the larger of 15 mm and 0.3 times its part's size
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
 _ARM_ANGLES = 36  # offsets tried all around when no interval of offsets works whole
 _ARM_FRACTIONS = (0.5, 0.25, 0.75)  # where in the interval of offsets (low to high) arm K is tried
 _TWO_BAR_CANDIDATES = 3
+# the offsets of arm K from bar M tried all around, (offsets, 1): half a step off bar M's direction, so that an arm
+# never lies exactly along M or against it (a rocker whose three holes are in line is a degenerate plate)
+_OFFSETS = ((np.arange(_ARM_ANGLES) + 0.5) * (2 * math.pi / _ARM_ANGLES))[:, None]
+_OFFSET_TURNS = np.exp(1j * _OFFSETS)
+_FRACTIONS = np.array(_ARM_FRACTIONS)[:, None]
 _SMALL_GEARS = GearSpec(1.25, 20)  # the gears of a crowded root
 
 
@@ -267,9 +273,13 @@ def _nearest(points: np.ndarray, holes) -> np.ndarray:
     return np.abs(points[:, None] - holes[None, :]).min(axis=1)
 
 
-def _outside(outline: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """How far each point (complex, (n,)) lies outside the polygon ``outline`` (0 inside)."""
-    return shapely.distance(shapely.Polygon(outline), shapely.points(points.real, points.imag))
+def _outside(outline: np.ndarray, points: np.ndarray, polygon: shapely.Polygon | None = None) -> np.ndarray:
+    """How far each point (complex, (n,)) lies outside the polygon ``outline`` (0 inside).
+
+    ``polygon``, when given, is ``shapely.Polygon(outline)`` made once by the caller.
+    """
+    polygon = shapely.Polygon(outline) if polygon is None else polygon
+    return shapely.distance(polygon, shapely.points(points.real, points.imag))
 
 
 def _longest_lever(outline: np.ndarray) -> float:
@@ -284,12 +294,12 @@ def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray
     Which direction works depends on where the driving arm can sit, so every direction is offered;
     the caller keeps those beyond the outline.
     """
-    directions = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))
-    return np.concatenate([tip + directions * reach * factor for factor in _LEVER_REACH])
+    return np.concatenate([tip + _LEVER_UNITS * reach * factor for factor in _LEVER_REACH])
 
 
 def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
-                   holes: list[complex], lever_reach: float | None = None) -> AttachPoints:
+                   holes: list[complex], lever_reach: float | None = None,
+                   polygon: shapely.Polygon | None = None) -> AttachPoints:
     """Candidate points for bar L, each with how far it is from the rotor's other holes.
 
     Anywhere on the child for a pin (its other holes: the pin and the pins to its own children,
@@ -303,7 +313,7 @@ def _attach_points(character: Character, connector: Connector, frame_a: Frame, f
             lever = np.zeros(len(points))
         else:
             points = _lever_points(outline, connector.tip, lever_reach)
-            lever = _outside(outline, points)
+            lever = _outside(outline, points, polygon)
             usable = (lever > 0) & (lever <= _longest_lever(outline))
             points, lever = points[usable], lever[usable]
         clearance = np.minimum(np.abs(points - connector.tip), _nearest(points, holes))
@@ -465,8 +475,10 @@ class _Shortfall:
 
 class _Designer:
     def __init__(self, character: Character, options: DesignOptions, relaxed: bool = False,
-                 crank_gear: GearSpec | None = None) -> None:
+                 crank_gear: GearSpec | None = None, shared: dict | None = None) -> None:
         self.character = character
+        # connectors found by another designer of the same character and options (see connectors_for)
+        self.shared = {} if shared is None else shared
         self.crank_gear = crank_gear or options.gears  # the gear each crank of a geared root must fit on
         self.options = options
         self.rng = np.random.default_rng(options.seed)
@@ -488,6 +500,9 @@ class _Designer:
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
+        self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
+        self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
+        self.pole_cache: dict[str, complex] = {}  # see pole
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -500,9 +515,23 @@ class _Designer:
         found = self.attach_cache.get(key)
         if found is None or found[0] is not connector:
             found = (connector, _attach_points(self.character, connector, frame_a, frame_b,
-                                               self.holes[connection.child], reach))
+                                               self.holes[connection.child], reach,
+                                               self.polygon(connection.child)))
             self.attach_cache[key] = found
         return found[1]
+
+    def relative_frames(self, connection: Connection) -> tuple[Frame, Frame]:
+        """:func:`relative_frames` of a connection (the child in the parent's frame in both poses), computed once."""
+        found = self.frame_cache.get(connection.child)
+        if found is None:
+            found = self.frame_cache[connection.child] = relative_frames(self.character, connection)
+        return found
+
+    def polygon(self, component: str) -> shapely.Polygon:
+        """The component's outline as a shapely polygon, made once per component."""
+        if component not in self.polygons:
+            self.polygons[component] = shapely.Polygon(self.character.component(component).outline)
+        return self.polygons[component]
 
     def samples(self, component: str, count: int) -> np.ndarray:
         """Regular samples of a component's outline (complex, (m,)), computed once per component."""
@@ -515,10 +544,21 @@ class _Designer:
         """Stage 0: the exact pin (when the pole is in both regions); stage 1: two-bar couplings."""
         key = (connection.child, stage)
         if key not in self.connectors:
-            regions = connection_regions(self.character, connection)
-            found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
-                                          min_transmission_deg=self.options.min_transmission_deg,
-                                          two_bars=stage == 1, min_bar=self.minimum)
+            # the connectors follow from the character, the options and the random generator's state: a
+            # designer that asks in the same state (the retry with small gears, as a rule) reuses them
+            # and leaves the generator where finding them would have
+            generator = self.rng.bit_generator
+            known = (connection.child, stage, self.minimum, repr(generator.state))
+            if known in self.shared:
+                regions, found, pole, after = self.shared[known]
+                generator.state = after
+            else:
+                regions = connection_regions(self.character, connection)
+                found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
+                                              min_transmission_deg=self.options.min_transmission_deg,
+                                              two_bars=stage == 1, min_bar=self.minimum,
+                                              limit=_TWO_BAR_CANDIDATES)  # no more are ever tried
+                self.shared[known] = (regions, found, pole, generator.state)
             self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
                                     else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
             if stage == 1 and not self.connectors[(connection.child, 0)] and not self.connectors[key]:
@@ -540,7 +580,7 @@ class _Designer:
         shortfall = self.short.get(connection.child)
         if shortfall is None or shortfall.longest <= 0 or shortfall.longest >= self.minimum:
             return
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         turn = _turn(frame_a, frame_b)
         hardware = self.hardware
         fix = cheapest_fix(shortfall.longest, turn, hardware)
@@ -566,17 +606,16 @@ class _Designer:
         at that motor angle are tried, turning either way, away from the motor's gear.
         """
         root = self.character.component(connection.parent)
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         results = []
         for reach in self.lever_reaches(connection, math.pi):
             for stage in (0, 1):
                 for connector in self.connectors_for(connection, stage):
-                    points = _attach_points(self.character, connector, frame_a, frame_b,
-                                            self.holes[connection.child], reach)
+                    points = self.attach_points(connection, connector, frame_a, frame_b, reach)
                     if not len(points.attach_a):
                         continue
                     if motor_b is None:
-                        pivots = to_complex(regular_samples(root.outline, _PIVOT_SAMPLES))
+                        pivots = self.samples(root.id, _PIVOT_SAMPLES)
                         picks = (np.repeat(pivots, len(points.attach_a)),
                                  np.tile(np.arange(len(points.attach_a)), len(pivots)),
                                  np.ones(len(pivots) * len(points.attach_a)))
@@ -605,7 +644,7 @@ class _Designer:
         reaches: list[float | None] = [None]
         if not self.options.levers:
             return reaches
-        frame_a, frame_b = relative_frames(self.character, connection)
+        frame_a, frame_b = self.relative_frames(connection)
         turn = abs(_turn(frame_a, frame_b))
         if turn < 1e-3:
             return reaches
@@ -624,11 +663,17 @@ class _Designer:
         if connector.second_pivot is not None:
             root_holes.append(connector.second_pivot)
         shortest = np.minimum.reduce([crank, coupler, points.clearance, _nearest(o, root_holes)])
-        keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3) & _monotonic_distance(connector, o, x_a)
+        keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3)
         if self.compact:  # the crank is a gear: its pin must keep a wall to the teeth
             spec = self.crank_gear
             keep &= crank <= spec.crank_radius - 1.25 * spec.module - self.hardware.hole / 2 - self.hardware.wall
+        keep[keep] = _monotonic_distance(connector, o[keep], x_a[keep])  # the costly test on the rows left
         keep = _preselect(keep, shortest, shortest, self.minimum)
+        if not (keep & (shortest >= self.minimum)).any():
+            # none is long enough: the longest are simulated only to tell how short they fall (note_short),
+            # and those no longer than the longest found before cannot change what it tells
+            known = self.short.get(connection.child)
+            keep &= shortest > (known.longest if known is not None else 0.0)
         if not keep.any():
             return []
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
@@ -638,24 +683,47 @@ class _Designer:
             motor = _half_turn_samples(motor_b, self.options.samples)
         else:
             motor = np.broadcast_to(motor, (len(o), len(motor)))
-        arm_end = o[:, None] + (crank * direction_a)[:, None] * np.exp(1j * turn[:, None] * motor)
         pivot = np.full(len(o), connector.pivot)
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, self.options.samples // 2)
-        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        pose_b_index = self.options.samples // 2
+        minimum_margin = self.options.min_transmission_deg
+        reach = (crank * direction_a)[:, None]
+        arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin,
+                             both_ways=False)  # few rows are swept
+        # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
+        # not need the sweep, so only the best of them are unwrapped, best first, until enough are found
+        # far enough apart (as _spread_top picks among the rows that work)
+        candidates = np.flatnonzero(meeting.hopeful & (shortest >= self.minimum))
+        scores = (_score(meeting.margin_deg[candidates], shortest[candidates], self.hardware.min_hole_distance,
+                         coupler[candidates], self.extent, connector.kind == "pin", compact=self.compact)
+                  - _lever_penalty(points.lever[candidates], shortest[candidates], self.hardware.min_hole_distance))
+        order = np.argsort(-scores, kind="stable")
+        valid = np.zeros(len(o), dtype=bool)  # what is known to work (drive_rotor's valid, where computed)
+        if not len(candidates):  # none can be chosen: the sweeps only tell note_short the longest that works
+            rows = np.flatnonzero(meeting.hopeful)
+            valid[rows] = meeting.sweeps(rows, pose_b_index)[0]
+        chosen: list[tuple[int, np.ndarray]] = []  # (position in candidates, sweep)
+        position, chunk = 0, max(4 * limit, 16)
+        while position < len(order) and len(chosen) < limit:
+            batch = order[position: position + chunk]
+            position, chunk = position + chunk, 2 * chunk
+            moves, sweeps = meeting.sweeps(candidates[batch], pose_b_index)
+            valid[candidates[batch]] = moves
+            for j, moving, sweep in zip(batch.tolist(), moves.tolist(), sweeps):
+                if moving and all(abs(o[candidates[j]] - o[candidates[i]]) >= 6.0 for i, _ in chosen):
+                    chosen.append((j, sweep))
+                    if len(chosen) == limit:
+                        break
         self.note_short(connection, shortest, valid)
-        ok = valid & (shortest >= self.minimum)
-        scores = _score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
-                        connector.kind == "pin", compact=self.compact) - _lever_penalty(points.lever, shortest,
-                                                                                   self.hardware.min_hole_distance)
-        progress = motion.sweep / motion.sweep[:, self.options.samples // 2: self.options.samples // 2 + 1]
         results = []
-        for k in _spread_top(ok, scores, o, limit):
-            frames = connector_frames(connector, frame_a, motion.sweep[k])
+        for j, sweep in chosen:
+            k = candidates[j]
+            frames = connector_frames(connector, frame_a, sweep)
             placement = Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
                                   complex(points.rocker_pivots[k]), complex(o[k]), float(crank[k]),
                                   complex(direction_a[k]), None, float(coupler[k]), frames,
-                                  float(motion.margin_deg[k]), progress[k], float(scores[k]), float(turn[k]),
-                                  float(shortest[k]), float(points.lever[k]),
+                                  float(meeting.margin_deg[k]), sweep / sweep[pose_b_index], float(scores[j]),
+                                  float(turn[k]), float(shortest[k]), float(points.lever[k]),
                                   complex(points.rocker_pivots[k]) if connector.kind == "pin" else None)
             results.append((placement, np.array(motor[k])))
         return results
@@ -692,10 +760,7 @@ class _Designer:
         return Rocker(child, found, direction, margin, alpha_deg, complex(r), levers)
 
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
-        frame_a, frame_b = relative_frames(self.character, connection)
-        # half a step off bar M's direction: an arm never lies exactly along M or against it (a rocker whose
-        # three holes are in line is a degenerate plate)
-        offsets = (np.arange(_ARM_ANGLES) + 0.5) * (2 * math.pi / _ARM_ANGLES)
+        frame_a, frame_b = self.relative_frames(connection)
         o = parent.rocker_pivot  # in the frame of the part that carries the rocker
         swing = float(np.angle(rocker.direction[pose_b_index] / rocker.direction[0]))
         results = []
@@ -712,18 +777,15 @@ class _Designer:
                         continue
                     # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
                     # the middle, and a quarter either side of it gives the search two alternatives
-                    bounds = arm_offsets(o, rocker.direction[0], rocker.direction[pose_b_index], points.attach_a,
-                                         points.attach_b)
-                    gamma = (bounds.low + np.array(_ARM_FRACTIONS)[:, None] * (bounds.high - bounds.low)).ravel()
-                    usable = np.tile(bounds.finite, len(_ARM_FRACTIONS))  # else K passes through infinity
-                    tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(_ARM_FRACTIONS))[usable])
-                    found = self.evaluate_arms(connection, connector, o, gamma[usable], tiled, rocker, frame_a,
-                                               pose_b_index, parent.progress)
+                    low, high, finite = offset_bounds(o, rocker.direction[0], rocker.direction[pose_b_index],
+                                                      points.attach_a, points.attach_b)
+                    gamma = low + _FRACTIONS * (high - low)  # (fractions, points)
+                    # K passes through infinity where the bounds are not finite
+                    found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
+                                               pose_b_index, parent.progress, usable=finite)
                     if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
                         # no interval gives a long enough arm K: also try offsets all around
-                        tiled = points.take(np.tile(np.arange(len(points.attach_a)), len(offsets)))
-                        found += self.evaluate_arms(connection, connector, o,
-                                                    np.repeat(offsets, len(points.attach_a)), tiled, rocker,
+                        found += self.evaluate_arms(connection, connector, o, _OFFSETS, points, rocker,
                                                     frame_a, pose_b_index, parent.progress)
                     results += found
                     if max((p.shortest_arm for p in results), default=0.0) >= _SATISFIED * self.minimum:
@@ -740,48 +802,101 @@ class _Designer:
         return results[: self.options.breadth]
 
     def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
-                      parent_progress):
+                      parent_progress, usable=None):
+        """The best arms K on the rocker for a connector, at offsets ``gamma`` (k, n) or (k, 1) from bar M.
+
+        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) with offset ``gamma[j, i]``; where
+        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of ``gamma.ravel()``.
+        """
         x_a, x_b = points.attach_a, points.attach_b
-        turn = np.exp(1j * gamma)
+        count = len(x_a)
+        # rocker_arm_length on the grid: what depends on the point alone is computed once per point
+        turn = _OFFSET_TURNS if gamma is _OFFSETS else np.exp(1j * gamma)
         direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
-        arm = rocker_arm_length(o, direction_a, direction_b, x_a, x_b)
-        flip = arm < 0
-        gamma = np.where(flip, gamma + math.pi, gamma)
+        v_a, v_b = x_a - o, x_b - o
+        numerator = np.abs(v_a) ** 2 - np.abs(v_b) ** 2
+        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
+        with np.errstate(divide="ignore", invalid="ignore"):  # K where the denominator does not vanish
+            ratio = numerator / denominator
+            size = np.abs(ratio)
+            # (a NaN or infinite K fails the comparisons)
+            keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
+        if usable is not None:
+            keep &= usable
+        # from here on only the rows kept so far (the same values, computed on fewer rows)
+        rows = np.flatnonzero(keep)
+        index, offset = rows % count, rows // count
+        if gamma.shape[1] == 1:
+            gamma, turn, direction_a, direction_b = (v[offset, 0] for v in (gamma, turn, direction_a, direction_b))
+        else:
+            gamma, turn, direction_a, direction_b = (v.ravel()[rows] for v in (gamma, turn, direction_a,
+                                                                              direction_b))
+        x_a, x_b, arm, flip = x_a[index], x_b[index], size.ravel()[rows], ratio.ravel()[rows] < 0
         turn = np.where(flip, -turn, turn)
-        arm = np.abs(arm)
         coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
-        keep = np.isfinite(arm) & (arm >= _RELAXED_ARM) & (arm <= 2 * self.extent) & (coupler > _RELAXED_ARM)
-        end_a, end_b = o + arm * direction_a * np.where(flip, -1, 1), o + arm * direction_b * np.where(flip, -1, 1)
+        keep = coupler > _RELAXED_ARM
+        sign = np.where(flip, -1, 1)
+        end_a = o + arm * direction_a * sign
         joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        shortest = np.minimum.reduce([finite(arm), coupler, points.clearance, np.abs(end_a - joint_a)])
-        at_poses = np.minimum(_sine(x_a - end_a, x_a - connector.pivot), _sine(x_b - end_b, x_b - connector.pivot))
-        comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-        rank = np.minimum(shortest, comfortable) / comfortable + at_poses  # arms first, then transmission
-        keep = _preselect(keep, shortest, rank, self.minimum, _SIMULATED_ARMS)
-        if not keep.any():
+        clearance = points.clearance[index]
+        shortest = np.minimum(np.minimum(arm, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        long_enough = keep & (shortest >= self.minimum)
+        if long_enough.any():
+            chosen = np.flatnonzero(long_enough)
+            if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
+                end_b = o + arm[chosen] * direction_b[chosen] * sign[chosen]
+                at_poses = np.minimum(_sine(x_a[chosen] - end_a[chosen], x_a[chosen] - connector.pivot),
+                                      _sine(x_b[chosen] - end_b, x_b[chosen] - connector.pivot))
+                comfortable = _COMFORTABLE * self.hardware.min_hole_distance
+                rank = np.minimum(shortest[chosen], comfortable) / comfortable + at_poses
+                threshold = np.partition(rank, -_SIMULATED_ARMS)[-_SIMULATED_ARMS]
+                chosen = chosen[rank >= threshold]
+        else:
+            # none is long enough: the longest are simulated only to tell how short they fall (note_short),
+            # and those no longer than the longest found before cannot change what it tells
+            known = self.short.get(connection.child)
+            if known is not None and known.longest >= self.minimum:
+                return []
+            chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
+            chosen = chosen[shortest[chosen] > (known.longest if known is not None else 0.0)]
+        if not len(chosen):
             return []
-        gamma, turn, x_a, x_b, arm, coupler, shortest = (v[keep] for v in (gamma, turn, x_a, x_b, arm, coupler,
-                                                                            shortest))
-        points = points.take(keep)
-        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, flip, turn, x_a, x_b, arm,
+                                                                                    coupler, shortest))
+        gamma = np.where(flip, gamma + math.pi, gamma)
+        index = index[chosen]
         pivot = np.full(len(x_a), connector.pivot)
-        motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index)
-        valid = motion.valid & (motion.margin_deg >= self.options.min_transmission_deg)
+        minimum_margin = self.options.min_transmission_deg
+        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        rows = np.flatnonzero(meeting.hopeful)
+        moves, sweep = meeting.sweeps(rows, pose_b_index)
+        valid = np.zeros(len(x_a), dtype=bool)
+        valid[rows[moves]] = True
         self.note_short(connection, shortest, valid)
-        ok = valid & (shortest >= self.minimum)
-        progress = motion.sweep / motion.sweep[:, pose_b_index: pose_b_index + 1]
+        works = moves & (shortest[rows] >= self.minimum)
+        if not works.any():
+            return []
+        # only the rows that work are scored (the others are never chosen)
+        ok, sweep = rows[works], sweep[works]
+        gamma, turn, x_a, x_b, arm, coupler, shortest, margin = (
+            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, meeting.margin_deg))
+        points = points.take(index[ok])
+        progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
         lag = np.abs(progress - parent_progress[None, :]).max(axis=1)
-        scores = (_score(motion.margin_deg, shortest, self.hardware.min_hole_distance, coupler, self.extent,
+        scores = (_score(margin, shortest, self.hardware.min_hole_distance, coupler, self.extent,
                          connector.kind == "pin") - _LAG_COST * lag
                   - _lever_penalty(points.lever, shortest, self.hardware.min_hole_distance))
+        ok = np.ones(len(scores), dtype=bool)
         results = []
         for k in _top(ok, scores, self.options.breadth):
-            frames = connector_frames(connector, frame_a, motion.sweep[k])
+            frames = connector_frames(connector, frame_a, sweep[k])
             results.append(Placement(connection, connector, complex(x_a[k]), complex(x_b[k]),
                                      complex(points.rocker_pivots[k]), complex(o), float(arm[k]),
                                      complex(rocker.direction[0] * turn[k]), float(gamma[k]), float(coupler[k]),
-                                     frames, float(motion.margin_deg[k]), progress[k], float(scores[k]),
+                                     frames, float(margin[k]), progress[k], float(scores[k]),
                                      shortest_arm=float(shortest[k]), lever_mm=float(points.lever[k]),
                                      attach_child=(complex(points.rocker_pivots[k]) if connector.kind == "pin"
                                                    else None)))
@@ -813,7 +928,7 @@ class _Designer:
         parent = placement.connection.parent
         rotation, translation = placement.frames
         alpha = math.radians(alpha_deg)
-        frame_a, frame_b = relative_frames(character, placement.connection)
+        frame_a, frame_b = self.relative_frames(placement.connection)
         theta = max(abs(_turn(frame_a, frame_b)), 1e-3)
         pole = self.pole(placement.connection)
         pin = complex(apply(frame_a, pole))  # the part's pin, parent frame, pose a
@@ -830,7 +945,7 @@ class _Designer:
         pivot_levers = np.zeros(len(pivots))
         if self.options.levers:
             extra = apply(invert(frame_a), around)
-            outside = _outside(child_outline, extra)
+            outside = _outside(child_outline, extra, self.polygon(component))
             extra, outside = extra[outside <= _longest_lever(child_outline)], outside[outside <= _longest_lever(child_outline)]
             pivots = np.concatenate([pivots, extra])
             pivot_levers = np.concatenate([pivot_levers, outside])
@@ -851,7 +966,7 @@ class _Designer:
         anchors = self.samples(parent, _ATTACH_SAMPLES)
         anchor_levers = np.zeros(len(anchors))
         if self.options.levers:
-            outside = _outside(parent_outline, around)
+            outside = _outside(parent_outline, around, self.polygon(parent))
             fits = outside <= _longest_lever(parent_outline)
             anchors = np.concatenate([anchors, around[fits]])
             anchor_levers = np.concatenate([anchor_levers, outside[fits]])
@@ -865,7 +980,7 @@ class _Designer:
         bar_n = np.minimum(d_a, d_b) - bar_m  # N is about as long as the pivots are apart, less M
         children = [self.pole(c) for c in character.children(component)]
         swing = math.sin(math.pi / 2 - alpha)
-        turns = [abs(_turn(*relative_frames(character, c))) for c in character.children(component)]
+        turns = [abs(_turn(*self.relative_frames(c))) for c in character.children(component)]
         reach = np.min([np.abs(pivots - c) * math.sin(max(t, 1e-3) / 2) / swing
                         for c, t in zip(children, turns)], axis=0) if children else np.full(len(pivots), np.inf)
         value = np.minimum(np.minimum(bar_m, bar_n), reach[:, None])
@@ -888,11 +1003,16 @@ class _Designer:
 
     def pole(self, connection: Connection) -> complex:
         """The pole of a connection's displacement, in the child's frame (its pin, for a pin connector)."""
-        frame_a, frame_b = relative_frames(self.character, connection)
+        if connection.child in self.pole_cache:
+            return self.pole_cache[connection.child]
+        frame_a, frame_b = self.relative_frames(connection)
         rotation, translation = compose(frame_b, invert(frame_a))
         if abs(1 - rotation) < 1e-9:
-            return complex(np.mean(to_complex(self.character.component(connection.child).outline)))
-        return complex(apply(invert(frame_a), translation / (1 - rotation)))
+            pole = complex(np.mean(to_complex(self.character.component(connection.child).outline)))
+        else:
+            pole = complex(apply(invert(frame_a), translation / (1 - rotation)))
+        self.pole_cache[connection.child] = pole
+        return pole
 
     def rocker_options(self, component: str, placement: Placement, pose_b_index: int):
         """The rockers worth trying on ``component`` with their children's candidates, best first.
@@ -1107,22 +1227,25 @@ def synthesize(character: Character, options: DesignOptions | None = None) -> St
         Naming the first connection that cannot be built, why, and what to change.
     """
     options = options or DesignOptions()
+    shared: dict = {}  # what the designers of this call find alike (see _Designer.connectors_for)
     try:
-        return _designed(character, options)
+        return _designed(character, options, shared=shared)
     except DesignError:
         if not options.allow_unbuildable:
             raise
-        return _designed(character, options, relaxed=True)
+        return _designed(character, options, relaxed=True, shared=shared)
 
 
-def _designed(character: Character, options: DesignOptions, relaxed: bool = False) -> Structure:
+def _designed(character: Character, options: DesignOptions, relaxed: bool = False,
+              shared: dict | None = None) -> Structure:
     """Design; a root whose gears clash is tried again with shorter cranks, which fit on smaller gears."""
+    shared = {} if shared is None else shared
     try:
-        return _Designer(character, options, relaxed).run()
+        return _Designer(character, options, relaxed, shared=shared).run()
     except DesignError as error:
         if len(character.children(character.root)) < 2 or "gears clashing" not in error.reason:
             raise
         try:
-            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS).run()
+            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS, shared=shared).run()
         except DesignError:
             raise error from None

@@ -8,11 +8,12 @@ about ``pivot`` and at distance L from the arm's end.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "drive_rotor", "circle_meet", "finite"]
+__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "finite"]
 
 _LARGEST = np.finfo(float).max
 
@@ -47,8 +48,11 @@ def side_of(first_centre, second_centre, point):
 
 def _unwrapped(angles: np.ndarray) -> np.ndarray:
     """Angles (N, S) made continuous along axis 1 (cheaper than numpy.unwrap)."""
-    steps = np.diff(angles, axis=1)
-    steps -= (2 * np.pi) * np.round(steps / (2 * np.pi))
+    steps = angles[:, 1:] - angles[:, :-1]
+    turns = steps / (2 * np.pi)
+    np.rint(turns, out=turns)
+    turns *= 2 * np.pi
+    steps -= turns
     result = np.empty_like(angles)
     result[:, 0] = angles[:, 0]
     np.cumsum(steps, axis=1, out=result[:, 1:])
@@ -77,7 +81,100 @@ class RotorMotion:
     branch: np.ndarray
 
 
-def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9) -> RotorMotion:
+@dataclass(frozen=True, eq=False)
+class RotorMeeting:
+    """Where bar L holds N rotors at every motor sample: the first half of :func:`drive_rotor`.
+
+    Attributes
+    ----------
+    hopeful : ndarray of bool, shape (N,)
+        Closes at every sample, starts in pose a and reaches pose b (with a minimum margin, also keeps
+        it and, unless asked not to check, does not clearly turn both ways): the rows whose sweep may
+        make them valid.
+    margin_deg : ndarray, shape (N,)
+        Smallest transmission angle at ``x`` over the cycle.
+    branch : ndarray, shape (N,)
+    offsets : complex ndarray, shape (N, S)
+        The attachment point less the rotor's pivot at every sample.
+    start : complex ndarray, shape (N, 1)
+        The same in pose a, ``x_a - pivot``.
+    """
+
+    hopeful: np.ndarray
+    margin_deg: np.ndarray
+    branch: np.ndarray
+    offsets: np.ndarray
+    start: np.ndarray
+
+    def sweeps(self, rows: np.ndarray, pose_b_index: int, monotonic_slack: float = 1e-9):
+        """The sweep of the rotors ``rows`` (int array, (n,)) and whether each moves monotonically between the poses.
+
+        Returns
+        -------
+        moves : ndarray of bool, shape (n,)
+            Its rotation from pose a runs one way to pose b (and more than a microradian), then back.
+        sweep : ndarray, shape (n, S)
+            Rotor rotation from pose a at each sample (radians), row by row the same for any ``rows``.
+        """
+        turned = self.offsets[rows] / self.start[rows]
+        sweep = _unwrapped(np.arctan2(turned.imag, turned.real))
+        total = sweep[:, pose_b_index]
+        steps = sweep[:, 1:] - sweep[:, :-1]
+        steps *= np.sign(total)[:, None]
+        slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
+        monotonic = ((steps[:, :pose_b_index] >= -slack).all(axis=1)
+                     & (steps[:, pose_b_index:] <= slack).all(axis=1))
+        return monotonic & (np.abs(total) > 1e-6), sweep
+
+
+def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
+               min_margin_deg: float | None = None, both_ways: bool = True) -> RotorMeeting:
+    """The first half of :func:`drive_rotor` (same parameters): where bar L holds each rotor, and its margin.
+
+    :func:`drive_rotor` is ``meet_rotor`` and then :meth:`RotorMeeting.sweeps` of the hopeful rows; a
+    caller that needs the sweeps of a few rows only (the best by margin, say) asks for those, and may
+    pass ``both_ways=False``: rows that turn both ways are then left hopeful (their sweeps say they do
+    not move monotonically), which saves the screen when most rows are never swept.
+    """
+    pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
+    start = x_a - pivot
+    radius = np.abs(start)
+    span = arm_end - pivot
+    # side_of(pivot, arm_end[:, :1], x_a), then circle_meet without its arrays made finite: NaN and
+    # infinities give the same verdicts (a NaN height fails to close either way; sines are >= 0 or NaN,
+    # and a NaN minimum becomes 0 as before)
+    branch = np.where((np.conj(span[:, :1]) * start).imag >= 0, 1.0, -1.0)
+    span_squared = np.abs(span)
+    span_squared *= span_squared
+    radius_squared = radius ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        along = (0.5 * (radius_squared - coupler[:, None] ** 2)) / span_squared
+        along += 0.5
+        height_squared = radius_squared / span_squared
+        height_squared -= along ** 2
+        height = np.maximum(height_squared, 0.0)
+        np.sqrt(height, out=height)
+        x = pivot + span * (along + 1j * branch * height)
+        sine = span_squared * height
+        sine /= radius * coupler[:, None]
+    closes = height_squared.min(axis=1) > 0
+    scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
+    arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
+    starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
+    least = sine.min(axis=1)
+    least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
+    margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
+    hopeful = closes & arrives & starts
+    offsets = x - pivot
+    if min_margin_deg is not None:
+        hopeful &= margin >= min_margin_deg
+    if min_margin_deg is not None and both_ways:
+        hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
+    return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
+
+
+def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
+                min_margin_deg: float | None = None) -> RotorMotion:
     """Drive rotors through bars of length ``coupler`` from arm ends ``arm_end``.
 
     Parameters
@@ -89,22 +186,42 @@ def drive_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_
     coupler : array, shape (N,)
     pose_b_index : int
         The sample at which the motor reaches pose b.
+    min_margin_deg : float, optional
+        When given, only rows that may be valid with at least this margin get their sweep (the others
+        are marked not valid, their sweep NaN): rows that fail to close, miss a pose, keep a smaller
+        margin, or whose rotor clearly turns both ways on its way to pose b (or back) are not unwrapped.
+        ``valid & (margin_deg >= min_margin_deg)`` and the sweep of those rows are the same as without.
     """
-    pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
-    radius = np.abs(x_a - pivot)
-    branch = side_of(pivot, arm_end[:, :1], x_a)
-    x, height_squared, sine = circle_meet(pivot, radius, arm_end, coupler[:, None], branch)
-    closes = height_squared.min(axis=1) > 0
-    scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
-    arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
-    starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
-    sweep = _unwrapped(np.angle((x - pivot) / (x_a - pivot)))
-    total = sweep[:, pose_b_index]
-    direction = np.sign(total)[:, None]
-    forward = np.diff(sweep[:, : pose_b_index + 1], axis=1) * direction
-    backward = np.diff(sweep[:, pose_b_index:], axis=1) * direction
-    slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
-    monotonic = (forward >= -slack).all(axis=1) & (backward <= slack).all(axis=1)
-    margin = np.degrees(np.arcsin(np.clip(sine.min(axis=1), 0.0, 1.0)))
-    valid = closes & arrives & starts & monotonic & (np.abs(total) > 1e-6)
-    return RotorMotion(valid, margin, sweep, branch[:, 0])
+    meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_margin_deg)
+    valid = meeting.hopeful
+    if min_margin_deg is None or valid.all():
+        moves, sweep = meeting.sweeps(slice(None), pose_b_index, monotonic_slack)
+        return RotorMotion(valid & moves, meeting.margin_deg, sweep, meeting.branch)
+    rows = np.flatnonzero(valid)
+    moves, sweep = meeting.sweeps(rows, pose_b_index, monotonic_slack)
+    valid[rows] = moves
+    full = np.full(arm_end.shape, np.nan)
+    full[rows] = sweep
+    return RotorMotion(valid, meeting.margin_deg, full, meeting.branch)
+
+
+def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int, slack: float) -> np.ndarray:
+    """Rows (N,) whose rotor clearly turns one way and the other way between pose a and pose b (or back).
+
+    ``offsets`` (N, S) are the attachment point less the pivot, ``radius`` (N,) their length. A step's
+    cross product has the sign of its turn and is at most ``|turn| radius^2``. :func:`drive_rotor`'s
+    monotonic test allows steps against the motion of ``slack |total|``, and ``|total|`` (the unwrapped
+    turn to pose b, each step below half a turn) is below ``pi (S - 1)``: a row with one step whose cross
+    product exceeds twice that bound times ``radius^2`` and another as far below it turns clearly both
+    ways, whichever way its total goes, and can never pass that test.
+    """
+    real, imag = offsets.real, offsets.imag
+    cross = real[:, :-1] * imag[:, 1:]
+    cross -= imag[:, :-1] * real[:, 1:]
+    clear = (2.0 * slack * math.pi * offsets.shape[1] + 1e-12) * (1.0 + 1e-9) * (radius * radius)
+    if not 0 < pose_b_index < cross.shape[1]:  # no way out or no way back: one direction throughout
+        return (cross.max(axis=1, initial=-np.inf) > clear) & (cross.min(axis=1, initial=np.inf) < -clear)
+    out, back = cross[:, :pose_b_index], cross[:, pose_b_index:]  # on the way back the rotor turns the other way
+    ahead = (out.max(axis=1) > clear) | (back.min(axis=1) < -clear)
+    astern = (out.min(axis=1) < -clear) | (back.max(axis=1) > clear)
+    return ahead & astern
