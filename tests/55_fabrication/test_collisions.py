@@ -71,3 +71,24 @@ def test_nothing_meets_where_the_discs_meet_but_the_outlines_never_do():
     shapes = MotionShapes.build({"a": bar, "b": bar}, {"a": turn, "b": shifted}, clearance=1.0)
     assert shapes.close_pairs() == {}
     assert shapes.near_paths({"pin": np.tile([[0.0, 3.0]], (_STEPS, 1))}, 0.1) == {"pin": set()}
+
+
+def test_box_pairs_compared_directly_are_those_a_tree_finds(monkeypatch):
+    """Boxes that touch meet; the pairs (in the order of the first then the second box) are the same either way."""
+    from chacra.fabrication import collisions
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        low = rng.integers(0, 12, (int(rng.integers(1, 30)), 2)).astype(float)
+        first = np.column_stack([low, low + rng.integers(0, 4, low.shape)])
+        low = rng.integers(0, 12, (int(rng.integers(1, 30)), 2)).astype(float)
+        second = np.column_stack([low, low + rng.integers(0, 4, low.shape)])
+        direct = collisions._box_pairs(first, second)
+        monkeypatch.setattr(collisions, "_BOX_PAIRS_AT_ONCE", 0)  # through the tree
+        tree = collisions._box_pairs(first, second)
+        monkeypatch.undo()
+        expected = [(i, j) for i in range(len(first)) for j in range(len(second))
+                    if first[i, 0] <= second[j, 2] and second[j, 0] <= first[i, 2]
+                    and first[i, 1] <= second[j, 3] and second[j, 1] <= first[i, 3]]
+        assert list(zip(*map(np.ndarray.tolist, direct))) == expected
+        assert all(np.array_equal(a, b) and a.dtype == b.dtype for a, b in zip(direct, tree))

@@ -235,10 +235,22 @@ def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
     return np.column_stack([low - radii[:, None], high + radii[:, None]])
 
 
+_BOX_PAIRS_AT_ONCE = 1 << 20  # box pairs compared directly (a tree is quicker to query beyond)
+
+
 def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``."""
+    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``.
+
+    Boxes meet when they share a point (touching counts), as their envelopes do in a ``STRtree``: a few
+    boxes are compared pair by pair, many through a tree (the same pairs).
+    """
     if not len(first) or not len(second):
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    if len(first) * len(second) <= _BOX_PAIRS_AT_ONCE:
+        meet = ((first[:, None, 0] <= second[None, :, 2]) & (second[None, :, 0] <= first[:, None, 2])
+                & (first[:, None, 1] <= second[None, :, 3]) & (second[None, :, 1] <= first[:, None, 3]))
+        i, j = np.nonzero(meet)  # in the order of i then j
+        return i.astype(np.int64), j.astype(np.int64)
     tree = shapely.STRtree(shapely.box(*second.T))
     i, j = tree.query(shapely.box(*first.T))
     order = np.lexsort((j, i))
@@ -386,6 +398,11 @@ class MotionShapes:
         """Cosine and sine of every body's turn at every step, shape (B, S) each (made once, looked up after)."""
         angle = np.radians(self.poses[..., 0])
         return np.cos(angle), np.sin(angle)
+
+    @cached_property
+    def path_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """x and y of :attr:`paths`, shape (B, S) each, contiguous (quick to index by body)."""
+        return np.ascontiguousarray(self.paths[..., 0]), np.ascontiguousarray(self.paths[..., 1])
 
     @property
     def steps(self) -> int:
@@ -538,12 +555,17 @@ class MotionShapes:
         # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
         # leaves open, the entries where the point is within the body's box grown by the reach: the one
         # nearest the box first, then the others at once
+        # (the discs are compared by squared distances: an entry that rounding alone keeps or leaves is farther
+        # than the reach from the body's disc, so never within it of the outline; only whether matters here)
         met = np.zeros(len(point), dtype=bool)
         at_once = max(1, _ENTRIES_AT_ONCE // max(coordinates.shape[1], 1))
+        point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
+        centre_x, centre_y = self.path_coordinates
         for begin in range(0, len(point), at_once):
             i, j = point[begin:begin + at_once], body[begin:begin + at_once]
-            gap = coordinates[i] - self.paths[j]  # (k, S, 2)
-            pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (reach[i] + self.radii[j])[:, None] + 1e-9)
+            gap_x, gap_y = point_x[i] - centre_x[j], point_y[i] - centre_y[j]  # (k, S) each
+            limit = reach[i] + self.radii[j] + 1e-9
+            pair, step = np.nonzero(gap_x * gap_x + gap_y * gap_y <= (limit * limit)[:, None])
             if not len(pair):
                 continue
             starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
