@@ -92,3 +92,13 @@ def test_box_pairs_compared_directly_are_those_a_tree_finds(monkeypatch):
                     and first[i, 1] <= second[j, 3] and second[j, 1] <= first[i, 3]]
         assert list(zip(*map(np.ndarray.tolist, direct))) == expected
         assert all(np.array_equal(a, b) and a.dtype == b.dtype for a, b in zip(direct, tree))
+
+
+def test_flat_poses_hold_every_body_at_every_step():
+    rows = {"a": np.array([[0.0, 1.0, 2.0], [90.0, 3.0, 4.0]]), "b": np.array([[30.0, -1.0, 0.5], [45.0, 0.0, 0.0]])}
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    shapes = MotionShapes.build({"a": square, "b": square}, rows)
+    degrees, shift_x, shift_y, cos, sin = shapes.flat_poses
+    assert degrees.tolist() == [0.0, 90.0, 30.0, 45.0]
+    assert shift_x.tolist() == [1.0, 3.0, -1.0, 0.0] and shift_y.tolist() == [2.0, 4.0, 0.5, 0.0]
+    assert np.allclose(cos, np.cos(np.radians(degrees))) and np.allclose(sin, np.sin(np.radians(degrees)))

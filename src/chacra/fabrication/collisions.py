@@ -436,6 +436,14 @@ class MotionShapes:
         """A ``STRtree`` over ``geometries.ravel()``."""
         return shapely.STRtree(self.geometries.ravel())
 
+    @cached_property
+    def flat_poses(self) -> tuple[np.ndarray, ...]:
+        """Turn (degrees), x and y shift, and the turn's cosine and sine of every body at every step, each
+        flat, shape (B S,): body ``b`` at step ``s`` at ``b * steps + s`` (quick to take by entry)."""
+        cos, sin = self.turns
+        return tuple(np.ascontiguousarray(table).reshape(-1) for table in
+                     (self.poses[..., 0], self.poses[..., 1], self.poses[..., 2], cos, sin))
+
     def _boxes_meet(self, a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Whether the boxes of bodies ``a`` and ``b`` (shape (K,) each) can meet at steps ``s``.
 
@@ -443,21 +451,29 @@ class MotionShapes:
         misses the other's box (either way round), so do the outlines.
         """
         meet = np.ones(len(a), dtype=bool)
-        cos_table, sin_table = self.turns
+        degrees, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
+        index_a, index_b = a * self.steps + s, b * self.steps + s
         # the turn between the two, one way round: the other way has the same cosine and sine up to their signs
-        turn = np.radians(_take(self.poses, b, s)[:, 0] - _take(self.poses, a, s)[:, 0])
+        turn = np.radians(degrees[index_b] - degrees[index_a])
         turn_cos, turn_sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
         left = np.arange(len(a))  # the entries still open: the second way round is tested on those left
-        for seen_all, moving_all in ((a, b), (b, a)):
-            seen, moving, step = seen_all[left], moving_all[left], s[left]
-            fixed, other = _take(self.poses, seen, step), _take(self.poses, moving, step)
+        for seen_all, moving_all, seen_at, moving_at in ((a, b, index_a, index_b), (b, a, index_b, index_a)):
+            seen, moving, seen_index, moving_index = seen_all[left], moving_all[left], seen_at[left], moving_at[left]
             cos, sin = turn_cos[left], turn_sin[left]
-            centre = _local_turned(_placed_turned(self.centres[moving], other, _take(cos_table, moving, step),
-                                                  _take(sin_table, moving, step)),
-                                   fixed, _take(cos_table, seen, step), _take(sin_table, seen, step))
+            # the moving body's centre placed in the world, then seen in the other's frame (as _placed_turned
+            # and _local_turned do it, x and y apart)
+            centre_x, centre_y = self.centres[moving, 0], self.centres[moving, 1]
+            moving_cos, moving_sin = cos_flat[moving_index], sin_flat[moving_index]
+            world_x = moving_cos * centre_x - moving_sin * centre_y + shift_x[moving_index]
+            world_y = moving_sin * centre_x + moving_cos * centre_y + shift_y[moving_index]
+            seen_cos, seen_sin = cos_flat[seen_index], sin_flat[seen_index]
+            dx, dy = world_x - shift_x[seen_index], world_y - shift_y[seen_index]
+            local_x, local_y = seen_cos * dx + seen_sin * dy, -seen_sin * dx + seen_cos * dy
             extent = self.extents[moving]
-            held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
-            kept = (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            held_x, held_y = cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]
+            seen_centre, seen_extent = self.centres[seen], self.extents[seen]
+            kept = ((np.abs(local_x - seen_centre[:, 0]) <= seen_extent[:, 0] + held_x + 1e-9)
+                    & (np.abs(local_y - seen_centre[:, 1]) <= seen_extent[:, 1] + held_y + 1e-9))
             meet[left[~kept]] = False
             left = left[kept]
         return meet
