@@ -239,3 +239,19 @@ def test_small_parts_get_their_label_beside_them_with_a_leader():
     assert all(not part.intersects(letter) for letter in letters)  # on the sheet, not on the part
     leader = LineString(drawing.engrave[-1])
     assert 0.3 < leader.distance(part) < 1.0  # it points at the part, stopping short of its cut line
+
+
+def test_pin_paths_sweep_every_pin_hole_as_sweep_does(plans):
+    """All pins at once, the same values as sweeping each pin's hole in its first part on its own."""
+    from chacra.fabrication.check import _pin_paths
+    from chacra.fabrication.collisions import pose_rows, sweep
+
+    plan = plans["dragon-neck"]
+    rows = pose_rows(plan.mechanism, plan.motion)
+    paths = _pin_paths(plan, rows)
+    assert set(paths) == {pin.id for pin in plan.pins}
+    for pin in plan.pins:
+        hole = next(h for h in plan.part(pin.bodies[0]).holes if h.pin == pin.id)
+        alone = sweep(np.asarray(hole.centre, dtype=float).reshape(1, 2), rows[pin.bodies[0]])[:, 0, :]
+        assert paths[pin.id].shape == (plan.settings.check_steps, 2)
+        assert np.array_equal(paths[pin.id], alone)

@@ -297,12 +297,22 @@ class _Occupant:
 
 
 def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    paths = {}
+    """Every pin's world position at every step, shape (S, 2): its hole in its first part, swept as
+    :func:`chacra.fabrication.collisions.sweep` sweeps it (the same sums), all pins at once."""
+    if not plan.pins:
+        return {}
+    centres, poses = [], []
     for pin in plan.pins:
         body = pin.bodies[0]
         hole = next(h for h in plan.part(body).holes if h.pin == pin.id)
-        paths[pin.id] = sweep(np.asarray(hole.centre, dtype=float).reshape(1, 2), rows[body])[:, 0, :]
-    return paths
+        centres.append(np.asarray(hole.centre, dtype=float).reshape(2))
+        poses.append(np.asarray(rows[body], dtype=float))
+    centre, pose = np.array(centres), np.stack(poses)  # (P, 2), (P, S, 3)
+    angle = np.radians(pose[..., 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    x, y = centre[:, 0:1], centre[:, 1:2]
+    swept = np.stack([cos * x - sin * y + pose[..., 1], sin * x + cos * y + pose[..., 2]], axis=-1)  # (P, S, 2)
+    return {pin.id: swept[index] for index, pin in enumerate(plan.pins)}
 
 
 def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
@@ -345,13 +355,14 @@ _RING_PAIRS_AT_ONCE = 1 << 16  # pairs of a layer's rings and pin ends compared 
 
 
 def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
-               polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float):
+               polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float,
+               owners: dict[str, frozenset[str]]):
     """The bodies of a layer that pass over its occupants (pins and rings): (body index, occupant, the
     occupant's path in the body's frame, the first step), by occupant then body.
 
     A body whose box over the motion (a disc of its reach about its origin, with a margin) never meets the
     occupant's, or whose disc never comes near it, is far from it at every step; of the rest, only the steps
-    where the occupant is near the outline's box get the exact test.
+    where the occupant is near the outline's box get the exact test. ``owners`` holds every pin's own bodies.
     """
     if not bodies or not items:
         return
@@ -375,7 +386,7 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
         near = gap - radii[which] < clearance
         which, index = which[near], index[near]
-        own = [set(occupant.pin.bodies) for occupant in chunk]
+        own = [owners[occupant.pin.id] for occupant in chunk]
         keep = np.array([bodies[b] not in own[k] for k, b in zip(which.tolist(), index.tolist())], dtype=bool)
         which, index = which[keep], index[keep]
         if not len(which):
@@ -421,9 +432,11 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     pins_found, spacers_found, layers_found = [], [], []
 
     bounds = dict(zip(polygons, shapely.bounds(list(polygons.values()))))  # (4,) each: the outlines' boxes
+    owners = {pin.id: frozenset(pin.bodies) for pin in plan.pins}  # made once: a pin's bodies are worked out
     for layer, items in sorted(occupants.items()):
         bodies = [body for body in in_layer.get(layer, ())]
-        for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance):
+        for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance,
+                                                       owners):
             body, pin = bodies[index], occupant.pin
             where = f"at motor angle {degrees[step]:.1f} degrees"
             span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
