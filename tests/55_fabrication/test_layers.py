@@ -138,3 +138,18 @@ def test_sound_layers_of_a_file_are_kept_and_unsound_ones_replaced(designed):
     redone = plan_fabrication(flat)
     assert redone.layers == kept.layers
     assert any(p.subject == "layers" and p.reason.startswith("laid out in new layers: the file's layers do not suit") for p in redone.problems)
+
+
+def test_blocked_weighs_the_pairs_that_violations_list(plans):
+    """The search's count of blocked pins is the weight of the (pin, obstacle) pairs found one by one."""
+    from chacra.fabrication.layers import _Search
+
+    for name in ("dragon-neck", "nodding-bird", "flapping-bird"):
+        constraints = plans[name].constraints
+        rng = np.random.default_rng(5)
+        weights = {(pin, body): int(rng.integers(1, 4)) for pin, found in constraints.obstacles.items() for body in found}
+        search = _Search(replace(constraints, weights=weights))
+        for _ in range(20):
+            layers = {node: int(rng.integers(0, 4)) for node in search.nodes}
+            pairs = search._violations({node: float(value) for node, value in layers.items()})
+            assert search.blocked(layers) == sum(search.weight.get(pair, 1) for pair in pairs)

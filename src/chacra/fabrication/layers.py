@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import shapely
@@ -536,13 +537,30 @@ class _Search:
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
+    @cached_property
+    def _blocking(self) -> list[tuple[list[str], list[tuple[str, int]]]]:
+        """Every pin with obstacles: its seats and its obstacles with their weights (made once)."""
+        return [(self.pin_seats[pin], [(obstacle, self.weight.get((pin, obstacle), 1)) for obstacle in obstacles])
+                for pin, obstacles in self.pin_obstacles.items() if obstacles]
+
     def blocked(self, layer_of: dict[str, int]) -> int:
-        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`."""
-        return self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`.
+
+        The weights of :meth:`_violations`' pairs, summed without listing them.
+        """
+        reach, total = self.constraints.reach, 0
+        for seats, obstacles in self._blocking:
+            values = [layer_of[seat] for seat in seats]
+            low, high = min(values) - reach, max(values) + reach
+            for obstacle, weight in obstacles:
+                value = layer_of[obstacle]
+                if low <= value <= high and value not in values:
+                    total += weight
+        return total
 
     def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
         """Pins blocked, layers and pin span of layers by node."""
-        blocked = self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+        blocked = self.blocked(layer_of)
         span = sum(max(layer_of[s] for s in seats) - min(layer_of[s] for s in seats)
                    for seats in self.pin_seats.values())
         return blocked, len(set(layer_of.values())), span
