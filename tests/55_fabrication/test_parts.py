@@ -119,3 +119,17 @@ def test_a_gear_keeps_its_teeth_and_reports_a_pin_too_near_them():
     assert found == ["part gear: the hole of pin 1 cuts 2.0 mm into the teeth (its edge is 15.1 mm from the centre, "
                      "the tooth roots 13.1 mm); the crank pin must sit at most 10.0 mm from the gear's centre: use a "
                      "larger gear or a shorter crank"]
+
+
+def test_bosses_are_the_discs_and_bosses_made_one_point_at_a_time():
+    from shapely.geometry import Point
+
+    from chacra.fabrication.parts import _bosses
+
+    centres, radii, quarter = np.array([[0.0, 0.0], [12.5, -3.25]]), np.array([3.6, 5.0]), 4
+    discs, bosses = _bosses(centres, radii, quarter)
+    for centre, radius, disc, boss in zip(centres, radii, discs, bosses):
+        assert disc.equals_exact(Point(centre).buffer(radius, quad_segs=quarter), 0.0)
+        circumscribed = float(radius) / np.cos(np.pi / (4 * quarter))
+        assert boss.equals_exact(Point(centre).buffer(circumscribed, quad_segs=quarter), 0.0)
+        assert boss.contains(Point(centre).buffer(radius - 1e-6, quad_segs=64))  # never thinner than asked

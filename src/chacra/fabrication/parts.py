@@ -240,13 +240,15 @@ def _hole_diameter(group: PinGroup, body: str, driven: str, settings: Fabricatio
     return settings.hole, "running"
 
 
-def _widen(outline: Polygon, centre: np.ndarray, radius: float, quarter: int):
+def _widen(outline: Polygon, centre: np.ndarray, radius: float, quarter: int, boss=None):
     """The outline with a boss of ``radius`` at ``centre``, bridged to the outline when apart.
 
-    The boss's polygon circumscribes its circle, so that the wall is never thinner than asked.
+    The boss's polygon circumscribes its circle, so that the wall is never thinner than asked; ``boss``
+    is that polygon when already made (:func:`_bosses`).
     """
     radius /= np.cos(np.pi / (4 * quarter))
-    boss = Point(centre).buffer(radius, quad_segs=quarter)
+    if boss is None:
+        boss = Point(centre).buffer(radius, quad_segs=quarter)
     pieces = [outline, boss]
     if not outline.intersects(boss):
         near, _ = nearest_points(outline, Point(centre))
@@ -267,6 +269,15 @@ def _valid(outline: Polygon, subject: str) -> Polygon:
         return Polygon(polygon_of(outline))
     except ValueError as error:
         raise FabricationError(subject, str(error), "draw the part with some area") from None
+
+
+def _bosses(centres: np.ndarray, radii: np.ndarray, quarter: int) -> tuple[np.ndarray, np.ndarray]:
+    """The discs of ``radii`` (shape (k,)) about ``centres`` (shape (k, 2)) and the bosses :func:`_widen`
+    adds there (circumscribed), made at once: the same polygons as one point's buffer at a time."""
+    points = shapely.points(np.asarray(centres, dtype=float).reshape(-1, 2))
+    discs = shapely.buffer(points, radii, quad_segs=quarter)
+    bosses = shapely.buffer(points, radii / np.cos(np.pi / (4 * quarter)), quad_segs=quarter)
+    return np.asarray(discs, dtype=object).reshape(-1), np.asarray(bosses, dtype=object).reshape(-1)
 
 
 def _sketched(body: Body) -> bool:
@@ -290,14 +301,16 @@ def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mecha
     roomy = not sketched and all(h.diameter / 2 + settings.min_wall <= settings.slot_width / 2 for h in holes)
     quarter = settings.arc_segments(settings.boss_radius)
     widened = []
-    for hole in holes:
-        if body.role == "gear" or roomy:  # a gear is never widened (its teeth must mesh): the check reports it
-            continue
-        needed = Point(hole.centre).buffer(hole.diameter / 2 + settings.min_wall, quad_segs=quarter)
-        if needed.difference(outline).area <= _WALL_SLACK:
-            continue
-        outline = _valid(_widen(outline, hole.centre, hole.diameter / 2 + settings.min_wall, quarter), subject)
-        widened.append(hole.pin)
+    if holes and body.role != "gear" and not roomy:  # a gear is never widened (its teeth must mesh): the check
+        # reports it; the wall every hole needs, and the boss that gives it, made for all the holes at once
+        walls = np.array([hole.diameter / 2 + settings.min_wall for hole in holes])
+        needed, bosses = _bosses(points, walls, quarter)
+        for index, hole in enumerate(holes):
+            if needed[index].difference(outline).area <= _WALL_SLACK:
+                continue
+            outline = _valid(_widen(outline, hole.centre, hole.diameter / 2 + settings.min_wall, quarter,
+                                    bosses[index]), subject)
+            widened.append(hole.pin)
     if widened:
         problems.append(Problem(subject, f"widened around {', '.join(widened)} to keep {settings.min_wall:g} mm of "
                                          "wall around the holes", severity="note", parts=(body.id,)))
