@@ -25,9 +25,8 @@ from functools import cached_property
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
 
-from chacra.fabrication.collisions import MotionShapes, sweep
+from chacra.fabrication.collisions import MotionShapes, _polygons, sweep
 from chacra.fabrication.errors import FabricationError
 from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
@@ -175,7 +174,7 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
         return found
     bodies = sorted({body for _, body in pairs})
     pins = list(candidates)
-    polygons = np.array([Polygon(np.asarray(outlines[body], dtype=float)) for body in bodies], dtype=object)
+    polygons = _polygons([np.asarray(outlines[body], dtype=float) for body in bodies])  # made at once, the same
     shapely.prepare(polygons)  # many points are tested against each outline
     bounds = shapely.bounds(polygons)  # (B, 4)
     # every body's pose and every pin's path at all steps; the turns per body, as local_path makes them
