@@ -558,14 +558,20 @@ class MotionShapes:
             keep = allowed[point, body]
             point, body = point[keep], body[keep]
 
-        cos_table, sin_table = self.turns
+        _, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
+        point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
+        flat_x, flat_y = point_x.reshape(-1), point_y.reshape(-1)
+        steps = coordinates.shape[1]
 
-        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            return _local_turned(_take(coordinates, g, s), _take(self.poses, b, s), _take(cos_table, b, s),
-                                 _take(sin_table, b, s))
+        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            # the points seen in the bodies' frames, x and y apart (the sums of _local_turned)
+            at = b * steps + s
+            dx, dy = flat_x[g * steps + s] - shift_x[at], flat_y[g * steps + s] - shift_y[at]
+            cos, sin = cos_flat[at], sin_flat[at]
+            return cos * dx + sin * dy, -sin * dx + cos * dy
 
-        def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            return shapely.dwithin(self.polygons[b], shapely.points(local(g, b, s)), reach[g])
+        def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+            return np.asarray(shapely.dwithin(self.polygons[b], shapely.points(x, y), reach[g]), dtype=bool)
 
         # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
         # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
@@ -574,8 +580,7 @@ class MotionShapes:
         # (the discs are compared by squared distances: an entry that rounding alone keeps or leaves is farther
         # than the reach from the body's disc, so never within it of the outline; only whether matters here)
         met = np.zeros(len(point), dtype=bool)
-        at_once = max(1, _ENTRIES_AT_ONCE // max(coordinates.shape[1], 1))
-        point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
+        at_once = max(1, _ENTRIES_AT_ONCE // max(steps, 1))
         centre_x, centre_y = self.path_coordinates
         for begin in range(0, len(point), at_once):
             i, j = point[begin:begin + at_once], body[begin:begin + at_once]
@@ -585,25 +590,28 @@ class MotionShapes:
             if not len(pair):
                 continue
             starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
-            hits = np.asarray(test(i[pair[starts]], j[pair[starts]], step[starts]), dtype=bool)
+            g, b = i[pair[starts]], j[pair[starts]]
+            hits = test(g, b, *local(g, b, step[starts]))
             settled = np.zeros(len(i), dtype=bool)
             settled[pair[starts][hits]] = True
             later = np.flatnonzero(~settled[pair] & ~starts)
             pair, step = pair[later], step[later]
             g, b = i[pair], j[pair]
-            offset = np.abs(local(g, b, step) - self.centres[b])
-            inside = (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
-            outside = (offset[inside] - self.extents[b][inside]).max(axis=1)  # how far out of the box
-            pair, step = pair[inside], step[inside]
+            x, y = local(g, b, step)
+            offset_x, offset_y = np.abs(x - self.centres[b, 0]), np.abs(y - self.centres[b, 1])
+            extent_x, extent_y = self.extents[b, 0], self.extents[b, 1]
+            inside = ((offset_x <= extent_x + reach[g] + 1e-9) & (offset_y <= extent_y + reach[g] + 1e-9))
+            outside = np.maximum(offset_x[inside] - extent_x[inside], offset_y[inside] - extent_y[inside])
+            pair, x, y = pair[inside], x[inside], y[inside]  # how far out of the box, above
             if len(pair):
                 order = np.lexsort((outside, pair))  # by pair, the nearest the box first
-                pair, step = pair[order], step[order]
+                pair, x, y = pair[order], x[order], y[order]
                 first = np.r_[True, pair[1:] != pair[:-1]]
-                found = np.asarray(test(i[pair[first]], j[pair[first]], step[first]), dtype=bool)
+                found = test(i[pair[first]], j[pair[first]], x[first], y[first])
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
                 if len(rest):
-                    found = np.asarray(test(i[pair[rest]], j[pair[rest]], step[rest]), dtype=bool)
+                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
                     settled[pair[rest][found]] = True
             met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
