@@ -493,6 +493,7 @@ class MotionShapes:
         keep = first < second
 
         flat = np.concatenate(self.outlines) if self.outlines else np.zeros((0, 2))
+        flat_x, flat_y = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
         sizes = np.array([len(outline) for outline in self.outlines], dtype=np.int64)
         offsets = np.r_[0, np.cumsum(sizes)[:-1]]
 
@@ -513,8 +514,11 @@ class MotionShapes:
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
                 turn = np.radians(relative[:, 0])  # each entry's turn once, for all its vertices
-                rings = shapely.linearrings(_placed_turned(flat[vertex], relative[entry], np.cos(turn)[entry],
-                                                           np.sin(turn)[entry]), indices=entry)
+                # the vertices placed as _placed_turned places them, x and y apart
+                cos, sin = np.cos(turn)[entry], np.sin(turn)[entry]
+                vertex_x, vertex_y = flat_x[vertex], flat_y[vertex]
+                rings = shapely.linearrings(cos * vertex_x - sin * vertex_y + relative[entry, 1],
+                                            sin * vertex_x + cos * vertex_y + relative[entry, 2], indices=entry)
                 result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
             return result
 
