@@ -174,12 +174,6 @@ def _take(table: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarra
     return table.reshape(count * steps, *table.shape[2:])[np.asarray(first) * steps + np.asarray(second)]
 
 
-def _placed_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """:func:`_placed` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
-    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
-                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
-
-
 def _local_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
     """:func:`_local` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
     dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
