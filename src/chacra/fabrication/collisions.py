@@ -454,7 +454,7 @@ class MotionShapes:
         for seen_all, moving_all, seen_at, moving_at in ((a, b, index_a, index_b), (b, a, index_b, index_a)):
             seen, moving, seen_index, moving_index = seen_all[left], moving_all[left], seen_at[left], moving_at[left]
             cos, sin = turn_cos[left], turn_sin[left]
-            # the moving body's centre placed in the world, then seen in the other's frame (as _placed_turned
+            # the moving body's centre placed in the world, then seen in the other's frame (as _placed
             # and _local_turned do it, x and y apart)
             centre_x, centre_y = self.centres[moving, 0], self.centres[moving, 1]
             moving_cos, moving_sin = cos_flat[moving_index], sin_flat[moving_index]
@@ -508,7 +508,7 @@ class MotionShapes:
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
                 turn = np.radians(relative[:, 0])  # each entry's turn once, for all its vertices
-                # the vertices placed as _placed_turned places them, x and y apart
+                # the vertices placed as _placed places them (with the turns worked out once), x and y apart
                 cos, sin = np.cos(turn)[entry], np.sin(turn)[entry]
                 vertex_x, vertex_y = flat_x[vertex], flat_y[vertex]
                 rings = shapely.linearrings(cos * vertex_x - sin * vertex_y + relative[entry, 1],
