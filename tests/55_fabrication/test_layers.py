@@ -153,3 +153,20 @@ def test_blocked_weighs_the_pairs_that_violations_list(plans):
             layers = {node: int(rng.integers(0, 4)) for node in search.nodes}
             pairs = search._violations({node: float(value) for node, value in layers.items()})
             assert search.blocked(layers) == sum(search.weight.get(pair, 1) for pair in pairs)
+
+
+def test_pin_paths_sweep_every_first_seat_as_sweep_does(designed):
+    """All pins at once, the same values as sweeping each pin's first seat on its own."""
+    from chacra.fabrication.layers import pin_paths
+    from chacra.kinematics import simulate
+
+    mechanism = designed["nodding-bird"]
+    groups = pin_groups(mechanism)
+    rows = pose_rows(mechanism, simulate(mechanism, steps=36))
+    paths = pin_paths(mechanism, groups, rows)
+    assert set(paths) == {group.id for group in groups}
+    for group in groups:
+        seat = group.seats[0]
+        alone = sweep(np.asarray(seat.point, dtype=float).reshape(1, 2), rows[seat.body])[:, 0, :]
+        assert paths[group.id].shape == (36, 2) and np.array_equal(paths[group.id], alone)
+    assert pin_paths(mechanism, (), rows) == {}

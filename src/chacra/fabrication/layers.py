@@ -26,7 +26,7 @@ from functools import cached_property
 import numpy as np
 import shapely
 
-from chacra.fabrication.collisions import MotionShapes, _polygons, sweep
+from chacra.fabrication.collisions import MotionShapes, _polygons
 from chacra.fabrication.errors import FabricationError
 from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
@@ -134,12 +134,20 @@ def meshing_groups(mechanism: Mechanism) -> tuple[tuple[str, ...], ...]:
 
 
 def pin_paths(mechanism: Mechanism, groups: tuple[PinGroup, ...], rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """World position of every pin at every row, shape (S, 2), keyed by pin id."""
-    paths = {}
-    for group in groups:
-        seat = group.seats[0]
-        paths[group.id] = sweep(np.asarray(seat.point, dtype=float).reshape(1, 2), rows[seat.body])[:, 0, :]
-    return paths
+    """World position of every pin at every row, shape (S, 2), keyed by pin id.
+
+    Its first seat's point swept as :func:`chacra.fabrication.collisions.sweep` sweeps it (the same sums),
+    all pins at once.
+    """
+    if not groups:
+        return {}
+    centre = np.array([np.asarray(group.seats[0].point, dtype=float).reshape(2) for group in groups])  # (P, 2)
+    pose = np.stack([np.asarray(rows[group.seats[0].body], dtype=float) for group in groups])  # (P, S, 3)
+    angle = np.radians(pose[..., 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    x, y = centre[:, 0:1], centre[:, 1:2]
+    swept = np.stack([cos * x - sin * y + pose[..., 1], sin * x + cos * y + pose[..., 2]], axis=-1)  # (P, S, 2)
+    return {group.id: swept[index] for index, group in enumerate(groups)}
 
 
 def local_path(path: np.ndarray, rows: np.ndarray) -> np.ndarray:
