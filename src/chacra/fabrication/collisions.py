@@ -174,12 +174,6 @@ def _take(table: np.ndarray, first: np.ndarray, second: np.ndarray) -> np.ndarra
     return table.reshape(count * steps, *table.shape[2:])[np.asarray(first) * steps + np.asarray(second)]
 
 
-def _placed_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
-    """:func:`_placed` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
-    return np.column_stack([cos * points[:, 0] - sin * points[:, 1] + rows[:, 1],
-                            sin * points[:, 0] + cos * points[:, 1] + rows[:, 2]])
-
-
 def _local_turned(points: np.ndarray, rows: np.ndarray, cos: np.ndarray, sin: np.ndarray) -> np.ndarray:
     """:func:`_local` with the cosines and sines of the rows' turns given (shape (n,) each): the same sums."""
     dx, dy = points[:, 0] - rows[:, 1], points[:, 1] - rows[:, 2]
@@ -235,10 +229,22 @@ def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
     return np.column_stack([low - radii[:, None], high + radii[:, None]])
 
 
+_BOX_PAIRS_AT_ONCE = 1 << 20  # box pairs compared directly (a tree is quicker to query beyond)
+
+
 def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``."""
+    """Index pairs ``(i, j)`` of boxes (shape (N, 4) and (M, 4)) that meet, ordered by ``i`` then ``j``.
+
+    Boxes meet when they share a point (touching counts), as their envelopes do in a ``STRtree``: a few
+    boxes are compared pair by pair, many through a tree (the same pairs).
+    """
     if not len(first) or not len(second):
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    if len(first) * len(second) <= _BOX_PAIRS_AT_ONCE:
+        meet = ((first[:, None, 0] <= second[None, :, 2]) & (second[None, :, 0] <= first[:, None, 2])
+                & (first[:, None, 1] <= second[None, :, 3]) & (second[None, :, 1] <= first[:, None, 3]))
+        i, j = np.nonzero(meet)  # in the order of i then j
+        return i.astype(np.int64), j.astype(np.int64)
     tree = shapely.STRtree(shapely.box(*second.T))
     i, j = tree.query(shapely.box(*first.T))
     order = np.lexsort((j, i))
@@ -387,6 +393,11 @@ class MotionShapes:
         angle = np.radians(self.poses[..., 0])
         return np.cos(angle), np.sin(angle)
 
+    @cached_property
+    def path_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """x and y of :attr:`paths`, shape (B, S) each, contiguous (quick to index by body)."""
+        return np.ascontiguousarray(self.paths[..., 0]), np.ascontiguousarray(self.paths[..., 1])
+
     @property
     def steps(self) -> int:
         return self.poses.shape[1] if len(self.bodies) else 0
@@ -419,6 +430,14 @@ class MotionShapes:
         """A ``STRtree`` over ``geometries.ravel()``."""
         return shapely.STRtree(self.geometries.ravel())
 
+    @cached_property
+    def flat_poses(self) -> tuple[np.ndarray, ...]:
+        """Turn (degrees), x and y shift, and the turn's cosine and sine of every body at every step, each
+        flat, shape (B S,): body ``b`` at step ``s`` at ``b * steps + s`` (quick to take by entry)."""
+        cos, sin = self.turns
+        return tuple(np.ascontiguousarray(table).reshape(-1) for table in
+                     (self.poses[..., 0], self.poses[..., 1], self.poses[..., 2], cos, sin))
+
     def _boxes_meet(self, a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Whether the boxes of bodies ``a`` and ``b`` (shape (K,) each) can meet at steps ``s``.
 
@@ -426,21 +445,29 @@ class MotionShapes:
         misses the other's box (either way round), so do the outlines.
         """
         meet = np.ones(len(a), dtype=bool)
-        cos_table, sin_table = self.turns
+        degrees, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
+        index_a, index_b = a * self.steps + s, b * self.steps + s
         # the turn between the two, one way round: the other way has the same cosine and sine up to their signs
-        turn = np.radians(_take(self.poses, b, s)[:, 0] - _take(self.poses, a, s)[:, 0])
+        turn = np.radians(degrees[index_b] - degrees[index_a])
         turn_cos, turn_sin = np.abs(np.cos(turn)), np.abs(np.sin(turn))
         left = np.arange(len(a))  # the entries still open: the second way round is tested on those left
-        for seen_all, moving_all in ((a, b), (b, a)):
-            seen, moving, step = seen_all[left], moving_all[left], s[left]
-            fixed, other = _take(self.poses, seen, step), _take(self.poses, moving, step)
+        for seen_all, moving_all, seen_at, moving_at in ((a, b, index_a, index_b), (b, a, index_b, index_a)):
+            seen, moving, seen_index, moving_index = seen_all[left], moving_all[left], seen_at[left], moving_at[left]
             cos, sin = turn_cos[left], turn_sin[left]
-            centre = _local_turned(_placed_turned(self.centres[moving], other, _take(cos_table, moving, step),
-                                                  _take(sin_table, moving, step)),
-                                   fixed, _take(cos_table, seen, step), _take(sin_table, seen, step))
+            # the moving body's centre placed in the world, then seen in the other's frame (as _placed
+            # and _local_turned do it, x and y apart)
+            centre_x, centre_y = self.centres[moving, 0], self.centres[moving, 1]
+            moving_cos, moving_sin = cos_flat[moving_index], sin_flat[moving_index]
+            world_x = moving_cos * centre_x - moving_sin * centre_y + shift_x[moving_index]
+            world_y = moving_sin * centre_x + moving_cos * centre_y + shift_y[moving_index]
+            seen_cos, seen_sin = cos_flat[seen_index], sin_flat[seen_index]
+            dx, dy = world_x - shift_x[seen_index], world_y - shift_y[seen_index]
+            local_x, local_y = seen_cos * dx + seen_sin * dy, -seen_sin * dx + seen_cos * dy
             extent = self.extents[moving]
-            held = np.column_stack([cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]])
-            kept = (np.abs(centre - self.centres[seen]) <= self.extents[seen] + held + 1e-9).all(axis=1)
+            held_x, held_y = cos * extent[:, 0] + sin * extent[:, 1], sin * extent[:, 0] + cos * extent[:, 1]
+            seen_centre, seen_extent = self.centres[seen], self.extents[seen]
+            kept = ((np.abs(local_x - seen_centre[:, 0]) <= seen_extent[:, 0] + held_x + 1e-9)
+                    & (np.abs(local_y - seen_centre[:, 1]) <= seen_extent[:, 1] + held_y + 1e-9))
             meet[left[~kept]] = False
             left = left[kept]
         return meet
@@ -460,6 +487,7 @@ class MotionShapes:
         keep = first < second
 
         flat = np.concatenate(self.outlines) if self.outlines else np.zeros((0, 2))
+        flat_x, flat_y = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
         sizes = np.array([len(outline) for outline in self.outlines], dtype=np.int64)
         offsets = np.r_[0, np.cumsum(sizes)[:-1]]
 
@@ -480,8 +508,11 @@ class MotionShapes:
                 vertex = (np.arange(len(entry)) - np.repeat(np.cumsum(sizes[body]) - sizes[body], sizes[body])
                           + offsets[body][entry])
                 turn = np.radians(relative[:, 0])  # each entry's turn once, for all its vertices
-                rings = shapely.linearrings(_placed_turned(flat[vertex], relative[entry], np.cos(turn)[entry],
-                                                           np.sin(turn)[entry]), indices=entry)
+                # the vertices placed as _placed places them (with the turns worked out once), x and y apart
+                cos, sin = np.cos(turn)[entry], np.sin(turn)[entry]
+                vertex_x, vertex_y = flat_x[vertex], flat_y[vertex]
+                rings = shapely.linearrings(cos * vertex_x - sin * vertex_y + relative[entry, 1],
+                                            sin * vertex_x + cos * vertex_y + relative[entry, 2], indices=entry)
                 result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
             return result
 
@@ -525,47 +556,60 @@ class MotionShapes:
             keep = allowed[point, body]
             point, body = point[keep], body[keep]
 
-        cos_table, sin_table = self.turns
+        _, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
+        point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
+        flat_x, flat_y = point_x.reshape(-1), point_y.reshape(-1)
+        steps = coordinates.shape[1]
 
-        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            return _local_turned(_take(coordinates, g, s), _take(self.poses, b, s), _take(cos_table, b, s),
-                                 _take(sin_table, b, s))
+        def local(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            # the points seen in the bodies' frames, x and y apart (the sums of _local_turned)
+            at = b * steps + s
+            dx, dy = flat_x[g * steps + s] - shift_x[at], flat_y[g * steps + s] - shift_y[at]
+            cos, sin = cos_flat[at], sin_flat[at]
+            return cos * dx + sin * dy, -sin * dx + cos * dy
 
-        def test(g: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
-            return shapely.dwithin(self.polygons[b], shapely.points(local(g, b, s)), reach[g])
+        def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+            return np.asarray(shapely.dwithin(self.polygons[b], shapely.points(x, y), reach[g]), dtype=bool)
 
         # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
         # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
         # leaves open, the entries where the point is within the body's box grown by the reach: the one
         # nearest the box first, then the others at once
+        # (the discs are compared by squared distances: an entry that rounding alone keeps or leaves is farther
+        # than the reach from the body's disc, so never within it of the outline; only whether matters here)
         met = np.zeros(len(point), dtype=bool)
-        at_once = max(1, _ENTRIES_AT_ONCE // max(coordinates.shape[1], 1))
+        at_once = max(1, _ENTRIES_AT_ONCE // max(steps, 1))
+        centre_x, centre_y = self.path_coordinates
         for begin in range(0, len(point), at_once):
             i, j = point[begin:begin + at_once], body[begin:begin + at_once]
-            gap = coordinates[i] - self.paths[j]  # (k, S, 2)
-            pair, step = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= (reach[i] + self.radii[j])[:, None] + 1e-9)
+            gap_x, gap_y = point_x[i] - centre_x[j], point_y[i] - centre_y[j]  # (k, S) each
+            limit = reach[i] + self.radii[j] + 1e-9
+            pair, step = np.nonzero(gap_x * gap_x + gap_y * gap_y <= (limit * limit)[:, None])
             if not len(pair):
                 continue
             starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
-            hits = np.asarray(test(i[pair[starts]], j[pair[starts]], step[starts]), dtype=bool)
+            g, b = i[pair[starts]], j[pair[starts]]
+            hits = test(g, b, *local(g, b, step[starts]))
             settled = np.zeros(len(i), dtype=bool)
             settled[pair[starts][hits]] = True
             later = np.flatnonzero(~settled[pair] & ~starts)
             pair, step = pair[later], step[later]
             g, b = i[pair], j[pair]
-            offset = np.abs(local(g, b, step) - self.centres[b])
-            inside = (offset <= self.extents[b] + reach[g][:, None] + 1e-9).all(axis=1)
-            outside = (offset[inside] - self.extents[b][inside]).max(axis=1)  # how far out of the box
-            pair, step = pair[inside], step[inside]
+            x, y = local(g, b, step)
+            offset_x, offset_y = np.abs(x - self.centres[b, 0]), np.abs(y - self.centres[b, 1])
+            extent_x, extent_y = self.extents[b, 0], self.extents[b, 1]
+            inside = ((offset_x <= extent_x + reach[g] + 1e-9) & (offset_y <= extent_y + reach[g] + 1e-9))
+            outside = np.maximum(offset_x[inside] - extent_x[inside], offset_y[inside] - extent_y[inside])
+            pair, x, y = pair[inside], x[inside], y[inside]  # how far out of the box, above
             if len(pair):
                 order = np.lexsort((outside, pair))  # by pair, the nearest the box first
-                pair, step = pair[order], step[order]
+                pair, x, y = pair[order], x[order], y[order]
                 first = np.r_[True, pair[1:] != pair[:-1]]
-                found = np.asarray(test(i[pair[first]], j[pair[first]], step[first]), dtype=bool)
+                found = test(i[pair[first]], j[pair[first]], x[first], y[first])
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
                 if len(rest):
-                    found = np.asarray(test(i[pair[rest]], j[pair[rest]], step[rest]), dtype=bool)
+                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
                     settled[pair[rest][found]] = True
             met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}

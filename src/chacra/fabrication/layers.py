@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
 
-from chacra.fabrication.collisions import MotionShapes, sweep
+from chacra.fabrication.collisions import MotionShapes, _polygons
 from chacra.fabrication.errors import FabricationError
 from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
@@ -134,12 +134,20 @@ def meshing_groups(mechanism: Mechanism) -> tuple[tuple[str, ...], ...]:
 
 
 def pin_paths(mechanism: Mechanism, groups: tuple[PinGroup, ...], rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """World position of every pin at every row, shape (S, 2), keyed by pin id."""
-    paths = {}
-    for group in groups:
-        seat = group.seats[0]
-        paths[group.id] = sweep(np.asarray(seat.point, dtype=float).reshape(1, 2), rows[seat.body])[:, 0, :]
-    return paths
+    """World position of every pin at every row, shape (S, 2), keyed by pin id.
+
+    Its first seat's point swept as :func:`chacra.fabrication.collisions.sweep` sweeps it (the same sums),
+    all pins at once.
+    """
+    if not groups:
+        return {}
+    centre = np.array([np.asarray(group.seats[0].point, dtype=float).reshape(2) for group in groups])  # (P, 2)
+    pose = np.stack([np.asarray(rows[group.seats[0].body], dtype=float) for group in groups])  # (P, S, 3)
+    angle = np.radians(pose[..., 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    x, y = centre[:, 0:1], centre[:, 1:2]
+    swept = np.stack([cos * x - sin * y + pose[..., 1], sin * x + cos * y + pose[..., 2]], axis=-1)  # (P, S, 2)
+    return {group.id: swept[index] for index, group in enumerate(groups)}
 
 
 def local_path(path: np.ndarray, rows: np.ndarray) -> np.ndarray:
@@ -174,7 +182,7 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
         return found
     bodies = sorted({body for _, body in pairs})
     pins = list(candidates)
-    polygons = np.array([Polygon(np.asarray(outlines[body], dtype=float)) for body in bodies], dtype=object)
+    polygons = _polygons([np.asarray(outlines[body], dtype=float) for body in bodies])  # made at once, the same
     shapely.prepare(polygons)  # many points are tested against each outline
     bounds = shapely.bounds(polygons)  # (B, 4)
     # every body's pose and every pin's path at all steps; the turns per body, as local_path makes them
@@ -536,13 +544,30 @@ class _Search:
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
 
+    @cached_property
+    def _blocking(self) -> list[tuple[list[str], list[tuple[str, int]]]]:
+        """Every pin with obstacles: its seats and its obstacles with their weights (made once)."""
+        return [(self.pin_seats[pin], [(obstacle, self.weight.get((pin, obstacle), 1)) for obstacle in obstacles])
+                for pin, obstacles in self.pin_obstacles.items() if obstacles]
+
     def blocked(self, layer_of: dict[str, int]) -> int:
-        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`."""
-        return self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+        """Pins blocked (weighed) of layers by node: the first figure of :meth:`score`.
+
+        The weights of :meth:`_violations`' pairs, summed without listing them.
+        """
+        reach, total = self.constraints.reach, 0
+        for seats, obstacles in self._blocking:
+            values = [layer_of[seat] for seat in seats]
+            low, high = min(values) - reach, max(values) + reach
+            for obstacle, weight in obstacles:
+                value = layer_of[obstacle]
+                if low <= value <= high and value not in values:
+                    total += weight
+        return total
 
     def score(self, layer_of: dict[str, int]) -> tuple[int, int, int]:
         """Pins blocked, layers and pin span of layers by node."""
-        blocked = self._weight(self._violations({n: float(v) for n, v in layer_of.items()}))
+        blocked = self.blocked(layer_of)
         span = sum(max(layer_of[s] for s in seats) - min(layer_of[s] for s in seats)
                    for seats in self.pin_seats.values())
         return blocked, len(set(layer_of.values())), span
