@@ -331,6 +331,16 @@ _SIMULATED = 400  # crank candidates per connector that are simulated over the w
 _SIMULATED_ARMS = 48  # arm candidates per call, ranked first by their arms and transmission at the poses
 
 
+def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: complex, rocker_b: complex):
+    """:func:`offset_bounds` of several sets of attach points, in one call: a list of (low, high, finite)."""
+    if len(point_sets) <= 1:
+        return [offset_bounds(o, rocker_a, rocker_b, p.attach_a, p.attach_b) for p in point_sets]
+    low, high, finite = offset_bounds(o, rocker_a, rocker_b, np.concatenate([p.attach_a for p in point_sets]),
+                                      np.concatenate([p.attach_b for p in point_sets]))
+    ends = np.cumsum([len(p.attach_a) for p in point_sets])[:-1]
+    return list(zip(np.split(low, ends), np.split(high, ends), np.split(finite, ends)))
+
+
 def _largest(values: np.ndarray, count: int) -> np.ndarray:
     """Mask of the ``count`` largest finite values."""
     mask = np.isfinite(values)
@@ -768,17 +778,20 @@ class _Designer:
         taken = [o] + ([above.attach_child] if above is not None and above.attach_child is not None else [])
         for reach in self.lever_reaches(connection, swing):
             for stage in (0, 1):
+                usable = []  # the connectors tried, with their attach points
                 for connector in self.connectors_for(connection, stage):
                     if connector.kind != "pin" and _nearest(np.array([connector.pivot, connector.second_pivot]),
                                                             taken).min() < self.minimum:
                         continue  # its bars would pivot too close to the parent's own holes
                     points = self.attach_points(connection, connector, frame_a, frame_b, reach)
-                    if not len(points.attach_a):
-                        continue
-                    # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
-                    # the middle, and a quarter either side of it gives the search two alternatives
-                    low, high, finite = offset_bounds(o, rocker.direction[0], rocker.direction[pose_b_index],
-                                                      points.attach_a, points.attach_b)
+                    if len(points.attach_a):
+                        usable.append((connector, points))
+                # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
+                # the middle, and a quarter either side of it gives the search two alternatives. The bounds of
+                # every connector in one call (point by point the same values; a few may go unused)
+                bounds = _offset_bounds_of([points for _, points in usable], o, rocker.direction[0],
+                                           rocker.direction[pose_b_index])
+                for (connector, points), (low, high, finite) in zip(usable, bounds):
                     gamma = low + _FRACTIONS * (high - low)  # (fractions, points)
                     # K passes through infinity where the bounds are not finite
                     found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
@@ -825,6 +838,8 @@ class _Designer:
             keep &= usable
         # from here on only the rows kept so far (the same values, computed on fewer rows)
         rows = np.flatnonzero(keep)
+        if not len(rows):  # nothing to try (and nothing for note_short)
+            return []
         index, offset = rows % count, rows // count
         if gamma.shape[1] == 1:
             gamma, turn, direction_a, direction_b = (v[offset, 0] for v in (gamma, turn, direction_a, direction_b))
