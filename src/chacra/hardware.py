@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError"]
+__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError", "default_hole"]
 
 
 class HardwareError(ValueError):
@@ -114,3 +114,12 @@ class Hardware:
 
 #: The defaults every layer reads: 3 mm pins, 3.2 mm holes, 2 mm wall, 1.5 mm rim, 4 mm plywood.
 DEFAULT_HARDWARE = Hardware()
+
+
+def default_hole(pin: float) -> float:
+    """The hole a ``pin`` mm pin turns in when no hole is given: the pin plus the defaults' clearance (0.2 mm).
+
+    >>> default_hole(2.0)
+    2.2
+    """
+    return round(pin + (DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin), 9)

@@ -59,6 +59,17 @@ def test_the_options_reach_the_analysis(files, capsys):
     assert data["bars"]["coupler"]["buckling_safety"] == pytest.approx(reference.bars["coupler"].buckling_safety)
 
 
+def test_the_hole_follows_the_pin_as_in_design_and_export(files, capsys):
+    # a user who designed with --pin 4 analyses with --pin 4 alone: its holes are 4.2 mm, not the default 3.2
+    code, out, _ = cli(["analyze", files["four-bar"], "--json", "--steps", "12", "--pin", "4"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert data["settings"]["pin_mm"] == 4.0 and data["settings"]["hole_mm"] == pytest.approx(4.2)
+    assert data["clearance_mm"] == pytest.approx(0.1)
+    code, out, _ = cli(["analyze", files["four-bar"], "--json", "--steps", "12"], capsys)
+    assert json.loads(out)["settings"]["hole_mm"] == pytest.approx(3.2)
+
+
 def test_the_report(files, capsys):
     code, out, err = cli(["analyze", files["bird"]], capsys)
     assert code == 0 and err == ""
@@ -73,7 +84,8 @@ def test_the_report(files, capsys):
 
 @pytest.mark.parametrize("arguments, message", [
     (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) for the parts to turn, got 2.9"),
-    (["--pin", "3.2"], "error: --hole: must be larger than the pin (3.2 mm) for the parts to turn, got 3.2"),
+    (["--pin", "3.2", "--hole", "3.2"],
+     "error: --hole: must be larger than the pin (3.2 mm) for the parts to turn, got 3.2"),
     (["--thickness", "0"], "error: --thickness: must be more than 0, got 0"),
     (["--density", "-1"], "error: --density: must be more than 0, got -1"),
     (["--modulus", "nan"], "error: --modulus: must be more than 0, got nan"),

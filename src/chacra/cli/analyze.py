@@ -8,7 +8,7 @@ import math
 from pathlib import Path
 
 from chacra.errors import FormatError
-from chacra.hardware import DEFAULT_HARDWARE
+from chacra.hardware import DEFAULT_HARDWARE, default_hole
 
 __all__ = ["add_parser", "design_within_torque", "motor_line", "run"]
 
@@ -45,15 +45,18 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                          help="friction coefficient between pins and holes (default 0.3)")
     analyze.add_argument("--pin", type=_number, default=DEFAULT_HARDWARE.pin, metavar="MM",
                          help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g})")
-    analyze.add_argument("--hole", type=_number, default=DEFAULT_HARDWARE.hole, metavar="MM",
-                         help=f"hole diameter in mm (default {DEFAULT_HARDWARE.hole:g})")
+    analyze.add_argument("--hole", type=_number, default=None, metavar="MM",
+                         help=f"hole diameter in mm (default the pin + {default_hole(0.0):g}, as design and export "
+                              "take it)")
     analyze.add_argument("--steps", type=_whole, default=360, help="motor steps per revolution (default 360)")
     analyze.add_argument("--modulus", type=_number, default=8000.0, metavar="MPA",
                          help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
 
 
 def _check(arguments: argparse.Namespace) -> None:
-    """Every option in range, or a FormatError naming it."""
+    """Every option in range, or a FormatError naming it; a hole not given follows the pin."""
+    if arguments.hole is None:
+        arguments.hole = default_hole(arguments.pin)
     for option in ("thickness", "density", "pin", "hole", "modulus"):
         value = getattr(arguments, option)
         if not math.isfinite(value) or value <= 0:

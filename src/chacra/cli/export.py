@@ -8,6 +8,7 @@ import re
 import sys
 
 from chacra.errors import FormatError
+from chacra.hardware import default_hole
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
 
@@ -90,7 +91,7 @@ def settings_from_arguments(arguments: argparse.Namespace):
     elif arguments.hole is not None:
         hole = _length("--hole", arguments.hole)
     else:
-        hole = pin + 0.2
+        hole = default_hole(pin)
     if hole <= pin:
         raise FormatError("--hole", "", f"must be larger than the pin ({pin:g} mm) for the parts to turn, "
                                         f"got {hole:g}")

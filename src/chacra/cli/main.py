@@ -21,7 +21,7 @@ from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
-from chacra.hardware import DEFAULT_HARDWARE
+from chacra.hardware import DEFAULT_HARDWARE, default_hole
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
 __all__ = ["main", "build_parser"]
@@ -201,7 +201,7 @@ def hardware_from_arguments(arguments):
     try:
         if arguments.clearance is not None:
             return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)
-        hole = arguments.hole if arguments.hole is not None else arguments.pin + 0.2
+        hole = arguments.hole if arguments.hole is not None else default_hole(arguments.pin)
         return Hardware(pin=arguments.pin, hole=hole, thickness=arguments.thickness)
     except HardwareError as error:
         raise FormatError(f"--{error.field}", "", error.reason) from None
