@@ -17,7 +17,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError", "default_hole"]
+__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError", "MOTOR_SHAFT", "default_hole"]
+
+
+#: Diameter (mm) of the motor's D-shaft (an N20 gear motor's): the crank it turns has a hole of this size, the
+#: root a running hole of it plus the pins' clearance
+MOTOR_SHAFT = 3.0
 
 
 class HardwareError(ValueError):
@@ -88,6 +93,17 @@ class Hardware:
     def min_hole_distance(self) -> float:
         """Two holes of one part need their centres at least this far apart: a hole and the wall."""
         return round(self.hole + self.wall, 9)
+
+    @property
+    def motor_hole_distance(self) -> float:
+        """A hole's centre at least this far from the motor shaft's: the shaft's running hole (the shaft plus the
+        pins' clearance), this hole and the wall between; never less than :attr:`min_hole_distance`.
+
+        >>> Hardware(pin=2.0, hole=2.2).motor_hole_distance  # 3.2 mm around the shaft, a 2.2 mm hole, 2 mm wall
+        4.7
+        """
+        running = MOTOR_SHAFT + self.hole - self.pin
+        return max(self.min_hole_distance, round((running + self.hole) / 2 + self.wall, 9))
 
     @property
     def boss_radius(self) -> float:

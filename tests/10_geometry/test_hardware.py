@@ -39,3 +39,18 @@ def test_fabrication_settings_read_the_same_hardware():
     assert settings.hardware == DEFAULT_HARDWARE
     assert settings.min_hole_distance == DEFAULT_HARDWARE.min_hole_distance
     assert FabricationSettings.from_hardware(Hardware(pin=2.0, hole=2.2)).hardware.pin == 2.0
+
+
+def test_the_motor_shaft_needs_its_own_distance():
+    from chacra.hardware import MOTOR_SHAFT, default_hole
+
+    # 3 mm pins in 3.2 mm holes: the shaft's 3.2 mm running hole is a pin's, no more room needed
+    assert DEFAULT_HARDWARE.motor_hole_distance == DEFAULT_HARDWARE.min_hole_distance == 5.2
+    # 2 mm pins: (3.2 + 2.2) / 2 + 2 = 4.7 from the shaft, 4.2 between two pins
+    thin = Hardware(pin=2.0, hole=2.2)
+    assert (thin.min_hole_distance, thin.motor_hole_distance) == (4.2, 4.7)
+    # 4 mm pins: the pins' holes are the wider ones
+    assert Hardware(pin=4.0, hole=4.2).motor_hole_distance == 6.2
+    # one truth: the fabrication cuts the shaft the synthesis made room for
+    assert FabricationSettings().motor_shaft == MOTOR_SHAFT == 3.0
+    assert default_hole(2.0) == 2.2 and default_hole(DEFAULT_HARDWARE.pin) == DEFAULT_HARDWARE.hole

@@ -21,3 +21,12 @@ def test_no_example_has_a_spacer_problem(plans):
         check = check_plan(plan)
         assert "spacer" not in check.counts(), (name, check.describe())
         assert check.ok, (name, check.describe())
+
+
+def test_thin_pins_keep_the_crank_pin_off_the_wider_motor_shaft():
+    # with 2 mm pins the motor's crank once had its pin 4.4 mm from the 3 mm shaft: 1.8 mm of wall, not 2
+    from chacra.hardware import Hardware
+
+    thin = Hardware(pin=2.0, hole=2.2)
+    mechanism, _, check = design_checked(example("fish-tail"), hardware=thin)
+    assert check is not None and check.ok, check.describe()

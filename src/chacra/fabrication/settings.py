@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-from chacra.hardware import DEFAULT_HARDWARE, Hardware
+from chacra.hardware import DEFAULT_HARDWARE, MOTOR_SHAFT, Hardware
 
 __all__ = ["ColourPreset", "COLOUR_PRESETS", "FabricationSettings"]
 
@@ -124,7 +124,7 @@ class FabricationSettings:
     rim: float = DEFAULT_HARDWARE.rim
     bar_width: float = 8.0
     pin_overhang: float = 0.5
-    motor_shaft: float = 3.0
+    motor_shaft: float = MOTOR_SHAFT
     motor_shaft_flat: float = 2.5
     motion_clearance: float = 1.0
     check_steps: int = 180

@@ -496,6 +496,8 @@ class _Designer:
         self.hardware = options.hardware
         # the hard constraint: two holes of one part at least this far apart (relaxed: allow_unbuildable)
         self.minimum = _RELAXED_ARM if relaxed else options.hardware.min_hole_distance
+        # how much further than ``minimum`` a hole keeps from the motor shaft's (its hole is a thin pin's and more)
+        self.motor_excess = 0.0 if relaxed else options.hardware.motor_hole_distance - self.minimum
         self.failures: dict[str, DesignError] = {}
         # a root with several children must leave room for the gear train between their cranks
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
@@ -672,7 +674,10 @@ class _Designer:
         root_holes = list(self.holes[connection.parent]) + [connector.pivot] + self.root_busy
         if connector.second_pivot is not None:
             root_holes.append(connector.second_pivot)
-        shortest = np.minimum.reduce([crank, coupler, points.clearance, _nearest(o, root_holes)])
+        # the motor's crank turns on the D-shaft, whose holes (in the crank, and running in the root) are wider
+        # than a thin pin's: its crank pin and the root's other holes keep that much further off (0 for 3 mm pins)
+        shaft = self.motor_excess if motor is None else 0.0
+        shortest = np.minimum.reduce([crank - shaft, coupler, points.clearance, _nearest(o, root_holes) - shaft])
         keep = (crank >= _RELAXED_ARM) & (motor_b > 1e-3)
         if self.compact:  # the crank is a gear: its pin must keep a wall to the teeth
             spec = self.crank_gear
