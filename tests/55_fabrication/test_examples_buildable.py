@@ -30,3 +30,24 @@ def test_thin_pins_keep_the_crank_pin_off_the_wider_motor_shaft():
     thin = Hardware(pin=2.0, hole=2.2)
     mechanism, _, check = design_checked(example("fish-tail"), hardware=thin)
     assert check is not None and check.ok, check.describe()
+
+
+def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys):
+    # designed for 2 mm pins, the file is checked for them when verify is told so, as export is
+    from chacra.cli.main import main
+    from chacra.formats import save
+
+    character = tmp_path / "fish.chacra.json"
+    save(example("fish-tail"), character)
+    mechanism = tmp_path / "fish.mechanism.json"
+    assert main(["design", str(character), "-o", str(mechanism), "--pin", "2"]) == 0
+    capsys.readouterr()
+    assert main(["verify", str(mechanism), "--pin", "2"]) == 0
+    assert "  fabrication: buildable: " in capsys.readouterr().out
+    # for the default 3 mm pins its 2.2 mm holes sit too close: the check says so, exit 1
+    assert main(["verify", str(mechanism)]) == 1
+    assert capsys.readouterr().out.splitlines()[-1] == (
+        "fish.mechanism.json: moves as designed, but its parts cannot be cut and assembled as laid out "
+        "(the problems above)")
+    assert main(["verify", str(mechanism), "--pin", "-1"]) == 2
+    assert capsys.readouterr().err.splitlines()[-1] == "error: --pin: must be more than 0 mm, got -1"

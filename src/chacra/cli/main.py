@@ -80,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--allow-unbuildable", action="store_true",
                         help="pass a file with layers whose parts fail the fabrication check (the problems are "
                              "still listed)")
+    _hardware_options(verify, "the pins and plates the file's parts are checked for (as given to design)")
 
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
@@ -103,15 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f"smallest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_min:g})")
     design.add_argument("--alpha-max", type=float, default=DESIGN_DEFAULTS.alpha_max,
                         help=f"largest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_max:g})")
-    design.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
-                        help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); every part keeps its holes "
-                             "a hole and a wall apart")
-    holes = design.add_mutually_exclusive_group()
-    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
-    holes.add_argument("--clearance", type=float, metavar="MM",
-                       help="hole diameter minus pin diameter in mm (default 0.2)")
-    design.add_argument("--thickness", type=float, default=DEFAULT_HARDWARE.thickness, metavar="MM",
-                        help=f"material thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+    _hardware_options(design, "every part keeps its holes a hole and a wall apart")
     design.add_argument("--no-levers", action="store_true",
                         help="never carry an attachment point beyond a part's outline on a tab (a lever)")
     design.add_argument("--allow-unbuildable", action="store_true",
@@ -156,9 +149,22 @@ def _simulate(arguments) -> int:
     return EXIT_OK
 
 
+def _hardware_options(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``, as design, verify and export take them."""
+    parser.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
+                        help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); {what}")
+    holes = parser.add_mutually_exclusive_group()
+    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
+    holes.add_argument("--clearance", type=float, metavar="MM",
+                       help="hole diameter minus pin diameter in mm (default 0.2)")
+    parser.add_argument("--thickness", type=float, default=DEFAULT_HARDWARE.thickness, metavar="MM",
+                        help=f"material thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+
+
 def _verify(arguments) -> int:
     from chacra.app import verify_files
 
+    hardware = hardware_from_arguments(arguments)  # checked before the work, like design's
     report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps,
                           out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
@@ -166,7 +172,9 @@ def _verify(arguments) -> int:
     if ok:  # a file with layers is meant to be cut: its parts must pass the fabrication check too
         from chacra.app.export import check_mechanism_file
 
-        check = check_mechanism_file(arguments.mechanism)
+        from chacra.fabrication.settings import FabricationSettings
+
+        check = check_mechanism_file(arguments.mechanism, FabricationSettings.from_hardware(hardware))
         if check is not None:
             print(check.describe())
             ok = check.ok or arguments.allow_unbuildable
