@@ -99,6 +99,15 @@ def test_no_crank_trimmer_for_a_half_turn(make_two_parts, turn_about):
         "turn the child less between the poses, or move pose b")
 
 
+@pytest.mark.parametrize("degrees, words", [(2.0, "2 degrees"), (1.0, "1 degree")])
+def test_a_child_that_hardly_turns_is_told_to_turn_more(make_two_parts, turn_about, degrees, words):
+    # a turn of a degree or two leaves no trimmer any motion to measure: more turn helps, not less
+    error = design_error(make_two_parts(turn_about((100.0, 0.0), degrees)))
+    assert str(error) == (
+        "connection base -> arm: no trimmer makes the motion monotonic between the poses with enough margin; "
+        f"turn the child more between the poses (it turns only {words}), or move pose b")
+
+
 def test_a_demanding_minimum_transmission_leaves_only_short_cranks():
     # the cranks that keep 75 degrees of transmission are all too short for two holes: say so, with numbers
     error = design_error(example("fish-tail"), min_transmission=75.0)

@@ -45,6 +45,7 @@ _LEVER_PER_MM = 0.06  # score a trimmer's lever costs per mm beyond its part: 10
 _OPTIONS_BATCH = 8  # rocker options compared before the best of them is tried (more only if it fails)
 _ROCKER_PIVOTS = 2  # pairs of propagator pivots tried for a rocker besides bar L's pin and the arm's pivot
 _LEVER_DIRECTIONS = 16
+_SMALL_TURN = 10.0  # degrees: a child turning less gets no trimmer because it hardly moves, not because it turns far
 _LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
 _LEVER_UNITS = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))  # levers' directions
 _LEVER_LONGEST = (15.0, 0.3)  # a lever sticks out at most the larger of 15 mm and 0.3 times its part's size
@@ -587,6 +588,14 @@ class _Designer:
             entry = self.short.setdefault(connection.child, _Shortfall())
             entry.longest = max(entry.longest, best)
 
+    def turn_hint(self, connection: Connection, otherwise: str) -> str:
+        """``otherwise``, or for a child that hardly turns (under :data:`_SMALL_TURN` degrees), to turn it more:
+        its trimmer's arms would be too short for any motion to measure."""
+        turn = abs(math.degrees(_turn(*self.relative_frames(connection))))
+        if turn < _SMALL_TURN:
+            return f"turn the child more between the poses (it turns only {turn:.0f} degree{'' if round(turn) == 1 else 's'})"
+        return otherwise
+
     def short_arm_failure(self, connection: Connection) -> None:
         """Fail a connection whose arms all came out shorter than the hardware allows, with the cheapest fix."""
         shortfall = self.short.get(connection.child)
@@ -645,7 +654,7 @@ class _Designer:
         if not results:
             self.short_arm_failure(connection)
             self.fail(connection, "no trimmer makes the motion monotonic between the poses with enough margin",
-                      "turn the child less between the poses, or move pose b")
+                      self.turn_hint(connection, "turn the child less between the poses") + ", or move pose b")
         return results[: limit or self.options.breadth]
 
     def lever_reaches(self, connection: Connection, swing: float) -> list[float | None]:
@@ -816,7 +825,8 @@ class _Designer:
         if not results:
             self.short_arm_failure(connection)
             self.fail(connection, "no trimmer driven by the parent's rocker keeps the motion monotonic "
-                                  "with enough margin", "turn the child less between the poses, or lower {alpha}")
+                                  "with enough margin",
+                      self.turn_hint(connection, "turn the child less between the poses") + ", or lower {alpha}")
         return results[: self.options.breadth]
 
     def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
