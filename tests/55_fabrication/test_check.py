@@ -110,7 +110,8 @@ def test_a_part_sweeping_over_a_spacer_ring():
     check = check_plan(_with_every_ring(plan))
     assert messages(check)[0] == (
         "part rod: in layer 1 passes over the spacer ring of motor shaft at motor angle 132.0 degrees (motor shaft "
-        "runs through layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart")
+        "runs through layers 0 to 2); the mechanism needs longer arms there so that its pins stand apart: design it "
+        "again with another --seed or --alpha")
     problem = check.problems[0]
     assert (problem.kind, problem.pin, problem.motor_deg) == ("spacer", "motor shaft", 132.0)
 
@@ -124,9 +125,11 @@ def test_two_overlapping_spacer_rings():
     found = [p for p in check.problems if p.subject == "layer 2"]
     assert [p.describe() for p in found] == [
         "layer 2: the spacer rings of motor shaft and pin 1 meet at motor angle 0.0 degrees (the pins come 6.0 mm "
-        "apart, 7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart",
+        "apart, 7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart: design it again "
+        "with another --seed or --alpha",
         "layer 2: the spacer rings of pin 2 and pin 3 meet at motor angle 0.0 degrees (the pins come 7.0 mm apart, "
-        "7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart"]
+        "7.2 mm needed); the mechanism needs longer arms there so that its pins stand apart: design it again "
+        "with another --seed or --alpha"]
     assert found[0].kind == "spacer"
     # the plan itself leaves a ring out where the rod passes it (the shaft, pin 3) and so no rings meet
     planned = check_fabrication(_still(four_bar(), {"plate": 0, "crank": 4, "rod": 1, "lever": 3}))

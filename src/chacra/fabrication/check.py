@@ -40,6 +40,10 @@ from chacra.fabrication.settings import FabricationSettings
 from chacra.fabrication.slots import fit_slot, slot_radius
 from chacra.model import Mechanism, Motion
 
+#: what to do when spacer rings meet or a part passes over one: the arms' lengths come from the design
+_SPACER_HINT = ("the mechanism needs longer arms there so that its pins stand apart: design it again with another "
+                "{seed} or {alpha}")
+
 __all__ = ["FabricationCheck", "check_fabrication", "check_plan", "part_problems", "motion_problems"]
 
 _EPSILON = 1e-6  # mm: figures this close to their limit pass
@@ -443,7 +447,7 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             if occupant.spacer:
                 problem = Problem(f"part {body}", f"in layer {layer} passes over the spacer ring of {pin.id} "
                                                   f"{where} ({span})",
-                                  "the mechanism needs longer arms there so that its pins stand apart",
+                                  _SPACER_HINT,
                                   kind="spacer", parts=(body,) + pin.bodies, pin=pin.id,
                                   motor_deg=float(degrees[step]))
                 spacers_found.append(problem)
@@ -483,7 +487,7 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                     spacers_found.append(Problem(
                         f"layer {layer}", f"{what} meet at motor angle {degrees[step]:.1f} degrees (the pins come "
                                           f"{apart[k, step]:.1f} mm apart, {need[k]:.1f} mm needed)",
-                        "the mechanism needs longer arms there so that its pins stand apart", kind="spacer",
+                        _SPACER_HINT, kind="spacer",
                         parts=first.pin.bodies + second.pin.bodies, pin=first.pin.id,
                         motor_deg=float(degrees[step])))
 
