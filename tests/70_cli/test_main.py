@@ -885,3 +885,14 @@ def test_an_unwritable_output_names_the_target(folder, capsys, monkeypatch):
     assert code == 1
     assert err == "error: no-such-folder/x.chacra.json: No such file or directory\n"
     assert ".tmp" not in err
+
+
+def test_a_reader_that_goes_away_gets_no_error_line():
+    # `chacra examples | head -1`: the pipe closes before chacra has written; no "error: Broken pipe"
+    environment = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    process = subprocess.Popen([sys.executable, "-m", "chacra", "examples"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, env=environment)
+    process.stdout.close()
+    error = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 1
+    assert error == ""

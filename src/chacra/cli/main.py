@@ -351,6 +351,13 @@ def _internal(error: BaseException, command: str) -> str:
     return f"internal error in {step}: {type(error).__name__}; please report"
 
 
+def _silence_stdout() -> None:
+    """Point standard output at the null device: Python's flush at exit would meet the broken pipe again."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit code."""
     for stream in (sys.stdout, sys.stderr):  # a name that is not UTF-8 is shown escaped, not fatal
@@ -376,6 +383,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (chacra ... | head): nothing to report to it
+        _silence_stdout()
+        return EXIT_FAILED
     except OSError as error:
         if os.environ.get("CHACRA_DEBUG"):
             raise
