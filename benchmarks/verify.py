@@ -40,7 +40,7 @@ from unittest import mock
 import numpy as np
 
 import chacra
-from chacra.analysis.play import part_vertices, play, worst_play
+from chacra.analysis.play import play, worst_play
 from chacra.analysis.statics import jacobians
 from chacra.examples import chain_character, example, example_names
 from chacra.kinematics import Kinematics, motor_angles
@@ -48,7 +48,7 @@ from chacra.kinematics.newton import least_singular_value, smallest_singular_val
 from chacra.synthesis import design_with_report, synthesize
 from chacra.synthesis import report as report_module
 from chacra.synthesis.report import design_options
-from chacra.synthesis.robustness import wander_ratio
+from chacra.synthesis.robustness import character_parts, wander_ratio
 from chacra.threads import single_threaded
 
 __all__ = ["Figures", "measure", "main"]
@@ -125,11 +125,7 @@ def measure(name: str, character, repeats: int) -> Figures:
     motor = np.sort(np.append(np.linspace(0.0, 2.0 * math.pi, 48, endpoint=False), motor_b % (2.0 * math.pi)))
     angles = kinematics.trace(motor).angles
     compiled = kinematics.compiled
-    bodies = {body.id: body for body in mechanism.bodies}
-    parts = {k for k, body_id in enumerate(compiled.body_ids)
-             if bodies[body_id].role == "component" and k != compiled.ground}
-    vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts else np.zeros((0, 2)))
-                for k, body_id in enumerate(compiled.body_ids)}
+    parts, vertices = character_parts(mechanism, compiled)
     jacobian = jacobians(kinematics, angles).factorize()
     worst_play_ms = _cpu(lambda: worst_play(jacobian, system, compiled, angles, vertices, 0.1, parts), repeats)
     play_baseline_ms = _cpu(lambda: play(jacobian, system, compiled, angles, vertices, 0.1, None, parts), repeats)

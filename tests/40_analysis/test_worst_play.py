@@ -6,21 +6,18 @@ import numpy as np
 import pytest
 
 import chacra
-from chacra.analysis.play import part_vertices, play, worst_play
+from chacra.analysis.play import play, worst_play
 from chacra.analysis.statics import jacobians
 from chacra.examples import chain_character, example, example_names
 from chacra.kinematics import Kinematics
+from chacra.synthesis.robustness import character_parts
 
 
 def _inputs(mechanism, steps):
     kinematics = Kinematics(mechanism)
     trace = kinematics.trace(np.linspace(0.0, 2.0 * math.pi, steps, endpoint=False))
     compiled = kinematics.compiled
-    bodies = {body.id: body for body in mechanism.bodies}
-    parts = {k for k, body_id in enumerate(compiled.body_ids)
-             if bodies[body_id].role == "component" and k != compiled.ground}
-    vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts else np.zeros((0, 2)))
-                for k, body_id in enumerate(compiled.body_ids)}
+    parts, vertices = character_parts(mechanism, compiled)
     jacobian = jacobians(kinematics, trace.angles).factorize()
     return jacobian, kinematics.system, compiled, trace.angles, vertices, parts
 

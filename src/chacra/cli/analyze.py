@@ -114,7 +114,7 @@ def design_within_torque(arguments: argparse.Namespace) -> int:
     import sys
 
     from chacra.app.steering import design_steered_to_file
-    from chacra.cli.main import hardware_from_arguments
+    from chacra.cli.hardware import hardware_from_arguments
 
     if not (math.isfinite(arguments.max_torque) and arguments.max_torque > 0):
         raise FormatError("--max-torque", "", f"must be more than 0 N*mm, got {arguments.max_torque:g}")

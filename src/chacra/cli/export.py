@@ -8,11 +8,12 @@ import re
 import sys
 
 from chacra.errors import FormatError
+from chacra.cli.hardware import add_hardware_options
 from chacra.hardware import default_hole
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
 
-_DEFAULTS = {"sheet": "600x400", "thickness": 4.0, "kerf": 0.15, "pin": 3.0, "hole": 3.2}
+_DEFAULTS = {"sheet": "600x400", "kerf": 0.15}
 
 #: Which option sets each fabrication setting (for error messages).
 _OPTIONS = {"sheet_width": "--sheet", "sheet_height": "--sheet", "thickness": "--thickness", "kerf": "--kerf",
@@ -30,17 +31,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     export.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="the folder to write into")
     export.add_argument("--sheet", default=_DEFAULTS["sheet"], metavar="WxH",
                         help="sheet size in mm, width x height (default 600x400)")
-    export.add_argument("--thickness", type=float, default=_DEFAULTS["thickness"], metavar="MM",
-                        help="material thickness in mm (default 4)")
     export.add_argument("--kerf", type=float, default=_DEFAULTS["kerf"], metavar="MM",
                         help="laser kerf in mm: outlines grow and holes shrink by half of it (default 0.15)")
     export.add_argument("--no-kerf", action="store_true", help="cut at the nominal sizes (no kerf compensation)")
-    export.add_argument("--pin", type=float, default=_DEFAULTS["pin"], metavar="MM",
-                        help="pin diameter in mm (default 3)")
-    holes = export.add_mutually_exclusive_group()
-    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
-    holes.add_argument("--clearance", type=float, metavar="MM",
-                       help="hole diameter minus pin diameter in mm (default 0.2)")
+    add_hardware_options(export, "the pins the parts are cut for (as given to design)")
     export.add_argument("--press-fit", action="store_true",
                         help="one part on each pin holds it tight (a 0.1 mm smaller hole); the others turn on it")
     export.add_argument("--colours", "--colors", dest="colours", choices=["default", "boxes"], default="default",

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import math
 import os
 import sys
 from pathlib import Path
@@ -21,7 +20,7 @@ from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
-from chacra.hardware import DEFAULT_HARDWARE, default_hole
+from chacra.cli.hardware import add_hardware_options, hardware_from_arguments
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
 __all__ = ["main", "build_parser"]
@@ -80,7 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--allow-unbuildable", action="store_true",
                         help="pass a file with layers whose parts fail the fabrication check (the problems are "
                              "still listed)")
-    _hardware_options(verify, "the pins and plates the file's parts are checked for (as given to design)")
+    add_hardware_options(verify, "the pins and plates the file's parts are checked for (as given to design)")
 
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
@@ -104,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help=f"smallest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_min:g})")
     design.add_argument("--alpha-max", type=float, default=DESIGN_DEFAULTS.alpha_max,
                         help=f"largest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_max:g})")
-    _hardware_options(design, "every part keeps its holes a hole and a wall apart")
+    add_hardware_options(design, "every part keeps its holes a hole and a wall apart")
     design.add_argument("--no-levers", action="store_true",
                         help="never carry an attachment point beyond a part's outline on a tab (a lever)")
     design.add_argument("--allow-unbuildable", action="store_true",
@@ -149,18 +148,6 @@ def _simulate(arguments) -> int:
     return EXIT_OK
 
 
-def _hardware_options(parser: argparse.ArgumentParser, what: str) -> None:
-    """``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``, as design, verify and export take them."""
-    parser.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
-                        help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); {what}")
-    holes = parser.add_mutually_exclusive_group()
-    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
-    holes.add_argument("--clearance", type=float, metavar="MM",
-                       help="hole diameter minus pin diameter in mm (default 0.2)")
-    parser.add_argument("--thickness", type=float, default=DEFAULT_HARDWARE.thickness, metavar="MM",
-                        help=f"material thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
-
-
 def _verify(arguments) -> int:
     from chacra.app import verify_files
 
@@ -188,31 +175,6 @@ def _verify(arguments) -> int:
         print(dynamics.describe())
         ok = dynamics.ok
     return EXIT_OK if ok else EXIT_FAILED
-
-
-def hardware_from_arguments(arguments):
-    """The :class:`~chacra.hardware.Hardware` of ``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``.
-
-    Raises
-    ------
-    FormatError
-        Naming the option at fault.
-    """
-    from chacra.hardware import Hardware, HardwareError
-
-    for key in ("pin", "hole", "clearance", "thickness"):
-        value = getattr(arguments, key)
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise FormatError(flag(key), "", f"must be more than 0 mm, got {value:g}")
-        if value is not None and key != "clearance":  # the designer's ranges (chacra.options)
-            option(key).check(value, flag(key), "")
-    try:
-        if arguments.clearance is not None:
-            return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)
-        hole = arguments.hole if arguments.hole is not None else default_hole(arguments.pin)
-        return Hardware(pin=arguments.pin, hole=hole, thickness=arguments.thickness)
-    except HardwareError as error:
-        raise FormatError(f"--{error.field}", "", error.reason) from None
 
 
 def _design(arguments) -> int:

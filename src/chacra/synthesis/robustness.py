@@ -29,7 +29,7 @@ from chacra.analysis.statics import jacobians
 from chacra.kinematics import Kinematics
 from chacra.model import Mechanism
 
-__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "worst_wander", "wander_ratio"]
+__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "worst_wander", "wander_ratio"]
 
 #: mm of radial clearance per pin the ratio is measured with (3 mm pins in 3.2 mm holes), whatever the
 #: hardware: the same character gets the same mechanism with any pins
@@ -41,6 +41,31 @@ REFERENCE_CLEARANCE = 0.1
 #: examples are at 3 to 15: they are never redesigned.)
 WANDER_LIMIT = 20.0
 _STEPS = 48  # motor samples of the turn (the worst play is at or near the poses, which are added)
+
+
+def character_parts(mechanism: Mechanism, compiled) -> tuple[set[int], dict[str, np.ndarray]]:
+    """The character's moving parts and the points whose wander bounds theirs.
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+    compiled : CompiledMechanism
+        ``Kinematics(mechanism).compiled``: its ``body_ids`` and ``ground``.
+
+    Returns
+    -------
+    parts : set of int
+        Indices (into ``compiled.body_ids``) of the components other than the ground.
+    vertices : dict
+        Body id -> points of shape (k, 2) in its frame (:func:`chacra.analysis.play.part_vertices`); none, shape
+        (0, 2), for the bars chacra adds and the ground: only the character's parts are looked at.
+    """
+    bodies = {body.id: body for body in mechanism.bodies}
+    parts = {k for k, body_id in enumerate(compiled.body_ids)
+             if bodies[body_id].role == "component" and k != compiled.ground}
+    vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts and bodies[body_id].outline is not None
+                          else np.zeros((0, 2))) for k, body_id in enumerate(compiled.body_ids)}
+    return parts, vertices
 
 
 def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, motor_b_rad: float | None = None,
@@ -72,14 +97,9 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     if trace.locked is not None:
         return math.inf, None
     compiled = kinematics.compiled
-    bodies = {body.id: body for body in mechanism.bodies}
-    parts = {k for k, body_id in enumerate(compiled.body_ids)
-             if bodies[body_id].role == "component" and k != compiled.ground}
+    parts, vertices = character_parts(mechanism, compiled)
     if not parts:
         return 0.0, None
-    # only the character's parts are looked at: the bars chacra adds get no vertices
-    vertices = {body_id: (part_vertices(bodies[body_id].outline) if k in parts and bodies[body_id].outline is not None
-                          else np.zeros((0, 2))) for k, body_id in enumerate(compiled.body_ids)}
     jacobian = jacobians(kinematics, trace.angles).factorize()
     # the worst of the parts only (the figure and part of play(..., detailed=parts), without the bars' play or
     # the parts that provably wander less)
