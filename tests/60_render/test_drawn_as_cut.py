@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
+
+import numpy as np
 
 import pytest
 import shapely
@@ -49,11 +52,16 @@ def test_only_outlines_change(fish):
             assert after is before
 
 
-def test_a_mechanism_with_nothing_widened_is_returned_as_it_is():
-    mechanism = chacra.design(example("nodding-bird"))
-    drawn = drawn_as_cut(mechanism)
-    unchanged = [b.id for b, d in zip(mechanism.bodies, drawn.bodies) if d is b]
-    assert drawn is mechanism or len(unchanged) >= len(mechanism.bodies) - len(mechanism.components)
+def test_a_mechanism_with_nothing_widened_is_returned_as_it_is(fish):
+    # every part drawn as a roomy box around its holes: the fabrication widens nothing, the drawing is the file's
+    def roomy(body):
+        points = [joint.point_a for joint in fish.joints if joint.body_a == body.id]
+        points += [joint.point_b for joint in fish.joints if joint.body_b == body.id]
+        (x0, y0), (x1, y1) = np.min(points, axis=0) - 20.0, np.max(points, axis=0) + 20.0
+        return dataclasses.replace(body, outline=np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]]))
+
+    boxed = dataclasses.replace(fish, bodies=tuple(roomy(b) if b.role == "component" else b for b in fish.bodies))
+    assert drawn_as_cut(boxed) is boxed
 
 
 def test_the_simulation_pictures_show_the_tab(fish, tmp_path):
