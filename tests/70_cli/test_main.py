@@ -220,6 +220,25 @@ def test_invalid_files_in_process(folder, capsys, monkeypatch, command, case):
     assert files_in(folder) == before
 
 
+@pytest.mark.parametrize("command", ["verify", "export", "analyze", "simulate"])
+def test_a_character_given_for_a_mechanism_says_design_it_first(folder, capsys, monkeypatch, command):
+    monkeypatch.chdir(folder)
+    result = Captured(*cli([command, CHARACTER, "-o", "out"] if command in ("export", "simulate") else
+                           [command, CHARACTER], capsys))
+    assert result.returncode == 2
+    assert result.stderr == (f"error: {CHARACTER}: format: expected 'chacra-mechanism', got 'chacra-character'; "
+                             f"it is a character: design it first (chacra design {CHARACTER} -o "
+                             "two-links.mechanism.json)\n")
+
+
+def test_a_mechanism_given_for_a_character_says_it_is_designed(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    result = Captured(*cli(["design", MECHANISM, "-o", "again.json"], capsys))
+    assert result.returncode == 2
+    assert result.stderr == (f"error: {MECHANISM}: format: expected 'chacra-character', got 'chacra-mechanism'; "
+                             "it is a mechanism, already designed: export, verify, simulate or analyze it\n")
+
+
 def test_verify_invalid_character_exits_2(folder, capsys, monkeypatch):
     monkeypatch.chdir(folder)
     (folder / "bad.chacra.json").write_text("[1, 2")
@@ -271,7 +290,9 @@ BOW_TIE = [[0, 0], [30, 0], [0, 10], [10, 10]]
 
 MECHANISM_REFUSALS = {
     "not-json": (None, "not valid JSON: expecting property name enclosed in double quotes at line 1, column 31"),
-    "wrong-format": (edit_set("format", "chacra-character"), "format: expected 'chacra-mechanism', got 'chacra-character'"),
+    "wrong-format": (edit_set("format", "chacra-character"), "format: expected 'chacra-mechanism', got 'chacra-character'; "
+                     "it is a character: design it first (chacra design wrong-format.mechanism.json -o "
+                     "wrong-format.designed.json)"),
     "wrong-version": (edit_set("version", 2), "version: only version 1 is supported, got 2"),
     "missing-key": (edit_delete("joints"), "missing key 'joints'"),
     "wrong-type": (edit_set("bodies", 1, "pose_a", "rotation_deg", "25"),
@@ -299,7 +320,8 @@ MECHANISM_REFUSALS = {
 
 CHARACTER_REFUSALS = {
     "not-json": (None, "not valid JSON: expecting property name enclosed in double quotes at line 1, column 31"),
-    "wrong-format": (edit_set("format", "chacra-mechanism"), "format: expected 'chacra-character', got 'chacra-mechanism'"),
+    "wrong-format": (edit_set("format", "chacra-mechanism"), "format: expected 'chacra-character', got 'chacra-mechanism'; "
+                     "it is a mechanism, already designed: export, verify, simulate or analyze it"),
     "wrong-version": (edit_set("version", "1"), "version: only version 1 is supported, got '1'"),
     "missing-key": (edit_delete("root"), "missing key 'root'"),
     "wrong-type": (edit_set("components", 0, "outline", 1, 0, "12"),

@@ -300,6 +300,21 @@ def _check_files(arguments) -> None:
                                                "choose another -o")
 
 
+def _next_step(error: FormatError) -> str:
+    """What to do with a file of the other kind: a character is designed first, a mechanism is already designed."""
+    from chacra.formats.documents import CHARACTER_FORMAT, MECHANISM_FORMAT
+
+    if error.path != "format":
+        return ""
+    if error.reason == f"expected '{MECHANISM_FORMAT}', got '{CHARACTER_FORMAT}'":
+        stem = error.source.removesuffix(".json").removesuffix(".chacra").removesuffix(".mechanism")
+        written = f"{stem}.mechanism.json" if f"{stem}.mechanism.json" != error.source else f"{stem}.designed.json"
+        return f"; it is a character: design it first (chacra design {error.source} -o {written})"
+    if error.reason == f"expected '{CHARACTER_FORMAT}', got '{MECHANISM_FORMAT}'":
+        return "; it is a mechanism, already designed: export, verify, simulate or analyze it"
+    return ""
+
+
 def _internal(error: BaseException, command: str) -> str:
     """``internal error in STEP: TYPE; please report``, STEP the command and the module that failed."""
     module = None
@@ -337,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
             return _MODULE_COMMANDS[arguments.command].run(arguments)
         return _COMMANDS[arguments.command](arguments)
     except FormatError as error:
-        print(f"error: {error}", file=sys.stderr)
+        print(f"error: {error}{_next_step(error)}", file=sys.stderr)
         return EXIT_INVALID
     except ChacraError as error:
         print(f"error: {error}", file=sys.stderr)
