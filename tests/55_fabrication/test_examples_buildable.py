@@ -27,9 +27,15 @@ def test_thin_pins_keep_the_crank_pin_off_the_wider_motor_shaft():
     # with 2 mm pins the motor's crank once had its pin 4.4 mm from the 3 mm shaft: 1.8 mm of wall, not 2
     from chacra.hardware import Hardware
 
+    from chacra.app.design import fabricate_checked
+    from chacra.fabrication import FabricationSettings
+    from chacra.synthesis import DesignOptions, design_with_report
+
     thin = Hardware(pin=2.0, hole=2.2)
-    mechanism, _, check = design_checked(example("fish-tail"), hardware=thin)
-    assert check is not None and check.ok, check.describe()
+    # the search sized for the thin pins themselves (chacra.design first tries the defaults' longer arms)
+    mechanism, _ = design_with_report(example("fish-tail"), DesignOptions(hardware=thin))
+    _, check = fabricate_checked(mechanism, FabricationSettings.from_hardware(thin))
+    assert check.ok, check.describe()
 
 
 def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys):
@@ -37,9 +43,12 @@ def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys)
     from chacra.cli.main import main
     from chacra.formats import save
 
-    character = tmp_path / "fish.chacra.json"
-    save(example("fish-tail"), character)
-    mechanism = tmp_path / "fish.mechanism.json"
+    from chacra.examples import chain_character
+
+    # links of 30 mm turning 20 degrees: arms of 4.7 mm, long enough for 2 mm pins only
+    character = tmp_path / "chain.chacra.json"
+    save(chain_character(3, link_length=30.0, link_width=10.0, turn_deg=20.0), character)
+    mechanism = tmp_path / "chain.mechanism.json"
     assert main(["design", str(character), "-o", str(mechanism), "--pin", "2"]) == 0
     capsys.readouterr()
     assert main(["verify", str(mechanism), "--pin", "2"]) == 0
@@ -47,7 +56,7 @@ def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys)
     # for the default 3 mm pins its 2.2 mm holes sit too close: the check says so, exit 1
     assert main(["verify", str(mechanism)]) == 1
     assert capsys.readouterr().out.splitlines()[-1] == (
-        "fish.mechanism.json: moves as designed, but its parts cannot be cut and assembled as laid out "
+        "chain.mechanism.json: moves as designed, but its parts cannot be cut and assembled as laid out "
         "(the problems above)")
     assert main(["verify", str(mechanism), "--pin", "-1"]) == 2
     assert capsys.readouterr().err.splitlines()[-1] == "error: --pin: must be more than 0 mm, got -1"

@@ -8,6 +8,8 @@ check and the same messages.
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 from pathlib import Path
 
 from chacra.errors import DesignError
@@ -17,7 +19,7 @@ from chacra.fabrication.errors import UnbuildableError
 from chacra.fabrication.plan import plan_fabrication
 from chacra.formats import load_character
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
-from chacra.limits import check_seed
+from chacra.limits import MAX_SEED, check_seed
 from chacra.model import Character, Mechanism
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis import DesignReport
@@ -25,7 +27,12 @@ from chacra.synthesis import design_with_report as synthesize_with_report
 from chacra.synthesis.precheck import blame, require_posed
 from chacra.synthesis.report import design_options
 
-__all__ = ["design", "design_with_report", "design_checked", "design_file", "fabricate_checked"]
+__all__ = ["LAYOUT_SEEDS", "aimed_hardware", "design", "design_with_report", "design_checked", "design_file",
+           "fabricate_checked"]
+
+#: seeds designed after the one asked for when its parts cannot be laid out for cutting: another sample of
+#: pivots usually can be (the Ballerina with 2 mm pins: seed 2). Each costs one more design, on that path only
+LAYOUT_SEEDS = 3
 
 
 def fabricate_checked(mechanism: Mechanism, settings: FabricationSettings | None = None, *,
@@ -113,24 +120,64 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
                    hardware: Hardware | None = None, allow_unbuildable: bool = False, pin: float | None = None,
                    hole: float | None = None, thickness: float | None = None,
                    **options) -> tuple[Mechanism, DesignReport, FabricationCheck | None]:
-    """:func:`design`, with the design report and the fabrication check (None without ``fabricate``)."""
+    """:func:`design`, with the design report and the fabrication check (None without ``fabricate``).
+
+    Pins thinner than the defaults fit any design made for the defaults (smaller holes leave more wall): the
+    search first sizes the arms for the defaults (:func:`aimed_hardware`) and falls back to the thinner pins'
+    shorter arms only where that design cannot be built. When the parts of the design asked for cannot be laid
+    out for cutting (a part that must cross a pin, rings that clash), the next :data:`LAYOUT_SEEDS` seeds are
+    designed too and the first that can be is kept, with a note in the report (not with ``allow_unbuildable``:
+    the files are then wanted as they are).
+    """
     seed = check_seed(seed, "seed")  # numpy takes no negative seed: a one-line refusal, not its traceback
     require_posed(character)
     hardware = _hardware(hardware, fabrication, pin, hole, thickness)
-    settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
-                              allow_unbuildable=allow_unbuildable, **options)
-    try:
+    if fabricate and (fabrication is None or fabrication.hardware != hardware):
+        base = fabrication or FabricationSettings()
+        fabrication = base.with_options(pin=hardware.pin, hole=hardware.hole, min_wall=hardware.wall,
+                                        rim=hardware.rim, thickness=hardware.thickness)
+
+    def attempt(aim: Hardware, attempt_seed: int, unbuildable: bool):
+        settings = design_options(alpha=alpha, seed=attempt_seed, min_transmission=min_transmission, hardware=aim,
+                                  allow_unbuildable=unbuildable, **options)
         mechanism, report = synthesize_with_report(character, settings)
+        report = dataclasses.replace(report, hardware=hardware)  # the arms fit the pins asked for
+        if not fabricate:
+            return mechanism, report, None
+        mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=unbuildable)
+        return mechanism, report, check
+
+    aim = aimed_hardware(hardware)
+    if aim is not None:
+        with contextlib.suppress(DesignError, UnbuildableError):
+            return attempt(aim, seed, unbuildable=False)
+    try:
+        return attempt(hardware, seed, allow_unbuildable)
     except DesignError as error:
         raise blame(character, error, seed=seed, min_transmission_deg=min_transmission) from None
-    check = None
-    if fabricate:
-        if fabrication is None or fabrication.hardware != hardware:
-            base = fabrication or FabricationSettings()
-            fabrication = base.with_options(pin=hardware.pin, hole=hardware.hole, min_wall=hardware.wall,
-                                            rim=hardware.rim, thickness=hardware.thickness)
-        mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=allow_unbuildable)
-    return mechanism, report, check
+    except UnbuildableError as error:
+        first = error
+    for other in range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1):
+        with contextlib.suppress(DesignError, UnbuildableError):
+            mechanism, report, check = attempt(hardware, other, False)
+            problem = first.problems[0]
+            note = (f"seed {seed} gives parts that cannot be laid out for cutting ({problem.subject}: "
+                    f"{problem.reason}), so this is the design of seed {other}")
+            return mechanism, dataclasses.replace(report, notes=report.notes + (note,)), check
+    raise first.with_seeds_tried(tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1)))
+
+
+def aimed_hardware(hardware: Hardware) -> Hardware | None:
+    """The hardware the search first sizes the arms for when ``hardware`` needs shorter ones than the defaults:
+    each of pin, hole, wall and rim at least the defaults' (None when ``hardware`` needs as long arms already).
+
+    >>> aimed_hardware(DEFAULT_HARDWARE.with_options(pin=2.0, hole=2.2)) == DEFAULT_HARDWARE
+    True
+    """
+    if hardware.min_hole_distance >= DEFAULT_HARDWARE.min_hole_distance:
+        return None
+    return dataclasses.replace(hardware, **{name: max(getattr(hardware, name), getattr(DEFAULT_HARDWARE, name))
+                                            for name in ("pin", "hole", "wall", "rim")})
 
 
 def design_file(character_path: str | Path, mechanism_path: str | Path,

@@ -43,12 +43,19 @@ class UnbuildableError(FabricationError):
     ----------
     problems : tuple of Problem
         Every problem found (errors only), in the check's order.
+    seeds_tried : tuple of int
+        Further seeds whose designs were laid out and failed too (:func:`chacra.app.design.design_checked`).
     """
 
-    def __init__(self, problems) -> None:
+    def __init__(self, problems, seeds_tried: tuple[int, ...] = ()) -> None:
         self.problems = tuple(problems)
+        self.seeds_tried = tuple(seeds_tried)
         first = self.problems[0]
         super().__init__(first.subject, first.reason, first.hint)
+
+    def with_seeds_tried(self, seeds: tuple[int, ...]) -> UnbuildableError:
+        """The same problems, saying that the designs of ``seeds`` cannot be laid out either."""
+        return UnbuildableError(self.problems, seeds)
 
     def in_terms(self, audience: str) -> str:
         """The message with its advice named for ``audience`` (``"cli"`` or ``"page"``)."""
@@ -57,7 +64,11 @@ class UnbuildableError(FabricationError):
         first = self.problems[0].describe(audience)
         more = len(self.problems) - 1
         tail = f" (and {more} more problem(s))" if more else ""
-        return f"{first}{tail}; {phrase('{allow_unbuildable}', audience)} writes the files with the problems listed"
+        seeds = self.seeds_tried
+        others = ("" if not seeds else f"; the design of seed {seeds[0]} cannot be laid out either" if len(seeds) == 1
+                  else f"; the designs of seeds {seeds[0]} to {seeds[-1]} cannot be laid out either")
+        return (f"{first}{tail}{others}; {phrase('{allow_unbuildable}', audience)} writes the files with the "
+                "problems listed")
 
     def __str__(self) -> str:
         if not hasattr(self, "problems"):

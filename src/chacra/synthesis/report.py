@@ -87,6 +87,7 @@ class DesignReport:
     hardware: Hardware = DEFAULT_HARDWARE
     shortest_gap: HoleGap | None = None
     problems: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()  # what the design did that the person did not ask for (another seed, say)
 
     @property
     def shortest_arm_mm(self) -> float:
@@ -121,6 +122,7 @@ class DesignReport:
         sigma = self.verification.smallest_singular_value
         if sigma is not None:
             lines.append(f"  smallest singular value of the constraint Jacobian: {sigma:.3g}")
+        lines += [f"  note: {note}" for note in self.notes]
         lines += [f"  problem: {problem}" for problem in self.problems]
         return "\n".join(lines)
 
