@@ -342,6 +342,15 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
     return list(zip(np.split(low, ends), np.split(high, ends), np.split(finite, ends)))
 
 
+def _stages(reach: float | None) -> tuple[int, ...]:
+    """The connector stages tried at a lever ``reach``: the pin (0) and two bars (1); with a lever, the pin alone.
+
+    Two bars hold bar L at the same points whatever the reach (see :func:`_attach_points`), and the
+    levers are tried only when nothing worked without them: the two bars would find nothing again.
+    """
+    return (0, 1) if reach is None else (0,)
+
+
 def _largest(values: np.ndarray, count: int) -> np.ndarray:
     """Mask of the ``count`` largest finite values."""
     mask = np.isfinite(values)
@@ -630,7 +639,7 @@ class _Designer:
         frame_a, frame_b = self.relative_frames(connection)
         results = []
         for reach in self.lever_reaches(connection, math.pi):
-            for stage in (0, 1):
+            for stage in _stages(reach):
                 for connector in self.connectors_for(connection, stage):
                     points = self.attach_points(connection, connector, frame_a, frame_b, reach)
                     if not len(points.attach_a):
@@ -791,7 +800,7 @@ class _Designer:
         above = self.active.get(connection.parent)
         taken = [o] + ([above.attach_child] if above is not None and above.attach_child is not None else [])
         for reach in self.lever_reaches(connection, swing):
-            for stage in (0, 1):
+            for stage in _stages(reach):
                 usable = []  # the connectors tried, with their attach points
                 for connector in self.connectors_for(connection, stage):
                     if connector.kind != "pin" and _nearest(np.array([connector.pivot, connector.second_pivot]),
@@ -901,6 +910,8 @@ class _Designer:
         # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         rows = np.flatnonzero(meeting.hopeful)
+        if not len(rows):  # none can be valid: nothing for note_short either
+            return []
         moves, sweep = meeting.sweeps(rows, pose_b_index)
         valid = np.zeros(len(x_a), dtype=bool)
         valid[rows[moves]] = True

@@ -168,7 +168,7 @@ def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_s
     offsets = x - pivot
     if min_margin_deg is not None:
         hopeful &= margin >= min_margin_deg
-    if min_margin_deg is not None and both_ways:
+    if min_margin_deg is not None and both_ways and hopeful.any():
         hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
     return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
 
