@@ -41,6 +41,7 @@ from chacra.analysis.verify import pose_b_tolerance
 from chacra.geometry import regular_samples
 from chacra.hardware import DEFAULT_HARDWARE
 from chacra.model import Character, Connection
+from chacra.synthesis.dyads import finite
 from chacra.synthesis.frames import Frame, apply, compose, frame_of, invert, to_complex
 from chacra.synthesis.regions import ConnectionRegions, connection_regions
 
@@ -205,7 +206,7 @@ def bar_tip_path(pivot, tip_a, second_pivot, second_tip_a, sweeps: np.ndarray, b
         height = np.sqrt(np.maximum(height_squared, 0.0))
         second_tip = tip + span * (along + 1j * branch * height)
         sine = span_squared * height / (coupler * rocker)
-    return tip, second_tip, np.nan_to_num(height_squared, nan=-1.0), np.nan_to_num(sine, nan=0.0)
+    return tip, second_tip, finite(height_squared, nan=-1.0), finite(sine, nan=0.0)
 
 
 def coupling_frames(tip, second_tip, child_tip, child_second_tip) -> Frame:

@@ -342,6 +342,20 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
     return list(zip(np.split(low, ends), np.split(high, ends), np.split(finite, ends)))
 
 
+class _Grid:
+    """Elements of arrays over a grid of candidates (k, n), or broadcast to it ((k, 1) or (n,)), at flat positions."""
+
+    def __init__(self, shape: tuple[int, int]) -> None:
+        self.shape = shape
+
+    def __call__(self, values: np.ndarray, positions: np.ndarray) -> np.ndarray:
+        if values.shape == self.shape:
+            return values.ravel()[positions]
+        if values.ndim == 1:  # one value per point (n,)
+            return values[positions % self.shape[1]]
+        return values[positions // self.shape[1], 0]  # one value per offset (k, 1)
+
+
 def _stages(reach: float | None) -> tuple[int, ...]:
     """The connector stages tried at a lever ``reach``: the pin (0) and two bars (1); with a lever, the pin alone.
 
@@ -525,6 +539,8 @@ class _Designer:
         self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
         self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
         self.pole_cache: dict[str, complex] = {}  # see pole
+        self.direction_cache: dict[int, tuple] = {}  # see offset_directions
+        self.toward_cache: dict[tuple, tuple] = {}  # see toward
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -540,6 +556,30 @@ class _Designer:
                                                self.holes[connection.child], reach,
                                                self.polygon(connection.child)))
             self.attach_cache[key] = found
+        return found[1]
+
+    def offset_directions(self, rocker: Rocker, pose_b_index: int):
+        """Arm K's directions at the offsets all around (``_OFFSETS``), computed once per rocker.
+
+        Returns the turns (36, 1), K's directions in poses a and b (36, 1), and their conjugates.
+        """
+        found = self.direction_cache.get(id(rocker))
+        if found is None or found[0] is not rocker:
+            direction_a = rocker.direction[0] * _OFFSET_TURNS
+            direction_b = rocker.direction[pose_b_index] * _OFFSET_TURNS
+            found = (rocker, (_OFFSET_TURNS, direction_a, direction_b, np.conj(direction_a), np.conj(direction_b)))
+            self.direction_cache[id(rocker)] = found
+        return found[1]
+
+    def toward(self, points: AttachPoints, o: complex):
+        """The attach points less the rocker's pivot ``o`` in both poses (n,), and the difference of their
+        squared lengths (n,): what every offset of arm K shares, computed once per points and pivot."""
+        key = (id(points), o)
+        found = self.toward_cache.get(key)
+        if found is None or found[0] is not points:
+            v_a, v_b = points.attach_a - o, points.attach_b - o
+            found = (points, (v_a, v_b, np.abs(v_a) ** 2 - np.abs(v_b) ** 2))
+            self.toward_cache[key] = found
         return found[1]
 
     def relative_frames(self, connection: Connection) -> tuple[Frame, Frame]:
@@ -848,11 +888,14 @@ class _Designer:
         x_a, x_b = points.attach_a, points.attach_b
         count = len(x_a)
         # rocker_arm_length on the grid: what depends on the point alone is computed once per point
-        turn = _OFFSET_TURNS if gamma is _OFFSETS else np.exp(1j * gamma)
-        direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
-        v_a, v_b = x_a - o, x_b - o
-        numerator = np.abs(v_a) ** 2 - np.abs(v_b) ** 2
-        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
+        if gamma is _OFFSETS:
+            turn, direction_a, direction_b, conjugate_a, conjugate_b = self.offset_directions(rocker, pose_b_index)
+        else:
+            turn = np.exp(1j * gamma)
+            direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
+            conjugate_a, conjugate_b = np.conj(direction_a), np.conj(direction_b)
+        v_a, v_b, numerator = self.toward(points, o)
+        denominator = 2.0 * ((conjugate_a * v_a).real - (conjugate_b * v_b).real)
         with np.errstate(divide="ignore", invalid="ignore"):  # K where the denominator does not vanish
             ratio = numerator / denominator
             size = np.abs(ratio)
@@ -860,34 +903,29 @@ class _Designer:
             keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
         if usable is not None:
             keep &= usable
-        # from here on only the rows kept so far (the same values, computed on fewer rows)
-        rows = np.flatnonzero(keep)
-        if not len(rows):  # nothing to try (and nothing for note_short)
+        if not keep.any():  # nothing to try (and nothing for note_short)
             return []
-        index, offset = rows % count, rows // count
-        if gamma.shape[1] == 1:
-            gamma, turn, direction_a, direction_b = (v[offset, 0] for v in (gamma, turn, direction_a, direction_b))
-        else:
-            gamma, turn, direction_a, direction_b = (v.ravel()[rows] for v in (gamma, turn, direction_a,
-                                                                              direction_b))
-        x_a, x_b, arm, flip = x_a[index], x_b[index], size.ravel()[rows], ratio.ravel()[rows] < 0
-        turn = np.where(flip, -turn, turn)
-        coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
-        keep = coupler > _RELAXED_ARM
-        sign = np.where(flip, -1, 1)
-        end_a = o + arm * direction_a * sign
-        joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        clearance = points.clearance[index]
-        shortest = np.minimum(np.minimum(arm, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        # on the whole grid (k, n), element by element the values the rows kept would give (the others unused)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            flip = ratio < 0
+            turn = np.where(flip, -turn, turn)
+            coupler = np.abs(o + size * rocker.direction[0] * turn - x_a)
+            keep &= coupler > _RELAXED_ARM
+            sign = np.where(flip, -1, 1)
+            end_a = o + size * direction_a * sign
+            joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
+            shortest = np.minimum(np.minimum(size, coupler), np.minimum(points.clearance, np.abs(end_a - joint_a)))
         long_enough = keep & (shortest >= self.minimum)
+        flat = _Grid(keep.shape)
         if long_enough.any():
-            chosen = np.flatnonzero(long_enough)
+            chosen = long_enough.ravel().nonzero()[0]
             if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
-                end_b = o + arm[chosen] * direction_b[chosen] * sign[chosen]
-                at_poses = np.minimum(_sine(x_a[chosen] - end_a[chosen], x_a[chosen] - connector.pivot),
-                                      _sine(x_b[chosen] - end_b, x_b[chosen] - connector.pivot))
+                at_a, at_b = flat(x_a, chosen), flat(x_b, chosen)
+                end_b = o + flat(size, chosen) * flat(direction_b, chosen) * flat(sign, chosen)
+                at_poses = np.minimum(_sine(at_a - flat(end_a, chosen), at_a - connector.pivot),
+                                      _sine(at_b - end_b, at_b - connector.pivot))
                 comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-                rank = np.minimum(shortest[chosen], comfortable) / comfortable + at_poses
+                rank = np.minimum(flat(shortest, chosen), comfortable) / comfortable + at_poses
                 threshold = np.partition(rank, -_SIMULATED_ARMS)[-_SIMULATED_ARMS]
                 chosen = chosen[rank >= threshold]
         else:
@@ -897,13 +935,13 @@ class _Designer:
             if known is not None and known.longest >= self.minimum:
                 return []
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
-            chosen = chosen[shortest[chosen] > (known.longest if known is not None else 0.0)]
+            chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
         if not len(chosen):
             return []
-        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, flip, turn, x_a, x_b, arm,
-                                                                                    coupler, shortest))
+        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
+            gamma, flip, turn, x_a, x_b, size, coupler, shortest))
         gamma = np.where(flip, gamma + math.pi, gamma)
-        index = index[chosen]
+        index = chosen % count
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
