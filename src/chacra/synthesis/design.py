@@ -343,17 +343,43 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
 
 
 class _Grid:
-    """Elements of arrays over a grid of candidates (k, n), or broadcast to it ((k, 1) or (n,)), at flat positions."""
+    """Elements of arrays over a grid of candidates (k, n), or of one value per point (n,), at flat positions."""
 
     def __init__(self, shape: tuple[int, int]) -> None:
         self.shape = shape
 
     def __call__(self, values: np.ndarray, positions: np.ndarray) -> np.ndarray:
-        if values.shape == self.shape:
-            return values.ravel()[positions]
         if values.ndim == 1:  # one value per point (n,)
             return values[positions % self.shape[1]]
-        return values[positions // self.shape[1], 0]  # one value per offset (k, 1)
+        return values.ravel()[positions]
+
+
+@dataclass(frozen=True, eq=False)
+class _ArmGrid:
+    """Arm K's candidates for a connector: each array (k, n), offset j of K from bar M and attach point i.
+
+    ``gamma`` is the offset, ``turn`` K's turn from bar M (half a turn more where K's length comes out
+    negative, ``flip``; ``sign`` -1 there), ``size`` K's length, ``direction_b`` K's direction in pose b
+    before the flip, ``end_a`` K's end in pose a, ``coupler`` bar L, ``shortest`` the shortest of K, L,
+    the point's clearance and K's end from bar M's far hole; ``keep`` where K is finite and between 1 mm and
+    twice the character's extent, ``fits`` where L is longer than 1 mm.
+    """
+
+    gamma: np.ndarray
+    direction_b: np.ndarray
+    turn: np.ndarray
+    size: np.ndarray
+    flip: np.ndarray
+    sign: np.ndarray
+    end_a: np.ndarray
+    coupler: np.ndarray
+    shortest: np.ndarray
+    keep: np.ndarray
+    fits: np.ndarray
+
+    def part(self, offsets: slice, points: slice) -> _ArmGrid:
+        """The candidates of some offsets and points (views)."""
+        return _ArmGrid(*(getattr(self, f.name)[offsets, points] for f in dataclasses.fields(self)))
 
 
 def _stages(reach: float | None) -> tuple[int, ...]:
@@ -539,7 +565,6 @@ class _Designer:
         self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
         self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
         self.pole_cache: dict[str, complex] = {}  # see pole
-        self.direction_cache: dict[int, tuple] = {}  # see offset_directions
         self.toward_cache: dict[tuple, tuple] = {}  # see toward
 
     # -- connectors ------------------------------------------------------
@@ -556,19 +581,6 @@ class _Designer:
                                                self.holes[connection.child], reach,
                                                self.polygon(connection.child)))
             self.attach_cache[key] = found
-        return found[1]
-
-    def offset_directions(self, rocker: Rocker, pose_b_index: int):
-        """Arm K's directions at the offsets all around (``_OFFSETS``), computed once per rocker.
-
-        Returns the turns (36, 1), K's directions in poses a and b (36, 1), and their conjugates.
-        """
-        found = self.direction_cache.get(id(rocker))
-        if found is None or found[0] is not rocker:
-            direction_a = rocker.direction[0] * _OFFSET_TURNS
-            direction_b = rocker.direction[pose_b_index] * _OFFSET_TURNS
-            found = (rocker, (_OFFSET_TURNS, direction_a, direction_b, np.conj(direction_a), np.conj(direction_b)))
-            self.direction_cache[id(rocker)] = found
         return found[1]
 
     def toward(self, points: AttachPoints, o: complex):
@@ -854,14 +866,14 @@ class _Designer:
                 # every connector in one call (point by point the same values; a few may go unused)
                 bounds = _offset_bounds_of([points for _, points in usable], o, rocker.direction[0],
                                            rocker.direction[pose_b_index])
-                for (connector, points), (low, high, finite) in zip(usable, bounds):
-                    gamma = low + _FRACTIONS * (high - low)  # (fractions, points)
+                grids = self.arm_grids([points for _, points in usable], bounds, o, rocker, pose_b_index)
+                for (connector, points), (_, _, finite), (within, around) in zip(usable, bounds, grids):
                     # K passes through infinity where the bounds are not finite
-                    found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
+                    found = self.evaluate_arms(connection, connector, o, within, points, rocker, frame_a,
                                                pose_b_index, parent.progress, usable=finite)
                     if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
                         # no interval gives a long enough arm K: also try offsets all around
-                        found += self.evaluate_arms(connection, connector, o, _OFFSETS, points, rocker,
+                        found += self.evaluate_arms(connection, connector, o, around, points, rocker,
                                                     frame_a, pose_b_index, parent.progress)
                     results += found
                     if max((p.shortest_arm for p in results), default=0.0) >= _SATISFIED * self.minimum:
@@ -878,43 +890,64 @@ class _Designer:
                       self.turn_hint(connection, "turn the child less between the poses") + ", or lower {alpha}")
         return results[: self.options.breadth]
 
-    def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
-                      parent_progress, usable=None):
-        """The best arms K on the rocker for a connector, at offsets ``gamma`` (k, n) or (k, 1) from bar M.
+    def arm_grids(self, point_sets: list[AttachPoints], bounds, o: complex, rocker: Rocker, pose_b_index: int):
+        """Arm K's candidates on the rocker for a stage's connectors, computed in one go.
 
-        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) with offset ``gamma[j, i]``; where
-        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of ``gamma.ravel()``.
+        For each set of attach points (n of them, with its bounds from :func:`_offset_bounds_of`), a pair of
+        :class:`_ArmGrid`: at ``_FRACTIONS`` of each point's interval of offsets (3, n), and at the offsets all
+        around (``_OFFSETS``, 36, n). Every operation acts element by element on small arrays: the values are
+        those each connector's candidates would have alone.
         """
-        x_a, x_b = points.attach_a, points.attach_b
-        count = len(x_a)
+        if not point_sets:
+            return []
+        towards = [self.toward(points, o) for points in point_sets]
+        v_a, v_b, numerator = (np.concatenate([t[i] for t in towards]) for i in range(3))
+        x_a = np.concatenate([p.attach_a for p in point_sets])
+        clearance = np.concatenate([p.clearance for p in point_sets])
+        low, high = (np.concatenate([b[i] for b in bounds]) for i in (0, 1))
+        fractions = len(_ARM_FRACTIONS)
+        gamma = np.empty((fractions + _ARM_ANGLES, len(x_a)))
+        gamma[:fractions] = low + _FRACTIONS * (high - low)  # (fractions, points)
+        gamma[fractions:] = _OFFSETS
+        turn = np.empty(gamma.shape, dtype=complex)
+        turn[:fractions] = np.exp(1j * gamma[:fractions])
+        turn[fractions:] = _OFFSET_TURNS
         # rocker_arm_length on the grid: what depends on the point alone is computed once per point
-        if gamma is _OFFSETS:
-            turn, direction_a, direction_b, conjugate_a, conjugate_b = self.offset_directions(rocker, pose_b_index)
-        else:
-            turn = np.exp(1j * gamma)
-            direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
-            conjugate_a, conjugate_b = np.conj(direction_a), np.conj(direction_b)
-        v_a, v_b, numerator = self.toward(points, o)
-        denominator = 2.0 * ((conjugate_a * v_a).real - (conjugate_b * v_b).real)
-        with np.errstate(divide="ignore", invalid="ignore"):  # K where the denominator does not vanish
+        direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
+        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # K where the denominator does not vanish
             ratio = numerator / denominator
             size = np.abs(ratio)
-            # (a NaN or infinite K fails the comparisons)
+            # (a NaN or infinite K fails the comparisons; the values of the candidates not kept are never used)
             keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
-        if usable is not None:
-            keep &= usable
-        if not keep.any():  # nothing to try (and nothing for note_short)
-            return []
-        # on the whole grid (k, n), element by element the values the rows kept would give (the others unused)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             flip = ratio < 0
             turn = np.where(flip, -turn, turn)
             coupler = np.abs(o + size * rocker.direction[0] * turn - x_a)
-            keep &= coupler > _RELAXED_ARM
             sign = np.where(flip, -1, 1)
             end_a = o + size * direction_a * sign
             joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-            shortest = np.minimum(np.minimum(size, coupler), np.minimum(points.clearance, np.abs(end_a - joint_a)))
+            shortest = np.minimum(np.minimum(size, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        grid = _ArmGrid(gamma, direction_b, turn, size, flip, sign, end_a, coupler, shortest, keep,
+                        coupler > _RELAXED_ARM)
+        ends = np.cumsum([0] + [len(p.attach_a) for p in point_sets])
+        return [(grid.part(slice(0, fractions), slice(first, last)), grid.part(slice(fractions, None), slice(first, last)))
+                for first, last in zip(ends[:-1], ends[1:])]
+
+    def evaluate_arms(self, connection, connector, o, grid: _ArmGrid, points: AttachPoints, rocker, frame_a,
+                      pose_b_index, parent_progress, usable=None):
+        """The best arms K on the rocker for a connector, among the candidates ``grid`` (k, n) (see :meth:`arm_grids`).
+
+        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) at the grid's offset ``j``; where
+        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of the grid's ``ravel()``.
+        """
+        x_a, x_b = points.attach_a, points.attach_b
+        count = len(x_a)
+        keep = grid.keep if usable is None else grid.keep & usable
+        if not keep.any():  # nothing to try (and nothing for note_short)
+            return []
+        keep = keep & grid.fits
+        gamma, direction_b, turn, size, flip = grid.gamma, grid.direction_b, grid.turn, grid.size, grid.flip
+        sign, end_a, coupler, shortest = grid.sign, grid.end_a, grid.coupler, grid.shortest
         long_enough = keep & (shortest >= self.minimum)
         flat = _Grid(keep.shape)
         if long_enough.any():
