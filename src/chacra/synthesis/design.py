@@ -342,6 +342,55 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
     return list(zip(np.split(low, ends), np.split(high, ends), np.split(finite, ends)))
 
 
+class _Grid:
+    """Elements of arrays over a grid of candidates (k, n), or of one value per point (n,), at flat positions."""
+
+    def __init__(self, shape: tuple[int, int]) -> None:
+        self.shape = shape
+
+    def __call__(self, values: np.ndarray, positions: np.ndarray) -> np.ndarray:
+        if values.ndim == 1:  # one value per point (n,)
+            return values[positions % self.shape[1]]
+        return values.ravel()[positions]
+
+
+@dataclass(frozen=True, eq=False)
+class _ArmGrid:
+    """Arm K's candidates for a connector: each array (k, n), offset j of K from bar M and attach point i.
+
+    ``gamma`` is the offset, ``turn`` K's turn from bar M (half a turn more where K's length comes out
+    negative, ``flip``; ``sign`` -1 there), ``size`` K's length, ``direction_b`` K's direction in pose b
+    before the flip, ``end_a`` K's end in pose a, ``coupler`` bar L, ``shortest`` the shortest of K, L,
+    the point's clearance and K's end from bar M's far hole; ``keep`` where K is finite and between 1 mm and
+    twice the character's extent, ``fits`` where L is longer than 1 mm.
+    """
+
+    gamma: np.ndarray
+    direction_b: np.ndarray
+    turn: np.ndarray
+    size: np.ndarray
+    flip: np.ndarray
+    sign: np.ndarray
+    end_a: np.ndarray
+    coupler: np.ndarray
+    shortest: np.ndarray
+    keep: np.ndarray
+    fits: np.ndarray
+
+    def part(self, offsets: slice, points: slice) -> _ArmGrid:
+        """The candidates of some offsets and points (views)."""
+        return _ArmGrid(*(getattr(self, f.name)[offsets, points] for f in dataclasses.fields(self)))
+
+
+def _stages(reach: float | None) -> tuple[int, ...]:
+    """The connector stages tried at a lever ``reach``: the pin (0) and two bars (1); with a lever, the pin alone.
+
+    Two bars hold bar L at the same points whatever the reach (see :func:`_attach_points`), and the
+    levers are tried only when nothing worked without them: the two bars would find nothing again.
+    """
+    return (0, 1) if reach is None else (0,)
+
+
 def _largest(values: np.ndarray, count: int) -> np.ndarray:
     """Mask of the ``count`` largest finite values."""
     mask = np.isfinite(values)
@@ -516,6 +565,7 @@ class _Designer:
         self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
         self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
         self.pole_cache: dict[str, complex] = {}  # see pole
+        self.toward_cache: dict[tuple, tuple] = {}  # see toward
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -531,6 +581,17 @@ class _Designer:
                                                self.holes[connection.child], reach,
                                                self.polygon(connection.child)))
             self.attach_cache[key] = found
+        return found[1]
+
+    def toward(self, points: AttachPoints, o: complex):
+        """The attach points less the rocker's pivot ``o`` in both poses (n,), and the difference of their
+        squared lengths (n,): what every offset of arm K shares, computed once per points and pivot."""
+        key = (id(points), o)
+        found = self.toward_cache.get(key)
+        if found is None or found[0] is not points:
+            v_a, v_b = points.attach_a - o, points.attach_b - o
+            found = (points, (v_a, v_b, np.abs(v_a) ** 2 - np.abs(v_b) ** 2))
+            self.toward_cache[key] = found
         return found[1]
 
     def relative_frames(self, connection: Connection) -> tuple[Frame, Frame]:
@@ -630,7 +691,7 @@ class _Designer:
         frame_a, frame_b = self.relative_frames(connection)
         results = []
         for reach in self.lever_reaches(connection, math.pi):
-            for stage in (0, 1):
+            for stage in _stages(reach):
                 for connector in self.connectors_for(connection, stage):
                     points = self.attach_points(connection, connector, frame_a, frame_b, reach)
                     if not len(points.attach_a):
@@ -791,7 +852,7 @@ class _Designer:
         above = self.active.get(connection.parent)
         taken = [o] + ([above.attach_child] if above is not None and above.attach_child is not None else [])
         for reach in self.lever_reaches(connection, swing):
-            for stage in (0, 1):
+            for stage in _stages(reach):
                 usable = []  # the connectors tried, with their attach points
                 for connector in self.connectors_for(connection, stage):
                     if connector.kind != "pin" and _nearest(np.array([connector.pivot, connector.second_pivot]),
@@ -805,14 +866,14 @@ class _Designer:
                 # every connector in one call (point by point the same values; a few may go unused)
                 bounds = _offset_bounds_of([points for _, points in usable], o, rocker.direction[0],
                                            rocker.direction[pose_b_index])
-                for (connector, points), (low, high, finite) in zip(usable, bounds):
-                    gamma = low + _FRACTIONS * (high - low)  # (fractions, points)
+                grids = self.arm_grids([points for _, points in usable], bounds, o, rocker, pose_b_index)
+                for (connector, points), (_, _, finite), (within, around) in zip(usable, bounds, grids):
                     # K passes through infinity where the bounds are not finite
-                    found = self.evaluate_arms(connection, connector, o, gamma, points, rocker, frame_a,
+                    found = self.evaluate_arms(connection, connector, o, within, points, rocker, frame_a,
                                                pose_b_index, parent.progress, usable=finite)
                     if max((p.shortest_arm for p in found), default=0.0) < self.minimum:
                         # no interval gives a long enough arm K: also try offsets all around
-                        found += self.evaluate_arms(connection, connector, o, _OFFSETS, points, rocker,
+                        found += self.evaluate_arms(connection, connector, o, around, points, rocker,
                                                     frame_a, pose_b_index, parent.progress)
                     results += found
                     if max((p.shortest_arm for p in results), default=0.0) >= _SATISFIED * self.minimum:
@@ -829,56 +890,75 @@ class _Designer:
                       self.turn_hint(connection, "turn the child less between the poses") + ", or lower {alpha}")
         return results[: self.options.breadth]
 
-    def evaluate_arms(self, connection, connector, o, gamma, points: AttachPoints, rocker, frame_a, pose_b_index,
-                      parent_progress, usable=None):
-        """The best arms K on the rocker for a connector, at offsets ``gamma`` (k, n) or (k, 1) from bar M.
+    def arm_grids(self, point_sets: list[AttachPoints], bounds, o: complex, rocker: Rocker, pose_b_index: int):
+        """Arm K's candidates on the rocker for a stage's connectors, computed in one go.
 
-        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) with offset ``gamma[j, i]``; where
-        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of ``gamma.ravel()``.
+        For each set of attach points (n of them, with its bounds from :func:`_offset_bounds_of`), a pair of
+        :class:`_ArmGrid`: at ``_FRACTIONS`` of each point's interval of offsets (3, n), and at the offsets all
+        around (``_OFFSETS``, 36, n). Every operation acts element by element on small arrays: the values are
+        those each connector's candidates would have alone.
+        """
+        if not point_sets:
+            return []
+        towards = [self.toward(points, o) for points in point_sets]
+        v_a, v_b, numerator = (np.concatenate([t[i] for t in towards]) for i in range(3))
+        x_a = np.concatenate([p.attach_a for p in point_sets])
+        clearance = np.concatenate([p.clearance for p in point_sets])
+        low, high = (np.concatenate([b[i] for b in bounds]) for i in (0, 1))
+        fractions = len(_ARM_FRACTIONS)
+        gamma = np.empty((fractions + _ARM_ANGLES, len(x_a)))
+        gamma[:fractions] = low + _FRACTIONS * (high - low)  # (fractions, points)
+        gamma[fractions:] = _OFFSETS
+        turn = np.empty(gamma.shape, dtype=complex)
+        turn[:fractions] = np.exp(1j * gamma[:fractions])
+        turn[fractions:] = _OFFSET_TURNS
+        # rocker_arm_length on the grid: what depends on the point alone is computed once per point
+        direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
+        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # K where the denominator does not vanish
+            ratio = numerator / denominator
+            size = np.abs(ratio)
+            # (a NaN or infinite K fails the comparisons; the values of the candidates not kept are never used)
+            keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
+            flip = ratio < 0
+            turn = np.where(flip, -turn, turn)
+            coupler = np.abs(o + size * rocker.direction[0] * turn - x_a)
+            sign = np.where(flip, -1, 1)
+            end_a = o + size * direction_a * sign
+            joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
+            shortest = np.minimum(np.minimum(size, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        grid = _ArmGrid(gamma, direction_b, turn, size, flip, sign, end_a, coupler, shortest, keep,
+                        coupler > _RELAXED_ARM)
+        ends = np.cumsum([0] + [len(p.attach_a) for p in point_sets])
+        return [(grid.part(slice(0, fractions), slice(first, last)), grid.part(slice(fractions, None), slice(first, last)))
+                for first, last in zip(ends[:-1], ends[1:])]
+
+    def evaluate_arms(self, connection, connector, o, grid: _ArmGrid, points: AttachPoints, rocker, frame_a,
+                      pose_b_index, parent_progress, usable=None):
+        """The best arms K on the rocker for a connector, among the candidates ``grid`` (k, n) (see :meth:`arm_grids`).
+
+        Candidate ``(j, i)`` is attach point ``i`` of ``points`` (n of them) at the grid's offset ``j``; where
+        ``usable`` (n,) is False, point ``i`` is not tried. Candidates keep the order of the grid's ``ravel()``.
         """
         x_a, x_b = points.attach_a, points.attach_b
         count = len(x_a)
-        # rocker_arm_length on the grid: what depends on the point alone is computed once per point
-        turn = _OFFSET_TURNS if gamma is _OFFSETS else np.exp(1j * gamma)
-        direction_a, direction_b = rocker.direction[0] * turn, rocker.direction[pose_b_index] * turn
-        v_a, v_b = x_a - o, x_b - o
-        numerator = np.abs(v_a) ** 2 - np.abs(v_b) ** 2
-        denominator = 2.0 * ((np.conj(direction_a) * v_a).real - (np.conj(direction_b) * v_b).real)
-        with np.errstate(divide="ignore", invalid="ignore"):  # K where the denominator does not vanish
-            ratio = numerator / denominator
-            size = np.abs(ratio)
-            # (a NaN or infinite K fails the comparisons)
-            keep = (np.abs(denominator) > 1e-12) & (size >= _RELAXED_ARM) & (size <= 2 * self.extent)
-        if usable is not None:
-            keep &= usable
-        # from here on only the rows kept so far (the same values, computed on fewer rows)
-        rows = np.flatnonzero(keep)
-        if not len(rows):  # nothing to try (and nothing for note_short)
+        keep = grid.keep if usable is None else grid.keep & usable
+        if not keep.any():  # nothing to try (and nothing for note_short)
             return []
-        index, offset = rows % count, rows // count
-        if gamma.shape[1] == 1:
-            gamma, turn, direction_a, direction_b = (v[offset, 0] for v in (gamma, turn, direction_a, direction_b))
-        else:
-            gamma, turn, direction_a, direction_b = (v.ravel()[rows] for v in (gamma, turn, direction_a,
-                                                                              direction_b))
-        x_a, x_b, arm, flip = x_a[index], x_b[index], size.ravel()[rows], ratio.ravel()[rows] < 0
-        turn = np.where(flip, -turn, turn)
-        coupler = np.abs(o + arm * rocker.direction[0] * turn - x_a)
-        keep = coupler > _RELAXED_ARM
-        sign = np.where(flip, -1, 1)
-        end_a = o + arm * direction_a * sign
-        joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
-        clearance = points.clearance[index]
-        shortest = np.minimum(np.minimum(arm, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
+        keep = keep & grid.fits
+        gamma, direction_b, turn, size, flip = grid.gamma, grid.direction_b, grid.turn, grid.size, grid.flip
+        sign, end_a, coupler, shortest = grid.sign, grid.end_a, grid.coupler, grid.shortest
         long_enough = keep & (shortest >= self.minimum)
+        flat = _Grid(keep.shape)
         if long_enough.any():
-            chosen = np.flatnonzero(long_enough)
+            chosen = long_enough.ravel().nonzero()[0]
             if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
-                end_b = o + arm[chosen] * direction_b[chosen] * sign[chosen]
-                at_poses = np.minimum(_sine(x_a[chosen] - end_a[chosen], x_a[chosen] - connector.pivot),
-                                      _sine(x_b[chosen] - end_b, x_b[chosen] - connector.pivot))
+                at_a, at_b = flat(x_a, chosen), flat(x_b, chosen)
+                end_b = o + flat(size, chosen) * flat(direction_b, chosen) * flat(sign, chosen)
+                at_poses = np.minimum(_sine(at_a - flat(end_a, chosen), at_a - connector.pivot),
+                                      _sine(at_b - end_b, at_b - connector.pivot))
                 comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-                rank = np.minimum(shortest[chosen], comfortable) / comfortable + at_poses
+                rank = np.minimum(flat(shortest, chosen), comfortable) / comfortable + at_poses
                 threshold = np.partition(rank, -_SIMULATED_ARMS)[-_SIMULATED_ARMS]
                 chosen = chosen[rank >= threshold]
         else:
@@ -888,19 +968,21 @@ class _Designer:
             if known is not None and known.longest >= self.minimum:
                 return []
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
-            chosen = chosen[shortest[chosen] > (known.longest if known is not None else 0.0)]
+            chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
         if not len(chosen):
             return []
-        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (v[chosen] for v in (gamma, flip, turn, x_a, x_b, arm,
-                                                                                    coupler, shortest))
+        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
+            gamma, flip, turn, x_a, x_b, size, coupler, shortest))
         gamma = np.where(flip, gamma + math.pi, gamma)
-        index = index[chosen]
+        index = chosen % count
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
         # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         rows = np.flatnonzero(meeting.hopeful)
+        if not len(rows):  # none can be valid: nothing for note_short either
+            return []
         moves, sweep = meeting.sweeps(rows, pose_b_index)
         valid = np.zeros(len(x_a), dtype=bool)
         valid[rows[moves]] = True
