@@ -298,6 +298,8 @@ class _Occupant:
     radius: float
     spacer: bool
     path: np.ndarray  # (S, 2) world
+    low: np.ndarray  # (2,): the box the path stays in, made once per pin (a pin is in many layers)
+    high: np.ndarray  # (2,)
 
 
 def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -322,6 +324,7 @@ def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, 
 def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
     settings = plan.settings
     by_layer: dict[int, list[_Occupant]] = {}
+    boxes = {pin: (path.min(axis=0), path.max(axis=0)) for pin, path in paths.items()}
     for pin in plan.pins:
         taken = {entry.layer for entry in pin.stack if entry.body is not None}
         rings = {entry.layer for entry in pin.stack if entry.body is None and entry.ring}
@@ -331,7 +334,7 @@ def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int,
                 continue
             ring = layer in rings  # else the bare pin: beyond its stack, or a free layer inside it
             radius = settings.spacer_diameter / 2 if ring else shank
-            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id]))
+            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id], *boxes[pin.id]))
     return by_layer
 
 
@@ -384,8 +387,9 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
         radii = np.array([occupant.radius for occupant in chunk])
         margins = (radii + clearance)[:, None, None]
-        meets = np.all((box_low[None] <= paths.max(axis=1)[:, None] + margins)
-                       & (box_high[None] >= paths.min(axis=1)[:, None] - margins), axis=2)  # (K, B)
+        low, high = np.array([occupant.low for occupant in chunk]), np.array([occupant.high for occupant in chunk])
+        meets = np.all((box_low[None] <= high[:, None] + margins)
+                       & (box_high[None] >= low[:, None] - margins), axis=2)  # (K, B)
         which, index = np.nonzero(meets)
         gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
         near = gap - radii[which] < clearance
@@ -460,7 +464,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             paths = np.stack([item.path for item in items])  # (K, S, 2)
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
-            low, high = paths.min(axis=1), paths.max(axis=1)  # (K, 2): the box each path stays in
+            low = np.array([item.low for item in items])  # (K, 2): the box each path stays in
+            high = np.array([item.high for item in items])
             count = len(items)
             for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
                 # the pairs (i, j), i < j, of some rows i at once, in the order of i then j

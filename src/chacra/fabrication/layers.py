@@ -659,20 +659,31 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     results, tried = [], 0
     large = len(constraints.bodies) > _LARGE
     compact = large if compact is None else compact
+    # a greedy run and a repair depend on nothing but their order or layers: one met again (small mechanisms
+    # draw the same shuffled order now and then) is looked up, not worked out again
+    runs: dict[tuple[str, ...], tuple[dict[str, int], int, int, int]] = {}
     for order in search.orders(rng):
-        layer_of, count, span, _ = search.run(order, compact=compact)
-        blocked = search.blocked(layer_of)  # the pins blocked in the end (a later new layer can move a part)
+        key = tuple(order)
+        if key not in runs:
+            layer_of, count, span, _ = search.run(order, compact=compact)
+            # the pins blocked in the end (a later new layer can move a part)
+            runs[key] = layer_of, count, span, search.blocked(layer_of)
+        layer_of, count, span, blocked = runs[key]
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
             break
     results.sort(key=lambda item: item[:2])
     best = results[0][0], results[0][2]
+    repairs: dict[tuple, tuple[tuple[int, int, int], dict[str, int]]] = {}
     for score, _, layer_of in results[:_REPAIRED if len(constraints.bodies) <= _LARGE else 1]:
         if score[0] == 0:
             break
-        repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
-        found = search.score(repaired)
+        key = tuple(sorted(layer_of.items()))
+        if key not in repairs:
+            repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
+            repairs[key] = search.score(repaired), repaired
+        found, repaired = repairs[key]
         if found < best[0]:
             best = found, repaired
     (blocked, count, span), layer_of = best
