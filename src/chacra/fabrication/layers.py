@@ -356,6 +356,57 @@ class _Search:
             context.append((low, high, seats, own_seat, obstacles, own_weight))
         return context
 
+    def _split(self, context: list[tuple]) -> tuple[int, int, list[tuple], list[tuple]]:
+        """:meth:`_context` split into what is the same wherever in an existing layer the node goes, and the rest.
+
+        Returns the pins blocked and the span of the pins the node only passes over (their ends stay put),
+        those pins' ``(low, high, seats, weight)`` (``low`` and ``high`` with the reach: the node blocks
+        such a pin in a layer between them but its seats'), and the ``(low, high, obstacles)`` of the pins
+        the node sits on (``low`` None when no other seat is placed). See :meth:`_evaluate_in`.
+        """
+        reach = self.constraints.reach
+        blocked = span = 0
+        passed, seated = [], []
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if own_seat:
+                seated.append((low, high, obstacles))
+                continue
+            span += high - low
+            low, high = low - reach, high + reach
+            for value, weight in obstacles:
+                if low <= value <= high:
+                    blocked += weight
+            if own_weight is not None:
+                passed.append((low, high, seats, own_weight))
+        return blocked, span, passed, seated
+
+    def _evaluate_in(self, split: tuple, layer) -> tuple[int, int]:
+        """:meth:`_evaluate` in an existing layer (or a place between two, in :meth:`repair`), from :meth:`_split`.
+
+        The same sums: the pins the node only passes over add their fixed part once, and the node's own
+        weight where it sits inside their span; the node's own pins are worked out for this layer.
+        """
+        reach = self.constraints.reach
+        blocked, span, passed, seated = split
+        for low, high, seats, weight in passed:
+            if low <= layer <= high and layer not in seats:
+                blocked += weight
+        for low, high, obstacles in seated:
+            if low is None:
+                low = high = layer
+            else:
+                if layer < low:
+                    low = layer
+                if layer > high:
+                    high = layer
+            span += high - low
+            low -= reach
+            high += reach
+            for value, weight in obstacles:
+                if value != layer and low <= value <= high:  # in the node's layer, a seat of the pin: not blocked
+                    blocked += weight
+        return blocked, span
+
     def _evaluate(self, layer_of: dict[str, int], node: str, layer, insert: bool,
                   context: list | None = None) -> tuple[int, int]:
         """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
@@ -415,6 +466,8 @@ class _Search:
             best = None
             context = self._context(layer_of, node)
             base, ranges = _span_floor(context)
+            split = self._split(context)
+            fixed = split[0]  # pins blocked wherever in an existing layer the node goes: a floor there
             neighbours = self.neighbours[node]
             top = len(classes)
             # compact: any existing layer beats every new one, so new ones are scored only when none is free
@@ -431,10 +484,14 @@ class _Search:
                     for insert in inserts:
                         if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
                             continue
-                        if best is not None and ((insert, 0, span, layer) if compact
-                                                 else (0, insert, span, layer)) > best[0]:
+                        least = 0 if insert else fixed
+                        if best is not None and ((insert, least, span, layer) if compact
+                                                 else (least, insert, span, layer)) > best[0]:
                             continue
-                        blocked, span_here = self._evaluate(layer_of, node, layer, insert, context)
+                        if insert:
+                            blocked, span_here = self._evaluate(layer_of, node, layer, True, context)
+                        else:
+                            blocked, span_here = self._evaluate_in(split, layer)
                         cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
                         if best is None or cost < best[0]:
                             best = (cost, layer, insert)
@@ -512,8 +569,8 @@ class _Search:
                         continue
                     tried.add(node)
                     here = position[node]
-                    context = self._context(position, node)
-                    before = self._evaluate(position, node, here, False, context)[0]
+                    split = self._split(self._context(position, node))
+                    before = self._evaluate_in(split, here)[0]
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
@@ -522,7 +579,7 @@ class _Search:
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
-                        after = self._evaluate(position, node, value, False, context)[0]
+                        after = self._evaluate_in(split, value)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
                         cost = (total - before + after, count, abs(value - here))
                         if best is None or cost < best[0]:
