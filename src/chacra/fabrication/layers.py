@@ -449,6 +449,128 @@ class _Search:
                 blocked += own_weight
         return blocked, span
 
+    def _place(self, context: list[tuple], classes: list[set[str]], neighbours: set[str], layer_of: dict[str, int],
+               node: str, compact: bool) -> tuple[tuple, int, bool]:
+        """The cheapest place of ``node``: its cost (as :meth:`run` orders them), layer, and whether a new one.
+
+        Every place is scored by :meth:`_evaluate` (or :meth:`_evaluate_in`) but where its floor shows it cannot win.
+        """
+        best = None
+        base, ranges = _span_floor(context)
+        split = self._split(context)
+        fixed = split[0]  # pins blocked wherever in an existing layer the node goes: a floor there
+        top = len(classes)
+        # compact: any existing layer beats every new one, so new ones are scored only when none is free
+        for inserts in ((False,), (True,)) if compact else ((False, True),):
+            for layer in range(1, len(classes) + 1):
+                # no place costs less than its floor (no pin blocked, the span of the pins around it): one
+                # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
+                span = base
+                for low, high in ranges:
+                    if layer < low:
+                        span += low - layer
+                    elif layer > high:
+                        span += layer - high
+                for insert in inserts:
+                    if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
+                        continue
+                    least = 0 if insert else fixed
+                    if best is not None and ((insert, least, span, layer) if compact
+                                             else (least, insert, span, layer)) > best[0]:
+                        continue
+                    if insert:
+                        blocked, span_here = self._evaluate(layer_of, node, layer, True, context)
+                    else:
+                        blocked, span_here = self._evaluate_in(split, layer)
+                    cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
+                    if best is None or cost < best[0]:
+                        best = (cost, layer, insert)
+            if best is not None:
+                break
+        return best
+
+    def _place_quick(self, context: list[tuple], classes: list[set[str]], neighbours: set[str],
+                     layer_of: dict[str, int], node: str, compact: bool) -> tuple[tuple, int, bool]:
+        """:meth:`_place` for pins that reach no layer beyond their parts: the same place, all places scored at once.
+
+        With no reach, a pin blocks what sits between its ends, so a new layer before layer ``v`` is the
+        node at ``v - 1/2`` among the layers as they are: each obstacle blocks the node's places in a range of
+        ``v``, added up over the layers with running sums (linear in the layers and the obstacles, not their
+        product). The sums are :meth:`_evaluate`'s, case by case.
+        """
+        count = len(classes)  # layers 0 .. count - 1; places 1 .. count (``count`` only for a new layer)
+        kept, new = [0] * (count + 2), [0] * (count + 2)  # blocked, as running-sum steps: in layer v, new before v
+        kept_at = [0] * (count + 1)  # blocked in layer v alone (added to the running sums)
+        base = 0  # span of the placed pins as they are
+        inside = [0] * (count + 2)  # steps: pins that a new layer before v makes one longer
+        ranges = []  # the node's pins with placed seats: its place may lengthen them
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if low is None:
+                continue  # the node is the pin's only placed part: it spans nothing and blocks nothing
+            base += high - low
+            if not own_seat:
+                for value, weight in obstacles:  # the pin's ends stay put: blocked wherever the node goes
+                    if low <= value <= high:
+                        kept[1] += weight
+                        new[1] += weight
+                if high > low:
+                    inside[low + 1] += 1  # low < v <= high
+                    inside[high + 1] -= 1
+                if own_weight is not None:  # the node blocks it inside its span, but in the layer of a seat
+                    kept[max(low, 1)] += own_weight
+                    kept[high + 1] -= own_weight
+                    for value in seats:
+                        if value >= 1:
+                            kept_at[value] -= own_weight
+                    if high > low:
+                        new[low + 1] += own_weight
+                        new[high + 1] -= own_weight
+                continue
+            ranges.append((low, high))
+            for value, weight in obstacles:
+                if low < value < high:  # between the seats: blocked but in its own layer
+                    kept[1] += weight
+                    new[1] += weight
+                    if value >= 1:
+                        kept_at[value] -= weight
+                elif value < low:  # below the seats: blocked when the node goes below it
+                    if value >= 2:
+                        kept[1] += weight
+                        kept[value] -= weight
+                    if value >= 1:
+                        new[1] += weight
+                        new[value + 1] -= weight
+                else:  # above the seats: blocked when the node goes above it
+                    if value + 1 <= count:
+                        kept[value + 1] += weight
+                        new[value + 1] += weight
+        best = None
+        blocked_kept = blocked_new = longer = 0
+        for layer in range(1, count + 1):
+            blocked_kept += kept[layer]
+            blocked_new += new[layer]
+            longer += inside[layer]
+            span = span_new = base
+            for low, high in ranges:
+                if layer <= low:
+                    span += low - layer
+                    span_new += low - layer + 1
+                elif layer > high:
+                    span += layer - high
+                    span_new += layer - high
+                else:
+                    span_new += 1
+            if layer < count and classes[layer].isdisjoint(neighbours):
+                blocked = blocked_kept + kept_at[layer]
+                cost = (False, blocked, span, layer) if compact else (blocked, False, span, layer)
+                if best is None or cost < best[0]:
+                    best = (cost, layer, False)
+            cost = (True, blocked_new, span_new + longer, layer) if compact else (blocked_new, True, span_new + longer,
+                                                                                   layer)
+            if best is None or cost < best[0]:
+                best = (cost, layer, True)
+        return best
+
     def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
@@ -460,43 +582,12 @@ class _Search:
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
         blocked_total = 0
+        # with pins that reach no layer beyond their parts (the defaults), every place is scored at once
+        place = self._place_quick if self.constraints.reach == 0 else self._place
         for node in order:
             if node == self.ground:
                 continue
-            best = None
-            context = self._context(layer_of, node)
-            base, ranges = _span_floor(context)
-            split = self._split(context)
-            fixed = split[0]  # pins blocked wherever in an existing layer the node goes: a floor there
-            neighbours = self.neighbours[node]
-            top = len(classes)
-            # compact: any existing layer beats every new one, so new ones are scored only when none is free
-            for inserts in ((False,), (True,)) if compact else ((False, True),):
-                for layer in range(1, len(classes) + 1):
-                    # no place costs less than its floor (no pin blocked, the span of the pins around it): one
-                    # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
-                    span = base
-                    for low, high in ranges:
-                        if layer < low:
-                            span += low - layer
-                        elif layer > high:
-                            span += layer - high
-                    for insert in inserts:
-                        if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
-                            continue
-                        least = 0 if insert else fixed
-                        if best is not None and ((insert, least, span, layer) if compact
-                                                 else (least, insert, span, layer)) > best[0]:
-                            continue
-                        if insert:
-                            blocked, span_here = self._evaluate(layer_of, node, layer, True, context)
-                        else:
-                            blocked, span_here = self._evaluate_in(split, layer)
-                        cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
-                        if best is None or cost < best[0]:
-                            best = (cost, layer, insert)
-                if best is not None:
-                    break
+            best = place(self._context(layer_of, node), classes, self.neighbours[node], layer_of, node, compact)
             cost, layer, insert = best
             blocked_total += cost[0]
             if insert:

@@ -1,0 +1,45 @@
+"""The layer search's quick scoring of every place at once gives the places that scoring them one by one gives."""
+
+import numpy as np
+import pytest
+
+from chacra.fabrication.layers import Constraints, _Search
+
+
+def _random_constraints(rng: np.random.Generator, bodies: int) -> Constraints:
+    names = tuple(f"b{index}" for index in range(bodies))
+    conflicts = {}
+    for a in range(bodies):
+        for b in range(a + 1, bodies):
+            if rng.random() < 0.3:
+                conflicts[(names[a], names[b])] = 0
+    seats, obstacles, weights = {}, {}, {}
+    for pin in range(bodies + bodies // 2):
+        on = rng.choice(bodies, size=int(rng.integers(2, 4)), replace=False)
+        seats[f"pin {pin}"] = tuple(names[index] for index in on)
+        over = {names[index] for index in rng.choice(bodies, size=int(rng.integers(0, 5)), replace=True)}
+        obstacles[f"pin {pin}"] = over - set(seats[f"pin {pin}"])
+        for body in obstacles[f"pin {pin}"]:
+            if rng.random() < 0.3:
+                weights[(f"pin {pin}", body)] = 1000
+    same = ((names[1], names[2]),) if (names[1], names[2]) not in conflicts and bodies > 4 else ()
+    return Constraints(names, names[0], conflicts, same, seats, obstacles, reach=0, weights=weights)
+
+
+class _OneByOne(_Search):
+    """The search with every place scored one by one (the general way, valid for any reach)."""
+
+    def _place_quick(self, *arguments):
+        return self._place(*arguments)
+
+
+@pytest.mark.parametrize("seed", range(20))
+@pytest.mark.parametrize("compact", [False, True])
+def test_every_place_scored_at_once_is_the_place_scored_one_by_one(seed, compact):
+    rng = np.random.default_rng(seed)
+    constraints = _random_constraints(rng, int(rng.integers(5, 30)))
+    quick, general = _Search(constraints), _OneByOne(constraints)
+    orders = general.orders(np.random.default_rng(seed))
+    for _ in range(4):
+        order = next(orders)
+        assert quick.run(order, compact=compact) == general.run(order, compact=compact)
