@@ -1,4 +1,5 @@
-"""The layer search's quick scoring of every place at once gives the places that scoring them one by one gives."""
+"""The layer search's quick scoring of every place at once (greedy runs and repairs) gives the places that scoring
+them one by one gives."""
 
 import numpy as np
 import pytest
@@ -29,8 +30,8 @@ def _random_constraints(rng: np.random.Generator, bodies: int) -> Constraints:
 class _OneByOne(_Search):
     """The search with every place scored one by one (the general way, valid for any reach)."""
 
-    def _place_quick(self, *arguments):
-        return self._place(*arguments)
+    def _quick(self):
+        return False
 
 
 @pytest.mark.parametrize("seed", range(20))
@@ -42,4 +43,6 @@ def test_every_place_scored_at_once_is_the_place_scored_one_by_one(seed, compact
     orders = general.orders(np.random.default_rng(seed))
     for _ in range(4):
         order = next(orders)
-        assert quick.run(order, compact=compact) == general.run(order, compact=compact)
+        placed = quick.run(order, compact=compact)
+        assert placed == general.run(order, compact=compact)
+        assert quick.repair(placed[0], 40) == general.repair(placed[0], 40)

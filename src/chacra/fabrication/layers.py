@@ -449,6 +449,11 @@ class _Search:
                 blocked += own_weight
         return blocked, span
 
+    def _quick(self) -> bool:
+        """Whether places are scored all at once (:meth:`_place_quick`, :meth:`_blocked_everywhere`): pins that
+        reach no layer beyond their parts (the defaults); else one by one (:meth:`_evaluate`)."""
+        return self.constraints.reach == 0
+
     def _place(self, context: list[tuple], classes: list[set[str]], neighbours: set[str], layer_of: dict[str, int],
                node: str, compact: bool) -> tuple[tuple, int, bool]:
         """The cheapest place of ``node``: its cost (as :meth:`run` orders them), layer, and whether a new one.
@@ -583,7 +588,7 @@ class _Search:
         classes: list[set[str]] = [{self.ground}]
         blocked_total = 0
         # with pins that reach no layer beyond their parts (the defaults), every place is scored at once
-        place = self._place_quick if self.constraints.reach == 0 else self._place
+        place = self._place_quick if self._quick() else self._place
         for node in order:
             if node == self.ground:
                 continue
@@ -624,6 +629,45 @@ class _Search:
     def _weight(self, violations: list[tuple[str, str]]) -> int:
         return sum(self.weight.get(pair, 1) for pair in violations)
 
+    @staticmethod
+    def _blocked_everywhere(context: list[tuple], rank: dict[float, int]) -> list[int]:
+        """:meth:`_evaluate_in`'s pins blocked at every place :meth:`repair` tries, for pins with no reach.
+
+        ``rank`` gives each level (every placed value) its index ``k``; the places are level ``k`` at
+        ``2 k`` and the place just above it (between it and the next, or above the top) at ``2 k + 1``.
+        Each obstacle blocks a range of places: added up with running sums.
+        """
+        size = 2 * len(rank)
+        steps, alone, always = [0] * (size + 1), [0] * size, 0  # running-sum steps, single places, everywhere
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if low is None:
+                continue  # the node is the pin's only placed part: it blocks nothing
+            if not own_seat:  # the pin's ends stay put
+                for value, weight in obstacles:
+                    if low <= value <= high:
+                        always += weight
+                if own_weight is not None:  # the node blocks it inside its span, but in the layer of a seat
+                    steps[2 * rank[low]] += own_weight
+                    steps[2 * rank[high] + 1] -= own_weight
+                    for value in seats:
+                        alone[2 * rank[value]] -= own_weight
+                continue
+            for value, weight in obstacles:
+                place = 2 * rank[value]
+                if low < value < high:  # between the seats: blocked but in its own layer
+                    always += weight
+                    alone[place] -= weight
+                elif value < low:  # below the seats: blocked when the node goes below it
+                    steps[0] += weight
+                    steps[place] -= weight
+                else:  # above the seats: blocked when the node goes above it
+                    steps[place + 1] += weight
+        found, running = [], always
+        for place in range(size):
+            running += steps[place]
+            found.append(running + alone[place])
+        return found
+
     def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
 
@@ -640,6 +684,7 @@ class _Search:
             occupants.setdefault(value, set()).add(node)
         ground = position[self.ground]
         tried_places = 0
+        quick = self._quick()
         # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
         by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
         for _ in range(moves):
@@ -651,6 +696,10 @@ class _Search:
             total = self._weight(violations)
             levels = sorted(occupants)
             slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
+            # with no reach, every place is scored at once: a level's rank, each place's index among all places
+            rank = {value: index for index, value in enumerate(levels)}
+            places = {value: 2 * index for index, value in enumerate(levels)}
+            places.update({value: 2 * index + 1 for index, value in enumerate(slots)})
             best = None
             tried = set()
             for pin, obstacle in violations:
@@ -660,8 +709,12 @@ class _Search:
                         continue
                     tried.add(node)
                     here = position[node]
-                    split = self._split(self._context(position, node))
-                    before = self._evaluate_in(split, here)[0]
+                    context = self._context(position, node)
+                    if quick:
+                        everywhere = self._blocked_everywhere(context, rank)
+                    else:
+                        split = self._split(context)
+                    before = everywhere[places[here]] if quick else self._evaluate_in(split, here)[0]
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
@@ -670,7 +723,7 @@ class _Search:
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
-                        after = self._evaluate_in(split, value)[0]
+                        after = everywhere[places[value]] if quick else self._evaluate_in(split, value)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
                         cost = (total - before + after, count, abs(value - here))
                         if best is None or cost < best[0]:
