@@ -285,10 +285,12 @@ def _sketched(body: Body) -> bool:
 
 
 def _part(body: Body, seats: list[tuple[PinGroup, np.ndarray]], mechanism: Mechanism,
-          settings: FabricationSettings, problems: list[Problem], generated: np.ndarray | None = None) -> Part:
+          settings: FabricationSettings, problems: list[Problem], generated: np.ndarray | None = None,
+          driven: str | None = None) -> Part:
     holes = []
+    driven = driven_body(mechanism) if driven is None else driven  # looked up once for all the parts
     for group, point in seats:
-        diameter, kind = _hole_diameter(group, body.id, driven_body(mechanism), settings)
+        diameter, kind = _hole_diameter(group, body.id, driven, settings)
         holes.append(Hole(np.asarray(point, dtype=float), diameter, group.id, kind))
     points = np.array([hole.centre for hole in holes]).reshape(-1, 2)
     subject = f"part {body.id}"
@@ -344,6 +346,7 @@ def physical_parts(mechanism: Mechanism, groups: tuple[PinGroup, ...],
     made = generated_outlines([np.array([np.asarray(point, dtype=float) for _, point in seats[body.id]]).reshape(-1, 2)
                                for body in unsketched], settings)
     generated = dict(zip((body.id for body in unsketched), made))
-    parts = tuple(_part(body, seats[body.id], mechanism, settings, problems, generated.get(body.id))
+    driven = driven_body(mechanism)
+    parts = tuple(_part(body, seats[body.id], mechanism, settings, problems, generated.get(body.id), driven)
                   for body in mechanism.bodies)
     return parts, tuple(problems)

@@ -238,6 +238,22 @@ def _runs(by_layer: dict[int, str]) -> list[tuple[int, ...]]:
     return runs
 
 
+def _closest_approaches(pairs: list[tuple[str, str]], paths: dict[str, np.ndarray],
+                        apart: dict[tuple[str, str], float]) -> None:
+    """Fill ``apart`` with the closest approach of every pair of pins not in it yet, all pairs at once.
+
+    The same figures as one pair at a time: the least distance between their positions (paths of shape (S, 2)).
+    """
+    missing = list(dict.fromkeys(pair for pair in pairs if pair not in apart))
+    if not missing:
+        return
+    first = np.stack([paths[a] for a, _ in missing])  # (K, S, 2)
+    second = np.stack([paths[b] for _, b in missing])
+    gap = first - second
+    closest = np.min(np.hypot(gap[..., 0], gap[..., 1]), axis=1)
+    apart.update(zip(missing, closest.tolist()))
+
+
 def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[str, int], bool],
                      paths: dict[str, np.ndarray], settings: FabricationSettings,
                      apart: dict[tuple[str, str], float]) -> tuple[str, int] | None:
@@ -254,6 +270,8 @@ def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[
                     in_layer.setdefault(layer, []).append((pin, index))
     for layer in sorted(in_layer):
         items = in_layer[layer]
+        _closest_approaches([(items[i][0], items[j][0]) for i in range(len(items)) for j in range(i + 1, len(items))],
+                            paths, apart)
         for i in range(len(items)):
             for j in range(i + 1, len(items)):
                 key = (items[i][0], items[j][0])
@@ -305,6 +323,7 @@ def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[s
         while (meeting := _rings_that_meet(runs, ringed, paths, settings, apart)) is not None:
             ringed[meeting] = False
     pins = []
+    bodies = {body.id: body for body in mechanism.bodies}
     for group in groups:
         by_layer = layouts[group.id]
         back, front = min(by_layer), max(by_layer)
@@ -329,8 +348,7 @@ def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[s
             length = depth + 2 * settings.pin_overhang
             diameter = settings.pin
         seat = group.seats[0]
-        body = mechanism.body(seat.body)
-        position = body.pose_a.apply(seat.point)
+        position = bodies[seat.body].pose_a.apply(seat.point)
         washers = (len(stack) - 1) if settings.layer_gap > 0 else 0
         pins.append(Pin(group.id, group.joints, group.motor, diameter, round(length, 3), tuple(stack),
                         spacers, holder, position, washers))
