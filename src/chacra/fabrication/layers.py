@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from itertools import accumulate
 from functools import cached_property
 
 import numpy as np
@@ -549,29 +550,40 @@ class _Search:
                     if value + 1 <= count:
                         kept[value + 1] += weight
                         new[value + 1] += weight
+        kept, new, inside = list(accumulate(kept)), list(accumulate(new)), list(accumulate(inside))
+        taken = {layer_of[other] for other in neighbours if other in layer_of}  # layers of the parts it meets
+        at = 1 if compact else 0  # where the pins blocked stand in a cost
         best = None
-        blocked_kept = blocked_new = longer = 0
-        for layer in range(1, count + 1):
-            blocked_kept += kept[layer]
-            blocked_new += new[layer]
-            longer += inside[layer]
-            span = span_new = base
+        for layer in range(1, count):  # the existing layers
+            if layer in taken:
+                continue
+            blocked = kept[layer] + kept_at[layer]
+            if best is not None and blocked > best[0][at]:
+                continue  # blocks more than the best so far: cannot win
+            span = base
             for low, high in ranges:
-                if layer <= low:
+                if layer < low:
                     span += low - layer
-                    span_new += low - layer + 1
                 elif layer > high:
                     span += layer - high
-                    span_new += layer - high
+            cost = (False, blocked, span, layer) if compact else (blocked, False, span, layer)
+            if best is None or cost < best[0]:
+                best = (cost, layer, False)
+        if compact and best is not None:
+            return best  # any existing layer beats every new one
+        for layer in range(1, count + 1):  # a new layer before ``layer``
+            blocked = new[layer]
+            if best is not None and blocked > best[0][at]:
+                continue
+            span = base + inside[layer]
+            for low, high in ranges:
+                if layer <= low:
+                    span += low - layer + 1
+                elif layer > high:
+                    span += layer - high
                 else:
-                    span_new += 1
-            if layer < count and classes[layer].isdisjoint(neighbours):
-                blocked = blocked_kept + kept_at[layer]
-                cost = (False, blocked, span, layer) if compact else (blocked, False, span, layer)
-                if best is None or cost < best[0]:
-                    best = (cost, layer, False)
-            cost = (True, blocked_new, span_new + longer, layer) if compact else (blocked_new, True, span_new + longer,
-                                                                                   layer)
+                    span += 1
+            cost = (True, blocked, span, layer) if compact else (blocked, True, span, layer)
             if best is None or cost < best[0]:
                 best = (cost, layer, True)
         return best
