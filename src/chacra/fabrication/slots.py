@@ -159,16 +159,20 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
     if cut.geom_type != "Polygon" or len(cut.interiors):
         return None, f"{pin} goes round inside it"
     outline = Polygon(part.outline)
+    rim = settings.rim / np.cos(np.pi / (4 * quarter)) + _MARGIN
+    widen = False  # a generated part always may grow around its slot: it is widened once the walls are known to hold
     if part.role == "gear":
         root = float(np.min(np.hypot(part.outline[:, 0], part.outline[:, 1])))
         if not Point(0.0, 0.0).buffer(root - settings.rim, quad_segs=32).contains(cut):
             return None, f"a slot for {pin} would cut its teeth"
     elif not _shrunk(outline, part.outline, settings.rim, quarter, inner).contains(cut):
-        rim = settings.rim / np.cos(np.pi / (4 * quarter)) + _MARGIN
-        grown = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
-        if not _generated(part) and grown.area - outline.area > _SKETCHED_GROWTH * outline.area:
-            return None, f"a slot for {pin} leaves less than the {settings.rim:g} mm rim to its outline"
-        outline = grown
+        if _generated(part):
+            widen = True
+        else:
+            grown = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
+            if grown.area - outline.area > _SKETCHED_GROWTH * outline.area:
+                return None, f"a slot for {pin} leaves less than the {settings.rim:g} mm rim to its outline"
+            outline = grown
     for hole in part.holes:
         wall = cut.distance(Point(hole.centre)) - hole.diameter / 2
         if wall < settings.min_wall - _EPSILON:
@@ -177,6 +181,8 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
     for slot in part.slots:
         if cut.distance(Polygon(slot.outline)) < settings.min_wall - _EPSILON:
             return None, f"a slot for {pin} comes too close to the slot for {slot.pin}"
+    if widen:
+        outline = Polygon(polygon_of(shapely.union(outline, cut.buffer(rim, quad_segs=quarter))))
     material = outline.difference(cut)
     if len([piece for piece in shapely.get_parts(material) if piece.area > 1e-6]) != 1:
         return None, f"a slot for {pin} would cut it in two"
