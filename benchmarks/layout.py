@@ -12,8 +12,10 @@ median of the repeats after one warm-up run, with the plan's stages (parts,
 simulate, collisions, layers, the rest of the plan: pins and spacers) and the
 check.
 
-Targets (CPU, layout + check): Dragon neck <= 50 ms, Ballerina <= 75 ms; the
-chain of 100 as fast as it goes (issue 11's 2 s is for design + layout).
+Targets (CPU, layout + check): Dragon neck <= 35 ms, Ballerina <= 60 ms, the
+chain of 100 <= 0.6 s (issue 11's 2 s is for design + layout), and growth
+near linear: ``t(100) / t(30) <= 100 / 30`` (printed when both chains are run,
+e.g. ``--chains 30 100``).
 
 With ``--against SRC`` (a ``src`` folder of another checkout, e.g. the code
 before a change), the same cases are also timed by that code in a child
@@ -40,7 +42,7 @@ __all__ = ["main", "time_rounds"]
 #: The chains' links, as benchmarks/design.py's CHAIN_LINK: 80 mm long, 30 mm wide, turning 20 degrees.
 CHAIN_LINK = {"link_length": 80.0, "link_width": 30.0, "turn_deg": 20.0}
 #: CPU targets of layout + check, milliseconds.
-TARGETS_MS = {"dragon-neck": 50.0, "ballerina": 75.0}
+TARGETS_MS = {"dragon-neck": 35.0, "ballerina": 60.0, "chain-100": 600.0}
 STAGES = ("parts", "simulate", "collisions", "layers", "pins", "check")
 
 
@@ -103,6 +105,19 @@ def _child(src: str, arguments: argparse.Namespace, repeats: int) -> dict:
     return json.loads(output.strip().splitlines()[-1])
 
 
+def _print_growth(ours: dict, theirs: dict | None) -> None:
+    """t(100) / t(30) of the layout + check, against 100 / 30 (linear), when both chains were timed."""
+    if not ours.get("chain-30") or not ours.get("chain-100"):
+        return
+    def growth(runs):
+        return _medians(runs["chain-100"])["total"] / max(_medians(runs["chain-30"])["total"], 1e-9)
+    line = f"growth t(chain-100) / t(chain-30): {growth(ours):.2f} (linear: {100 / 30:.2f}"
+    line += f"; {'PASS' if growth(ours) <= 100 / 30 else 'FAIL'})"
+    if theirs and theirs.get("chain-30") and theirs.get("chain-100"):
+        line += f", baseline {growth(theirs):.2f}"
+    print(line)
+
+
 def main(argv: list[str] | None = None) -> int:
     from chacra.examples import example_names
 
@@ -156,6 +171,7 @@ def main(argv: list[str] | None = None) -> int:
         if target is not None:
             line += f"  {'PASS' if medians['total'] <= target else 'FAIL'} (<= {target:g})"
         print(line)
+    _print_growth(ours, theirs if arguments.against else None)
     if arguments.against:
         print()
         print("baseline stages (CPU ms, median):")
