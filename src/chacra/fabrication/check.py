@@ -346,7 +346,9 @@ def _first(mask: np.ndarray) -> int | None:
 def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> str:
     """What would clear a part over a pin, in the user's terms: why no slot fits, and what to change."""
     part = plan.part(body)
-    _, why = fit_slot(part, local, slot_radius(pin.diameter, plan.settings), pin.id, plan.settings)
+    radius = slot_radius(pin.diameter, plan.settings)
+    cut = plan.slot_cuts.get((radius, np.ascontiguousarray(local, dtype=float).tobytes()))  # the plan's, if it cut one
+    _, why = fit_slot(part, local, radius, pin.id, plan.settings, cut=cut)
     slot = f"no clearance slot fits ({why})" if why else "it has no clearance slot"
     if part.role == "component":
         change = f"draw {body} so that it does not cover the joint of {pin.id}, or move that joint"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -44,6 +44,10 @@ class FabricationPlan:
         The motion the layers were checked against (``settings.check_steps`` steps).
     timings : dict of str to float
         Seconds taken by each stage.
+    slot_cuts : dict
+        The clearance slots' cuts (:func:`chacra.fabrication.slots.slot_cut`) made while planning, keyed by
+        the slot's half width and the bytes of the pin's path in the part's frame: the check, which tries
+        slots again to say why none fits, takes them from here when its path is the same.
     """
 
     mechanism: Mechanism
@@ -56,6 +60,7 @@ class FabricationPlan:
     problems: tuple[Problem, ...]
     motion: Motion
     timings: dict[str, float]
+    slot_cuts: dict = field(default_factory=dict, repr=False)
 
     @property
     def layers(self) -> dict[str, int]:
@@ -139,6 +144,7 @@ def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: di
             else:
                 if (pin, body) not in cuts:
                     cuts[(pin, body)] = slot_cut(path, radius, settings)
+                    known.setdefault("by_path", {})[(radius, path.tobytes())] = cuts[(pin, body)]
                 known[key] = fit_slot(parts[body], path, radius, pin, settings, cut=cuts[(pin, body)], inner=inner)
         part, reason = known[key]
         if part is None:
@@ -150,19 +156,21 @@ def _slotted(parts: dict[str, Part], crossings: list[tuple[str, str]], paths: di
 
 def _layers_and_slots(constraints: Constraints, layering: Layering | None, parts: dict[str, Part],
                       paths: dict[str, np.ndarray], rows: dict[str, np.ndarray], motor: set[str],
-                      settings: FabricationSettings, seed: int) -> tuple[Layering, dict[str, Part], list]:
+                      settings: FabricationSettings, seed: int,
+                      known: dict | None = None) -> tuple[Layering, dict[str, Part], list]:
     """Layers (``layering`` when given, else searched) and the slots that clear the pins they leave crossed.
 
     A searched layering whose crossings some slot cannot clear is searched
     again with those crossings weighed heavily, keeping the best by crossings
-    left, then slots, then layers, then pin span.
+    left, then slots, then layers, then pin span. ``known`` is :func:`_slotted`'s cache.
     """
+    known = {} if known is None else known
     if layering is not None:
-        slotted, failed = _slotted(parts, pin_crossings(layering.layers, constraints), paths, rows, motor, settings)
+        slotted, failed = _slotted(parts, pin_crossings(layering.layers, constraints), paths, rows, motor, settings,
+                                   known)
         return layering, slotted, failed
     weights: dict[tuple[str, str], int] = {}
     best = None
-    known: dict = {}
     # a large mechanism is placed compactly first (few layers); if pins are left that no slot clears, it is
     # placed again so, then letting parts open new layers wherever that blocks fewer pins (more layers)
     large = len(constraints.bodies) > _LARGE
@@ -260,8 +268,10 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
                                            f"plates ({found[0]})", severity="note"))
     paths = pin_paths(mechanism, groups, rows)
     # what neither the layers nor a slot can avoid, the check reports
+    known: dict = {}  # the slots tried, and their cuts (handed on to the check)
     layering, slotted, failed = _layers_and_slots(constraints, layering, {part.body: part for part in parts}, paths,
-                                                  rows, {group.id for group in groups if group.motor}, settings, seed)
+                                                  rows, {group.id for group in groups if group.motor}, settings, seed,
+                                                  known)
     layers = layering.layers
     layering = replace(layering, problems=tuple(f"{body} in layer {layers[body]} passes over {pin}"
                                                 for pin, body, _ in failed), seconds=time.perf_counter() - mark)
@@ -288,7 +298,7 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     layered = replace(mechanism, bodies=tuple(bodies))
     timings["total"] = time.perf_counter() - started
     return FabricationPlan(layered, settings, parts, spacers, pins, layering, constraints,
-                           tuple(problems) + tuple(notes), motion, timings)
+                           tuple(problems) + tuple(notes), motion, timings, known.get("by_path", {}))
 
 
 def fabricate(mechanism: Mechanism, settings: FabricationSettings | None = None, **options) -> Mechanism:
