@@ -547,14 +547,19 @@ class MotionShapes:
         moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
         steps = np.hypot(moves[..., 0], moves[..., 1])
         reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
-        point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
-        if among is not None:
+        boxes, body_boxes = _swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii)
+        if among is None:
+            point, body = _box_pairs(boxes, body_boxes)
+        else:  # the pairs allowed whose boxes meet, as _box_pairs orders them (by point, then body)
             index = {name: b for b, name in enumerate(self.bodies)}
             allowed = np.zeros((len(names), len(self.bodies)), dtype=bool)
             for g, name in enumerate(names):
                 allowed[g, [index[other] for other in among.get(name, ()) if other in index]] = True
-            keep = allowed[point, body]
-            point, body = point[keep], body[keep]
+            point, body = np.nonzero(allowed)
+            first, second = boxes[point], body_boxes[body]
+            meet = ((first[:, 0] <= second[:, 2]) & (second[:, 0] <= first[:, 2])
+                    & (first[:, 1] <= second[:, 3]) & (second[:, 1] <= first[:, 3]))
+            point, body = point[meet].astype(np.int64), body[meet].astype(np.int64)
 
         _, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
         point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
