@@ -16,7 +16,8 @@ Targets (issues 11 and 14), printed next to the figures:
 - growth near linear: ``t(100) / t(30) <= 100 / 30`` for the chains.
 
 The chains are those of ``benchmarks/design.py`` (``CHAIN_LINK``: links of 80 x 30 mm turning 20 degrees;
-``chain_character``'s default links are too narrow for 3 mm pins and are refused). A case that cannot be
+``chain_character``'s default links are too narrow for 3 mm pins and are refused), designed with
+``allow_unbuildable=True`` as issue 11 measures them (``--strict-chains``: without). A case that cannot be
 designed is reported as refused, never a stopped benchmark.
 
 Memory (issue 14): after the timed runs, one more layout and check of each case run under
@@ -71,16 +72,23 @@ def _ms(function):
     return (time.perf_counter() - start) * 1e3, result
 
 
-def time_case(name: str, character, repeats: int, budget_s: float) -> dict:
-    """Medians (ms) of design, layout and check, the layout's stages, and the figures of the last run."""
-    first, mechanism = _ms(lambda: synthesis_design(character))
+def time_case(name: str, character, repeats: int, budget_s: float, allow_unbuildable: bool = False) -> dict:
+    """Medians (ms) of design, layout and check, the layout's stages, and the figures of the last run.
+
+    With ``allow_unbuildable``, the design goes on where the synthesis would refuse (issue 11 times the
+    chains so: a long chain's last links are floppy, and the layout is what is measured).
+    """
+    def designed():
+        return synthesis_design(character, allow_unbuildable=allow_unbuildable)
+
+    first, mechanism = _ms(designed)
     layout_first, plan = _ms(lambda: plan_fabrication(mechanism))
     count = max(1, min(repeats, int(budget_s * 1e3 // max(first + layout_first, 1e-3))))
     designs, layouts, checks, stages, cpus = [], [], [], [], []
     check = None
     for _ in range(count):
         _CPU.clear()
-        elapsed, mechanism = _ms(lambda: synthesis_design(character))
+        elapsed, mechanism = _ms(designed)
         designs.append(elapsed)
         elapsed, plan = _ms(lambda: plan_fabrication(mechanism))
         layouts.append(elapsed)
@@ -101,6 +109,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--budget", type=float, default=20.0, help="seconds of timed runs per case at most")
     parser.add_argument("--chains", type=int, nargs="*", default=[30, 100], help="chain sizes (default 30 100)")
     parser.add_argument("--examples", nargs="*", default=None, help="example names (default: all)")
+    parser.add_argument("--strict-chains", action="store_true",
+                        help="design the chains without allow_unbuildable (a floppy chain is then refused)")
     arguments = parser.parse_args(argv)
     names = example_names() if arguments.examples is None else arguments.examples
     cases = [(name, example(name)) for name in names]
@@ -108,7 +118,8 @@ def main(argv: list[str] | None = None) -> int:
     results, refused = [], []
     for name, character in cases:
         try:
-            results.append(time_case(name, character, arguments.repeats, arguments.budget))
+            results.append(time_case(name, character, arguments.repeats, arguments.budget,
+                                     allow_unbuildable=name.startswith("chain-") and not arguments.strict_chains))
         except DesignError as error:  # reported, not timed: the benchmark goes on
             refused.append(f"{name}: refused: {error}")
     load = os.getloadavg()
