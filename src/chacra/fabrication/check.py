@@ -218,11 +218,41 @@ def _rim_problems(part: Part, settings: FabricationSettings, measures: _Measures
 _APART = 1e-3  # mm: holes at least this far from each other and from the outline leave a part whole
 
 
-def _whole(measures: _Measures, part: Part) -> bool:
+def _spacing(parts: list[Part], settings: FabricationSettings) -> tuple[np.ndarray, np.ndarray]:
+    """For every part, whether two of its holes come near enough for :func:`_wall_problems` to look at, and
+    whether its holes are all apart by :func:`_whole`'s margin: the same sums, all parts with as many holes at once.
+
+    Returns
+    -------
+    crowded, apart : ndarray of bool, shape (N,) each
+    """
+    loss = _loss(settings)
+    crowded, apart = np.zeros(len(parts), dtype=bool), np.ones(len(parts), dtype=bool)
+    by_count: dict[int, list[int]] = {}
+    for index, part in enumerate(parts):
+        by_count.setdefault(len(part.holes), []).append(index)
+    for count, indices in by_count.items():
+        if count < 2:
+            continue
+        centres = np.array([[np.asarray(hole.centre, dtype=float).reshape(2) for hole in parts[k].holes]
+                            for k in indices])  # (P, k, 2)
+        diameters = np.array([[hole.diameter for hole in parts[k].holes] for k in indices], dtype=float)  # (P, k)
+        first, second = np.triu_indices(count, 1)
+        gap = centres[:, first] - centres[:, second]  # (P, pairs, 2)
+        distance = np.hypot(gap[..., 0], gap[..., 1])
+        need = (diameters[:, first] + diameters[:, second]) / 2 + settings.min_wall + 2 * loss + 1.0
+        crowded[indices] = np.any(distance < need, axis=1)
+        radii = diameters / 2
+        apart[indices] = ~np.any(distance - radii[:, first] - radii[:, second] < _APART, axis=1)
+    return crowded, apart
+
+
+def _whole(measures: _Measures, part: Part, apart: bool | None = None) -> bool:
     """Whether the holes of a part surely leave it in one piece: a valid outline, and discs apart from each
     other and inside the outline by a margin (their cut polygons are inscribed in them).
 
-    (A valid outline less discs inside it and apart is one piece, a gear's too.)
+    (A valid outline less discs inside it and apart is one piece, a gear's too.) ``apart`` is
+    :func:`_spacing`'s figure for the part, when already known.
     """
     if not part.holes or not measures.valid:
         return False
@@ -231,6 +261,8 @@ def _whole(measures: _Measures, part: Part) -> bool:
     radii = np.array([hole.diameter / 2 for hole in part.holes])
     if np.any(measures.distance - radii < _APART):
         return False
+    if apart is not None:
+        return apart
     centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
     for i in range(len(radii) - 1):  # every pair of holes apart
         gaps = np.hypot(*(centres[i + 1:] - centres[i]).T) - radii[i] - radii[i + 1:]
@@ -239,11 +271,11 @@ def _whole(measures: _Measures, part: Part) -> bool:
     return True
 
 
-def _solid_problems(part: Part, measures: _Measures | None = None) -> list[Problem]:
-    """A part that falls apart or vanishes once its holes are cut."""
+def _solid_problems(part: Part, measures: _Measures | None = None, apart: bool | None = None) -> list[Problem]:
+    """A part that falls apart or vanishes once its holes are cut (``apart``: see :func:`_whole`)."""
     measures = measures or _measures([part])[0]
     outline = measures.polygon
-    if _whole(measures, part):  # no boolean cut needed: the holes only pierce it
+    if _whole(measures, part, apart):  # no boolean cut needed: the holes only pierce it
         return []
     holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
     material = outline.difference(shapely.union_all(holes)) if holes else outline
@@ -269,12 +301,14 @@ def part_problems(parts, settings: FabricationSettings) -> list[Problem]:
     """
     walls, rims, solids = [], [], []
     parts = list(parts)
-    for part, measures in zip(parts, _measures(parts)):
-        walls += _wall_problems(part, settings)
+    crowded, apart = _spacing(parts, settings)  # a part with no two holes near has no wall problem
+    for part, measures, near, spaced in zip(parts, _measures(parts), crowded.tolist(), apart.tolist()):
+        if near:
+            walls += _wall_problems(part, settings)
         found = _rim_problems(part, settings, measures)
         rims += found
         if not found:  # a hole through the edge explains the pieces it cuts off
-            solids += _solid_problems(part, measures)
+            solids += _solid_problems(part, measures, spaced)
     return walls + rims + solids
 
 
