@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import shapely
@@ -323,9 +324,11 @@ def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
-@dataclass(frozen=True, eq=False)
-class _Occupant:
-    """What a pin puts into a layer where it has no part: a spacer ring, or (beyond its stack) its end."""
+class _Occupant(NamedTuple):
+    """What a pin puts into a layer where it has no part: a spacer ring, or (beyond its stack) its end.
+
+    (A tuple: a long chain has thousands, made far quicker than frozen dataclasses.)
+    """
 
     pin: Pin
     layer: int
