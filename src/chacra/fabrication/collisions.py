@@ -613,9 +613,8 @@ class MotionShapes:
                 found = test(i[pair[first]], j[pair[first]], x[first], y[first])
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
-                if len(rest):  # a few entries per pair at a time: a pair found near is not tested again
-                    found = _rounds(pair[rest], lambda k: test(i[pair[rest[k]]], j[pair[rest[k]]], x[rest[k]],
-                                                               y[rest[k]]))
+                if len(rest):
+                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
                     settled[pair[rest][found]] = True
             met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
