@@ -31,7 +31,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-from chacra.fabrication.collisions import pose_rows, sweep
+from chacra.fabrication.collisions import point_bounds, pose_rows, sweep
 from chacra.fabrication.layers import meshing_groups
 from chacra.fabrication.parts import Part
 from chacra.fabrication.pins import Pin, layers_crossed
@@ -361,7 +361,7 @@ def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, 
 def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
     settings = plan.settings
     by_layer: dict[int, list[_Occupant]] = {}
-    boxes = {pin: (path.min(axis=0), path.max(axis=0)) for pin, path in paths.items()}
+    boxes = {pin: point_bounds(path) for pin, path in paths.items()}
     for pin in plan.pins:
         taken = {entry.layer for entry in pin.stack if entry.body is not None}
         rings = {entry.layer for entry in pin.stack if entry.body is None and entry.ring}
@@ -373,6 +373,11 @@ def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int,
             radius = settings.spacer_diameter / 2 if ring else shank
             by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id], *boxes[pin.id]))
     return by_layer
+
+
+def _both(mask: np.ndarray) -> np.ndarray:
+    """``np.all(mask, axis=-1)`` of an x and a y (last axis of two): the same, many times quicker."""
+    return mask[..., 0] & mask[..., 1]
 
 
 def _first(mask: np.ndarray) -> int | None:
@@ -414,8 +419,9 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         return
     origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
     reaches = np.array([reach[body] for body in bodies])
-    box_low = origins.min(axis=1) - reaches[:, None] - 1.0
-    box_high = origins.max(axis=1) + reaches[:, None] + 1.0
+    low, high = point_bounds(origins)
+    box_low = low - reaches[:, None] - 1.0
+    box_high = high + reaches[:, None] + 1.0
     # each body's turn at every step, as _local makes it for one body
     angles = [np.radians(rows[body][:, 0]) for body in bodies]
     cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
@@ -427,8 +433,8 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         radii = np.array([occupant.radius for occupant in chunk])
         margins = (radii + clearance)[:, None, None]
         low, high = np.array([occupant.low for occupant in chunk]), np.array([occupant.high for occupant in chunk])
-        meets = np.all((box_low[None] <= high[:, None] + margins)
-                       & (box_high[None] >= low[:, None] - margins), axis=2)  # (K, B)
+        meets = _both((box_low[None] <= high[:, None] + margins)
+                      & (box_high[None] >= low[:, None] - margins))  # (K, B)
         which, index = np.nonzero(meets)
         gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
         near = gap - radii[which] < clearance
@@ -515,8 +521,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                 need = radii[first_of] + radii[second_of] + clearance
                 # only pairs with a ring whose boxes come near (a margin over the need) can meet
                 near = ((spacer[first_of] | spacer[second_of])
-                        & np.all(low[second_of] <= high[first_of] + need[:, None] + 1.0, axis=1)
-                        & np.all(high[second_of] >= low[first_of] - need[:, None] - 1.0, axis=1))
+                        & _both(low[second_of] <= high[first_of] + need[:, None] + 1.0)
+                        & _both(high[second_of] >= low[first_of] - need[:, None] - 1.0))
                 first_of, second_of, need = first_of[near], second_of[near], need[near]
                 apart = np.hypot(*(paths[second_of] - paths[first_of]).transpose(2, 0, 1))  # (N, S)
                 close = apart < need[:, None] - _EPSILON

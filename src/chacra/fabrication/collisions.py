@@ -28,8 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "pose_rows", "step_motion",
-           "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "point_bounds", "pose_rows",
+           "step_motion", "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -223,9 +223,21 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
 _ENTRIES_AT_ONCE = 1 << 16  # pairs times steps compared at a time: a few MB, whatever the mechanism
 
 
+def point_bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The least and the greatest x and y of points of shape (..., n, 2) over their ``n`` axis: shape (..., 2) each.
+
+    The same values as ``points.min(axis=-2)`` and ``points.max(axis=-2)``, x and y apart: numpy reduces
+    an axis followed by pairs of values many times slower.
+    """
+    points = np.asarray(points, dtype=float)
+    x, y = points[..., 0], points[..., 1]
+    return (np.stack([x.min(axis=-1), y.min(axis=-1)], axis=-1),
+            np.stack([x.max(axis=-1), y.max(axis=-1)], axis=-1))
+
+
 def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Boxes ``[x0, y0, x1, y1]`` that hold discs of ``radii`` (shape (N,)) about ``paths`` (N, S, 2) at every step."""
-    low, high = paths.min(axis=1), paths.max(axis=1)
+    low, high = point_bounds(paths)
     return np.column_stack([low - radii[:, None], high + radii[:, None]])
 
 
@@ -374,9 +386,10 @@ class MotionShapes:
             moving = np.zeros((1, 2)) if body in round_bodies else outline
             grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
         grown = grown_outlines(shapes, [grow[body] for body in bodies])
-        centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        boxes = [point_bounds(g) for g in grown]
+        centres = np.array([(low + high) / 2 for low, high in boxes]).reshape(-1, 2)
         radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
-        extents = np.array([(g.max(axis=0) - g.min(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        extents = np.array([(high - low) / 2 for low, high in boxes]).reshape(-1, 2)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
         angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
         cos, sin = np.cos(angle), np.sin(angle)
