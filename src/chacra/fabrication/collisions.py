@@ -139,15 +139,23 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
     angle = np.radians(rows[:, 0])
     # a point x moves by (R' - R) x + (t' - t) from one step to the next
     cos, sin = np.cos(angle), np.sin(angle)
-    following = np.r_[1:len(rows), 0]
+    following = np.arange(1, len(rows) + 1)  # the next step of each, the first after the last
+    following[-1] = 0
     d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
     d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
     largest = 0.0
     for begin in range(0, len(points), _CHUNK):
         x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
-        move_x = d_cos * x - d_sin * y + d_x
-        move_y = d_sin * x + d_cos * y + d_y
-        largest = max(largest, float(np.max(move_x * move_x + move_y * move_y)))
+        # d_cos x - d_sin y + d_x and d_sin x + d_cos y + d_y, squared and summed: the same sums in place
+        move_x, move_y, other = d_cos * x, d_sin * x, d_sin * y
+        np.subtract(move_x, other, out=move_x)
+        np.add(move_x, d_x, out=move_x)
+        np.multiply(d_cos, y, out=other)
+        np.add(move_y, other, out=move_y)
+        np.add(move_y, d_y, out=move_y)
+        np.multiply(move_x, move_x, out=move_x)
+        np.multiply(move_y, move_y, out=move_y)
+        largest = max(largest, float(np.max(np.add(move_x, move_y, out=move_x))))
     return float(np.sqrt(largest))
 
 
