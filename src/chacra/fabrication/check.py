@@ -25,12 +25,13 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-from chacra.fabrication.collisions import pose_rows, sweep
+from chacra.fabrication.collisions import point_bounds, pose_rows, sweep
 from chacra.fabrication.layers import meshing_groups
 from chacra.fabrication.parts import Part
 from chacra.fabrication.pins import Pin, layers_crossed
@@ -218,11 +219,41 @@ def _rim_problems(part: Part, settings: FabricationSettings, measures: _Measures
 _APART = 1e-3  # mm: holes at least this far from each other and from the outline leave a part whole
 
 
-def _whole(measures: _Measures, part: Part) -> bool:
+def _spacing(parts: list[Part], settings: FabricationSettings) -> tuple[np.ndarray, np.ndarray]:
+    """For every part, whether two of its holes come near enough for :func:`_wall_problems` to look at, and
+    whether its holes are all apart by :func:`_whole`'s margin: the same sums, all parts with as many holes at once.
+
+    Returns
+    -------
+    crowded, apart : ndarray of bool, shape (N,) each
+    """
+    loss = _loss(settings)
+    crowded, apart = np.zeros(len(parts), dtype=bool), np.ones(len(parts), dtype=bool)
+    by_count: dict[int, list[int]] = {}
+    for index, part in enumerate(parts):
+        by_count.setdefault(len(part.holes), []).append(index)
+    for count, indices in by_count.items():
+        if count < 2:
+            continue
+        centres = np.array([[np.asarray(hole.centre, dtype=float).reshape(2) for hole in parts[k].holes]
+                            for k in indices])  # (P, k, 2)
+        diameters = np.array([[hole.diameter for hole in parts[k].holes] for k in indices], dtype=float)  # (P, k)
+        first, second = np.triu_indices(count, 1)
+        gap = centres[:, first] - centres[:, second]  # (P, pairs, 2)
+        distance = np.hypot(gap[..., 0], gap[..., 1])
+        need = (diameters[:, first] + diameters[:, second]) / 2 + settings.min_wall + 2 * loss + 1.0
+        crowded[indices] = np.any(distance < need, axis=1)
+        radii = diameters / 2
+        apart[indices] = ~np.any(distance - radii[:, first] - radii[:, second] < _APART, axis=1)
+    return crowded, apart
+
+
+def _whole(measures: _Measures, part: Part, apart: bool | None = None) -> bool:
     """Whether the holes of a part surely leave it in one piece: a valid outline, and discs apart from each
     other and inside the outline by a margin (their cut polygons are inscribed in them).
 
-    (A valid outline less discs inside it and apart is one piece, a gear's too.)
+    (A valid outline less discs inside it and apart is one piece, a gear's too.) ``apart`` is
+    :func:`_spacing`'s figure for the part, when already known.
     """
     if not part.holes or not measures.valid:
         return False
@@ -231,6 +262,8 @@ def _whole(measures: _Measures, part: Part) -> bool:
     radii = np.array([hole.diameter / 2 for hole in part.holes])
     if np.any(measures.distance - radii < _APART):
         return False
+    if apart is not None:
+        return apart
     centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
     for i in range(len(radii) - 1):  # every pair of holes apart
         gaps = np.hypot(*(centres[i + 1:] - centres[i]).T) - radii[i] - radii[i + 1:]
@@ -239,11 +272,11 @@ def _whole(measures: _Measures, part: Part) -> bool:
     return True
 
 
-def _solid_problems(part: Part, measures: _Measures | None = None) -> list[Problem]:
-    """A part that falls apart or vanishes once its holes are cut."""
+def _solid_problems(part: Part, measures: _Measures | None = None, apart: bool | None = None) -> list[Problem]:
+    """A part that falls apart or vanishes once its holes are cut (``apart``: see :func:`_whole`)."""
     measures = measures or _measures([part])[0]
     outline = measures.polygon
-    if _whole(measures, part):  # no boolean cut needed: the holes only pierce it
+    if _whole(measures, part, apart):  # no boolean cut needed: the holes only pierce it
         return []
     holes = [Point(hole.centre).buffer(hole.diameter / 2, quad_segs=_ARC) for hole in part.holes]
     material = outline.difference(shapely.union_all(holes)) if holes else outline
@@ -269,12 +302,14 @@ def part_problems(parts, settings: FabricationSettings) -> list[Problem]:
     """
     walls, rims, solids = [], [], []
     parts = list(parts)
-    for part, measures in zip(parts, _measures(parts)):
-        walls += _wall_problems(part, settings)
+    crowded, apart = _spacing(parts, settings)  # a part with no two holes near has no wall problem
+    for part, measures, near, spaced in zip(parts, _measures(parts), crowded.tolist(), apart.tolist()):
+        if near:
+            walls += _wall_problems(part, settings)
         found = _rim_problems(part, settings, measures)
         rims += found
         if not found:  # a hole through the edge explains the pieces it cuts off
-            solids += _solid_problems(part, measures)
+            solids += _solid_problems(part, measures, spaced)
     return walls + rims + solids
 
 
@@ -289,15 +324,19 @@ def _local(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
     return np.column_stack([cos * dx + sin * dy, -sin * dx + cos * dy])
 
 
-@dataclass(frozen=True, eq=False)
-class _Occupant:
-    """What a pin puts into a layer where it has no part: a spacer ring, or (beyond its stack) its end."""
+class _Occupant(NamedTuple):
+    """What a pin puts into a layer where it has no part: a spacer ring, or (beyond its stack) its end.
+
+    (A tuple: a long chain has thousands, made far quicker than frozen dataclasses.)
+    """
 
     pin: Pin
     layer: int
     radius: float
     spacer: bool
     path: np.ndarray  # (S, 2) world
+    low: np.ndarray  # (2,): the box the path stays in, made once per pin (a pin is in many layers)
+    high: np.ndarray  # (2,)
 
 
 def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -322,6 +361,7 @@ def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, 
 def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
     settings = plan.settings
     by_layer: dict[int, list[_Occupant]] = {}
+    boxes = {pin: point_bounds(path) for pin, path in paths.items()}
     for pin in plan.pins:
         taken = {entry.layer for entry in pin.stack if entry.body is not None}
         rings = {entry.layer for entry in pin.stack if entry.body is None and entry.ring}
@@ -331,8 +371,13 @@ def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int,
                 continue
             ring = layer in rings  # else the bare pin: beyond its stack, or a free layer inside it
             radius = settings.spacer_diameter / 2 if ring else shank
-            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id]))
+            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id], *boxes[pin.id]))
     return by_layer
+
+
+def _both(mask: np.ndarray) -> np.ndarray:
+    """``np.all(mask, axis=-1)`` of an x and a y (last axis of two): the same, many times quicker."""
+    return mask[..., 0] & mask[..., 1]
 
 
 def _first(mask: np.ndarray) -> int | None:
@@ -343,7 +388,9 @@ def _first(mask: np.ndarray) -> int | None:
 def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> str:
     """What would clear a part over a pin, in the user's terms: why no slot fits, and what to change."""
     part = plan.part(body)
-    _, why = fit_slot(part, local, slot_radius(pin.diameter, plan.settings), pin.id, plan.settings)
+    radius = slot_radius(pin.diameter, plan.settings)
+    cut = plan.slot_cuts.get((radius, np.ascontiguousarray(local, dtype=float).tobytes()))  # the plan's, if it cut one
+    _, why = fit_slot(part, local, radius, pin.id, plan.settings, cut=cut)
     slot = f"no clearance slot fits ({why})" if why else "it has no clearance slot"
     if part.role == "component":
         change = f"draw {body} so that it does not cover the joint of {pin.id}, or move that joint"
@@ -372,8 +419,9 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         return
     origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
     reaches = np.array([reach[body] for body in bodies])
-    box_low = origins.min(axis=1) - reaches[:, None] - 1.0
-    box_high = origins.max(axis=1) + reaches[:, None] + 1.0
+    low, high = point_bounds(origins)
+    box_low = low - reaches[:, None] - 1.0
+    box_high = high + reaches[:, None] + 1.0
     # each body's turn at every step, as _local makes it for one body
     angles = [np.radians(rows[body][:, 0]) for body in bodies]
     cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
@@ -384,8 +432,9 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
         radii = np.array([occupant.radius for occupant in chunk])
         margins = (radii + clearance)[:, None, None]
-        meets = np.all((box_low[None] <= paths.max(axis=1)[:, None] + margins)
-                       & (box_high[None] >= paths.min(axis=1)[:, None] - margins), axis=2)  # (K, B)
+        low, high = np.array([occupant.low for occupant in chunk]), np.array([occupant.high for occupant in chunk])
+        meets = _both((box_low[None] <= high[:, None] + margins)
+                      & (box_high[None] >= low[:, None] - margins))  # (K, B)
         which, index = np.nonzero(meets)
         gap = np.hypot(*(paths[which] - origins[index]).transpose(2, 0, 1)).min(axis=1) - reaches[index]
         near = gap - radii[which] < clearance
@@ -460,7 +509,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             paths = np.stack([item.path for item in items])  # (K, S, 2)
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
-            low, high = paths.min(axis=1), paths.max(axis=1)  # (K, 2): the box each path stays in
+            low = np.array([item.low for item in items])  # (K, 2): the box each path stays in
+            high = np.array([item.high for item in items])
             count = len(items)
             for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
                 # the pairs (i, j), i < j, of some rows i at once, in the order of i then j
@@ -471,8 +521,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                 need = radii[first_of] + radii[second_of] + clearance
                 # only pairs with a ring whose boxes come near (a margin over the need) can meet
                 near = ((spacer[first_of] | spacer[second_of])
-                        & np.all(low[second_of] <= high[first_of] + need[:, None] + 1.0, axis=1)
-                        & np.all(high[second_of] >= low[first_of] - need[:, None] - 1.0, axis=1))
+                        & _both(low[second_of] <= high[first_of] + need[:, None] + 1.0)
+                        & _both(high[second_of] >= low[first_of] - need[:, None] - 1.0))
                 first_of, second_of, need = first_of[near], second_of[near], need[near]
                 apart = np.hypot(*(paths[second_of] - paths[first_of]).transpose(2, 0, 1))  # (N, S)
                 close = apart < need[:, None] - _EPSILON

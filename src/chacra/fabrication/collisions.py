@@ -28,8 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "pose_rows", "step_motion",
-           "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "point_bounds", "pose_rows",
+           "step_motion", "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -139,15 +139,23 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
     angle = np.radians(rows[:, 0])
     # a point x moves by (R' - R) x + (t' - t) from one step to the next
     cos, sin = np.cos(angle), np.sin(angle)
-    following = np.r_[1:len(rows), 0]
+    following = np.arange(1, len(rows) + 1)  # the next step of each, the first after the last
+    following[-1] = 0
     d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
     d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
     largest = 0.0
     for begin in range(0, len(points), _CHUNK):
         x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
-        move_x = d_cos * x - d_sin * y + d_x
-        move_y = d_sin * x + d_cos * y + d_y
-        largest = max(largest, float(np.max(move_x * move_x + move_y * move_y)))
+        # d_cos x - d_sin y + d_x and d_sin x + d_cos y + d_y, squared and summed: the same sums in place
+        move_x, move_y, other = d_cos * x, d_sin * x, d_sin * y
+        np.subtract(move_x, other, out=move_x)
+        np.add(move_x, d_x, out=move_x)
+        np.multiply(d_cos, y, out=other)
+        np.add(move_y, other, out=move_y)
+        np.add(move_y, d_y, out=move_y)
+        np.multiply(move_x, move_x, out=move_x)
+        np.multiply(move_y, move_y, out=move_y)
+        largest = max(largest, float(np.max(np.add(move_x, move_y, out=move_x))))
     return float(np.sqrt(largest))
 
 
@@ -223,9 +231,21 @@ def _rounds(pair_keys: np.ndarray, test) -> np.ndarray:
 _ENTRIES_AT_ONCE = 1 << 16  # pairs times steps compared at a time: a few MB, whatever the mechanism
 
 
+def point_bounds(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The least and the greatest x and y of points of shape (..., n, 2) over their ``n`` axis: shape (..., 2) each.
+
+    The same values as ``points.min(axis=-2)`` and ``points.max(axis=-2)``, x and y apart: numpy reduces
+    an axis followed by pairs of values many times slower.
+    """
+    points = np.asarray(points, dtype=float)
+    x, y = points[..., 0], points[..., 1]
+    return (np.stack([x.min(axis=-1), y.min(axis=-1)], axis=-1),
+            np.stack([x.max(axis=-1), y.max(axis=-1)], axis=-1))
+
+
 def _swept_boxes(paths: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Boxes ``[x0, y0, x1, y1]`` that hold discs of ``radii`` (shape (N,)) about ``paths`` (N, S, 2) at every step."""
-    low, high = paths.min(axis=1), paths.max(axis=1)
+    low, high = point_bounds(paths)
     return np.column_stack([low - radii[:, None], high + radii[:, None]])
 
 
@@ -374,9 +394,10 @@ class MotionShapes:
             moving = np.zeros((1, 2)) if body in round_bodies else outline
             grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
         grown = grown_outlines(shapes, [grow[body] for body in bodies])
-        centres = np.array([(g.min(axis=0) + g.max(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        boxes = [point_bounds(g) for g in grown]
+        centres = np.array([(low + high) / 2 for low, high in boxes]).reshape(-1, 2)
         radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
-        extents = np.array([(g.max(axis=0) - g.min(axis=0)) / 2 for g in grown]).reshape(-1, 2)
+        extents = np.array([(high - low) / 2 for low, high in boxes]).reshape(-1, 2)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
         angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
         cos, sin = np.cos(angle), np.sin(angle)
@@ -547,14 +568,19 @@ class MotionShapes:
         moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
         steps = np.hypot(moves[..., 0], moves[..., 1])
         reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
-        point, body = _box_pairs(_swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii))
-        if among is not None:
+        boxes, body_boxes = _swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii)
+        if among is None:
+            point, body = _box_pairs(boxes, body_boxes)
+        else:  # the pairs allowed whose boxes meet, as _box_pairs orders them (by point, then body)
             index = {name: b for b, name in enumerate(self.bodies)}
             allowed = np.zeros((len(names), len(self.bodies)), dtype=bool)
             for g, name in enumerate(names):
                 allowed[g, [index[other] for other in among.get(name, ()) if other in index]] = True
-            keep = allowed[point, body]
-            point, body = point[keep], body[keep]
+            point, body = np.nonzero(allowed)
+            first, second = boxes[point], body_boxes[body]
+            meet = ((first[:, 0] <= second[:, 2]) & (second[:, 0] <= first[:, 2])
+                    & (first[:, 1] <= second[:, 3]) & (second[:, 1] <= first[:, 3]))
+            point, body = point[meet].astype(np.int64), body[meet].astype(np.int64)
 
         _, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
         point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])

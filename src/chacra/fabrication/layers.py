@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from itertools import accumulate
 from functools import cached_property
 
 import numpy as np
@@ -356,6 +357,57 @@ class _Search:
             context.append((low, high, seats, own_seat, obstacles, own_weight))
         return context
 
+    def _split(self, context: list[tuple]) -> tuple[int, int, list[tuple], list[tuple]]:
+        """:meth:`_context` split into what is the same wherever in an existing layer the node goes, and the rest.
+
+        Returns the pins blocked and the span of the pins the node only passes over (their ends stay put),
+        those pins' ``(low, high, seats, weight)`` (``low`` and ``high`` with the reach: the node blocks
+        such a pin in a layer between them but its seats'), and the ``(low, high, obstacles)`` of the pins
+        the node sits on (``low`` None when no other seat is placed). See :meth:`_evaluate_in`.
+        """
+        reach = self.constraints.reach
+        blocked = span = 0
+        passed, seated = [], []
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if own_seat:
+                seated.append((low, high, obstacles))
+                continue
+            span += high - low
+            low, high = low - reach, high + reach
+            for value, weight in obstacles:
+                if low <= value <= high:
+                    blocked += weight
+            if own_weight is not None:
+                passed.append((low, high, seats, own_weight))
+        return blocked, span, passed, seated
+
+    def _evaluate_in(self, split: tuple, layer) -> tuple[int, int]:
+        """:meth:`_evaluate` in an existing layer (or a place between two, in :meth:`repair`), from :meth:`_split`.
+
+        The same sums: the pins the node only passes over add their fixed part once, and the node's own
+        weight where it sits inside their span; the node's own pins are worked out for this layer.
+        """
+        reach = self.constraints.reach
+        blocked, span, passed, seated = split
+        for low, high, seats, weight in passed:
+            if low <= layer <= high and layer not in seats:
+                blocked += weight
+        for low, high, obstacles in seated:
+            if low is None:
+                low = high = layer
+            else:
+                if layer < low:
+                    low = layer
+                if layer > high:
+                    high = layer
+            span += high - low
+            low -= reach
+            high += reach
+            for value, weight in obstacles:
+                if value != layer and low <= value <= high:  # in the node's layer, a seat of the pin: not blocked
+                    blocked += weight
+        return blocked, span
+
     def _evaluate(self, layer_of: dict[str, int], node: str, layer, insert: bool,
                   context: list | None = None) -> tuple[int, int]:
         """Pins blocked and pin span of ``node``'s pins, with ``node`` placed at ``layer`` (a new layer when ``insert``).
@@ -398,6 +450,144 @@ class _Search:
                 blocked += own_weight
         return blocked, span
 
+    def _quick(self) -> bool:
+        """Whether places are scored all at once (:meth:`_place_quick`, :meth:`_blocked_everywhere`): pins that
+        reach no layer beyond their parts (the defaults); else one by one (:meth:`_evaluate`)."""
+        return self.constraints.reach == 0
+
+    def _place(self, context: list[tuple], classes: list[set[str]], neighbours: set[str], layer_of: dict[str, int],
+               node: str, compact: bool) -> tuple[tuple, int, bool]:
+        """The cheapest place of ``node``: its cost (as :meth:`run` orders them), layer, and whether a new one.
+
+        Every place is scored by :meth:`_evaluate` (or :meth:`_evaluate_in`) but where its floor shows it cannot win.
+        """
+        best = None
+        base, ranges = _span_floor(context)
+        split = self._split(context)
+        fixed = split[0]  # pins blocked wherever in an existing layer the node goes: a floor there
+        top = len(classes)
+        # compact: any existing layer beats every new one, so new ones are scored only when none is free
+        for inserts in ((False,), (True,)) if compact else ((False, True),):
+            for layer in range(1, len(classes) + 1):
+                # no place costs less than its floor (no pin blocked, the span of the pins around it): one
+                # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
+                span = base
+                for low, high in ranges:
+                    if layer < low:
+                        span += low - layer
+                    elif layer > high:
+                        span += layer - high
+                for insert in inserts:
+                    if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
+                        continue
+                    least = 0 if insert else fixed
+                    if best is not None and ((insert, least, span, layer) if compact
+                                             else (least, insert, span, layer)) > best[0]:
+                        continue
+                    if insert:
+                        blocked, span_here = self._evaluate(layer_of, node, layer, True, context)
+                    else:
+                        blocked, span_here = self._evaluate_in(split, layer)
+                    cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
+                    if best is None or cost < best[0]:
+                        best = (cost, layer, insert)
+            if best is not None:
+                break
+        return best
+
+    def _place_quick(self, context: list[tuple], classes: list[set[str]], neighbours: set[str],
+                     layer_of: dict[str, int], node: str, compact: bool) -> tuple[tuple, int, bool]:
+        """:meth:`_place` for pins that reach no layer beyond their parts: the same place, all places scored at once.
+
+        With no reach, a pin blocks what sits between its ends, so a new layer before layer ``v`` is the
+        node at ``v - 1/2`` among the layers as they are: each obstacle blocks the node's places in a range of
+        ``v``, added up over the layers with running sums (linear in the layers and the obstacles, not their
+        product). The sums are :meth:`_evaluate`'s, case by case.
+        """
+        count = len(classes)  # layers 0 .. count - 1; places 1 .. count (``count`` only for a new layer)
+        kept, new = [0] * (count + 2), [0] * (count + 2)  # blocked, as running-sum steps: in layer v, new before v
+        kept_at = [0] * (count + 1)  # blocked in layer v alone (added to the running sums)
+        base = 0  # span of the placed pins as they are
+        inside = [0] * (count + 2)  # steps: pins that a new layer before v makes one longer
+        ranges = []  # the node's pins with placed seats: its place may lengthen them
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if low is None:
+                continue  # the node is the pin's only placed part: it spans nothing and blocks nothing
+            base += high - low
+            if not own_seat:
+                for value, weight in obstacles:  # the pin's ends stay put: blocked wherever the node goes
+                    if low <= value <= high:
+                        kept[1] += weight
+                        new[1] += weight
+                if high > low:
+                    inside[low + 1] += 1  # low < v <= high
+                    inside[high + 1] -= 1
+                if own_weight is not None:  # the node blocks it inside its span, but in the layer of a seat
+                    kept[max(low, 1)] += own_weight
+                    kept[high + 1] -= own_weight
+                    for value in seats:
+                        if value >= 1:
+                            kept_at[value] -= own_weight
+                    if high > low:
+                        new[low + 1] += own_weight
+                        new[high + 1] -= own_weight
+                continue
+            ranges.append((low, high))
+            for value, weight in obstacles:
+                if low < value < high:  # between the seats: blocked but in its own layer
+                    kept[1] += weight
+                    new[1] += weight
+                    if value >= 1:
+                        kept_at[value] -= weight
+                elif value < low:  # below the seats: blocked when the node goes below it
+                    if value >= 2:
+                        kept[1] += weight
+                        kept[value] -= weight
+                    if value >= 1:
+                        new[1] += weight
+                        new[value + 1] -= weight
+                else:  # above the seats: blocked when the node goes above it
+                    if value + 1 <= count:
+                        kept[value + 1] += weight
+                        new[value + 1] += weight
+        kept, new, inside = list(accumulate(kept)), list(accumulate(new)), list(accumulate(inside))
+        taken = {layer_of[other] for other in neighbours if other in layer_of}  # layers of the parts it meets
+        at = 1 if compact else 0  # where the pins blocked stand in a cost
+        best = None
+        for layer in range(1, count):  # the existing layers
+            if layer in taken:
+                continue
+            blocked = kept[layer] + kept_at[layer]
+            if best is not None and blocked > best[0][at]:
+                continue  # blocks more than the best so far: cannot win
+            span = base
+            for low, high in ranges:
+                if layer < low:
+                    span += low - layer
+                elif layer > high:
+                    span += layer - high
+            cost = (False, blocked, span, layer) if compact else (blocked, False, span, layer)
+            if best is None or cost < best[0]:
+                best = (cost, layer, False)
+        if compact and best is not None:
+            return best  # any existing layer beats every new one
+        for layer in range(1, count + 1):  # a new layer before ``layer``
+            blocked = new[layer]
+            if best is not None and blocked > best[0][at]:
+                continue
+            span = base + inside[layer]
+            for low, high in ranges:
+                if layer <= low:
+                    span += low - layer + 1
+                elif layer > high:
+                    span += layer - high
+                else:
+                    span += 1
+            cost = (True, blocked, span, layer) if compact else (blocked, True, span, layer)
+            if best is None or cost < best[0]:
+                best = (cost, layer, True)
+        return best
+
     def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
@@ -409,37 +599,12 @@ class _Search:
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
         blocked_total = 0
+        # with pins that reach no layer beyond their parts (the defaults), every place is scored at once
+        place = self._place_quick if self._quick() else self._place
         for node in order:
             if node == self.ground:
                 continue
-            best = None
-            context = self._context(layer_of, node)
-            base, ranges = _span_floor(context)
-            neighbours = self.neighbours[node]
-            top = len(classes)
-            # compact: any existing layer beats every new one, so new ones are scored only when none is free
-            for inserts in ((False,), (True,)) if compact else ((False, True),):
-                for layer in range(1, len(classes) + 1):
-                    # no place costs less than its floor (no pin blocked, the span of the pins around it): one
-                    # whose floor is above the best cost so far cannot win (every cost differs: each names its place)
-                    span = base
-                    for low, high in ranges:
-                        if layer < low:
-                            span += low - layer
-                        elif layer > high:
-                            span += layer - high
-                    for insert in inserts:
-                        if not insert and (layer == top or not classes[layer].isdisjoint(neighbours)):
-                            continue
-                        if best is not None and ((insert, 0, span, layer) if compact
-                                                 else (0, insert, span, layer)) > best[0]:
-                            continue
-                        blocked, span_here = self._evaluate(layer_of, node, layer, insert, context)
-                        cost = (insert, blocked, span_here, layer) if compact else (blocked, insert, span_here, layer)
-                        if best is None or cost < best[0]:
-                            best = (cost, layer, insert)
-                if best is not None:
-                    break
+            best = place(self._context(layer_of, node), classes, self.neighbours[node], layer_of, node, compact)
             cost, layer, insert = best
             blocked_total += cost[0]
             if insert:
@@ -476,6 +641,45 @@ class _Search:
     def _weight(self, violations: list[tuple[str, str]]) -> int:
         return sum(self.weight.get(pair, 1) for pair in violations)
 
+    @staticmethod
+    def _blocked_everywhere(context: list[tuple], rank: dict[float, int]) -> list[int]:
+        """:meth:`_evaluate_in`'s pins blocked at every place :meth:`repair` tries, for pins with no reach.
+
+        ``rank`` gives each level (every placed value) its index ``k``; the places are level ``k`` at
+        ``2 k`` and the place just above it (between it and the next, or above the top) at ``2 k + 1``.
+        Each obstacle blocks a range of places: added up with running sums.
+        """
+        size = 2 * len(rank)
+        steps, alone, always = [0] * (size + 1), [0] * size, 0  # running-sum steps, single places, everywhere
+        for low, high, seats, own_seat, obstacles, own_weight in context:
+            if low is None:
+                continue  # the node is the pin's only placed part: it blocks nothing
+            if not own_seat:  # the pin's ends stay put
+                for value, weight in obstacles:
+                    if low <= value <= high:
+                        always += weight
+                if own_weight is not None:  # the node blocks it inside its span, but in the layer of a seat
+                    steps[2 * rank[low]] += own_weight
+                    steps[2 * rank[high] + 1] -= own_weight
+                    for value in seats:
+                        alone[2 * rank[value]] -= own_weight
+                continue
+            for value, weight in obstacles:
+                place = 2 * rank[value]
+                if low < value < high:  # between the seats: blocked but in its own layer
+                    always += weight
+                    alone[place] -= weight
+                elif value < low:  # below the seats: blocked when the node goes below it
+                    steps[0] += weight
+                    steps[place] -= weight
+                else:  # above the seats: blocked when the node goes above it
+                    steps[place + 1] += weight
+        found, running = [], always
+        for place in range(size):
+            running += steps[place]
+            found.append(running + alone[place])
+        return found
+
     def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
 
@@ -492,6 +696,7 @@ class _Search:
             occupants.setdefault(value, set()).add(node)
         ground = position[self.ground]
         tried_places = 0
+        quick = self._quick()
         # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
         by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
         for _ in range(moves):
@@ -503,6 +708,10 @@ class _Search:
             total = self._weight(violations)
             levels = sorted(occupants)
             slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
+            # with no reach, every place is scored at once: a level's rank, each place's index among all places
+            rank = {value: index for index, value in enumerate(levels)}
+            places = {value: 2 * index for index, value in enumerate(levels)}
+            places.update({value: 2 * index + 1 for index, value in enumerate(slots)})
             best = None
             tried = set()
             for pin, obstacle in violations:
@@ -513,7 +722,11 @@ class _Search:
                     tried.add(node)
                     here = position[node]
                     context = self._context(position, node)
-                    before = self._evaluate(position, node, here, False, context)[0]
+                    if quick:
+                        everywhere = self._blocked_everywhere(context, rank)
+                    else:
+                        split = self._split(context)
+                    before = everywhere[places[here]] if quick else self._evaluate_in(split, here)[0]
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
@@ -522,7 +735,7 @@ class _Search:
                         existing = value in occupants
                         if existing and occupants[value] & self.neighbours[node]:
                             continue
-                        after = self._evaluate(position, node, value, False, context)[0]
+                        after = everywhere[places[value]] if quick else self._evaluate_in(split, value)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
                         cost = (total - before + after, count, abs(value - here))
                         if best is None or cost < best[0]:
@@ -659,20 +872,31 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     results, tried = [], 0
     large = len(constraints.bodies) > _LARGE
     compact = large if compact is None else compact
+    # a greedy run and a repair depend on nothing but their order or layers: one met again (small mechanisms
+    # draw the same shuffled order now and then) is looked up, not worked out again
+    runs: dict[tuple[str, ...], tuple[dict[str, int], int, int, int]] = {}
     for order in search.orders(rng):
-        layer_of, count, span, _ = search.run(order, compact=compact)
-        blocked = search.blocked(layer_of)  # the pins blocked in the end (a later new layer can move a part)
+        key = tuple(order)
+        if key not in runs:
+            layer_of, count, span, _ = search.run(order, compact=compact)
+            # the pins blocked in the end (a later new layer can move a part)
+            runs[key] = layer_of, count, span, search.blocked(layer_of)
+        layer_of, count, span, blocked = runs[key]
         tried += 1
         results.append(((blocked, count, span), tried, layer_of))
         if tried >= orders or ((blocked, count) == (0, lower) and tried >= 4):
             break
     results.sort(key=lambda item: item[:2])
     best = results[0][0], results[0][2]
+    repairs: dict[tuple, tuple[tuple[int, int, int], dict[str, int]]] = {}
     for score, _, layer_of in results[:_REPAIRED if len(constraints.bodies) <= _LARGE else 1]:
         if score[0] == 0:
             break
-        repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
-        found = search.score(repaired)
+        key = tuple(sorted(layer_of.items()))
+        if key not in repairs:
+            repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
+            repairs[key] = search.score(repaired), repaired
+        found, repaired = repairs[key]
         if found < best[0]:
             best = found, repaired
     (blocked, count, span), layer_of = best
