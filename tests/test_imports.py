@@ -52,8 +52,8 @@ def test_import_chacra_geometry_loads_the_geometry_alone():
 def test_the_formats_leave_out_the_solver_and_the_pictures():
     modules, heavy = loaded_after("import chacra.formats")
     assert {"numpy", "pydantic", "shapely"} <= set(heavy) and {"scipy", "matplotlib"}.isdisjoint(heavy)
-    assert {m.split(".")[1] for m in modules if "." in m} == {"errors", "formats", "geometry", "limits", "model",
-                                                               "tolerances"}
+    assert {m.split(".")[1] for m in modules if "." in m} == {"errors", "formats", "geometry", "hardware", "limits",
+                                                               "model", "tolerances"}
 
 
 def test_the_command_line_starts_without_the_libraries():

@@ -42,7 +42,7 @@ def assert_same_character(first: Character, second: Character):
 
 def assert_same_mechanism(first: Mechanism, second: Mechanism):
     assert (first.character, first.ground, first.motor) == (second.character, second.ground, second.motor)
-    assert first.gears == second.gears
+    assert first.gears == second.gears and first.hardware == second.hardware
     assert len(first.bodies) == len(second.bodies)
     for one, other in zip(first.bodies, second.bodies):
         assert (one.id, one.role, one.pose_a, one.pose_b, one.layer, one.name, one.color) == (
@@ -284,3 +284,44 @@ def test_generated_motions_round_trip(motion):
     again = parse_motion(data)
     assert_same_motion(again, motion)
     assert motion_to_json(again) == data
+
+
+def test_the_hardware_is_written_last_and_read_back():
+    import dataclasses
+
+    from chacra.hardware import Hardware
+
+    thin = dataclasses.replace(small_mechanism(), hardware=Hardware(pin=2.0, hole=2.2, wall=2.5, thickness=3.0))
+    document = json.loads(mechanism_to_json(thin))
+    assert list(document)[-1] == "hardware"
+    assert document["hardware"] == {"pin": 2.0, "hole": 2.2, "wall": 2.5, "rim": 1.5, "thickness": 3.0}
+    assert_same_mechanism(parse_mechanism(mechanism_to_json(thin)), thin)
+    assert "hardware" not in json.loads(mechanism_to_json(small_mechanism()))  # a file that does not say
+
+
+@pytest.mark.parametrize(("hardware", "read"), [
+    ({}, (3.0, 3.2, 2.0, 1.5, 4.0)),
+    ({"pin": 2.5}, (2.5, 2.7, 2.0, 1.5, 4.0)),  # the hole follows the pin
+    ({"pin": 2, "hole": 2.4, "thickness": 6}, (2.0, 2.4, 2.0, 1.5, 6.0)),
+])
+def test_the_hardware_keys_left_out_take_the_defaults(hardware, read):
+    document = json.loads(mechanism_to_json(small_mechanism()))
+    document["hardware"] = hardware
+    found = parse_mechanism(json.dumps(document)).hardware
+    assert (found.pin, found.hole, found.wall, found.rim, found.thickness) == pytest.approx(read)
+
+
+@pytest.mark.parametrize(("hardware", "message"), [
+    ({"pin": 3, "hole": 2}, "hardware.hole: must be larger than the pin (3 mm) to turn on it, got 2"),
+    ({"pin": -1}, "hardware.pin: must be a positive number of mm (at most 1000), got -1.0"),
+    ({"thickness": "4"}, "hardware.thickness: expected a number, got a string"),
+    ("3 mm", "hardware: expected an object, got a string"),
+])
+def test_a_wrong_hardware_is_refused_naming_its_key(hardware, message):
+    from chacra.errors import FormatError
+
+    document = json.loads(mechanism_to_json(small_mechanism()))
+    document["hardware"] = hardware
+    with pytest.raises(FormatError) as raised:
+        parse_mechanism(json.dumps(document), "bird.mechanism.json")
+    assert str(raised.value) == f"bird.mechanism.json: {message}"

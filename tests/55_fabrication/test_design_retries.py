@@ -55,10 +55,10 @@ def test_a_design_that_cannot_be_laid_out_is_designed_with_the_next_seed():
     # the Dragon neck at a safety angle of 30 degrees: seed 0's neck4 must cross pin 28, seed 1's need not
     mechanism, report, check = design_checked(example("dragon-neck"), alpha=30)
     assert check.ok
-    assert report.notes == ("seed 0 gives parts that cannot be laid out for cutting (part neck4: in layer 4 passes "
-                            "over pin 28 at motor angle 0.0 degrees (pin 28 runs through layers 2 to 5)), so this is "
-                            "the design of seed 1",)
-    assert "\n  note: seed 0 gives parts that cannot be laid out for cutting (part neck4: " in report.describe()
+    assert report.notes == ("the design of seed 0 cannot be laid out for cutting (first problem: part neck4), so "
+                            "chacra used seed 1 (give that seed to get this design again)",)
+    assert "\n  note: the design of seed 0 cannot be laid out for cutting (first problem: part neck4), " in \
+        report.describe()
     again, _, _ = design_checked(example("dragon-neck"), alpha=30, seed=1)
     assert again.to_json() == mechanism.to_json()
     # allowed to be unbuildable, the seed asked for is kept, with its problems
@@ -99,6 +99,6 @@ def test_the_command_line_prints_the_note(tmp_path, capsys):
     written = tmp_path / "dragon.mechanism.json"
     assert main(["design", str(tmp_path / "dragon.chacra.json"), "-o", str(written), "--alpha", "30"]) == 0
     out = capsys.readouterr().out
-    assert "\n  note: seed 0 gives parts that cannot be laid out for cutting (part neck4: in layer 4 passes over pin " \
-           "28 at motor angle 0.0 degrees (pin 28 runs through layers 2 to 5)), so this is the design of seed 1\n" in out
+    assert ("\n  note: the design of seed 0 cannot be laid out for cutting (first problem: part neck4), so chacra used "
+            "seed 1 (give that seed to get this design again)\n") in out
     assert "  fabrication: buildable: " in out and written.exists()

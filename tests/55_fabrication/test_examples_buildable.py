@@ -53,8 +53,8 @@ def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys)
     capsys.readouterr()
     assert main(["verify", str(mechanism), "--pin", "2"]) == 0
     assert "  fabrication: buildable: " in capsys.readouterr().out
-    # for the default 3 mm pins its 2.2 mm holes sit too close: the check says so, exit 1
-    assert main(["verify", str(mechanism)]) == 1
+    # for 3 mm pins its holes sit too close: the check says so, exit 1 (left out, the pins are the file's)
+    assert main(["verify", str(mechanism), "--pin", "3"]) == 1
     assert capsys.readouterr().out.splitlines()[-1] == (
         "chain.mechanism.json: moves as designed, but its parts cannot be cut and assembled as laid out "
         "(the problems above)")

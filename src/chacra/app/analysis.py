@@ -66,7 +66,8 @@ def analyze(mechanism: Mechanism, **options) -> Analysis:
     mechanism : Mechanism
     **options
         ``thickness`` (mm, default 4), ``density`` (g/cm^3, 0.68), ``friction`` (0.3),
-        ``pin`` and ``hole`` (mm, 3 and 3.2), ``steps`` (360), ``modulus`` (N/mm^2, 8000).
+        ``pin`` and ``hole`` (mm, 3 and 3.2), ``steps`` (360), ``modulus`` (N/mm^2, 8000); the pins, holes and
+        thickness not given are those the mechanism was designed for (``mechanism.hardware``), when it says.
 
     Raises
     ------
@@ -75,8 +76,22 @@ def analyze(mechanism: Mechanism, **options) -> Analysis:
     DegreesOfFreedomError, LockError, FrictionLockError
         When the motor cannot turn it through a revolution.
     """
-    settings = analysis_settings(**options)
+    settings = analysis_settings(**_with_recorded(mechanism, options))
     return analyze_mechanism(mechanism, settings, part_shapes(mechanism, settings))
+
+
+def _with_recorded(mechanism: Mechanism, options: dict) -> dict:
+    """``options`` with the pins, holes and plate of the mechanism file where they are not given (a pin given
+    alone keeps the hole :func:`analysis_settings` gives it)."""
+    recorded = mechanism.hardware
+    if recorded is None:
+        return options
+    filled = dict(options)
+    if "pin" not in filled:
+        filled["pin"] = recorded.pin
+        filled.setdefault("hole", recorded.hole)
+    filled.setdefault("thickness", recorded.thickness)
+    return filled
 
 
 def analyze_file(path: str | Path, **options) -> Analysis:

@@ -142,10 +142,11 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
                                   allow_unbuildable=unbuildable, **options)
         mechanism, report = synthesize_with_report(character, settings)
         report = dataclasses.replace(report, hardware=hardware)  # the arms fit the pins asked for
-        if not fabricate:
-            return mechanism, report, None
-        mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=unbuildable)
-        return mechanism, report, check
+        check = None
+        if fabricate:
+            mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=unbuildable)
+        # the file says what it was made for: export, verify and analyze take the same pins unless told otherwise
+        return dataclasses.replace(mechanism, hardware=hardware), report, check
 
     aim = aimed_hardware(hardware)
     if aim is not None:
@@ -161,8 +162,8 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
         with contextlib.suppress(DesignError, UnbuildableError):
             mechanism, report, check = attempt(hardware, other, False)
             problem = first.problems[0]
-            note = (f"seed {seed} gives parts that cannot be laid out for cutting ({problem.subject}: "
-                    f"{problem.reason}), so this is the design of seed {other}")
+            note = (f"the design of seed {seed} cannot be laid out for cutting (first problem: {problem.subject}), "
+                    f"so chacra used seed {other} (give that seed to get this design again)")
             return mechanism, dataclasses.replace(report, notes=report.notes + (note,)), check
     raise first.with_seeds_tried(tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1)))
 

@@ -21,7 +21,7 @@ from chacra.formats.files import load_mechanism, write_atomic
 from chacra.model import Mechanism
 
 __all__ = ["ExportReport", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory", "motor_text",
-           "PAPERS"]
+           "PAPERS", "recorded_settings"]
 
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed, so that the same mechanism gives the same archive
 
@@ -100,6 +100,14 @@ def motor_text(mechanism: Mechanism, settings: FabricationSettings) -> str:
     return motor_requirement(analysis)
 
 
+def recorded_settings(mechanism: Mechanism) -> FabricationSettings:
+    """The fabrication settings of the pins and plates the mechanism file says it was designed for (else the
+    defaults): what the file is exported and checked with unless other settings are given."""
+    if mechanism.hardware is None:
+        return FabricationSettings()
+    return FabricationSettings.from_hardware(mechanism.hardware)
+
+
 def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: FabricationSettings | None = None, *,
                      strict: bool = True, allow_unbuildable: bool = False, paper: str = "a4") -> ExportReport:
     """Write every fabrication output of ``mechanism`` into ``output_dir`` (created when missing), atomically.
@@ -120,7 +128,7 @@ def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: Fab
     FabricationError
         When a part does not fit on a sheet (nothing is written).
     """
-    settings = settings or FabricationSettings()
+    settings = settings or recorded_settings(mechanism)
     export = export_files(mechanism, settings, paper=paper, motor=motor_text(mechanism, settings))
     _refuse(export, allow_unbuildable)
     directory = Path(output_dir)
@@ -174,7 +182,7 @@ def export_archive(mechanism: Mechanism, settings: FabricationSettings | None = 
     FabricationError
         When a part does not fit on a sheet.
     """
-    settings = settings or FabricationSettings()
+    settings = settings or recorded_settings(mechanism)
     export = export_files(mechanism, settings, paper=paper, motor=motor_text(mechanism, settings))
     _refuse(export, allow_unbuildable)
     folder = f"{slug(export.plan.mechanism.character)}-fabrication"
@@ -202,4 +210,4 @@ def check_mechanism_file(mechanism_path: str | Path,
     mechanism = load_mechanism(mechanism_path)
     if any(body.layer is None for body in mechanism.bodies):
         return None
-    return check_fabrication(mechanism, settings)
+    return check_fabrication(mechanism, settings or recorded_settings(mechanism))

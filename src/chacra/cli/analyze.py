@@ -37,17 +37,17 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                     "the clearance of the pins lets every part wander.")
     analyze.add_argument("mechanism", help="a .mechanism.json file")
     analyze.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
-    analyze.add_argument("--thickness", type=_number, default=DEFAULT_HARDWARE.thickness, metavar="MM",
-                         help=f"plate thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+    analyze.add_argument("--thickness", type=_number, default=None, metavar="MM",
+                         help=f"plate thickness in mm (default the file's, else {DEFAULT_HARDWARE.thickness:g})")
     analyze.add_argument("--density", type=_number, default=0.68, metavar="G_CM3",
                          help="plate density in g/cm^3 (default 0.68, birch plywood)")
     analyze.add_argument("--friction", type=_number, default=0.3, metavar="MU",
                          help="friction coefficient between pins and holes (default 0.3)")
-    analyze.add_argument("--pin", type=_number, default=DEFAULT_HARDWARE.pin, metavar="MM",
-                         help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g})")
+    analyze.add_argument("--pin", type=_number, default=None, metavar="MM",
+                         help=f"pin diameter in mm (default the file's, else {DEFAULT_HARDWARE.pin:g})")
     analyze.add_argument("--hole", type=_number, default=None, metavar="MM",
-                         help=f"hole diameter in mm (default the pin + {default_hole(0.0):g}, as design and export "
-                              "take it)")
+                         help=f"hole diameter in mm (default the file's, else the pin + {default_hole(0.0):g}, as "
+                              "design and export take it)")
     analyze.add_argument("--steps", type=_whole, default=360, help="motor steps per revolution (default 360)")
     analyze.add_argument("--modulus", type=_number, default=8000.0, metavar="MPA",
                          help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
@@ -55,6 +55,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def _check(arguments: argparse.Namespace) -> None:
     """Every option in range, or a FormatError naming it; a hole not given follows the pin."""
+    from chacra.cli.hardware import fill_hardware, recorded_hardware
+
+    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
     if arguments.hole is None:
         arguments.hole = default_hole(arguments.pin)
     for option in ("thickness", "density", "pin", "hole", "modulus"):

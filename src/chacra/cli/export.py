@@ -8,7 +8,7 @@ import re
 import sys
 
 from chacra.errors import FormatError
-from chacra.cli.hardware import add_hardware_options
+from chacra.cli.hardware import add_hardware_options, fill_hardware, recorded_hardware
 from chacra.hardware import default_hole
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
@@ -34,7 +34,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     export.add_argument("--kerf", type=float, default=_DEFAULTS["kerf"], metavar="MM",
                         help="laser kerf in mm: outlines grow and holes shrink by half of it (default 0.15)")
     export.add_argument("--no-kerf", action="store_true", help="cut at the nominal sizes (no kerf compensation)")
-    add_hardware_options(export, "the pins the parts are cut for (as given to design)")
+    add_hardware_options(export, "the pins the parts are cut for (as given to design)", recorded=True)
     export.add_argument("--press-fit", action="store_true",
                         help="one part on each pin holds it tight (a 0.1 mm smaller hole); the others turn on it")
     export.add_argument("--colours", "--colors", dest="colours", choices=["default", "boxes"], default="default",
@@ -102,6 +102,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Run ``chacra export``; returns the exit code."""
     from chacra.app.export import export_to_directory
 
+    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
     settings = settings_from_arguments(arguments)
     report = export_to_directory(arguments.mechanism, arguments.output, settings,
                                  allow_unbuildable=arguments.allow_unbuildable, paper=arguments.paper)

@@ -12,29 +12,58 @@ from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError, default_hole
 from chacra.options import flag, option
 
-__all__ = ["add_hardware_options", "hardware_from_arguments"]
+__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "recorded_hardware"]
 
 
-def add_hardware_options(parser: argparse.ArgumentParser, what: str) -> None:
-    """``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``, as design, verify and export take them."""
-    parser.add_argument("--pin", type=float, default=DEFAULT_HARDWARE.pin, metavar="MM",
-                        help=f"pin diameter in mm (default {DEFAULT_HARDWARE.pin:g}); {what}")
+def add_hardware_options(parser: argparse.ArgumentParser, what: str, recorded: bool = False) -> None:
+    """``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``, as design, verify and export take them.
+
+    Left out, each is the default, or with ``recorded`` (a command that reads a mechanism file) the one the
+    file was designed for (:func:`fill_hardware`).
+    """
+    default = "the file's, else " if recorded else ""
+    parser.add_argument("--pin", type=float, default=None, metavar="MM",
+                        help=f"pin diameter in mm (default {default}{DEFAULT_HARDWARE.pin:g}); {what}")
     holes = parser.add_mutually_exclusive_group()
-    holes.add_argument("--hole", type=float, metavar="MM", help="hole diameter in mm (default pin + 0.2)")
+    holes.add_argument("--hole", type=float, metavar="MM",
+                       help=f"hole diameter in mm (default {default}pin + {DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin:.1f})")
     holes.add_argument("--clearance", type=float, metavar="MM",
-                       help="hole diameter minus pin diameter in mm (default 0.2)")
-    parser.add_argument("--thickness", type=float, default=DEFAULT_HARDWARE.thickness, metavar="MM",
-                        help=f"material thickness in mm (default {DEFAULT_HARDWARE.thickness:g})")
+                       help=f"hole diameter minus pin diameter in mm (default {default}"
+                            f"{DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin:.1f})")
+    parser.add_argument("--thickness", type=float, default=None, metavar="MM",
+                        help=f"material thickness in mm (default {default}{DEFAULT_HARDWARE.thickness:g})")
+
+
+def recorded_hardware(mechanism_path: str) -> Hardware | None:
+    """The hardware a mechanism file says it was designed for (None when it does not say)."""
+    from chacra.formats.files import load_mechanism
+
+    return load_mechanism(mechanism_path).hardware
+
+
+def fill_hardware(arguments: argparse.Namespace, recorded: Hardware | None = None) -> None:
+    """Give ``--pin``, ``--hole`` and ``--thickness`` left out their values: those of ``recorded`` (the
+    mechanism file's), else the defaults. A pin given without a hole turns in the pin plus the defaults'
+    clearance; a pin and a hole both left out are the file's."""
+    base = recorded or DEFAULT_HARDWARE
+    if arguments.pin is None:
+        arguments.pin = base.pin
+        if arguments.hole is None and getattr(arguments, "clearance", None) is None:
+            arguments.hole = base.hole
+    if arguments.thickness is None:
+        arguments.thickness = base.thickness
 
 
 def hardware_from_arguments(arguments: argparse.Namespace) -> Hardware:
-    """The :class:`~chacra.hardware.Hardware` of ``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``.
+    """The :class:`~chacra.hardware.Hardware` of ``--pin``, ``--hole`` / ``--clearance`` and ``--thickness``
+    (those left out: the defaults, unless :func:`fill_hardware` gave them the file's).
 
     Raises
     ------
     FormatError
         Naming the option at fault.
     """
+    fill_hardware(arguments)  # what is still left out: the defaults
     for key in ("pin", "hole", "clearance", "thickness"):
         value = getattr(arguments, key)
         if value is not None and not (math.isfinite(value) and value > 0):

@@ -20,7 +20,7 @@ from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
-from chacra.cli.hardware import add_hardware_options, hardware_from_arguments
+from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments, recorded_hardware
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
 __all__ = ["main", "build_parser"]
@@ -79,7 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--allow-unbuildable", action="store_true",
                         help="pass a file with layers whose parts fail the fabrication check (the problems are "
                              "still listed)")
-    add_hardware_options(verify, "the pins and plates the file's parts are checked for (as given to design)")
+    add_hardware_options(verify, "the pins and plates the file's parts are checked for (as given to design)",
+                         recorded=True)
 
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
@@ -151,6 +152,7 @@ def _simulate(arguments) -> int:
 def _verify(arguments) -> int:
     from chacra.app import verify_files
 
+    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
     hardware = hardware_from_arguments(arguments)  # checked before the work, like design's
     report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps,
                           out_of_phase=arguments.out_of_phase)

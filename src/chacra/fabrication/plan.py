@@ -295,7 +295,7 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     for body in mechanism.bodies:
         outline = body.outline if body.role == "component" else by_body[body.id].outline
         bodies.append(replace(body, outline=np.asarray(outline, dtype=float), layer=int(layers[body.id])))
-    layered = replace(mechanism, bodies=tuple(bodies))
+    layered = replace(mechanism, bodies=tuple(bodies), hardware=settings.hardware)  # laid out for these pins
     timings["total"] = time.perf_counter() - started
     return FabricationPlan(layered, settings, parts, spacers, pins, layering, constraints,
                            tuple(problems) + tuple(notes), motion, timings, known.get("by_path", {}))

@@ -14,6 +14,8 @@ inside it) does not fit.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import replace
 
 import numpy as np
@@ -176,7 +178,8 @@ def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
     for hole in part.holes:
         wall = cut.distance(Point(hole.centre)) - hole.diameter / 2
         if wall < settings.min_wall - _EPSILON:
-            return None, (f"a slot for {pin} leaves {max(wall, 0.0):.1f} mm of wall to the hole of {hole.pin} "
+            shown = math.floor(max(wall, 0.0) * 10.0) / 10.0  # never "2.0 mm (2 mm needed)" for 1.96
+            return None, (f"a slot for {pin} leaves {shown:.1f} mm of wall to the hole of {hole.pin} "
                           f"({settings.min_wall:g} mm needed)")
     for slot in part.slots:
         if cut.distance(Polygon(slot.outline)) < settings.min_wall - _EPSILON:

@@ -230,6 +230,16 @@ class MotorDocument(_Document):
     joint: str
 
 
+class HardwareDocument(_Document):
+    """The pins, holes and plates a mechanism was designed for (mm); a key left out takes the default."""
+
+    pin: Number = 3.0
+    hole: Number | None = None  # the pin and 0.2 mm of clearance
+    wall: Number = 2.0
+    rim: Number = 1.5
+    thickness: Number = 4.0
+
+
 class MechanismDocument(_Document):
     """A mechanism file (*.mechanism.json)."""
 
@@ -244,6 +254,7 @@ class MechanismDocument(_Document):
     joints: list[JointDocument]
     gears: list[GearDocument] = Field(default_factory=list)
     motor: MotorDocument
+    hardware: HardwareDocument | None = None
 
 
 class MotionDocument(_Document):

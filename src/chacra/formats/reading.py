@@ -45,12 +45,14 @@ from chacra.formats.documents import (
     ComponentDocument,
     ConnectionDocument,
     JointDocument,
+    HardwareDocument,
     MechanismDocument,
     MotionDocument,
     TransformDocument,
     describe_value,
 )
 from chacra.geometry import Transform, polygon_problem
+from chacra.hardware import Hardware, HardwareError, default_hole
 from chacra.limits import (
     MAX_ANGLE_DEG,
     MAX_BODIES,
@@ -717,7 +719,7 @@ def _mechanism_from_object(document: dict[str, Any], source: str) -> Mechanism:
     mechanism = _validated(document, MechanismDocument, MECHANISM_FORMAT, source)
     _check_mechanism_ranges(mechanism, source)
     _check_mechanism(mechanism, source)
-    return _mechanism(mechanism)
+    return _mechanism(mechanism, source)
 
 
 def _check_mechanism(document: MechanismDocument, source: str) -> None:
@@ -758,7 +760,7 @@ def _check_motor(document: MechanismDocument, joints: dict[str, int], source: st
         )
 
 
-def _mechanism(document: MechanismDocument) -> Mechanism:
+def _mechanism(document: MechanismDocument, source: str) -> Mechanism:
     """Model of a checked mechanism document."""
     return Mechanism(
         character=document.character,
@@ -767,7 +769,19 @@ def _mechanism(document: MechanismDocument) -> Mechanism:
         joints=tuple(_joint(joint) for joint in document.joints),
         gears=tuple(GearPair(gear.joint_a, gear.joint_b, float(gear.ratio)) for gear in document.gears),
         motor=document.motor.joint,
+        hardware=None if document.hardware is None else _hardware(document.hardware, source),
     )
+
+
+def _hardware(document: HardwareDocument, source: str) -> Hardware:
+    """The hardware a mechanism file names, checked as every layer checks it (:class:`chacra.hardware.Hardware`)."""
+    pin = float(document.pin)
+    hole = default_hole(pin) if document.hole is None else float(document.hole)
+    try:
+        return Hardware(pin=pin, hole=hole, wall=float(document.wall), rim=float(document.rim),
+                        thickness=float(document.thickness))
+    except HardwareError as error:
+        raise FormatError(source, f"hardware.{error.field}", error.reason) from None
 
 
 def _body(document: BodyDocument) -> Body:

@@ -88,6 +88,10 @@ def mechanism_to_json(mechanism: Mechanism) -> bytes:
         "gears": [_gear(gear) for gear in mechanism.gears],
         "motor": {"joint": mechanism.motor},
     }
+    if mechanism.hardware is not None:
+        hardware = mechanism.hardware
+        document["hardware"] = {"pin": hardware.pin, "hole": hardware.hole, "wall": hardware.wall,
+                                "rim": hardware.rim, "thickness": hardware.thickness}
     return _encode(document)
 
 

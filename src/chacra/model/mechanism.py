@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from chacra.geometry import Transform
+from chacra.hardware import Hardware
 
 __all__ = ["Body", "Joint", "GearPair", "Mechanism"]
 
@@ -76,6 +77,9 @@ class Mechanism:
     gears : tuple of GearPair
     motor : str
         Id of the joint that the motor turns.
+    hardware : Hardware or None
+        The pins, holes and plates it was designed and laid out for (None when the file does not say):
+        export, verify and analyze take them unless told otherwise.
     """
 
     character: str
@@ -84,6 +88,7 @@ class Mechanism:
     joints: tuple[Joint, ...]
     gears: tuple[GearPair, ...]
     motor: str
+    hardware: Hardware | None = None
 
     def body(self, body_id: str) -> Body:
         for body in self.bodies:
