@@ -207,3 +207,32 @@ def test_every_example_stl_is_watertight_and_2_manifold(tmp_path):
             assert len(corners) == 3 * count
             _, index = np.unique(np.round(corners, 4), axis=0, return_inverse=True)
             assert closed_manifold(index.reshape(-1, 3)), file.name  # every edge in two triangles, once each way
+
+
+def test_exporting_again_removes_what_the_earlier_export_left(bird, tmp_path, capsys):
+    out = tmp_path / "out"
+    (out / "stl").mkdir(parents=True)
+    # an earlier export's third sheet and a part since renamed; the person's own files
+    for name in ("excavator-sheet-3.svg", "excavator-sheet-3.dxf", "stl/excavator-part-99-old.stl", "notes.txt",
+                 "dragon-neck-sheet-3.svg", "stl/other.stl"):
+        (out / name).write_text("old")
+    assert main(["export", str(bird), "-o", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert printed.strip().endswith(
+        f"into {out}; removed 3 file(s) an earlier export left there (excavator-sheet-3.dxf, "
+        "excavator-sheet-3.svg, excavator-part-99-old.stl)")
+    left = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    assert {"notes.txt", "dragon-neck-sheet-3.svg", "stl/other.stl", "excavator-sheet-1.svg"} <= set(left)
+    assert not any("sheet-3" in name and name.startswith("excavator") for name in left)
+    assert "stl/excavator-part-99-old.stl" not in left
+
+
+@pytest.mark.parametrize(("output", "why"), [("made.txt", "it is a file"),
+                                              ("made.txt/cut", "made.txt is a file")])
+def test_an_output_that_cannot_be_a_folder_is_one_line(bird, tmp_path, output, why):
+    (tmp_path / "made.txt").write_text("mine")
+    result = run(bird, "-o", output, cwd=tmp_path)
+    assert result.returncode == 2
+    assert one_error_line(result) == (f"error: {output}: cannot be the folder to write into: {why}; choose "
+                                      "another -o")
+    assert (tmp_path / "made.txt").read_text() == "mine"

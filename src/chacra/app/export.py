@@ -8,6 +8,8 @@ An output that fails is reported by name; the others are still written.
 
 from __future__ import annotations
 
+import contextlib
+
 import io
 import zipfile
 from dataclasses import dataclass
@@ -50,6 +52,9 @@ class ExportReport:
     failures : tuple of Problem
         Outputs that could not be made, by file name.
     spacer_rings : int
+    removed : tuple of Path
+        Files an earlier export of the same mechanism left in the folder that this one did not write again
+        (a sheet fewer, a part renamed): removed, so that the folder holds one set of parts to cut.
     """
 
     directory: Path
@@ -63,6 +68,7 @@ class ExportReport:
     timings: dict[str, float]
     failures: tuple[Problem, ...] = ()
     spacer_rings: int = 0
+    removed: tuple[Path, ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -76,7 +82,13 @@ class ExportReport:
         guide = "the assembly guide" if any(f.suffix == ".pdf" for f in self.files) else "no assembly guide"
         return (f"{self.parts} parts in {self.layers} layers (at least {self.lower_bound} needed), {self.pins} pins, "
                 f"{self.spacer_rings} spacer rings, {self.sheets} sheet(s): wrote {svg} SVG and {dxf} DXF sheet(s), "
-                f"{guide} and {stl} STL part(s) into {self.directory}")
+                f"{guide} and {stl} STL part(s) into {self.directory}{self._removed()}")
+
+    def _removed(self) -> str:
+        if not self.removed:
+            return ""
+        names = ", ".join(path.name for path in self.removed[:3]) + (", ..." if len(self.removed) > 3 else "")
+        return f"; removed {len(self.removed)} file(s) an earlier export left there ({names})"
 
 
 def _refuse(export: Export, allow_unbuildable: bool) -> None:
@@ -132,6 +144,7 @@ def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: Fab
     export = export_files(mechanism, settings, paper=paper, motor=motor_text(mechanism, settings))
     _refuse(export, allow_unbuildable)
     directory = Path(output_dir)
+    directory.mkdir(parents=True, exist_ok=True)  # a folder that cannot be made: one OSError, not one per file
     written = []
     failures = list(export.failures)
     for name, data in export.files.items():
@@ -145,10 +158,28 @@ def export_mechanism(mechanism: Mechanism, output_dir: str | Path, settings: Fab
             continue
         written.append(path)
     plan = export.plan
+    removed = () if failures else _remove_stale(directory, slug(plan.mechanism.character), written)
     rings = sum(spacer.rings for pin in plan.pins for spacer in pin.spacers)
     return ExportReport(directory, tuple(written), len(export.sheets.drawings), plan.layering.count,
                         plan.layering.lower_bound, len(plan.parts), len(plan.pins),
-                        export.problems + export.notes, dict(export.timings), tuple(failures), rings)
+                        export.problems + export.notes, dict(export.timings), tuple(failures), rings, removed)
+
+
+#: the files an export names after the mechanism (chacra.fabrication.outputs): a later export replaces them all
+_OWN_FILES = ("{name}-sheet-*.svg", "{name}-sheet-*.dxf", "stl/{name}-part-*.stl", "stl/{name}-spacer-ring.stl")
+
+
+def _remove_stale(directory: Path, name: str, written: list[Path]) -> tuple[Path, ...]:
+    """Remove the files an earlier export of ``name`` left in ``directory`` that this one did not write."""
+    kept = {path.resolve() for path in written}
+    stale = sorted({path for pattern in _OWN_FILES for path in directory.glob(pattern.format(name=name))
+                    if path.is_file() and path.resolve() not in kept})
+    removed = []
+    for path in stale:
+        with contextlib.suppress(OSError):  # one that cannot be removed stays, as the person left it
+            path.unlink()
+            removed.append(path)
+    return tuple(removed)
 
 
 def export_to_directory(mechanism_path: str | Path, output_dir: str | Path,

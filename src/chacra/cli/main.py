@@ -300,6 +300,21 @@ def _check_files(arguments) -> None:
             if _same_file(written, read):
                 raise FormatError(written, "", f"the output would replace the input file {read}; "
                                                "choose another -o")
+    if arguments.command == "export":  # -o is the folder the files go into
+        blocked = _not_a_folder(arguments.output)
+        if blocked is not None:
+            raise FormatError(arguments.output, "", f"cannot be the folder to write into: {blocked}; choose "
+                                                    "another -o")
+
+
+def _not_a_folder(path: str) -> str | None:
+    """Why ``path`` cannot be (or become) a folder: it, or the nearest part of it that exists, is a file."""
+    place = Path(path)
+    while not place.exists() and place != place.parent:
+        place = place.parent
+    if place.exists() and not place.is_dir():
+        return "it is a file" if str(place) == str(Path(path)) else f"{place} is a file"
+    return None
 
 
 def _next_step(error: FormatError) -> str:
