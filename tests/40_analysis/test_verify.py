@@ -245,3 +245,27 @@ def test_shared_example_pose_b_for_any_step_count(shared_mechanism, steps):
     report = verify(shared_mechanism, steps=steps)
     assert report.ok, report.problems
     assert report.pose_b_motor_deg == pytest.approx(195.14, abs=0.05)
+
+
+def test_a_check_against_the_same_character_is_remembered(mechanism_document, shared_character):
+    """Verified again (a copy, laid out on other layers), the same mechanism gets the report at once; a moved
+    joint, another character object or no character are checked anew."""
+    import dataclasses
+    import sys
+
+    sys.modules["chacra.analysis.verify"]._remembered.clear()
+    first = parse_mechanism(json.dumps(mechanism_document), "m.json")
+    report = verify(first, shared_character)
+    layered = dataclasses.replace(first, bodies=tuple(dataclasses.replace(b, layer=k) for k, b in
+                                                      enumerate(first.bodies)))
+    assert verify(layered, shared_character) is report
+    assert verify(first, shared_character, steps=180) is not report
+    def move(document):
+        document["joints"][-1]["point_a"][0] += 1.0
+
+    moved = parse_mechanism(json.dumps(edited(mechanism_document, move)), "moved.json")
+    assert verify(moved, shared_character) is not report
+    other = copy.copy(shared_character)
+    again = verify(first, other)
+    assert again is not report and repr(again) == repr(report)
+    assert verify(first) is not verify(first)

@@ -9,6 +9,8 @@ a singular configuration or jumps branch, puts every component in pose B
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -266,8 +268,39 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
     return value, math.degrees(finite[best][1])
 
 
+#: reports remembered (the last few): the design verifies what it builds, and the same mechanism laid out for
+#: fabrication (new layers and outlines of the added parts, the same motion) is then verified again
+_REMEMBERED = 4
+_remembered: OrderedDict = OrderedDict()
+_remembering = threading.Lock()
+
+
+def _arrays(*arrays) -> tuple:
+    return tuple(None if a is None else (np.shape(a), np.asarray(a, dtype=float).tobytes()) for a in arrays)
+
+
+def _what_verify_reads(mechanism: Mechanism, character: Character, steps: int) -> tuple:
+    """Everything :func:`verify` reads of its arguments, as a key: equal keys give equal reports.
+
+    The bodies' ids, roles and poses, the components' outlines, the joints, gears, motor and ground (not the
+    layers nor the outlines of the added parts, which verify does not look at); the character's components,
+    root and poses, and the character itself (its identity: a report is reused for the very object only).
+    """
+    bodies = tuple((b.id, b.role, b.pose_a, b.pose_b) + (_arrays(b.outline) if b.role == "component" else ())
+                   for b in mechanism.bodies)
+    joints = tuple((j.id, j.body_a, j.body_b) + _arrays(j.point_a, j.point_b) for j in mechanism.joints)
+    components = tuple((c.id,) + _arrays(c.outline) for c in character.components)
+    poses = (tuple(sorted(character.pose_a.items())), tuple(sorted(character.pose_b.items())))
+    return (id(character), steps, mechanism.character, mechanism.ground, mechanism.motor, mechanism.gears, bodies,
+            joints, character.root, components, poses)
+
+
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:
     """Check a mechanism against the spec's validity rules.
+
+    A check against a character is remembered: the same mechanism (or one that differs only in what verify
+    does not read: layers, the added parts' outlines) verified again against the same character object
+    gets the same report at once.
 
     Parameters
     ----------
@@ -278,6 +311,28 @@ def verify(mechanism: Mechanism, character: Character | None = None, steps: int 
     steps : int
         Motor steps per revolution.
     """
+    if character is None:
+        return _verify(mechanism, character, steps)
+    key = _what_verify_reads(mechanism, character, steps)
+    try:
+        hash(key)
+    except TypeError:  # a pose that cannot be hashed (not a Transform of floats): not remembered
+        return _verify(mechanism, character, steps)
+    with _remembering:
+        found = _remembered.get(key)
+        if found is not None and found[0] is character:
+            _remembered.move_to_end(key)
+            return found[1]
+    report = _verify(mechanism, character, steps)
+    with _remembering:
+        _remembered[key] = (character, report)  # the character held: its id is not reused while remembered
+        while len(_remembered) > _REMEMBERED:
+            _remembered.popitem(last=False)
+    return report
+
+
+def _verify(mechanism: Mechanism, character: Character | None, steps: int) -> VerifyReport:
+    """:func:`verify`, worked out."""
     problems: list[str] = []
     if character is not None:
         problems += _character_problems(mechanism, character)
