@@ -7,6 +7,7 @@ guard the search) are checked by making the step that leads to them fail.
 
 import dataclasses
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -190,13 +191,14 @@ def test_geared_limbs_that_clash(monkeypatch):
 
 def test_a_design_that_does_not_verify_is_not_returned(monkeypatch):
     report_module = sys.modules["chacra.synthesis.report"]
-    real_verify = report_module.verify
+    real_verification = report_module.verification
 
-    def failing_verify(*arguments, **options):
-        report = real_verify(*arguments, **options)
-        return dataclasses.replace(report, ok=False, problems=("pose B is not reached",) + tuple(report.problems))
+    def failing_verification(*arguments, **options):
+        report = real_verification(*arguments, **options).report()
+        failed = dataclasses.replace(report, ok=False, problems=("pose B is not reached",) + tuple(report.problems))
+        return types.SimpleNamespace(ok=False, tolerance_mm=report.tolerance_mm, report=lambda: failed)
 
-    monkeypatch.setattr(report_module, "verify", failing_verify)
+    monkeypatch.setattr(report_module, "verification", failing_verification)
     error = design_error(example("excavator"))
     assert str(error) == ("connection cab -> boom: the mechanism built does not verify: pose B is not reached; "
                           "try another --seed or move pose b")

@@ -24,7 +24,7 @@ from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
 
-__all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
+__all__ = ["Verification", "VerifyReport", "verification", "verify", "pose_b_tolerance"]
 
 _SINGULAR_SAMPLES = 36  # motor angles at which the Jacobian's smallest singular value is measured
 _FRAME_TOLERANCE = 1e-6  # mm / degrees: a component's pose A must match the character's this closely
@@ -295,6 +295,39 @@ def _what_verify_reads(mechanism: Mechanism, character: Character, steps: int) -
             joints, character.root, components, poses)
 
 
+def _key(mechanism: Mechanism, character: Character | None, steps: int) -> tuple | None:
+    """The key a report is remembered by; None when it is not remembered (no character, or poses that cannot be
+    hashed)."""
+    if character is None:
+        return None
+    key = _what_verify_reads(mechanism, character, steps)
+    try:
+        hash(key)
+    except TypeError:  # a pose that is not a Transform of floats
+        return None
+    return key
+
+
+def _recalled(key: tuple | None, character: Character | None) -> VerifyReport | None:
+    if key is None:
+        return None
+    with _remembering:
+        found = _remembered.get(key)
+        if found is not None and found[0] is character:
+            _remembered.move_to_end(key)
+            return found[1]
+    return None
+
+
+def _remember(key: tuple | None, character: Character | None, report: VerifyReport) -> None:
+    if key is None:
+        return
+    with _remembering:
+        _remembered[key] = (character, report)  # the character held: its id is not reused while remembered
+        while len(_remembered) > _REMEMBERED:
+            _remembered.popitem(last=False)
+
+
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:
     """Check a mechanism against the spec's validity rules.
 
@@ -311,67 +344,111 @@ def verify(mechanism: Mechanism, character: Character | None = None, steps: int 
     steps : int
         Motor steps per revolution.
     """
-    if character is None:
-        return _verify(mechanism, character, steps)
-    key = _what_verify_reads(mechanism, character, steps)
-    try:
-        hash(key)
-    except TypeError:  # a pose that cannot be hashed (not a Transform of floats): not remembered
-        return _verify(mechanism, character, steps)
-    with _remembering:
-        found = _remembered.get(key)
-        if found is not None and found[0] is character:
-            _remembered.move_to_end(key)
-            return found[1]
-    report = _verify(mechanism, character, steps)
-    with _remembering:
-        _remembered[key] = (character, report)  # the character held: its id is not reused while remembered
-        while len(_remembered) > _REMEMBERED:
-            _remembered.popitem(last=False)
-    return report
+    return verification(mechanism, character, steps).report()
 
 
-def _verify(mechanism: Mechanism, character: Character | None, steps: int) -> VerifyReport:
-    """:func:`verify`, worked out."""
-    problems: list[str] = []
-    if character is not None:
-        problems += _character_problems(mechanism, character)
-    open_joints = open_joints_in_pose_a(mechanism)
-    if open_joints:
-        problems.append(str(OpenJointsError(open_joints)))
-    kinematics = Kinematics(mechanism)
-    targets = _Targets(mechanism, kinematics, character)
-    tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
-    dof = kinematics.degrees_of_freedom()
-    if dof != 1:
-        problems.append(f"the mechanism has {dof} degrees of freedom, not 1")
-        return VerifyReport(False, tuple(problems), dof, None, None, tolerance, None)
-    trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)))
-    findings = trace.findings
-    for finding in findings:
-        problems.append(f"the mechanism {finding.describe()}")
-    pose_b_motor = pose_b_error = return_error = None
-    if len(trace.motor_rad) and targets.bodies:
-        errors = targets.error(trace.angles, trace.positions, targets.pose_b)
-        _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, errors)
-        pose_b_motor = math.degrees(motor)
-        if pose_b_error > tolerance:
-            problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
-                            f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
-    if trace.locked is None and targets.bodies:
-        back = targets.error(trace.angles[-1:], trace.positions[-1:], targets.pose_a)
-        return_error = float(back[0])
-        if return_error > tolerance:
+def verification(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> Verification:
+    """:func:`verify` as far as it decides whether the mechanism is valid; the report when asked for.
+
+    For a caller that may drop the mechanism once it knows it is valid (the design, which may refuse a valid
+    but floppy one): the refined pose B and the singular values, which a valid mechanism's validity does not
+    depend on (with the closed-form solver), are worked out only by :meth:`Verification.report`.
+    """
+    key = _key(mechanism, character, steps)
+    return Verification(mechanism, character, steps, key, _recalled(key, character))
+
+
+class Verification:
+    """What :func:`verification` found: ``ok`` and ``tolerance_mm`` at once, :meth:`report` when asked for.
+
+    ``ok`` is the report's ``ok``: it is known without the report's remaining work when every check that
+    needs none passes, the best step's pose B error (which the refinement can only lower) is within the
+    tolerance and the closed form solved the motion (the singular values only decide for Newton's method);
+    otherwise the report is worked out at once.
+    """
+
+    def __init__(self, mechanism: Mechanism, character: Character | None, steps: int, key: tuple | None,
+                 report: VerifyReport | None = None) -> None:
+        self._key, self._character, self._report = key, character, report
+        if report is not None:
+            self.tolerance_mm, self.ok = report.tolerance_mm, report.ok
+            return
+        self._started = _Started(mechanism, character, steps)
+        self.tolerance_mm = self._started.tolerance
+        if self._started.surely_valid:
+            self.ok = True
+        else:
+            self.ok = self.report().ok
+
+    def report(self) -> VerifyReport:
+        """The :class:`VerifyReport` (worked out once)."""
+        if self._report is None:
+            self._report = self._started.finish()
+            self._started = None
+            _remember(self._key, self._character, self._report)
+        return self._report
+
+
+class _Started:
+    """The checks of :func:`verify` up to the refinement of pose B and the singular values."""
+
+    def __init__(self, mechanism: Mechanism, character: Character | None, steps: int) -> None:
+        problems: list[str] = []
+        if character is not None:
+            problems += _character_problems(mechanism, character)
+        open_joints = open_joints_in_pose_a(mechanism)
+        if open_joints:
+            problems.append(str(OpenJointsError(open_joints)))
+        self.problems = problems
+        self.kinematics = kinematics = Kinematics(mechanism)
+        self.targets = targets = _Targets(mechanism, kinematics, character)
+        self.tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
+        self.dof = kinematics.degrees_of_freedom()
+        self.trace = self.errors = None
+        self.return_error = None
+        if self.dof != 1:
+            self.surely_valid = False
+            return
+        self.trace = trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)))
+        if len(trace.motor_rad) and targets.bodies:
+            self.errors = targets.error(trace.angles, trace.positions, targets.pose_b)
+        if trace.locked is None and targets.bodies:
+            back = targets.error(trace.angles[-1:], trace.positions[-1:], targets.pose_a)
+            self.return_error = float(back[0])
+        self.surely_valid = (not problems and not trace.findings and trace.solver == "closed-form"
+                             and (self.errors is None or float(self.errors.min()) <= self.tolerance)
+                             and (self.return_error is None or self.return_error <= self.tolerance))
+
+    def finish(self) -> VerifyReport:
+        """The report: the problems in the order :func:`verify` gives them, and the figures."""
+        problems, tolerance, dof = list(self.problems), self.tolerance, self.dof
+        if dof != 1:
+            problems.append(f"the mechanism has {dof} degrees of freedom, not 1")
+            return VerifyReport(False, tuple(problems), dof, None, None, tolerance, None)
+        kinematics, targets, trace = self.kinematics, self.targets, self.trace
+        findings = trace.findings
+        for finding in findings:
+            problems.append(f"the mechanism {finding.describe()}")
+        pose_b_motor = pose_b_error = None
+        if self.errors is not None:
+            _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, self.errors)
+            pose_b_motor = math.degrees(motor)
+            if pose_b_error > tolerance:
+                problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
+                                f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
+        return_error = self.return_error
+        if return_error is not None and return_error > tolerance:
             problems.append(f"the character is not back in pose A after a full turn ({return_error:.2f} mm off)")
-    sigma = where = None
-    if len(trace.motor_rad):
-        sigma, where = _singular_values(kinematics, trace)
-        # With the closed form every dyad's transmission is checked, at the steps and between them, so a singular
-        # configuration is a finding already; a small singular value alone is then the conditioning of a long
-        # chain (it shrinks geometrically with the number of links: 1e-4 at 30, 1e-7 at 300 components), not a
-        # mechanism that can move two ways. Only Newton's method needs the singular value to tell.
-        if (sigma < SINGULAR_VALUE and trace.solver != "closed-form"
-                and not any(f.kind == "singular" for f in findings)):
-            problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
-    return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
-                        findings, sigma, where, trace.margins, trace.solver)
+        sigma = where = None
+        if len(trace.motor_rad):
+            sigma, where = _singular_values(kinematics, trace)
+            # With the closed form every dyad's transmission is checked, at the steps and between them, so a
+            # singular configuration is a finding already; a small singular value alone is then the conditioning
+            # of a long chain (it shrinks geometrically with the number of links: 1e-4 at 30, 1e-7 at 300
+            # components), not a mechanism that can move two ways. Only Newton's method needs the singular value
+            # to tell.
+            if (sigma < SINGULAR_VALUE and trace.solver != "closed-form"
+                    and not any(f.kind == "singular" for f in findings)):
+                problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
+        return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
+                            findings, sigma, where, trace.margins, trace.solver)

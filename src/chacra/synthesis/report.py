@@ -6,7 +6,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from chacra.analysis import VerifyReport, verify
+from chacra.analysis import VerifyReport
+from chacra.analysis.verify import verification
 from chacra.errors import DesignError, FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
@@ -191,7 +192,10 @@ def out_of_phase_character(character: Character, limbs) -> Character:
 
 
 def _attempt(character: Character, options: DesignOptions):
-    """One synthesis, assembled and verified: (structure, mechanism, report, gaps, short gaps)."""
+    """One synthesis, assembled and verified: (structure, mechanism, verification, gaps, short gaps).
+
+    The verification (:func:`chacra.analysis.verify.verification`) is known to pass; its report is worked out
+    when asked for."""
     hardware = options.hardware
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
@@ -205,13 +209,15 @@ def _attempt(character: Character, options: DesignOptions):
                           f"{hardware.min_hole_distance:g} mm that {hardware.describe()} need",
                           "move the joints of the part apart, draw it larger, or use thinner pins ({pin}); "
                           "{allow_unbuildable} writes it anyway")
-    report = verify(mechanism, character)
-    if not report.ok:
+    # its validity now, the rest of the report (refined pose B, singular values) only for the design kept: a
+    # floppy one may be dropped or refused
+    checked = verification(mechanism, character)
+    if not checked.ok:
         connection = character.connections[0]
         raise DesignError(connection.parent, connection.child,
-                          f"the mechanism built does not verify: {report.problems[0]}",
+                          f"the mechanism built does not verify: {checked.report().problems[0]}",
                           "try another {seed} or move pose b")
-    return structure, mechanism, report, gaps, short
+    return structure, mechanism, checked, gaps, short
 
 
 def _stiffer_alphas(options: DesignOptions) -> list[float]:
@@ -312,7 +318,8 @@ def design_with_report(character: Character, options: DesignOptions | None = Non
     options = options or DesignOptions()
     hardware = options.hardware
     character = out_of_phase_character(character, options.out_of_phase)
-    structure, mechanism, report, gaps, short = _stiffest(character, options)
+    structure, mechanism, checked, gaps, short = _stiffest(character, options)
+    report = checked.report()
     shortest = min(gaps, key=lambda g: g.distance) if gaps else None
     return mechanism, DesignReport(_connection_reports(character, structure, report, gaps, hardware), report,
                                    math.degrees(structure.motor_b), hardware, shortest,
