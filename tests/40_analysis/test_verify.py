@@ -269,3 +269,26 @@ def test_a_check_against_the_same_character_is_remembered(mechanism_document, sh
     again = verify(first, other)
     assert again is not report and repr(again) == repr(report)
     assert verify(first) is not verify(first)
+
+
+@pytest.mark.parametrize("name", ["dragon-neck", "ballerina"])
+def test_the_bracketed_singular_value_is_that_of_every_svd(name, monkeypatch):
+    """The block triangular brackets pick the states that get their SVD: the same value at the same angle as
+    an SVD of every state."""
+    import sys
+
+    import chacra
+    from chacra.examples import example
+
+    module = sys.modules["chacra.analysis.verify"]
+    character = example(name)
+    mechanism = chacra.design(character, fabricate=False)
+    columns = 3 * (len(mechanism.bodies) - 1)
+    assert module._BRACKETED_FROM <= columns <= module._BRACKETED_UP_TO  # the brackets are used
+    module._remembered.clear()
+    bracketed = verify(mechanism, character)
+    monkeypatch.setattr(module, "_bracketed", lambda system, states: None)
+    module._remembered.clear()
+    every = verify(mechanism, character)
+    assert (bracketed.smallest_singular_value, bracketed.smallest_singular_value_motor_deg) == (
+        every.smallest_singular_value, every.smallest_singular_value_motor_deg)

@@ -19,7 +19,8 @@ from scipy.optimize import minimize_scalar
 
 from chacra.errors import OpenJointsError
 from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
-from chacra.kinematics.newton import least_singular_value, solve_configuration
+from chacra.analysis.triangular import BatchedJacobian
+from chacra.kinematics.newton import least_singular_value, smallest_singular_values, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
@@ -264,8 +265,64 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
         return math.inf, 0.0
     # all the Jacobians at once, the exact SVD only where the smallest may be (the same value and the first
     # state that has it, as a loop over the states keeping the strictly smaller would find)
-    value, best = least_singular_value(system, np.array([state for state, _ in finite]))
+    states = np.array([state for state, _ in finite])
+    candidates = _bracketed(system, states)
+    if candidates is None:
+        value, best = least_singular_value(system, states)
+    else:  # the very SVDs of the states that may have the smallest value, the first of equal values kept
+        values = smallest_singular_values(system, states[candidates])
+        value, best = float(values.min()), int(candidates[int(np.argmin(values))])
     return value, math.degrees(finite[best][1])
+
+
+#: columns from which the block triangular brackets are used: below, the SVDs cost about as much as the
+#: brackets; above the dense SVD's limit, least_singular_value's inverse iteration answers
+_BRACKETED_FROM, _BRACKETED_UP_TO = 40, 120
+_RITZ_VECTORS, _RITZ_ITERATIONS = 8, 2
+#: relative margin on both ends of the brackets (far above the rounding of a well-conditioned inverse)
+_BRACKET_MARGIN = 1e-6
+#: a condition number (||J||_F ||J^-1||_F) beyond which the inverse is not trusted: every state gets its SVD
+_BRACKET_CONDITION = 1e8
+
+
+def _bracketed(system, states: np.ndarray) -> np.ndarray | None:
+    """The states (indices, in order) that may have the smallest singular value, from the block triangular
+    inverse; None when every state gets its SVD (from :func:`least_singular_value`).
+
+    Each state's ``sigma = 1 / ||J^-1||_2`` is bracketed as :func:`least_singular_value` does from a dense
+    inverse, ``L <= sigma <= U``, with the inverse ``X`` solved through the Jacobian's blocks (a few small
+    solves per block, not a dense inversion): a few steps of subspace iteration on ``X^T X`` give Ritz values
+    ``theta_1 >= theta_2 >= ...``, each at most the eigenvalue of its rank, so ``||X||_2^2 <= ||X||_F^2 -
+    theta_2 - ... - theta_k`` (``L``), and the top Ritz vector ``v`` gives ``U = 1 / |X v|`` (``x = X v`` has
+    ``J x = v``). Only states with ``L`` at most the smallest ``U`` can have the smallest value.
+    """
+    rows, columns = system.n_equations, system.n_variables
+    if rows != columns or not _BRACKETED_FROM <= columns <= _BRACKETED_UP_TO or len(states) < 3:
+        return None
+    entries = system._batched_entries(states)
+    try:
+        jacobian = BatchedJacobian(*entries, (rows, columns)).factorize()
+    except np.linalg.LinAlgError:
+        return None
+    if jacobian.blocks is None:
+        return None
+    solved, _ = jacobian.inverse_rows_unordered(np.arange(columns))  # (m, S, n): X with its rows permuted
+    inverse = solved.transpose(1, 2, 0)  # (S, n, m): the rows' order changes neither X^T X nor |X v|
+    squares = np.einsum("snm,snm->s", inverse, inverse)  # ||X||_F^2
+    size = np.sqrt(np.square(entries[2]).sum(axis=1))  # about ||J||_F (a gear row's repeated body apart)
+    if not np.all(np.isfinite(squares)) or np.any(size * np.sqrt(squares) > _BRACKET_CONDITION):
+        return None
+    count, k = len(states), min(_RITZ_VECTORS, rows)
+    basis = np.broadcast_to(np.random.default_rng(0).standard_normal((rows, k)), (count, rows, k))
+    for _ in range(_RITZ_ITERATIONS):
+        basis, _ = np.linalg.qr(np.swapaxes(inverse, 1, 2) @ (inverse @ basis))
+    images = inverse @ basis  # X V
+    ritz, vectors = np.linalg.eigh(np.swapaxes(images, 1, 2) @ images)  # ascending
+    lower = 1.0 / np.sqrt(np.maximum(squares - ritz[:, :-1].sum(axis=1), 1e-300))
+    upper = 1.0 / np.linalg.norm(images @ vectors[:, :, -1:], axis=(1, 2))
+    if not np.all(np.isfinite(lower)) or not np.all(np.isfinite(upper)):
+        return None
+    return np.flatnonzero(lower * (1.0 - _BRACKET_MARGIN) <= upper.min() * (1.0 + _BRACKET_MARGIN))
 
 
 #: reports remembered (the last few): the design verifies what it builds, and the same mechanism laid out for

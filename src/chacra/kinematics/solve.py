@@ -117,8 +117,11 @@ def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:
 def joint_gaps(mechanism: Mechanism, pose: str = "a") -> dict[str, float]:
     """How far apart each joint's two points are in a stored pose (mm)."""
     gaps = {}
+    bodies = {}  # the first body of each id, as Mechanism.body finds it (one look-up per joint, not a search)
+    for body in mechanism.bodies:
+        bodies.setdefault(body.id, body)
     for joint in mechanism.joints:
-        body_a, body_b = mechanism.body(joint.body_a), mechanism.body(joint.body_b)
+        body_a, body_b = bodies[joint.body_a], bodies[joint.body_b]
         transform_a = body_a.pose_a if pose == "a" else body_a.pose_b
         transform_b = body_b.pose_a if pose == "a" else body_b.pose_b
         if transform_a is None or transform_b is None:
