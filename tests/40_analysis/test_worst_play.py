@@ -62,3 +62,35 @@ def test_the_rows_as_solved_are_the_inverse_rows_read_through_their_places(desig
     expected = np.linalg.inv(jacobian.dense())[:, columns, :].transpose(2, 0, 1)
     np.testing.assert_allclose(solved[:, :, places], expected, atol=1e-9)
     assert np.array_equal(solved[:, :, places], jacobian.inverse_rows(columns))
+
+
+def test_the_rows_coupled_entry_by_entry_are_the_inverse_rows_too(designs, monkeypatch):
+    """Above a few columns a block's coupling is subtracted entry by entry, over the columns each row can be
+    nonzero in: the same rows of J^-1."""
+    import sys
+
+    monkeypatch.setattr(sys.modules["chacra.analysis.triangular"], "_FEW_COLUMNS", 0)
+    jacobian, system = _inputs(designs["chain-12"], 8)[:2]
+    columns = np.array([5, 0, 3, system.n_variables - 1, 1, 7])
+    solved, places = jacobian.inverse_rows_unordered(columns)
+    expected = np.linalg.inv(jacobian.dense())[:, columns, :].transpose(2, 0, 1)
+    np.testing.assert_allclose(solved[:, :, places], expected, atol=1e-9)
+
+
+def test_the_bounds_summed_a_few_pins_at_a_time_are_those_of_every_pin(designs):
+    """The bound's sums over the pins, a few pins at a time over the columns they can be nonzero in, are the
+    sums over every pin and column."""
+    from chacra.analysis.play import _nonzero_widths, _norm_sums
+
+    jacobian, system, compiled, angles, vertices, parts = _inputs(designs["chain-12"], 49)
+    pins = compiled.joint_count
+    group = [int(b) for b in system.free_bodies if b in parts]
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)])
+    solved, places = jacobian.inverse_rows_unordered(columns)
+    places = places.reshape(-1, 3)
+    rotation, translation = _norm_sums(solved[:2 * pins], places, _nonzero_widths(jacobian, system, columns, pins))
+    squares = np.square(solved[:2 * pins]).reshape(pins, 2, 49, -1).sum(axis=1)
+    np.testing.assert_allclose(rotation, np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0), rtol=1e-13)
+    np.testing.assert_allclose(translation, np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]
+                                                    ).sum(axis=0), rtol=1e-13)

@@ -231,6 +231,51 @@ def _body_play(sensitivity, influence, local, turned, clearance, pins, count):
     return wander, turn
 
 
+#: pins whose rows the bound of :func:`worst_play` squares at once (a few MB: in the cache, not the whole array)
+_PINS_AT_ONCE = 32
+
+
+def _norm_sums(sensitivity: np.ndarray, places: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per step and part (S, G): the sums over the pins of ``||g_j||`` (rotation) and ``||T_j||_F``
+    (translation).
+
+    ``sensitivity`` (2P, S, 3G): the rows of ``J^-1`` as solved, each part's theta, tx, ty side by side
+    (``places`` (G, 3): where); ``widths`` (P,): the columns each pin's rows can be nonzero in, a prefix
+    (:func:`_nonzero_widths`). A few pins at a time, over those columns only: the rows stay in the cache,
+    and a long chain's pins near its root, which move every part, are the only ones summed over all.
+    """
+    pins, steps = len(widths), sensitivity.shape[1]
+    rotation = np.zeros((steps, sensitivity.shape[2] // 3))
+    translation = np.zeros_like(rotation)
+    for start in range(0, pins, _PINS_AT_ONCE):
+        stop = min(start + _PINS_AT_ONCE, pins)
+        columns = int(widths[start:stop].max(initial=0))
+        if columns == 0:
+            continue
+        squares = np.square(sensitivity[2 * start:2 * stop, :, :columns]).reshape(stop - start, 2, steps, -1, 3)
+        squares = squares[:, 0] + squares[:, 1]  # (P', S, columns / 3, 3)
+        rotation[:, :columns // 3] += np.sqrt(squares[..., 0]).sum(axis=0)
+        translation[:, :columns // 3] += np.sqrt(squares[..., 1] + squares[..., 2]).sum(axis=0)
+    part = places[:, 0] // 3
+    return rotation[:, part], translation[:, part]
+
+
+def _nonzero_widths(jacobian, system, columns: np.ndarray, pins: int) -> np.ndarray | None:
+    """For each pin (P,), how many of the ``columns`` as :meth:`BatchedJacobian.inverse_rows_unordered` sorts
+    them its rows can be nonzero in: those of the blocks from its own on (the columns sorted by block, last
+    first); None without blocks."""
+    if jacobian.blocks is None:
+        return None
+    column_block = np.empty(system.n_variables, dtype=int)
+    row_block = np.empty(system.n_equations, dtype=int)
+    for k, block in enumerate(jacobian.blocks):
+        column_block[block.columns] = k
+        row_block[block.rows] = k
+    later = np.sort(column_block[columns])  # the sorted columns' blocks, first to last
+    rows = row_block[:2 * pins].reshape(pins, 2).min(axis=1)  # a pin's two rows may lie in two blocks
+    return len(later) - np.searchsorted(later, rows, side="left")
+
+
 #: relative margin on the bound of a body's play below which it cannot be the worst: far above rounding (the
 #: evaluated ``sqrt(h + sqrt(h^2 - det^2))`` may err by about sqrt(eps) where ``h^2 ~ det^2``, but there the
 #: bound exceeds the norm by sqrt(2))
@@ -272,11 +317,14 @@ def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[st
     solved, places = jacobian.inverse_rows_unordered(columns)
     sensitivity = solved[:2 * pins]
     places = places.reshape(-1, 3)  # (G, 3): where each part's theta, tx, ty rows are
-    # per pin, step and part: ||T_j||_F (translations) and ||g_j|| (rotation), summed over the pins
-    squares = np.square(sensitivity).reshape(pins, 2, steps, -1)
-    squares = squares[:, 0] + squares[:, 1]  # (P, S, 3G)
-    rotation = np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0)  # (S, G)
-    translation = np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]).sum(axis=0)
+    widths = _nonzero_widths(jacobian, system, columns, pins)
+    if widths is not None and np.array_equal(places, places[:, :1] + np.arange(3)) and not np.any(places[:, 0] % 3):
+        rotation, translation = _norm_sums(sensitivity, places, widths)
+    else:  # no blocks, or a part's variables apart: every pin over every column
+        squares = np.square(sensitivity).reshape(pins, 2, steps, -1)
+        squares = squares[:, 0] + squares[:, 1]  # (P, S, 3G)
+        rotation = np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0)  # (S, G)
+        translation = np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]).sum(axis=0)
     reach = np.array([float(np.max(np.hypot(*vertices[compiled.body_ids[b]].T), initial=0.0)) for b in group])
     bound = clearance * (translation + reach * rotation).max(axis=0)  # (G,)
     values = {b: 0.0 for b in order}
