@@ -265,14 +265,20 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
         return math.inf, 0.0
     # all the Jacobians at once, the exact SVD only where the smallest may be (the same value and the first
     # state that has it, as a loop over the states keeping the strictly smaller would find)
-    states = np.array([state for state, _ in finite])
+    value, best = smallest_of(system, np.array([state for state, _ in finite]))
+    return value, math.degrees(finite[best][1])
+
+
+def smallest_of(system, states: np.ndarray) -> tuple[float, int]:
+    """The smallest singular value of the Jacobians at the states (S, n) and the first state that has it: the
+    value and state of :func:`~chacra.kinematics.newton.least_singular_value`, with the states that may have
+    it picked by block triangular brackets (:func:`_bracketed`) where those pay."""
     candidates = _bracketed(system, states)
     if candidates is None:
-        value, best = least_singular_value(system, states)
-    else:  # the very SVDs of the states that may have the smallest value, the first of equal values kept
-        values = smallest_singular_values(system, states[candidates])
-        value, best = float(values.min()), int(candidates[int(np.argmin(values))])
-    return value, math.degrees(finite[best][1])
+        return least_singular_value(system, states)
+    # the very SVDs of the states that may have the smallest value, the first of equal values kept
+    values = smallest_singular_values(system, states[candidates])
+    return float(values.min()), int(candidates[int(np.argmin(values))])
 
 
 #: columns from which the block triangular brackets are used: below, the SVDs cost about as much as the
