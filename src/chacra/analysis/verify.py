@@ -18,7 +18,7 @@ import shapely
 from scipy.optimize import minimize_scalar
 
 from chacra.errors import OpenJointsError
-from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
+from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a, prepared
 from chacra.analysis.triangular import BatchedJacobian
 from chacra.kinematics.newton import least_singular_value, smallest_singular_values, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
@@ -463,7 +463,7 @@ class _Started:
         if open_joints:
             problems.append(str(OpenJointsError(open_joints)))
         self.problems = problems
-        self.kinematics = kinematics = Kinematics(mechanism)
+        self.kinematics = kinematics = prepared(mechanism)  # the design's robustness check uses it again
         self.targets = targets = _Targets(mechanism, kinematics, character)
         self.tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
         self.dof = kinematics.degrees_of_freedom()

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 
 import numpy as np
 
@@ -24,6 +26,7 @@ __all__ = [
     "joint_gaps",
     "open_joints_in_pose_a",
     "lock_error",
+    "prepared",
     "motor_angles",
     "simulate",
     "trace",
@@ -98,6 +101,32 @@ class Kinematics:
         dof = self.degrees_of_freedom()
         if dof != 1:
             raise DegreesOfFreedomError(dof, self.free_bodies() if dof > 1 else ())
+
+
+#: mechanisms whose Kinematics is kept (the last few): the design verifies a mechanism and then measures its
+#: robustness, and both compile and plan it
+_PREPARED = 4
+_prepared: OrderedDict = OrderedDict()
+_preparing = threading.Lock()
+
+
+def prepared(mechanism: Mechanism) -> Kinematics:
+    """The :class:`Kinematics` of ``mechanism``, made once for the same mechanism object (the last few kept).
+
+    A mechanism is not changed once made (its bodies and joints are frozen), so its compiled arrays, plan and
+    solvers can serve every caller; each trace is the caller's own.
+    """
+    with _preparing:
+        found = _prepared.get(id(mechanism))
+        if found is not None and found[0] is mechanism:
+            _prepared.move_to_end(id(mechanism))
+            return found[1]
+    kinematics = Kinematics(mechanism)
+    with _preparing:
+        _prepared[id(mechanism)] = (mechanism, kinematics)  # the mechanism held: its id is not reused meanwhile
+        while len(_prepared) > _PREPARED:
+            _prepared.popitem(last=False)
+    return kinematics
 
 
 def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:

@@ -26,7 +26,7 @@ import numpy as np
 
 from chacra.analysis.play import part_vertices, worst_play
 from chacra.analysis.statics import jacobians
-from chacra.kinematics import Kinematics
+from chacra.kinematics import prepared
 from chacra.model import Mechanism
 
 __all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "worst_wander", "wander_ratio"]
@@ -89,7 +89,7 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     part : str or None
         The part that wanders furthest (None when the motion locks or nothing moves).
     """
-    kinematics = Kinematics(mechanism)
+    kinematics = prepared(mechanism)  # as the design's verification made it
     motor = np.linspace(0.0, 2.0 * math.pi, steps, endpoint=False)
     if motor_b_rad is not None:
         motor = np.sort(np.append(motor, motor_b_rad % (2.0 * math.pi)))
