@@ -200,7 +200,7 @@ def _attempt(character: Character, options: DesignOptions):
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
     gaps = hole_gaps(mechanism)
-    short = short_gaps(mechanism, hardware, gaps)
+    short = short_gaps(mechanism, hardware)
     if short and not options.allow_unbuildable:
         gap = short[0]
         connection = character.parent_connection(_owner(character, gap.body)) or character.connections[0]
