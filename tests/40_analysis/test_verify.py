@@ -292,3 +292,25 @@ def test_the_bracketed_singular_value_is_that_of_every_svd(name, monkeypatch):
     every = verify(mechanism, character)
     assert (bracketed.smallest_singular_value, bracketed.smallest_singular_value_motor_deg) == (
         every.smallest_singular_value, every.smallest_singular_value_motor_deg)
+
+
+def test_a_verification_knows_validity_first_and_gives_the_report_when_asked(mechanism_document, character_document,
+                                                                            shared_mechanism, shared_character):
+    """A valid mechanism is known valid before its refined pose B and singular values are worked out; an invalid
+    one gets its report at once; either way the report is verify's."""
+    import sys
+
+    from chacra.analysis.verify import verification
+
+    module = sys.modules["chacra.analysis.verify"]
+    module._remembered.clear()
+    valid = verification(shared_mechanism, shared_character)
+    assert valid.ok and valid._report is None  # not worked out yet
+    assert valid.tolerance_mm == pytest.approx(verify(shared_mechanism, copy.copy(shared_character)).tolerance_mm)
+    assert repr(valid.report()) == repr(verify(shared_mechanism, copy.copy(shared_character)))
+    assert verify(shared_mechanism, shared_character) is valid.report()  # remembered once worked out
+    turned = parse_character(json.dumps(edited(character_document,
+                                               lambda d: d["poses"]["b"]["C1"].update(rotation_deg=40.0))))
+    invalid = verification(shared_mechanism, turned)
+    assert not invalid.ok and invalid._report is not None
+    assert repr(invalid.report()) == repr(verify(shared_mechanism, copy.copy(turned)))
