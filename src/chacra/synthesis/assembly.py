@@ -58,12 +58,28 @@ def _add_components(builder: MechanismBuilder, character: Character, world: _Wor
                          name=component.name, color=component.color)
 
 
+class _Builder(MechanismBuilder):
+    """A :class:`MechanismBuilder` whose pins invert each body's pose A once, not once per pin (the same
+    inverse, the same local points)."""
+
+    def __init__(self, character: str, ground: str) -> None:
+        super().__init__(character, ground)
+        self._inverses: dict[str, tuple] = {}  # body id -> (the body, the inverse of its pose A)
+
+    def local(self, body_id: str, world_point) -> np.ndarray:
+        body = self.bodies[body_id]
+        found = self._inverses.get(body_id)
+        if found is None or found[0] is not body:
+            found = self._inverses[body_id] = (body, body.pose_a.inverse())
+        return found[1].apply(np.asarray(world_point, dtype=float))
+
+
 class _Assembler:
     def __init__(self, character: Character, structure: Structure) -> None:
         self.character = character
         self.structure = structure
         self.world = _World(character, structure)
-        self.builder = MechanismBuilder(character.name, ground=character.root)
+        self.builder = _Builder(character.name, ground=character.root)
         self.gear_of: dict[str, str] = {}  # child of the root -> the gear that carries its crank
 
     def pair(self, component: str, point_a: complex, point_b: complex):
