@@ -132,19 +132,38 @@ def _hull(points: np.ndarray) -> np.ndarray:
     return coordinates if len(coordinates) else np.asarray(points, dtype=float)[:1]
 
 
+def _hulls(outlines: list[np.ndarray]) -> list[np.ndarray]:
+    """:func:`_hull` of every outline (n_i, 2), the hulls made in one call (GEOS's hull of each, as one by one)."""
+    points = [np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines]
+    if not points or any(not len(p) for p in points):
+        return [_hull(p) for p in points]
+    owner = np.repeat(np.arange(len(points)), [len(p) for p in points])
+    hulls = shapely.convex_hull(shapely.multipoints(np.vstack(points), indices=owner))
+    coordinates, which = shapely.get_coordinates(hulls, return_index=True)
+    found = []
+    for k, (start, stop) in enumerate(zip(np.searchsorted(which, np.arange(len(points))),
+                                          np.searchsorted(which, np.arange(len(points)), side="right"))):
+        mine = coordinates[start:stop]
+        if len(mine) > 1 and np.array_equal(mine[0], mine[-1]):
+            mine = mine[:-1]
+        found.append(mine if len(mine) else points[k][:1])
+    return found
+
+
 class _Targets:
     """Outline vertices of the components (their convex hulls), in their body frames and at their target poses."""
 
     def __init__(self, mechanism: Mechanism, kinematics: Kinematics, character: Character | None) -> None:
         index = {body_id: i for i, body_id in enumerate(kinematics.compiled.body_ids)}
         self.bodies, self.local, self.pose_a, self.pose_b = [], [], [], []
+        kept = []
         for body in mechanism.components:
             if body.outline is None:
                 continue
             target_b = character.transform(body.id, "b") if character is not None else body.pose_b
-            if target_b is None:
-                continue
-            hull = _hull(body.outline)
+            if target_b is not None:
+                kept.append((body, target_b))
+        for (body, target_b), hull in zip(kept, _hulls([body.outline for body, _ in kept])):
             self.bodies.append(index[body.id])
             self.local.append(hull)
             self.pose_a.append(body.pose_a.apply(hull))
