@@ -17,9 +17,9 @@ import numpy as np
 import shapely
 from scipy.optimize import minimize_scalar
 
+from chacra.analysis.triangular import BatchedJacobian
 from chacra.errors import OpenJointsError
 from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a, prepared
-from chacra.analysis.triangular import BatchedJacobian
 from chacra.kinematics.newton import least_singular_value, smallest_singular_values, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
@@ -324,7 +324,7 @@ def _bracketed(system, states: np.ndarray) -> np.ndarray | None:
     rows, columns = system.n_equations, system.n_variables
     if rows != columns or not _BRACKETED_FROM <= columns <= _BRACKETED_UP_TO or len(states) < 3:
         return None
-    entries = system._batched_entries(states)
+    entries = system.batched_entries(states)
     try:
         jacobian = BatchedJacobian(*entries, (rows, columns)).factorize()
     except np.linalg.LinAlgError:

@@ -165,6 +165,10 @@ class ConstraintSystem:
         return matrix.tocsc()
 
     # -- the Jacobian at many states at once ------------------------------
+    def batched_entries(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The COO entries of :meth:`jacobian` at every state (S, n): rows, columns (nnz,), values (S, nnz)."""
+        return self._batched_entries(states)
+
     def _batched_entries(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The entries of :meth:`jacobian` at every state (S, n): rows, columns (nnz,) and values (S, nnz).
 
