@@ -231,7 +231,7 @@ def _body_play(sensitivity, influence, local, turned, clearance, pins, count):
     return wander, turn
 
 
-#: pins whose rows the bound of :func:`worst_play` squares at once (a few MB: in the cache, not the whole array)
+#: pins whose rows the bound of :func:`worst_play` squares at once (a few MB of temporaries, not the whole array)
 _PINS_AT_ONCE = 32
 
 
