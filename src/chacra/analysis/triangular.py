@@ -306,23 +306,35 @@ def _block_triangular(rows: np.ndarray, columns: np.ndarray, shape: tuple[int, i
     column_block = labels[owner]
     local_row = np.empty(m, dtype=int)
     local_column = np.empty(n, dtype=int)
+    # the entries of each block's rows and of its columns, each group in the entries' order (a stable sort once,
+    # not a pass over every entry per block)
+    entry_row_block, entry_column_block = row_block[rows], column_block[columns]
+    by_row = _grouped(entry_row_block, count)
+    by_column = _grouped(entry_column_block, count)
     blocks = []
     for label in order:
         block_rows = np.array(members[label], dtype=int)
         block_columns = match[block_rows]
         local_row[block_rows] = np.arange(len(block_rows))
         local_column[block_columns] = np.arange(len(block_rows))
-        in_rows = row_block[rows] == label
-        in_columns = column_block[columns] == label
-        diagonal = np.flatnonzero(in_rows & in_columns)
-        row_entries = np.flatnonzero(in_rows & ~in_columns)
-        column_entries = np.flatnonzero(in_columns & ~in_rows)
+        in_rows, in_columns = by_row[label], by_column[label]
+        inside = entry_column_block[in_rows] == label
+        diagonal = in_rows[inside]
+        row_entries = in_rows[~inside]
+        column_entries = in_columns[entry_row_block[in_columns] != label]
         d = len(block_rows)
         blocks.append(_Block(block_rows, block_columns, diagonal,
                              _scatter(local_row[rows[diagonal]] * d + local_column[columns[diagonal]], d * d).T,
                              row_entries, _scatter(local_row[rows[row_entries]], d),
                              column_entries, _scatter(local_column[columns[column_entries]], d)))
     return blocks
+
+
+def _grouped(labels: np.ndarray, count: int) -> list[np.ndarray]:
+    """For each label 0..count-1, the indices (ascending) of the entries that have it."""
+    order = np.argsort(labels, kind="stable")
+    bounds = np.searchsorted(labels[order], np.arange(count + 1))
+    return [order[bounds[k]:bounds[k + 1]] for k in range(count)]
 
 
 def _scatter(local: np.ndarray, size: int) -> np.ndarray:
