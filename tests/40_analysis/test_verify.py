@@ -245,3 +245,72 @@ def test_shared_example_pose_b_for_any_step_count(shared_mechanism, steps):
     report = verify(shared_mechanism, steps=steps)
     assert report.ok, report.problems
     assert report.pose_b_motor_deg == pytest.approx(195.14, abs=0.05)
+
+
+def test_a_check_against_the_same_character_is_remembered(mechanism_document, shared_character):
+    """Verified again (a copy, laid out on other layers), the same mechanism gets the report at once; a moved
+    joint, another character object or no character are checked anew."""
+    import dataclasses
+    import sys
+
+    sys.modules["chacra.analysis.verify"]._remembered.clear()
+    first = parse_mechanism(json.dumps(mechanism_document), "m.json")
+    report = verify(first, shared_character)
+    layered = dataclasses.replace(first, bodies=tuple(dataclasses.replace(b, layer=k) for k, b in
+                                                      enumerate(first.bodies)))
+    assert verify(layered, shared_character) is report
+    assert verify(first, shared_character, steps=180) is not report
+    def move(document):
+        document["joints"][-1]["point_a"][0] += 1.0
+
+    moved = parse_mechanism(json.dumps(edited(mechanism_document, move)), "moved.json")
+    assert verify(moved, shared_character) is not report
+    other = copy.copy(shared_character)
+    again = verify(first, other)
+    assert again is not report and repr(again) == repr(report)
+    assert verify(first) is not verify(first)
+
+
+@pytest.mark.parametrize("name", ["dragon-neck", "ballerina"])
+def test_the_bracketed_singular_value_is_that_of_every_svd(name, monkeypatch):
+    """The block triangular brackets pick the states that get their SVD: the same value at the same angle as
+    an SVD of every state."""
+    import sys
+
+    import chacra
+    from chacra.examples import example
+
+    module = sys.modules["chacra.analysis.verify"]
+    character = example(name)
+    mechanism = chacra.design(character, fabricate=False)
+    columns = 3 * (len(mechanism.bodies) - 1)
+    assert module._BRACKETED_FROM <= columns <= module._BRACKETED_UP_TO  # the brackets are used
+    module._remembered.clear()
+    bracketed = verify(mechanism, character)
+    monkeypatch.setattr(module, "_bracketed", lambda system, states: None)
+    module._remembered.clear()
+    every = verify(mechanism, character)
+    assert (bracketed.smallest_singular_value, bracketed.smallest_singular_value_motor_deg) == (
+        every.smallest_singular_value, every.smallest_singular_value_motor_deg)
+
+
+def test_a_verification_knows_validity_first_and_gives_the_report_when_asked(mechanism_document, character_document,
+                                                                            shared_mechanism, shared_character):
+    """A valid mechanism is known valid before its refined pose B and singular values are worked out; an invalid
+    one gets its report at once; either way the report is verify's."""
+    import sys
+
+    from chacra.analysis.verify import verification
+
+    module = sys.modules["chacra.analysis.verify"]
+    module._remembered.clear()
+    valid = verification(shared_mechanism, shared_character)
+    assert valid.ok and valid._report is None  # not worked out yet
+    assert valid.tolerance_mm == pytest.approx(verify(shared_mechanism, copy.copy(shared_character)).tolerance_mm)
+    assert repr(valid.report()) == repr(verify(shared_mechanism, copy.copy(shared_character)))
+    assert verify(shared_mechanism, shared_character) is valid.report()  # remembered once worked out
+    turned = parse_character(json.dumps(edited(character_document,
+                                               lambda d: d["poses"]["b"]["C1"].update(rotation_deg=40.0))))
+    invalid = verification(shared_mechanism, turned)
+    assert not invalid.ok and invalid._report is not None
+    assert repr(invalid.report()) == repr(verify(shared_mechanism, copy.copy(turned)))

@@ -9,20 +9,23 @@ a singular configuration or jumps branch, puts every component in pose B
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
 from scipy.optimize import minimize_scalar
 
+from chacra.analysis.triangular import BatchedJacobian
 from chacra.errors import OpenJointsError
-from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a
-from chacra.kinematics.newton import least_singular_value, solve_configuration
+from chacra.kinematics import Kinematics, motor_angles, open_joints_in_pose_a, prepared
+from chacra.kinematics.newton import least_singular_value, smallest_singular_values, solve_configuration
 from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
 
-__all__ = ["VerifyReport", "verify", "pose_b_tolerance"]
+__all__ = ["Verification", "VerifyReport", "verification", "verify", "pose_b_tolerance"]
 
 _SINGULAR_SAMPLES = 36  # motor angles at which the Jacobian's smallest singular value is measured
 _FRAME_TOLERANCE = 1e-6  # mm / degrees: a component's pose A must match the character's this closely
@@ -129,19 +132,38 @@ def _hull(points: np.ndarray) -> np.ndarray:
     return coordinates if len(coordinates) else np.asarray(points, dtype=float)[:1]
 
 
+def _hulls(outlines: list[np.ndarray]) -> list[np.ndarray]:
+    """:func:`_hull` of every outline (n_i, 2), the hulls made in one call (GEOS's hull of each, as one by one)."""
+    points = [np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines]
+    if not points or any(not len(p) for p in points):
+        return [_hull(p) for p in points]
+    owner = np.repeat(np.arange(len(points)), [len(p) for p in points])
+    hulls = shapely.convex_hull(shapely.multipoints(np.vstack(points), indices=owner))
+    coordinates, which = shapely.get_coordinates(hulls, return_index=True)
+    found = []
+    for k, (start, stop) in enumerate(zip(np.searchsorted(which, np.arange(len(points))),
+                                          np.searchsorted(which, np.arange(len(points)), side="right"))):
+        mine = coordinates[start:stop]
+        if len(mine) > 1 and np.array_equal(mine[0], mine[-1]):
+            mine = mine[:-1]
+        found.append(mine if len(mine) else points[k][:1])
+    return found
+
+
 class _Targets:
     """Outline vertices of the components (their convex hulls), in their body frames and at their target poses."""
 
     def __init__(self, mechanism: Mechanism, kinematics: Kinematics, character: Character | None) -> None:
         index = {body_id: i for i, body_id in enumerate(kinematics.compiled.body_ids)}
         self.bodies, self.local, self.pose_a, self.pose_b = [], [], [], []
+        kept = []
         for body in mechanism.components:
             if body.outline is None:
                 continue
             target_b = character.transform(body.id, "b") if character is not None else body.pose_b
-            if target_b is None:
-                continue
-            hull = _hull(body.outline)
+            if target_b is not None:
+                kept.append((body, target_b))
+        for (body, target_b), hull in zip(kept, _hulls([body.outline for body, _ in kept])):
             self.bodies.append(index[body.id])
             self.local.append(hull)
             self.pose_a.append(body.pose_a.apply(hull))
@@ -262,12 +284,138 @@ def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float
         return math.inf, 0.0
     # all the Jacobians at once, the exact SVD only where the smallest may be (the same value and the first
     # state that has it, as a loop over the states keeping the strictly smaller would find)
-    value, best = least_singular_value(system, np.array([state for state, _ in finite]))
+    value, best = smallest_of(system, np.array([state for state, _ in finite]))
     return value, math.degrees(finite[best][1])
+
+
+def smallest_of(system, states: np.ndarray) -> tuple[float, int]:
+    """The smallest singular value of the Jacobians at the states (S, n) and the first state that has it: the
+    value and state of :func:`~chacra.kinematics.newton.least_singular_value`, with the states that may have
+    it picked by block triangular brackets (:func:`_bracketed`) where those pay."""
+    candidates = _bracketed(system, states)
+    if candidates is None:
+        return least_singular_value(system, states)
+    # the very SVDs of the states that may have the smallest value, the first of equal values kept
+    values = smallest_singular_values(system, states[candidates])
+    return float(values.min()), int(candidates[int(np.argmin(values))])
+
+
+#: columns from which the block triangular brackets are used: below, the SVDs cost about as much as the
+#: brackets; above the dense SVD's limit, least_singular_value's inverse iteration answers
+_BRACKETED_FROM, _BRACKETED_UP_TO = 40, 120
+_RITZ_VECTORS, _RITZ_ITERATIONS = 8, 2
+#: relative margin on both ends of the brackets (far above the rounding of a well-conditioned inverse)
+_BRACKET_MARGIN = 1e-6
+#: a condition number (||J||_F ||J^-1||_F) beyond which the inverse is not trusted: every state gets its SVD
+_BRACKET_CONDITION = 1e8
+
+
+def _bracketed(system, states: np.ndarray) -> np.ndarray | None:
+    """The states (indices, in order) that may have the smallest singular value, from the block triangular
+    inverse; None when every state gets its SVD (from :func:`least_singular_value`).
+
+    Each state's ``sigma = 1 / ||J^-1||_2`` is bracketed as :func:`least_singular_value` does from a dense
+    inverse, ``L <= sigma <= U``, with the inverse ``X`` solved through the Jacobian's blocks (a few small
+    solves per block, not a dense inversion): a few steps of subspace iteration on ``X^T X`` give Ritz values
+    ``theta_1 >= theta_2 >= ...``, each at most the eigenvalue of its rank, so ``||X||_2^2 <= ||X||_F^2 -
+    theta_2 - ... - theta_k`` (``L``), and the top Ritz vector ``v`` gives ``U = 1 / |X v|`` (``x = X v`` has
+    ``J x = v``). Only states with ``L`` at most the smallest ``U`` can have the smallest value.
+    """
+    rows, columns = system.n_equations, system.n_variables
+    if rows != columns or not _BRACKETED_FROM <= columns <= _BRACKETED_UP_TO or len(states) < 3:
+        return None
+    entries = system.batched_entries(states)
+    try:
+        jacobian = BatchedJacobian(*entries, (rows, columns)).factorize()
+    except np.linalg.LinAlgError:
+        return None
+    if jacobian.blocks is None:
+        return None
+    solved, _ = jacobian.inverse_rows_unordered(np.arange(columns))  # (m, S, n): X with its rows permuted
+    inverse = solved.transpose(1, 2, 0)  # (S, n, m): the rows' order changes neither X^T X nor |X v|
+    squares = np.einsum("snm,snm->s", inverse, inverse)  # ||X||_F^2
+    size = np.sqrt(np.square(entries[2]).sum(axis=1))  # about ||J||_F (a gear row's repeated body apart)
+    if not np.all(np.isfinite(squares)) or np.any(size * np.sqrt(squares) > _BRACKET_CONDITION):
+        return None
+    count, k = len(states), min(_RITZ_VECTORS, rows)
+    basis = np.broadcast_to(np.random.default_rng(0).standard_normal((rows, k)), (count, rows, k))
+    for _ in range(_RITZ_ITERATIONS):
+        basis, _ = np.linalg.qr(np.swapaxes(inverse, 1, 2) @ (inverse @ basis))
+    images = inverse @ basis  # X V
+    ritz, vectors = np.linalg.eigh(np.swapaxes(images, 1, 2) @ images)  # ascending
+    lower = 1.0 / np.sqrt(np.maximum(squares - ritz[:, :-1].sum(axis=1), 1e-300))
+    upper = 1.0 / np.linalg.norm(images @ vectors[:, :, -1:], axis=(1, 2))
+    if not np.all(np.isfinite(lower)) or not np.all(np.isfinite(upper)):
+        return None
+    return np.flatnonzero(lower * (1.0 - _BRACKET_MARGIN) <= upper.min() * (1.0 + _BRACKET_MARGIN))
+
+
+#: reports remembered (the last few): the design verifies what it builds, and the same mechanism laid out for
+#: fabrication (new layers and outlines of the added parts, the same motion) is then verified again
+_REMEMBERED = 4
+_remembered: OrderedDict = OrderedDict()
+_remembering = threading.Lock()
+
+
+def _arrays(*arrays) -> tuple:
+    return tuple(None if a is None else (np.shape(a), np.asarray(a, dtype=float).tobytes()) for a in arrays)
+
+
+def _what_verify_reads(mechanism: Mechanism, character: Character, steps: int) -> tuple:
+    """Everything :func:`verify` reads of its arguments, as a key: equal keys give equal reports.
+
+    The bodies' ids, roles and poses, the components' outlines, the joints, gears, motor and ground (not the
+    layers nor the outlines of the added parts, which verify does not look at); the character's components,
+    root and poses, and the character itself (its identity: a report is reused for the very object only).
+    """
+    bodies = tuple((b.id, b.role, b.pose_a, b.pose_b) + (_arrays(b.outline) if b.role == "component" else ())
+                   for b in mechanism.bodies)
+    joints = tuple((j.id, j.body_a, j.body_b) + _arrays(j.point_a, j.point_b) for j in mechanism.joints)
+    components = tuple((c.id,) + _arrays(c.outline) for c in character.components)
+    poses = (tuple(sorted(character.pose_a.items())), tuple(sorted(character.pose_b.items())))
+    return (id(character), steps, mechanism.character, mechanism.ground, mechanism.motor, mechanism.gears, bodies,
+            joints, character.root, components, poses)
+
+
+def _key(mechanism: Mechanism, character: Character | None, steps: int) -> tuple | None:
+    """The key a report is remembered by; None when it is not remembered (no character, or poses that cannot be
+    hashed)."""
+    if character is None:
+        return None
+    key = _what_verify_reads(mechanism, character, steps)
+    try:
+        hash(key)
+    except TypeError:  # a pose that is not a Transform of floats
+        return None
+    return key
+
+
+def _recalled(key: tuple | None, character: Character | None) -> VerifyReport | None:
+    if key is None:
+        return None
+    with _remembering:
+        found = _remembered.get(key)
+        if found is not None and found[0] is character:
+            _remembered.move_to_end(key)
+            return found[1]
+    return None
+
+
+def _remember(key: tuple | None, character: Character | None, report: VerifyReport) -> None:
+    if key is None:
+        return
+    with _remembering:
+        _remembered[key] = (character, report)  # the character held: its id is not reused while remembered
+        while len(_remembered) > _REMEMBERED:
+            _remembered.popitem(last=False)
 
 
 def verify(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> VerifyReport:
     """Check a mechanism against the spec's validity rules.
+
+    A check against a character is remembered: the same mechanism (or one that differs only in what verify
+    does not read: layers, the added parts' outlines) verified again against the same character object
+    gets the same report at once.
 
     Parameters
     ----------
@@ -278,45 +426,111 @@ def verify(mechanism: Mechanism, character: Character | None = None, steps: int 
     steps : int
         Motor steps per revolution.
     """
-    problems: list[str] = []
-    if character is not None:
-        problems += _character_problems(mechanism, character)
-    open_joints = open_joints_in_pose_a(mechanism)
-    if open_joints:
-        problems.append(str(OpenJointsError(open_joints)))
-    kinematics = Kinematics(mechanism)
-    targets = _Targets(mechanism, kinematics, character)
-    tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
-    dof = kinematics.degrees_of_freedom()
-    if dof != 1:
-        problems.append(f"the mechanism has {dof} degrees of freedom, not 1")
-        return VerifyReport(False, tuple(problems), dof, None, None, tolerance, None)
-    trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)))
-    findings = trace.findings
-    for finding in findings:
-        problems.append(f"the mechanism {finding.describe()}")
-    pose_b_motor = pose_b_error = return_error = None
-    if len(trace.motor_rad) and targets.bodies:
-        errors = targets.error(trace.angles, trace.positions, targets.pose_b)
-        _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, errors)
-        pose_b_motor = math.degrees(motor)
-        if pose_b_error > tolerance:
-            problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
-                            f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
-    if trace.locked is None and targets.bodies:
-        back = targets.error(trace.angles[-1:], trace.positions[-1:], targets.pose_a)
-        return_error = float(back[0])
-        if return_error > tolerance:
+    return verification(mechanism, character, steps).report()
+
+
+def verification(mechanism: Mechanism, character: Character | None = None, steps: int = 360) -> Verification:
+    """:func:`verify` as far as it decides whether the mechanism is valid; the report when asked for.
+
+    For a caller that may drop the mechanism once it knows it is valid (the design, which may refuse a valid
+    but floppy one): the refined pose B and the singular values, which a valid mechanism's validity does not
+    depend on (with the closed-form solver), are worked out only by :meth:`Verification.report`.
+    """
+    key = _key(mechanism, character, steps)
+    return Verification(mechanism, character, steps, key, _recalled(key, character))
+
+
+class Verification:
+    """What :func:`verification` found: ``ok`` and ``tolerance_mm`` at once, :meth:`report` when asked for.
+
+    ``ok`` is the report's ``ok``: it is known without the report's remaining work when every check that
+    needs none passes, the best step's pose B error (which the refinement can only lower) is within the
+    tolerance and the closed form solved the motion (the singular values only decide for Newton's method);
+    otherwise the report is worked out at once.
+    """
+
+    def __init__(self, mechanism: Mechanism, character: Character | None, steps: int, key: tuple | None,
+                 report: VerifyReport | None = None) -> None:
+        self._key, self._character, self._report = key, character, report
+        if report is not None:
+            self.tolerance_mm, self.ok = report.tolerance_mm, report.ok
+            return
+        self._started = _Started(mechanism, character, steps)
+        self.tolerance_mm = self._started.tolerance
+        if self._started.surely_valid:
+            self.ok = True
+        else:
+            self.ok = self.report().ok
+
+    def report(self) -> VerifyReport:
+        """The :class:`VerifyReport` (worked out once)."""
+        if self._report is None:
+            self._report = self._started.finish()
+            self._started = None
+            _remember(self._key, self._character, self._report)
+        return self._report
+
+
+class _Started:
+    """The checks of :func:`verify` up to the refinement of pose B and the singular values."""
+
+    def __init__(self, mechanism: Mechanism, character: Character | None, steps: int) -> None:
+        problems: list[str] = []
+        if character is not None:
+            problems += _character_problems(mechanism, character)
+        open_joints = open_joints_in_pose_a(mechanism)
+        if open_joints:
+            problems.append(str(OpenJointsError(open_joints)))
+        self.problems = problems
+        self.kinematics = kinematics = prepared(mechanism)  # the design's robustness check uses it again
+        self.targets = targets = _Targets(mechanism, kinematics, character)
+        self.tolerance = pose_b_tolerance(character.largest_extent() if character is not None else targets.extent)
+        self.dof = kinematics.degrees_of_freedom()
+        self.trace = self.errors = None
+        self.return_error = None
+        if self.dof != 1:
+            self.surely_valid = False
+            return
+        self.trace = trace = kinematics.trace(np.radians(motor_angles(steps, full_turn=True)))
+        if len(trace.motor_rad) and targets.bodies:
+            self.errors = targets.error(trace.angles, trace.positions, targets.pose_b)
+        if trace.locked is None and targets.bodies:
+            back = targets.error(trace.angles[-1:], trace.positions[-1:], targets.pose_a)
+            self.return_error = float(back[0])
+        self.surely_valid = (not problems and not trace.findings and trace.solver == "closed-form"
+                             and (self.errors is None or float(self.errors.min()) <= self.tolerance)
+                             and (self.return_error is None or self.return_error <= self.tolerance))
+
+    def finish(self) -> VerifyReport:
+        """The report: the problems in the order :func:`verify` gives them, and the figures."""
+        problems, tolerance, dof = list(self.problems), self.tolerance, self.dof
+        if dof != 1:
+            problems.append(f"the mechanism has {dof} degrees of freedom, not 1")
+            return VerifyReport(False, tuple(problems), dof, None, None, tolerance, None)
+        kinematics, targets, trace = self.kinematics, self.targets, self.trace
+        findings = trace.findings
+        for finding in findings:
+            problems.append(f"the mechanism {finding.describe()}")
+        pose_b_motor = pose_b_error = None
+        if self.errors is not None:
+            _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, self.errors)
+            pose_b_motor = math.degrees(motor)
+            if pose_b_error > tolerance:
+                problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
+                                f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
+        return_error = self.return_error
+        if return_error is not None and return_error > tolerance:
             problems.append(f"the character is not back in pose A after a full turn ({return_error:.2f} mm off)")
-    sigma = where = None
-    if len(trace.motor_rad):
-        sigma, where = _singular_values(kinematics, trace)
-        # With the closed form every dyad's transmission is checked, at the steps and between them, so a singular
-        # configuration is a finding already; a small singular value alone is then the conditioning of a long
-        # chain (it shrinks geometrically with the number of links: 1e-4 at 30, 1e-7 at 300 components), not a
-        # mechanism that can move two ways. Only Newton's method needs the singular value to tell.
-        if (sigma < SINGULAR_VALUE and trace.solver != "closed-form"
-                and not any(f.kind == "singular" for f in findings)):
-            problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
-    return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
-                        findings, sigma, where, trace.margins, trace.solver)
+        sigma = where = None
+        if len(trace.motor_rad):
+            sigma, where = _singular_values(kinematics, trace)
+            # With the closed form every dyad's transmission is checked, at the steps and between them, so a
+            # singular configuration is a finding already; a small singular value alone is then the conditioning
+            # of a long chain (it shrinks geometrically with the number of links: 1e-4 at 30, 1e-7 at 300
+            # components), not a mechanism that can move two ways. Only Newton's method needs the singular value
+            # to tell.
+            if (sigma < SINGULAR_VALUE and trace.solver != "closed-form"
+                    and not any(f.kind == "singular" for f in findings)):
+                problems.append(f"the constraint Jacobian is singular at motor angle {where:.1f} degrees")
+        return VerifyReport(not problems, tuple(problems), dof, pose_b_motor, pose_b_error, tolerance, return_error,
+                            findings, sigma, where, trace.margins, trace.solver)

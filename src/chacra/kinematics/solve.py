@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 
 import numpy as np
 
@@ -24,6 +26,7 @@ __all__ = [
     "joint_gaps",
     "open_joints_in_pose_a",
     "lock_error",
+    "prepared",
     "motor_angles",
     "simulate",
     "trace",
@@ -100,6 +103,32 @@ class Kinematics:
             raise DegreesOfFreedomError(dof, self.free_bodies() if dof > 1 else ())
 
 
+#: mechanisms whose Kinematics is kept (the last few): the design verifies a mechanism and then measures its
+#: robustness, and both compile and plan it
+_PREPARED = 4
+_prepared: OrderedDict = OrderedDict()
+_preparing = threading.Lock()
+
+
+def prepared(mechanism: Mechanism) -> Kinematics:
+    """The :class:`Kinematics` of ``mechanism``, made once for the same mechanism object (the last few kept).
+
+    A mechanism is not changed once made (its bodies and joints are frozen), so its compiled arrays, plan and
+    solvers can serve every caller; each trace is the caller's own.
+    """
+    with _preparing:
+        found = _prepared.get(id(mechanism))
+        if found is not None and found[0] is mechanism:
+            _prepared.move_to_end(id(mechanism))
+            return found[1]
+    kinematics = Kinematics(mechanism)
+    with _preparing:
+        _prepared[id(mechanism)] = (mechanism, kinematics)  # the mechanism held: its id is not reused meanwhile
+        while len(_prepared) > _PREPARED:
+            _prepared.popitem(last=False)
+    return kinematics
+
+
 def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:
     """Motor angles in degrees: ``steps`` equal steps of one revolution from 0 (and 360 too when ``full_turn``).
 
@@ -117,8 +146,11 @@ def motor_angles(steps: int, full_turn: bool = False) -> np.ndarray:
 def joint_gaps(mechanism: Mechanism, pose: str = "a") -> dict[str, float]:
     """How far apart each joint's two points are in a stored pose (mm)."""
     gaps = {}
+    bodies = {}  # the first body of each id, as Mechanism.body finds it (one look-up per joint, not a search)
+    for body in mechanism.bodies:
+        bodies.setdefault(body.id, body)
     for joint in mechanism.joints:
-        body_a, body_b = mechanism.body(joint.body_a), mechanism.body(joint.body_b)
+        body_a, body_b = bodies[joint.body_a], bodies[joint.body_b]
         transform_a = body_a.pose_a if pose == "a" else body_a.pose_b
         transform_b = body_b.pose_a if pose == "a" else body_b.pose_b
         if transform_a is None or transform_b is None:
