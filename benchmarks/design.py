@@ -106,10 +106,25 @@ class Timing:
     levers: int = 0
     fabrication_problems: int = 0
     cpu_ms: float = float("nan")
+    verify_anew_ms: float = float("nan")
 
     @property
     def total_ms(self) -> float:
         return self.design_ms + self.verify_ms
+
+    @property
+    def total_anew_ms(self) -> float:
+        """Design + verify with verify's work done anew, as ``chacra verify`` of the file in a new process."""
+        return self.design_ms + self.verify_anew_ms
+
+
+def _forgotten(function):
+    """``function`` run with no verification remembered (:func:`chacra.verify` remembers its last reports: the
+    design's own check answers the verify of its result)."""
+    import sys
+
+    getattr(sys.modules["chacra.analysis.verify"], "_remembered", {}).clear()
+    return function()
 
 
 def _milliseconds(function) -> tuple[float, object]:
@@ -125,7 +140,7 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
     first = design_first + verify_first
     # a slow case gets fewer repeats (at least one): the budget bounds the whole case
     count = max(1, min(repeats, int(budget_s * 1e3 // max(first, 1e-3))))
-    designs, verifies, unfabricated, searches, cpus = [], [], [], [], []
+    designs, verifies, unfabricated, searches, cpus, anew = [], [], [], [], [], []
     for _ in range(count):
         cpu = time.process_time()
         elapsed, mechanism = _milliseconds(lambda: chacra.design(character, allow_unbuildable=True))
@@ -133,6 +148,7 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
         elapsed, report = _milliseconds(lambda: chacra.verify(mechanism, character))
         verifies.append(elapsed)
         cpus.append((time.process_time() - cpu) * 1e3)
+        anew.append(_milliseconds(lambda: _forgotten(lambda: chacra.verify(mechanism, character)))[0])
         unfabricated.append(_milliseconds(lambda: synthesis_design(character, allow_unbuildable=True))[0])
         searches.append(_milliseconds(lambda: synthesize(character))[0])
     # allow_unbuildable: a chain too floppy to drive is refused without it (timed by time_answer)
@@ -141,7 +157,7 @@ def time_case(name: str, character, repeats: int, budget_s: float) -> Timing:
     return Timing(name, len(character.components), statistics.median(designs), statistics.median(verifies),
                   statistics.median(unfabricated), statistics.median(searches), first, count, bool(report.ok),
                   built.shortest_arm_mm, len(built.levers), len(check.problems) if check is not None else 0,
-                  statistics.median(cpus))
+                  statistics.median(cpus), statistics.median(anew))
 
 
 @dataclass(frozen=True)
@@ -216,9 +232,9 @@ def _verdict(value: float, target: float) -> str:
 
 
 def _print_table(timings: list[Timing]) -> None:
-    header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'d+v':>9}{'cpu':>8}{'d+v/part':>10}{'no fab':>9}"
+    header = (f"{'case':<16}{'parts':>6}{'design':>9}{'verify':>9}{'anew':>8}{'d+v':>9}{'cpu':>8}{'d+v/part':>10}{'no fab':>9}"
               f"{'search':>9}{'first':>9}{'runs':>6}{'arm mm':>8}{'levers':>7}{'fab':>5}  {'ok':<4}"
-              f"target (design + verify + layout)")
+              f"target (design + verify + layout; then with verify anew)")
     print(header)
     print("-" * len(header))
     for t in timings:
@@ -226,8 +242,10 @@ def _print_table(timings: list[Timing]) -> None:
         # chacra.synthesis.design verifies what it builds: "no fab" is design + verify; the
         # fabrication layout (layers, physical parts) is a later stage, timed in "design"
         # issue 10: the targets include the fabrication layout (d+v = chacra.design + chacra.verify)
-        note = _verdict(t.total_ms, target) if target is not None else ""
-        print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.total_ms:>9.1f}{t.cpu_ms:>8.1f}"
+        note = (f"{_verdict(t.total_ms, target)}; anew {t.total_anew_ms:.1f} "
+                f"{'PASS' if t.total_anew_ms <= target else 'FAIL'}") if target is not None else ""
+        print(f"{t.name:<16}{t.parts:>6}{t.design_ms:>9.1f}{t.verify_ms:>9.1f}{t.verify_anew_ms:>8.1f}"
+              f"{t.total_ms:>9.1f}{t.cpu_ms:>8.1f}"
               f"{t.total_ms / t.parts:>10.2f}{t.unfabricated_ms:>9.1f}{t.synthesize_ms:>9.1f}{t.first_ms:>9.1f}"
               f"{t.repeats:>6}{t.shortest_arm_mm:>8.2f}{t.levers:>7}{t.fabrication_problems:>5}  "
               f"{'yes' if t.ok else 'NO':<4}{note}")
@@ -275,6 +293,8 @@ def main(argv: list[str] | None = None) -> int:
           "verify = chacra.verify of the result;")
     print("no fab = chacra.synthesis.design (the same without the fabrication layout); search = synthesize alone;")
     print("cpu = CPU time of design + verify in this process (less sensitive to the load than the wall-clock figures);")
+    print("anew = chacra.verify of the result with no report remembered (chacra.verify remembers its last reports, so "
+          "the design's own check answers the verify after it; anew is what chacra verify of the file does alone)")
     print("every run passes allow_unbuildable=True: a chain too floppy to drive is designed anyway (its answer "
           "without it, the refusal, is timed below)")
     print()
