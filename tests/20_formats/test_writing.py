@@ -43,6 +43,7 @@ def assert_same_character(first: Character, second: Character):
 def assert_same_mechanism(first: Mechanism, second: Mechanism):
     assert (first.character, first.ground, first.motor) == (second.character, second.ground, second.motor)
     assert first.gears == second.gears and first.hardware == second.hardware
+    assert first.out_of_phase == second.out_of_phase
     assert len(first.bodies) == len(second.bodies)
     for one, other in zip(first.bodies, second.bodies):
         assert (one.id, one.role, one.pose_a, one.pose_b, one.layer, one.name, one.color) == (
@@ -325,3 +326,19 @@ def test_a_wrong_hardware_is_refused_naming_its_key(hardware, message):
     with pytest.raises(FormatError) as raised:
         parse_mechanism(json.dumps(document), "bird.mechanism.json")
     assert str(raised.value) == f"bird.mechanism.json: {message}"
+
+
+def test_the_limbs_out_of_phase_are_written_and_read_back():
+    import dataclasses
+
+    from chacra.errors import FormatError
+
+    shifted = dataclasses.replace(small_mechanism(), out_of_phase=("crank",))
+    document = json.loads(mechanism_to_json(shifted))
+    assert document["out_of_phase"] == ["crank"]
+    assert_same_mechanism(parse_mechanism(mechanism_to_json(shifted)), shifted)
+    assert "out_of_phase" not in json.loads(mechanism_to_json(small_mechanism()))
+    document["out_of_phase"] = ["wing"]
+    with pytest.raises(FormatError) as raised:
+        parse_mechanism(json.dumps(document), "bird.mechanism.json")
+    assert str(raised.value).startswith("bird.mechanism.json: out_of_phase[0]: unknown body 'wing'")

@@ -204,6 +204,14 @@ def test_cli_out_of_phase(tmp_path, capsys):
     assert main(["verify", str(tmp_path / "bird.mechanism.json")]) == 0
     mechanism = str(tmp_path / "bird.mechanism.json")
     assert main(["verify", mechanism, "--character", str(character), "--out-of-phase", "head", "--dynamics"]) == 0
+    # the file names the head as out of phase: verify takes it without being told again
+    assert main(["verify", mechanism, "--character", str(character)]) == 0
+    import json
+    from pathlib import Path
+
+    document = json.loads(Path(mechanism).read_text())
+    assert document.pop("out_of_phase") == ["head"]
+    Path(mechanism).write_text(json.dumps(document))
     assert main(["verify", mechanism, "--character", str(character)]) == 1  # the head is half a turn behind
     capsys.readouterr()
     assert main(["design", str(character), "-o", str(tmp_path / "x.mechanism.json"), "--out-of-phase", "tail"]) == 2

@@ -58,3 +58,18 @@ def test_analyze_takes_the_files_plates(tmp_path, capsys):
     assert main(["analyze", str(written), "--thickness", "4"]) == 0
     four = capsys.readouterr().out
     assert "(3 mm, 0.68 g/cm^3)" in recorded.splitlines()[0] and "(4 mm, 0.68 g/cm^3)" in four.splitlines()[0]
+
+
+def test_the_file_names_its_limbs_out_of_phase_and_verify_takes_them(tmp_path, capsys):
+    from chacra.examples import example
+
+    save(example("ballerina"), tmp_path / "ballerina.chacra.json")
+    written = tmp_path / "ballerina.mechanism.json"
+    assert main(["design", str(tmp_path / "ballerina.chacra.json"), "-o", str(written),
+                 "--out-of-phase", "upper-arm-left"]) == 0
+    capsys.readouterr()
+    assert json.loads(written.read_text())["out_of_phase"] == ["upper-arm-left"]
+    assert load_mechanism(written).out_of_phase == ("upper-arm-left",)
+    # checked against the character with that limb in its pose b, without being told again
+    assert main(["verify", str(written), "--character", str(tmp_path / "ballerina.chacra.json")]) == 0
+    assert capsys.readouterr().out.startswith("ballerina.mechanism.json: valid")

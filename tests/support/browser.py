@@ -12,4 +12,6 @@ def open_built(tab, name: str = "dragon-neck") -> None:
     tab.page.click(f"#gallery [data-example={name}]")
     tab.page.wait_for_function("window.chacra.store.doc.components.length > 0")
     tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")
+    # a bound on waiting, not a speed target: a build on the busy shared machine (CI beside other jobs) has taken
+    # over 15 s once
+    tab.page.wait_for_selector("#build-result:not([data-state=fail])", timeout=60_000)

@@ -145,8 +145,10 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
         check = None
         if fabricate:
             mechanism, check = fabricate_checked(mechanism, fabrication, allow_unbuildable=unbuildable)
-        # the file says what it was made for: export, verify and analyze take the same pins unless told otherwise
-        return dataclasses.replace(mechanism, hardware=hardware), report, check
+        # the file says what it was made for: export, verify and analyze take the same pins (and verify the same
+        # limbs out of phase) unless told otherwise
+        limbs = tuple(options.get("out_of_phase", ()))
+        return dataclasses.replace(mechanism, hardware=hardware, out_of_phase=limbs), report, check
 
     aim = aimed_hardware(hardware)
     if aim is not None:

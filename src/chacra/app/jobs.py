@@ -68,11 +68,12 @@ def verify_files(mechanism_path: str | Path, character_path: str | Path | None =
 
     ``out_of_phase`` names the limbs the mechanism was designed to run half a
     turn out of phase: they are checked against the character with their poses exchanged.
+    Left empty, they are those the file names (``Mechanism.out_of_phase``).
     """
     mechanism = load_mechanism(mechanism_path)
     character = load_character(character_path) if character_path is not None else None
     if character is not None:
-        character = out_of_phase_character(character, out_of_phase)
+        character = out_of_phase_character(character, tuple(out_of_phase) or mechanism.out_of_phase)
     return verify(mechanism, character, steps=steps)
 
 
@@ -82,7 +83,7 @@ def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path
     mechanism = load_mechanism(mechanism_path)
     character = load_character(character_path) if character_path is not None else None
     if character is not None:
-        character = out_of_phase_character(character, out_of_phase)
+        character = out_of_phase_character(character, tuple(out_of_phase) or mechanism.out_of_phase)
     return verify_dynamics(mechanism, character)
 
 

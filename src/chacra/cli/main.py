@@ -73,7 +73,8 @@ def build_parser() -> argparse.ArgumentParser:
     verify.add_argument("--character", help="the .chacra.json file it was built for")
     verify.add_argument("--steps", type=_steps, default=360, help="motor steps per revolution (default 360)")
     verify.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
-                        help="a limb the mechanism runs half a turn out of phase (as given to design)")
+                        help="a limb the mechanism runs half a turn out of phase (as given to design; default the "
+                             "limbs the file names)")
     verify.add_argument("--dynamics", action="store_true",
                         help="also drive it in a physics engine (MuJoCo) and check it still reaches pose B")
     verify.add_argument("--allow-unbuildable", action="store_true",

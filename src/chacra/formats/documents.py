@@ -255,6 +255,7 @@ class MechanismDocument(_Document):
     gears: list[GearDocument] = Field(default_factory=list)
     motor: MotorDocument
     hardware: HardwareDocument | None = None
+    out_of_phase: list[Identifier] = Field(default_factory=list)
 
 
 class MotionDocument(_Document):

@@ -737,6 +737,8 @@ def _check_mechanism(document: MechanismDocument, source: str) -> None:
         if gear.ratio == 0:
             raise FormatError(source, f"gears[{index}].ratio", "a gear ratio must not be 0")
     _check_motor(document, joints, source)
+    for index, limb in enumerate(document.out_of_phase):
+        _check_known(limb, bodies, f"out_of_phase[{index}]", "body", source)
 
 
 def _check_joint(joint: JointDocument, path: str, bodies: dict[str, int], source: str) -> None:
@@ -770,6 +772,7 @@ def _mechanism(document: MechanismDocument, source: str) -> Mechanism:
         gears=tuple(GearPair(gear.joint_a, gear.joint_b, float(gear.ratio)) for gear in document.gears),
         motor=document.motor.joint,
         hardware=None if document.hardware is None else _hardware(document.hardware, source),
+        out_of_phase=tuple(document.out_of_phase),
     )
 
 

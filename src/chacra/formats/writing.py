@@ -88,6 +88,8 @@ def mechanism_to_json(mechanism: Mechanism) -> bytes:
         "gears": [_gear(gear) for gear in mechanism.gears],
         "motor": {"joint": mechanism.motor},
     }
+    if mechanism.out_of_phase:
+        document["out_of_phase"] = list(mechanism.out_of_phase)
     if mechanism.hardware is not None:
         hardware = mechanism.hardware
         document["hardware"] = {"pin": hardware.pin, "hole": hardware.hole, "wall": hardware.wall,

@@ -80,6 +80,9 @@ class Mechanism:
     hardware : Hardware or None
         The pins, holes and plates it was designed and laid out for (None when the file does not say):
         export, verify and analyze take them unless told otherwise.
+    out_of_phase : tuple of str
+        The limbs (parts joined to the ground) designed to run half a turn out of phase: they start in their
+        character's pose b. Verify checks them so unless told otherwise.
     """
 
     character: str
@@ -89,6 +92,7 @@ class Mechanism:
     gears: tuple[GearPair, ...]
     motor: str
     hardware: Hardware | None = None
+    out_of_phase: tuple[str, ...] = ()
 
     def body(self, body_id: str) -> Body:
         for body in self.bodies:
