@@ -20,6 +20,7 @@ from chacra.examples import example
 from chacra.geometry import Transform
 from chacra.model import Character, Component, Connection
 from chacra.synthesis import DesignOptions, synthesize
+from chacra.hardware import DEFAULT_HARDWARE
 
 
 def rect(x0, y0, x1, y1):
@@ -184,6 +185,10 @@ def test_geared_limbs_that_clash(monkeypatch):
     assert error.parent == character.root
     assert error.reason == "no crank for this limb can be geared to the motor without two gears clashing"
     assert error.hint == "move the limbs' joints apart on the root"
+    # with pins thicker than the defaults, thinner ones are named too
+    with pytest.raises(DesignError) as raised:
+        synthesize(character, DesignOptions(hardware=DEFAULT_HARDWARE.with_options(pin=4.0, hole=4.2)))
+    assert str(raised.value).endswith("move the limbs' joints apart on the root, or use thinner pins (--pin, now 4 mm)")
 
 
 # ------------------------------------------------------------------ the self-check

@@ -1269,8 +1269,11 @@ class _Designer:
                     structure, limbs = trial, limbs + [limb]
                     break
             else:
+                # thicker pins than the defaults need larger bosses and gears: thinner ones may fit
+                thinner = (f", or use thinner pins ({{pin}}, now {self.hardware.pin:g} mm)"
+                           if self.hardware.pin > DEFAULT_HARDWARE.pin else "")
                 self.fail(connection, "no crank for this limb can be geared to the motor without two gears "
-                                      "clashing", "move the limbs' joints apart on the root")
+                                      "clashing", "move the limbs' joints apart on the root" + thinner)
                 return None
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
