@@ -123,7 +123,7 @@ def _forgotten(function):
     design's own check answers the verify of its result)."""
     import sys
 
-    getattr(sys.modules["chacra.analysis.verify"], "_remembered", {}).clear()
+    getattr(sys.modules["chacra.analysis.verify"], "forget_reports", lambda: None)()  # older code remembers none
     return function()
 
 

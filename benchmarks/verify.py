@@ -114,7 +114,7 @@ def _cached_search():
 def _forgotten(function):
     """``function`` run with no verification remembered (:func:`chacra.verify` remembers its last reports)."""
     def run():
-        getattr(verify_module, "_remembered", {}).clear()
+        getattr(verify_module, "forget_reports", lambda: None)()  # (older code, --against: nothing remembered)
         return function()
 
     return run

@@ -253,7 +253,7 @@ def test_a_check_against_the_same_character_is_remembered(mechanism_document, sh
     import dataclasses
     import sys
 
-    sys.modules["chacra.analysis.verify"]._remembered.clear()
+    sys.modules["chacra.analysis.verify"].forget_reports()
     first = parse_mechanism(json.dumps(mechanism_document), "m.json")
     report = verify(first, shared_character)
     layered = dataclasses.replace(first, bodies=tuple(dataclasses.replace(b, layer=k) for k, b in
@@ -285,10 +285,10 @@ def test_the_bracketed_singular_value_is_that_of_every_svd(name, monkeypatch):
     mechanism = chacra.design(character, fabricate=False)
     columns = 3 * (len(mechanism.bodies) - 1)
     assert module._BRACKETED_FROM <= columns <= module._BRACKETED_UP_TO  # the brackets are used
-    module._remembered.clear()
+    module.forget_reports()
     bracketed = verify(mechanism, character)
     monkeypatch.setattr(module, "_bracketed", lambda system, states: None)
-    module._remembered.clear()
+    module.forget_reports()
     every = verify(mechanism, character)
     assert (bracketed.smallest_singular_value, bracketed.smallest_singular_value_motor_deg) == (
         every.smallest_singular_value, every.smallest_singular_value_motor_deg)
@@ -303,7 +303,7 @@ def test_a_verification_knows_validity_first_and_gives_the_report_when_asked(mec
     from chacra.analysis.verify import verification
 
     module = sys.modules["chacra.analysis.verify"]
-    module._remembered.clear()
+    module.forget_reports()
     valid = verification(shared_mechanism, shared_character)
     assert valid.ok and valid._report is None  # not worked out yet
     assert valid.tolerance_mm == pytest.approx(verify(shared_mechanism, copy.copy(shared_character)).tolerance_mm)

@@ -25,7 +25,7 @@ from chacra.kinematics.trace import DyadMargin, Trace
 from chacra.model import Character, Finding, Mechanism
 from chacra.tolerances import POSE_B_ABSOLUTE, POSE_B_RELATIVE, SINGULAR_VALUE
 
-__all__ = ["Verification", "VerifyReport", "verification", "verify", "pose_b_tolerance"]
+__all__ = ["Verification", "VerifyReport", "forget_reports", "verification", "verify", "pose_b_tolerance"]
 
 _SINGULAR_SAMPLES = 36  # motor angles at which the Jacobian's smallest singular value is measured
 _FRAME_TOLERANCE = 1e-6  # mm / degrees: a component's pose A must match the character's this closely
@@ -355,6 +355,13 @@ def _bracketed(system, states: np.ndarray) -> np.ndarray | None:
 _REMEMBERED = 4
 _remembered: OrderedDict = OrderedDict()
 _remembering = threading.Lock()
+
+
+def forget_reports() -> None:
+    """Drop the reports :func:`verify` remembers: the next check of any mechanism is worked out anew (for
+    benchmarks that time the work, and tests that check it)."""
+    with _remembering:
+        _remembered.clear()
 
 
 def _arrays(*arrays) -> tuple:

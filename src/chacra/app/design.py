@@ -160,14 +160,15 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
         raise blame(character, error, seed=seed, min_transmission_deg=min_transmission) from None
     except UnbuildableError as error:
         first = error
-    for other in range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1):
+    others = tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1))
+    for other in others:
         with contextlib.suppress(DesignError, UnbuildableError):
             mechanism, report, check = attempt(hardware, other, False)
             problem = first.problems[0]
             note = (f"the design of seed {seed} cannot be laid out for cutting (first problem: {problem.subject}), "
                     f"so chacra used seed {other} (give that seed to get this design again)")
             return mechanism, dataclasses.replace(report, notes=report.notes + (note,)), check
-    raise first.with_seeds_tried(tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1)))
+    raise first.with_seeds_tried(others)
 
 
 def aimed_hardware(hardware: Hardware) -> Hardware | None:

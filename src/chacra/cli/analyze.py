@@ -53,11 +53,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                          help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
 
 
-def _check(arguments: argparse.Namespace) -> None:
-    """Every option in range, or a FormatError naming it; a hole not given follows the pin."""
-    from chacra.cli.hardware import fill_hardware, recorded_hardware
+def _check(arguments: argparse.Namespace, recorded) -> None:
+    """Every option in range, or a FormatError naming it; the pins and plate not given are ``recorded`` (the
+    file's :class:`chacra.hardware.Hardware`, or None: the defaults); a hole not given follows the pin."""
+    from chacra.cli.hardware import fill_hardware
 
-    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
+    fill_hardware(arguments, recorded)
     if arguments.hole is None:
         arguments.hole = default_hole(arguments.pin)
     for option in ("thickness", "density", "pin", "hole", "modulus"):
@@ -75,14 +76,16 @@ def _check(arguments: argparse.Namespace) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Run ``chacra analyze``; returns the exit code."""
-    from chacra.app.analysis import analyze_file
+    from chacra.app.analysis import analyze
+    from chacra.formats.files import load_mechanism
     from chacra.hardware import HardwareError
 
-    _check(arguments)
+    mechanism = load_mechanism(arguments.mechanism)  # read once: its hardware, then its parts
+    _check(arguments, mechanism.hardware)
     try:
-        analysis = analyze_file(arguments.mechanism, thickness=arguments.thickness, density=arguments.density,
-                                friction=arguments.friction, pin=arguments.pin, hole=arguments.hole,
-                                steps=arguments.steps, modulus=arguments.modulus)
+        analysis = analyze(mechanism, thickness=arguments.thickness, density=arguments.density,
+                           friction=arguments.friction, pin=arguments.pin, hole=arguments.hole,
+                           steps=arguments.steps, modulus=arguments.modulus)
     except HardwareError as error:
         raise FormatError(f"--{error.field}", "", error.reason) from None
     if arguments.json:

@@ -8,7 +8,7 @@ import re
 import sys
 
 from chacra.errors import FormatError
-from chacra.cli.hardware import add_hardware_options, fill_hardware, recorded_hardware
+from chacra.cli.hardware import add_hardware_options, fill_hardware
 from chacra.hardware import default_hole
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
@@ -100,12 +100,14 @@ def settings_from_arguments(arguments: argparse.Namespace):
 
 def run(arguments: argparse.Namespace) -> int:
     """Run ``chacra export``; returns the exit code."""
-    from chacra.app.export import export_to_directory
+    from chacra.app.export import export_mechanism
+    from chacra.formats.files import load_mechanism
 
-    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
+    mechanism = load_mechanism(arguments.mechanism)  # read once: its hardware, then its parts
+    fill_hardware(arguments, mechanism.hardware)
     settings = settings_from_arguments(arguments)
-    report = export_to_directory(arguments.mechanism, arguments.output, settings,
-                                 allow_unbuildable=arguments.allow_unbuildable, paper=arguments.paper)
+    report = export_mechanism(mechanism, arguments.output, settings, allow_unbuildable=arguments.allow_unbuildable,
+                              paper=arguments.paper)
     for problem in report.problems:
         if problem.severity == "error":
             print(f"warning: {problem.describe()}", file=sys.stderr)

@@ -20,6 +20,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, StrictInt, model_validator
 from pydantic_core import PydanticCustomError
 
+from chacra.hardware import DEFAULT_HARDWARE
+
 __all__ = [
     "CHARACTER_FORMAT",
     "MECHANISM_FORMAT",
@@ -233,11 +235,11 @@ class MotorDocument(_Document):
 class HardwareDocument(_Document):
     """The pins, holes and plates a mechanism was designed for (mm); a key left out takes the default."""
 
-    pin: Number = 3.0
-    hole: Number | None = None  # the pin and 0.2 mm of clearance
-    wall: Number = 2.0
-    rim: Number = 1.5
-    thickness: Number = 4.0
+    pin: Number = DEFAULT_HARDWARE.pin
+    hole: Number | None = None  # the pin and the defaults' clearance (chacra.hardware.default_hole)
+    wall: Number = DEFAULT_HARDWARE.wall
+    rim: Number = DEFAULT_HARDWARE.rim
+    thickness: Number = DEFAULT_HARDWARE.thickness
 
 
 class MechanismDocument(_Document):
