@@ -25,6 +25,7 @@ from chacra.geometry import regular_samples
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
+from chacra.synthesis.batches import ranked_batches
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
 from chacra.synthesis.dyads import circle_meet, meet_rotor, side_of
@@ -1129,46 +1130,54 @@ class _Designer:
     def rocker_options(self, component: str, placement: Placement, pose_b_index: int):
         """The rockers worth trying on ``component`` with their children's candidates, best first.
 
-        For each safety angle (``alpha_deg`` first), pair of propagator pivots and side, the
-        children's best candidates; ranked by the shortest arm of the worst child (up to a comfortable
-        length), then by the moment arm. Further angles and pivots are tried only while no option is
-        comfortable.
+        For each safety angle (``alpha_deg`` first), pair of propagator pivots and side
+        (:meth:`rockers_of`), the children's best candidates; ranked by the shortest arm of the worst
+        child (up to a comfortable length), then by the moment arm. Options are ranked in batches of
+        :data:`_OPTIONS_BATCH` (:func:`chacra.synthesis.batches.ranked_batches`: those whose children
+        find no candidate do not count, and a batch ends early with an option good enough); the next
+        batch is looked at only when the caller asks for more (when the children's own subtrees fail).
+        Finding the children's candidates is most of the search's time, and a rocker's own bars bound
+        what its option can be worth, so an option is evaluated only when the ranking needs it.
 
         Yields
         ------
         (Placement, Rocker, list of candidate lists)
-            The placement carries the rocker's pivot. Options are evaluated lazily: as soon as one
-            is good enough, the ones found so far are yielded best first, and the search goes on
-            only if the caller asks for more (when the children's own subtrees fail).
+            The placement carries the rocker's pivot.
         """
         children = self.character.children(component)
-        batch = []
         comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-        satisfied = _SATISFIED * self.hardware.min_hole_distance
 
-        def ranked(options):
-            options.sort(key=lambda option: (-option[0][0], -option[0][1], option[1]))
-            return [(pivoted, rocker, candidates) for _, _, pivoted, rocker, candidates in options]
+        def worth(rocker: Rocker, worst: float) -> float:
+            return min(worst, comfortable) - _LEVER_COST * sum(rocker.levers)
 
+        def bound(option) -> tuple[float, float]:  # the children's arms are no longer than the bars, at best
+            propagator = option[1].propagator
+            return worth(option[1], min(propagator.length_m, propagator.length_n)), propagator.moment_arm
+
+        def evaluate(option):
+            pivoted, rocker = option
+            candidates = [self.arm_placements(c, pivoted, rocker, pose_b_index) for c in children]
+            if not all(candidates):
+                return None
+            propagator = rocker.propagator
+            worst = min(min(c[0].shortest_arm for c in candidates), propagator.length_m, propagator.length_n)
+            return worth(rocker, worst), candidates
+
+        for (pivoted, rocker), candidates in ranked_batches(
+                self.rockers_of(component, placement, pose_b_index), evaluate, bound, _OPTIONS_BATCH,
+                _SATISFIED * self.hardware.min_hole_distance):
+            yield pivoted, rocker, candidates
+
+    def rockers_of(self, component: str, placement: Placement, pose_b_index: int):
+        """The part's rockers in the order they are tried: for each safety angle (``alpha_deg`` first), pair
+        of propagator pivots (most promising first) and side. Yields (placement with the rocker's pivot, Rocker)."""
         for alpha in self.options.alphas():
             for pivot, anchor, levers in self.propagator_pivots(component, placement, pose_b_index, alpha):
                 pivoted = dataclasses.replace(placement, rocker_pivot=pivot)
                 for side in (1.0, -1.0):
                     rocker = self.rocker(pivoted, side, pose_b_index, alpha, anchor, levers)
-                    if rocker is None:
-                        continue
-                    candidates = [self.arm_placements(c, pivoted, rocker, pose_b_index) for c in children]
-                    if not all(candidates):
-                        continue
-                    worst = min(min(c[0].shortest_arm for c in candidates), rocker.propagator.length_m,
-                                rocker.propagator.length_n)
-                    value = min(worst, comfortable) - _LEVER_COST * sum(levers)
-                    batch.append(((value, rocker.propagator.moment_arm), len(batch), pivoted, rocker, candidates))
-                    if value >= satisfied or len(batch) >= _OPTIONS_BATCH:
-                        # good enough, or enough to choose from: try these before looking further
-                        yield from ranked(batch)
-                        batch = []
-        yield from ranked(batch)
+                    if rocker is not None:
+                        yield pivoted, rocker
 
     def subtree(self, component: str, placement: Placement, structure: Structure) -> Placement | None:
         """Place every connection below ``component`` (reached through ``placement``).
