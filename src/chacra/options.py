@@ -183,3 +183,14 @@ def check_together(chosen: dict[str, Any], source: str = "options") -> None:
     if low > high:
         largest = flag("alpha_max") if source == "--" else "the largest safety angle"
         raise FormatError(*_name("alpha_min", source), f"must not be above {largest} ({high:g}°), got {low:g}")
+    alpha = chosen.get("alpha")
+    if alpha is not None and not low <= alpha <= high:
+        # a rocker is tried with alpha first: outside the range it would widen the range asked for
+        above = alpha > high
+        bound_key = "alpha_max" if above else "alpha_min"
+        if source == "--":
+            bound = flag(bound_key)
+        else:
+            bound = "the largest safety angle" if above else "the smallest safety angle"
+        raise FormatError(*_name("alpha", source), f"must not be {'above' if above else 'below'} {bound} "
+                                                   f"({high if above else low:g}°), got {alpha:g}")

@@ -54,6 +54,20 @@ def test_a_range_upside_down(source, message):
     assert str(error.value) == message
 
 
+@pytest.mark.parametrize("chosen, source, message", [
+    ({"alpha": 45.0, "alpha_max": 40.0}, "options", "options: alpha: must not be above the largest safety angle (40°), got 45"),
+    ({"alpha": 45.0, "alpha_max": 40.0}, "--", "--alpha: must not be above --alpha-max (40°), got 45"),
+    ({"alpha": 22.0, "alpha_min": 25.0}, "options", "options: alpha: must not be below the smallest safety angle (25°), got 22"),
+    ({"alpha": 22.0, "alpha_min": 25.0}, "--", "--alpha: must not be below --alpha-min (25°), got 22"),
+])
+def test_the_first_safety_angle_lies_in_the_range(chosen, source, message):
+    """A rocker is tried with alpha first: outside the range asked for it would silently widen it."""
+    with pytest.raises(FormatError) as error:
+        check_together(chosen, source)
+    assert str(error.value) == message
+    check_together({**chosen, "alpha": 30.0}, source)  # inside: accepted
+
+
 def test_a_hole_no_larger_than_its_pin_names_the_option_of_each():
     with pytest.raises(FormatError) as error:
         check_together({"pin": 5.0, "hole": 3.2}, "--")

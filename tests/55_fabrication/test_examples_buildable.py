@@ -59,4 +59,4 @@ def test_verify_checks_a_file_for_the_pins_it_was_designed_for(tmp_path, capsys)
         "chain.mechanism.json: moves as designed, but its parts cannot be cut and assembled as laid out "
         "(the problems above)")
     assert main(["verify", str(mechanism), "--pin", "-1"]) == 2
-    assert capsys.readouterr().err.splitlines()[-1] == "error: --pin: must be more than 0 mm, got -1"
+    assert capsys.readouterr().err.splitlines()[-1] == "error: --pin: must be from 1 mm to 10 mm, got -1"

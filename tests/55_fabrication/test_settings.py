@@ -30,7 +30,7 @@ def test_no_kerf_compensation():
     ({"pin": 3.0, "hole": 3.0}, "hole: must be larger than the pin (3 mm) to turn on it, got 3"),
     ({"colours": "neon"}, "colours: must be one of default, boxes, got 'neon'"),
     ({"check_steps": 5}, "check_steps: must be a whole number of at least 12, got 5"),
-    ({"sheet_width": 8, "sheet_height": 8}, "sheet_margin: leaves no room on a 8 x 8 mm sheet"),
+    ({"sheet_width": 8, "sheet_height": 8}, "sheet_margin: the 5 mm margins leave no room on a 8 x 8 mm sheet"),
 ])
 def test_invalid_settings_name_the_setting(changes, message):
     with pytest.raises(ValueError) as caught:

@@ -83,10 +83,10 @@ def test_the_report(files, capsys):
 
 
 @pytest.mark.parametrize("arguments, message", [
-    (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) for the parts to turn, got 2.9"),
-    (["--pin", "3.2", "--hole", "3.2"],
-     "error: --hole: must be larger than the pin (3.2 mm) for the parts to turn, got 3.2"),
-    (["--thickness", "0"], "error: --thickness: must be more than 0, got 0"),
+    (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.9"),
+    (["--pin", "3.2", "--hole", "3.2"], "error: --hole: must be larger than the pin (3.2 mm) to turn on it, got 3.2"),
+    (["--thickness", "0"], "error: --thickness: must be from 1 mm to 20 mm, got 0"),
+    (["--pin", "0.5"], "error: --pin: must be from 1 mm to 10 mm, got 0.5"),
     (["--density", "-1"], "error: --density: must be more than 0, got -1"),
     (["--modulus", "nan"], "error: --modulus: must be more than 0, got nan"),
     (["--friction", "-0.1"], "error: --friction: must be at least 0, got -0.1"),

@@ -48,7 +48,7 @@ def barely_turning() -> Character:
 
 
 SHORT_ARM = ("error: connection a -> b: it turns 3 degrees, and with 3 mm pins in 3.2 mm holes no arm reaches the "
-             "5.2 mm two holes need (1.2 mm at best); it needs at least 13 degrees or a part about 4.1 times longer")
+             "5.2 mm two holes need (2.3 mm at best); it needs at least 7 degrees or a part about 2.3 times longer")
 
 
 def run(folder, *arguments, timeout=180):
@@ -92,8 +92,10 @@ def test_without_levers_the_message_offers_them(tmp_path, capsys, monkeypatch):
     barely_turning().save("three.chacra.json")
     code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--no-levers"], capsys)
     assert code == 1
-    assert err.splitlines() == [SHORT_ARM[:-len(" or a part about 4.1 times longer")]
-                                + ", a part about 4.1 times longer, or levers (drop --no-levers)"]
+    # without levers the best arm is shorter, and the fixes larger
+    assert err.splitlines() == [SHORT_ARM.replace("(2.3 mm at best); it needs at least 7 degrees or a part about 2.3 "
+                                                  "times longer", "(2.0 mm at best); it needs at least 8 degrees, a "
+                                                  "part about 2.5 times longer, or levers (drop --no-levers)")]
     assert not (tmp_path / "three.mechanism.json").exists()
 
 
@@ -103,15 +105,26 @@ def test_allow_unbuildable_writes_the_best_design_with_its_problems(tmp_path, ca
     code, out, err = cli(["design", "three.chacra.json", "-o", "three.mechanism.json", "--allow-unbuildable"],
                          capsys)
     assert code == 0, err
-    warnings = err.splitlines()
-    assert warnings and all(line.startswith("warning: part ") for line in warnings)
-    assert "less than the 5.2 mm that 3 mm pins in 3.2 mm holes need" in warnings[0]
-    # the synthesis's problems, then the fabrication check's (the same holes, seen on the parts as cut)
-    problems = [line.strip() for line in out.splitlines() if line.strip().startswith("problem: ")]
-    assert [p.removeprefix("problem: ") for p in problems] == [w.removeprefix("warning: ") for w in warnings[:1]]
-    assert any("they merge into one" in line for line in warnings[1:])
+    # each problem once: the fabrication check's, on the parts as cut (the synthesis saw the same holes),
+    # and one warning where errors go
+    assert err.splitlines() == ["warning: three.mechanism.json is written with 4 problems (listed above): its parts "
+                                "cannot all be cut and assembled as they are"]
+    assert not any(line.strip().startswith(("problem: ", "warning: ")) for line in out.splitlines())
+    walls = [line for line in out.splitlines() if "they merge into one" in line]
+    assert walls and all(out.count(line) == 1 for line in walls)
     assert "  fabrication: 4 problem(s)" in out
     assert out.splitlines()[-1] == "wrote three.mechanism.json"
+    # without the layout, the synthesis's problems: each once, beside its connection
+    code, out, err = cli(["design", "three.chacra.json", "-o", "bare.mechanism.json", "--allow-unbuildable",
+                          "--no-fabricate"], capsys)
+    assert code == 0, err
+    warnings = [line.strip() for line in out.splitlines() if line.strip().startswith("warning: ")]
+    assert warnings and len(set(warnings)) == len(warnings)
+    assert "less than the 5.2 mm that 3 mm pins in 3.2 mm holes need" in warnings[0]
+    assert "problem: " not in out
+    assert err.splitlines() == [f"warning: bare.mechanism.json is written with {len(warnings)} problem"
+                                f"{'s' if len(warnings) > 1 else ''} (listed above): its parts cannot all be cut "
+                                "and assembled as they are"]
     assert isinstance(load(tmp_path / "three.mechanism.json"), Mechanism)
 
 
@@ -141,10 +154,13 @@ def test_design_takes_the_hardware_of_export_and_the_file_exports_with_it(tmp_pa
 
 
 @pytest.mark.parametrize("options, message", [
-    (["--pin", "-1"], "error: --pin: must be more than 0 mm, got -1"),
+    (["--pin", "-1"], "error: --pin: must be from 1 mm to 10 mm, got -1"),
+    (["--pin", "0"], "error: --pin: must be from 1 mm to 10 mm, got 0"),
     (["--hole", "2.9"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.9"),
     (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
-    (["--thickness", "0"], "error: --thickness: must be more than 0 mm, got 0"),
+    (["--thickness", "0"], "error: --thickness: must be from 1 mm to 20 mm, got 0"),
+    (["--alpha", "45", "--alpha-max", "40"], "error: --alpha: must not be above --alpha-max (40°), got 45"),
+    (["--alpha", "22", "--alpha-min", "25"], "error: --alpha: must not be below --alpha-min (25°), got 22"),
     (["--alpha-max", "95"], "error: --alpha-max: must be from 20° to 80°, got 95"),
     (["--pin", "0.5"], "error: --pin: must be from 1 mm to 10 mm, got 0.5"),
     (["--thickness", "25"], "error: --thickness: must be from 1 mm to 20 mm, got 25"),

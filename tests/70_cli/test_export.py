@@ -85,9 +85,10 @@ def test_no_kerf(bird, tmp_path):
 @pytest.mark.parametrize("options, message", [
     (["--sheet", "600by400"], "error: --sheet: expected WIDTHxHEIGHT in mm, e.g. 600x400, got '600by400'"),
     (["--sheet", "0x400"], "error: --sheet: both sides must be more than 0 mm, got '0x400'"),
-    (["--thickness", "0"], "error: --thickness: must be more than 0 mm, got 0"),
+    (["--thickness", "0"], "error: --thickness: must be from 1 mm to 20 mm, got 0"),
+    (["--sheet", "10x10"], "error: --sheet: the 5 mm margins leave no room on a 10 x 10 mm sheet"),
     (["--kerf", "-1"], "error: --kerf: must be at least 0 mm, got -1"),
-    (["--pin", "3", "--hole", "2.5"], "error: --hole: must be larger than the pin (3 mm) for the parts to turn, got 2.5"),
+    (["--pin", "3", "--hole", "2.5"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.5"),
     (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
     (["--kerf", "4"], "error: --kerf: must be less than the hole (3.2 mm), got 4"),
 ])

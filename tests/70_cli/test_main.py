@@ -823,6 +823,9 @@ def test_repro_files_are_refused_by_every_command(tmp_path, name, reason):
 @pytest.mark.parametrize(("arguments", "message"), [
     (["design", CHARACTER, "-o", "x.json", "--seed", "-1"], "argument --seed: must be a whole number from 0 to 4294967295, got -1"),
     (["design", CHARACTER, "-o", "x.json", "--seed", str(2**32)], "argument --seed: must be a whole number from 0 to 4294967295"),
+    (["design", CHARACTER, "-o", "x.json", "--pin", "x"], "error: argument --pin: expected a number, got 'x'"),
+    (["export", MECHANISM, "-o", "x.json", "--thickness", "thick"],
+     "error: argument --thickness: expected a number, got 'thick'"),
     (["verify", MECHANISM, "--steps", "1000000000000"], "argument --steps: must be a whole number from 1 to 100,000, got 1000000000000"),
     (["simulate", MECHANISM, "-o", "x", "--steps", "100001"], "argument --steps: must be a whole number from 1 to 100,000"),
     (["design", CHARACTER, "-o", ""], "error: -o: the output name is empty"),
@@ -918,3 +921,29 @@ def test_a_reader_that_goes_away_gets_no_error_line():
     error = process.stderr.read().decode()
     assert process.wait(timeout=120) == 1
     assert error == ""
+
+
+# ------------------------------------------------------------ -o naming a folder
+
+
+def test_an_output_folder_gets_the_files_usual_name(folder, capsys, monkeypatch):
+    """As cp does: -o naming a folder (that exists, or ending in a slash) writes the usual name into it."""
+    monkeypatch.chdir(folder)
+    (folder / "kept").mkdir()
+    code, out, _ = cli(["examples", "nodding-bird", "-o", "kept"], capsys)
+    assert code == 0 and out.splitlines() == [f"wrote {os.path.join('kept', 'nodding-bird.chacra.json')}"]
+    code, out, _ = cli(["examples", "Nodding bird", "-o", "new/"], capsys)
+    assert code == 0 and (folder / "new" / "nodding-bird.chacra.json").is_file()
+    code, out, err = cli(["design", CHARACTER, "-o", "designs/", "--no-fabricate"], capsys)
+    assert code == 0, err
+    assert out.splitlines()[-1] == f"wrote {os.path.join('designs/', 'two-links.mechanism.json')}"
+    assert (folder / "designs" / "two-links.mechanism.json").is_file()
+    assert not (folder / "designs.json").exists()
+
+
+def test_an_output_folder_inside_a_file_is_refused(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["design", CHARACTER, "-o", f"{CHARACTER}/"], capsys)
+    assert code == 2
+    assert err.splitlines() == [f"error: {CHARACTER}/: cannot be the folder to write into: it is a file; "
+                                "choose another -o"]

@@ -7,17 +7,11 @@ import json
 import math
 from pathlib import Path
 
+from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments, number
+from chacra.cli.printing import print_design
 from chacra.errors import FormatError
-from chacra.hardware import DEFAULT_HARDWARE, default_hole
 
 __all__ = ["add_parser", "design_within_torque", "motor_line", "run"]
-
-
-def _number(text: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
 
 
 def _whole(text: str) -> int:
@@ -37,39 +31,29 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                     "the clearance of the pins lets every part wander.")
     analyze.add_argument("mechanism", help="a .mechanism.json file")
     analyze.add_argument("--json", action="store_true", help="print the analysis as one JSON object")
-    analyze.add_argument("--thickness", type=_number, default=None, metavar="MM",
-                         help=f"plate thickness in mm (default the file's, else {DEFAULT_HARDWARE.thickness:g})")
-    analyze.add_argument("--density", type=_number, default=0.68, metavar="G_CM3",
+    analyze.add_argument("--density", type=number, default=0.68, metavar="G_CM3",
                          help="plate density in g/cm^3 (default 0.68, birch plywood)")
-    analyze.add_argument("--friction", type=_number, default=0.3, metavar="MU",
+    analyze.add_argument("--friction", type=number, default=0.3, metavar="MU",
                          help="friction coefficient between pins and holes (default 0.3)")
-    analyze.add_argument("--pin", type=_number, default=None, metavar="MM",
-                         help=f"pin diameter in mm (default the file's, else {DEFAULT_HARDWARE.pin:g})")
-    analyze.add_argument("--hole", type=_number, default=None, metavar="MM",
-                         help=f"hole diameter in mm (default the file's, else the pin + {default_hole(0.0):g}, as "
-                              "design and export take it)")
+    add_hardware_options(analyze, "the pins the play and the friction are worked out for (as given to design)",
+                         recorded=True)
     analyze.add_argument("--steps", type=_whole, default=360, help="motor steps per revolution (default 360)")
-    analyze.add_argument("--modulus", type=_number, default=8000.0, metavar="MPA",
+    analyze.add_argument("--modulus", type=number, default=8000.0, metavar="MPA",
                          help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
 
 
 def _check(arguments: argparse.Namespace, recorded) -> None:
     """Every option in range, or a FormatError naming it; the pins and plate not given are ``recorded`` (the
     file's :class:`chacra.hardware.Hardware`, or None: the defaults); a hole not given follows the pin."""
-    from chacra.cli.hardware import fill_hardware
-
     fill_hardware(arguments, recorded)
-    if arguments.hole is None:
-        arguments.hole = default_hole(arguments.pin)
-    for option in ("thickness", "density", "pin", "hole", "modulus"):
+    hardware = hardware_from_arguments(arguments)  # the ranges and words of design, verify and export
+    arguments.pin, arguments.hole, arguments.thickness = hardware.pin, hardware.hole, hardware.thickness
+    for option in ("density", "modulus"):
         value = getattr(arguments, option)
         if not math.isfinite(value) or value <= 0:
             raise FormatError(f"--{option}", "", f"must be more than 0, got {value:g}")
     if not math.isfinite(arguments.friction) or arguments.friction < 0:
         raise FormatError("--friction", "", f"must be at least 0, got {arguments.friction:g}")
-    if arguments.hole <= arguments.pin:
-        raise FormatError("--hole", "", f"must be larger than the pin ({arguments.pin:g} mm) for the parts to turn, "
-                                        f"got {arguments.hole:g}")
     if arguments.steps < 1:
         raise FormatError("--steps", "", f"must be a whole number of at least 1, got {arguments.steps}")
 
@@ -117,7 +101,6 @@ def design_within_torque(arguments: argparse.Namespace) -> int:
     pre-check, hardware (``--pin``, ``--hole`` / ``--clearance``, ``--thickness``) and fabrication check as
     ``chacra design`` without a budget, and the same report.
     """
-    import sys
 
     from chacra.app.steering import design_steered_to_file
     from chacra.cli.hardware import hardware_from_arguments
@@ -131,14 +114,5 @@ def design_within_torque(arguments: argparse.Namespace) -> int:
                                     out_of_phase=arguments.out_of_phase, fabricate=not arguments.no_fabricate,
                                     hardware=hardware, alpha_min=arguments.alpha_min, alpha_max=arguments.alpha_max,
                                     levers=not arguments.no_levers, allow_unbuildable=arguments.allow_unbuildable)
-    print(result.report.describe())
-    if result.check is not None:
-        print(result.check.describe("cli"))
-    print(result.describe_motor())
-    for problem in result.report.problems:  # written anyway (--allow-unbuildable): say so where errors go
-        print(f"warning: {problem}", file=sys.stderr)
-    if result.check is not None:
-        for problem in result.check.problems:
-            print(f"warning: {problem.describe('cli')}", file=sys.stderr)
-    print(f"wrote {arguments.output}")
+    print_design(result.report, result.check, result.describe_motor(), arguments.output)
     return 0

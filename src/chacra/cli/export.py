@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import re
 import sys
 
 from chacra.errors import FormatError
-from chacra.cli.hardware import add_hardware_options, fill_hardware
-from chacra.hardware import default_hole
+from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments
+from chacra.hardware import Hardware
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
 
@@ -17,7 +18,8 @@ _DEFAULTS = {"sheet": "600x400", "kerf": 0.15}
 
 #: Which option sets each fabrication setting (for error messages).
 _OPTIONS = {"sheet_width": "--sheet", "sheet_height": "--sheet", "thickness": "--thickness", "kerf": "--kerf",
-            "pin": "--pin", "hole": "--hole", "press_fit_hole": "--press-fit", "colours": "--colours"}
+            "pin": "--pin", "hole": "--hole", "press_fit_hole": "--press-fit", "colours": "--colours",
+            "sheet_margin": "--sheet"}  # the margins are not an option: the sheet too small for them is at fault
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -66,8 +68,9 @@ def _length(option: str, value: float, *, positive: bool = True) -> float:
     return value
 
 
-def settings_from_arguments(arguments: argparse.Namespace):
-    """The :class:`~chacra.fabrication.FabricationSettings` the options ask for.
+def settings_from_arguments(arguments: argparse.Namespace, recorded: Hardware | None = None):
+    """The :class:`~chacra.fabrication.FabricationSettings` the options ask for (with the walls and rims of
+    ``recorded``, the hardware the mechanism file was designed for: they are no options).
 
     Raises
     ------
@@ -77,22 +80,14 @@ def settings_from_arguments(arguments: argparse.Namespace):
     from chacra.fabrication import FabricationSettings
 
     width, height = _sheet(arguments.sheet)
-    thickness = _length("--thickness", arguments.thickness)
     kerf = _length("--kerf", arguments.kerf, positive=False)
-    pin = _length("--pin", arguments.pin)
-    if arguments.clearance is not None:
-        hole = pin + _length("--clearance", arguments.clearance)
-    elif arguments.hole is not None:
-        hole = _length("--hole", arguments.hole)
-    else:
-        hole = default_hole(pin)
-    if hole <= pin:
-        raise FormatError("--hole", "", f"must be larger than the pin ({pin:g} mm) for the parts to turn, "
-                                        f"got {hole:g}")
+    hardware = hardware_from_arguments(arguments)  # the pins, holes and plates as design and verify read them
+    if recorded is not None:
+        hardware = dataclasses.replace(hardware, wall=recorded.wall, rim=recorded.rim)
     try:
-        return FabricationSettings(sheet_width=width, sheet_height=height, thickness=thickness, kerf=kerf,
-                                   compensate_kerf=not arguments.no_kerf, pin=pin, hole=hole,
-                                   press_fit=arguments.press_fit, colours=arguments.colours)
+        return FabricationSettings.from_hardware(hardware, sheet_width=width, sheet_height=height, kerf=kerf,
+                                                 compensate_kerf=not arguments.no_kerf,
+                                                 press_fit=arguments.press_fit, colours=arguments.colours)
     except ValueError as error:
         field, _, reason = str(error).partition(": ")
         raise FormatError(_OPTIONS.get(field, f"--{field.replace('_', '-')}"), "", reason) from None
@@ -105,7 +100,7 @@ def run(arguments: argparse.Namespace) -> int:
 
     mechanism = load_mechanism(arguments.mechanism)  # read once: its hardware, then its parts
     fill_hardware(arguments, mechanism.hardware)
-    settings = settings_from_arguments(arguments)
+    settings = settings_from_arguments(arguments, mechanism.hardware)
     report = export_mechanism(mechanism, arguments.output, settings, allow_unbuildable=arguments.allow_unbuildable,
                               paper=arguments.paper)
     for problem in report.problems:

@@ -12,7 +12,15 @@ from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError, default_hole
 from chacra.options import flag, option
 
-__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "recorded_hardware"]
+__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "number", "recorded_hardware"]
+
+
+def number(text: str) -> float:
+    """An option's number (argparse's type), or the one-line usage error every command gives."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
 
 
 def add_hardware_options(parser: argparse.ArgumentParser, what: str, recorded: bool = False) -> None:
@@ -22,15 +30,15 @@ def add_hardware_options(parser: argparse.ArgumentParser, what: str, recorded: b
     file was designed for (:func:`fill_hardware`).
     """
     default = "the file's, else " if recorded else ""
-    parser.add_argument("--pin", type=float, default=None, metavar="MM",
+    parser.add_argument("--pin", type=number, default=None, metavar="MM",
                         help=f"pin diameter in mm (default {default}{DEFAULT_HARDWARE.pin:g}); {what}")
     holes = parser.add_mutually_exclusive_group()
-    holes.add_argument("--hole", type=float, metavar="MM",
+    holes.add_argument("--hole", type=number, metavar="MM",
                        help=f"hole diameter in mm (default {default}pin + {DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin:.1f})")
-    holes.add_argument("--clearance", type=float, metavar="MM",
+    holes.add_argument("--clearance", type=number, metavar="MM",
                        help=f"hole diameter minus pin diameter in mm (default {default}"
                             f"{DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin:.1f})")
-    parser.add_argument("--thickness", type=float, default=None, metavar="MM",
+    parser.add_argument("--thickness", type=number, default=None, metavar="MM",
                         help=f"material thickness in mm (default {default}{DEFAULT_HARDWARE.thickness:g})")
 
 
@@ -64,12 +72,12 @@ def hardware_from_arguments(arguments: argparse.Namespace) -> Hardware:
         Naming the option at fault.
     """
     fill_hardware(arguments)  # what is still left out: the defaults
-    for key in ("pin", "hole", "clearance", "thickness"):
-        value = getattr(arguments, key)
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise FormatError(flag(key), "", f"must be more than 0 mm, got {value:g}")
-        if value is not None and key != "clearance":  # the designer's ranges (chacra.options)
-            option(key).check(value, flag(key), "")
+    for key in ("pin", "hole", "thickness"):  # the designer's ranges and words (chacra.options)
+        if getattr(arguments, key) is not None:
+            option(key).check(getattr(arguments, key), flag(key), "")
+    clearance = arguments.clearance
+    if clearance is not None and not (math.isfinite(clearance) and clearance > 0):
+        raise FormatError("--clearance", "", f"must be more than 0 mm, got {clearance:g}")
     try:
         if arguments.clearance is not None:
             return Hardware.with_clearance(arguments.clearance, pin=arguments.pin, thickness=arguments.thickness)

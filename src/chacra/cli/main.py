@@ -20,6 +20,7 @@ from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
+from chacra.cli.printing import print_design
 from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments, recorded_hardware
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
@@ -196,16 +197,7 @@ def _design(arguments) -> int:
                                 fabricate=not arguments.no_fabricate, hardware=hardware,
                                 alpha_min=arguments.alpha_min, alpha_max=arguments.alpha_max,
                                 levers=not arguments.no_levers, allow_unbuildable=arguments.allow_unbuildable)
-    print(report.describe())
-    if check is not None:
-        print(check.describe("cli"))
-    print(analyze_command.motor_line(arguments.output, hardware))
-    for problem in report.problems:  # written anyway (--allow-unbuildable): say so where errors go
-        print(f"warning: {problem}", file=sys.stderr)
-    if check is not None:
-        for problem in check.problems:
-            print(f"warning: {problem.describe('cli')}", file=sys.stderr)
-    print(f"wrote {arguments.output}")
+    print_design(report, check, analyze_command.motor_line(arguments.output, hardware), arguments.output)
     return EXIT_OK
 
 
@@ -218,14 +210,18 @@ def _examples(arguments) -> int:
             character = example(name)
             print(f"{name:14s} {character.name}: {len(character.components)} parts")
         return EXIT_OK
-    # the listing shows both the id and the name ("dragon-neck Dragon neck"): either is taken, in any case
-    wanted = arguments.name.strip().lower().replace(" ", "-").replace("_", "-")
+    wanted = _example_name(arguments.name)
     if wanted not in names:
         raise FormatError(arguments.name, "", f"no such example; choose one of {', '.join(names)}")
     output = arguments.output or f"{wanted}.chacra.json"
     example(wanted).save(output)
     print(f"wrote {output}")
     return EXIT_OK
+
+
+def _example_name(name: str) -> str:
+    """The listing shows both the id and the name ("dragon-neck Dragon neck"): either is taken, in any case."""
+    return name.strip().lower().replace(" ", "-").replace("_", "-")
 
 
 def _schema(arguments) -> int:
@@ -288,6 +284,37 @@ def _same_file(first: str, second: str) -> bool:
             return False
 
 
+def _stem(path: str) -> str:
+    """A file's name without its folder and its chacra suffixes: ``ballerina`` for ``in/ballerina.chacra.json``."""
+    name = Path(path).name.removesuffix(".json")
+    for suffix in (".chacra", ".character", ".mechanism"):
+        name = name.removesuffix(suffix)
+    return name
+
+
+def _into_folder(arguments) -> None:
+    """A file's ``-o`` that names a folder (one that exists, or any name ending in a slash) gets the file's
+    usual name in that folder, as ``cp`` does: ``design ballerina.chacra.json -o out/`` writes
+    ``out/ballerina.mechanism.json``; a folder ending in a slash that does not exist yet is made."""
+    output = getattr(arguments, "output", None)
+    if arguments.command not in ("design", "examples") or not output or not output.strip():
+        return
+    slash = output.endswith(("/", os.sep))
+    if not (slash or os.path.isdir(output)):
+        return
+    if arguments.command == "design":
+        name = f"{_stem(arguments.character)}.mechanism.json"
+    elif arguments.name is not None:
+        name = f"{_example_name(arguments.name)}.chacra.json"
+    else:
+        return  # listing the examples writes nothing
+    blocked = _not_a_folder(output)
+    if blocked is not None:
+        raise FormatError(output, "", f"cannot be the folder to write into: {blocked}; choose another -o")
+    os.makedirs(output, exist_ok=True)
+    arguments.output = os.path.join(output, name)
+
+
 def _check_files(arguments) -> None:
     """Refuse a missing input, an empty output name, and an output that would replace an input file."""
     output = getattr(arguments, "output", None)
@@ -296,6 +323,7 @@ def _check_files(arguments) -> None:
     for read in _inputs(arguments):  # before the heavy imports: a mistyped name is told at once
         if not os.path.lexists(read):
             raise FormatError(read, "", "no such file")  # the readers' words (chacra.formats.files)
+    _into_folder(arguments)
     for written in _outputs(arguments):
         for read in _inputs(arguments):
             if _same_file(written, read):

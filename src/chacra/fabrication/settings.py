@@ -165,7 +165,8 @@ class FabricationSettings:
             raise ValueError("min_label_height: must not exceed label_height")
         usable = min(self.sheet_width, self.sheet_height) - 2 * self.sheet_margin
         if usable <= self.part_spacing:
-            raise ValueError(f"sheet_margin: leaves no room on a {self.sheet_width:g} x {self.sheet_height:g} mm sheet")
+            raise ValueError(f"sheet_margin: the {self.sheet_margin:g} mm margins leave no room on a "
+                             f"{self.sheet_width:g} x {self.sheet_height:g} mm sheet")
 
     # derived sizes -----------------------------------------------------------------------------------------------
 

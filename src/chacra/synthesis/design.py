@@ -550,6 +550,7 @@ class _Designer:
         # how much further than ``minimum`` a hole keeps from the motor shaft's (its hole is a thin pin's and more)
         self.motor_excess = 0.0 if relaxed else options.hardware.motor_hole_distance - self.minimum
         self.failures: dict[str, DesignError] = {}
+        self.short_failures: set[str] = set()  # children whose failure is that every arm came out too short
         # a root with several children must leave room for the gear train between their cranks
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
@@ -640,8 +641,10 @@ class _Designer:
                 self.fail(connection, *no_connector_reason(self.character, connection, regions, pole))
         return self.connectors[key]
 
-    def fail(self, connection: Connection, reason: str, hint: str) -> None:
-        self.failures.setdefault(connection.child, DesignError(connection.parent, connection.child, reason, hint))
+    def fail(self, connection: Connection, reason: str, hint: str, again: bool = False) -> None:
+        """Remember why a connection failed: its first reason, or with ``again`` this one instead."""
+        if again or connection.child not in self.failures:
+            self.failures[connection.child] = DesignError(connection.parent, connection.child, reason, hint)
 
     def note_short(self, connection: Connection, shortest: np.ndarray, valid: np.ndarray) -> None:
         """Remember the longest shortest-arm of the working candidates, for the message when all are too short."""
@@ -678,7 +681,10 @@ class _Designer:
         best = math.floor(shortfall.longest * 10.0) / 10.0  # never "5.2 at best" for 5.19
         reason = (f"it turns {abs(math.degrees(turn)):.0f} degrees, and with {hardware.describe()} no arm reaches "
                   f"the {hardware.min_hole_distance:g} mm two holes need ({best:.1f} mm at best)")
-        self.fail(connection, reason, "it needs " + _either(ways))
+        # the longest arm of every option tried so far: a later option may come closer than the first
+        again = connection.child in self.short_failures or connection.child not in self.failures
+        self.fail(connection, reason, "it needs " + _either(ways), again=again)
+        self.short_failures.add(connection.child)
 
     # -- trimmers driven by the crank -----------------------------------
     def crank_placements(self, connection: Connection, motor: np.ndarray | None = None,

@@ -105,7 +105,9 @@ class DesignReport:
         """Whether every part keeps its holes as far apart as the hardware needs."""
         return not self.problems
 
-    def describe(self) -> str:
+    def describe(self, problems: bool = True) -> str:
+        """The report as lines of text; each problem once (beside its connection, else at the end), and with
+        ``problems`` False none of them (when the fabrication check that follows lists them on the parts as cut)."""
         lines = [f"pose B at motor angle {self.motor_deg_at_pose_b:.1f} degrees"]
         for c in self.connections:
             arm = f", moment arm {c.moment_arm_mm:.1f} mm" if c.moment_arm_mm is not None else ""
@@ -114,7 +116,7 @@ class DesignReport:
                          f"{c.trimmer_mm[1]:.1f} mm{arm}{alpha}, smallest transmission angle "
                          f"{c.smallest_transmission_deg:.1f} degrees")
             lines += [f"    lever: {sentence}, on a tab of the part" for sentence in c.levers]
-            lines += [f"    warning: {warning}" for warning in c.warnings]
+            lines += [f"    warning: {warning}" for warning in c.warnings if problems]
         gap = self.shortest_gap
         if gap is not None:
             lines.append(f"  shortest arm: {gap.distance:.1f} mm between two holes of {gap.body} "
@@ -124,7 +126,8 @@ class DesignReport:
         if sigma is not None:
             lines.append(f"  smallest singular value of the constraint Jacobian: {sigma:.3g}")
         lines += [f"  note: {note}" for note in self.notes]
-        lines += [f"  problem: {problem}" for problem in self.problems]
+        shown = {warning for c in self.connections for warning in c.warnings}
+        lines += [f"  problem: {problem}" for problem in self.problems if problems and problem not in shown]
         return "\n".join(lines)
 
 
