@@ -109,3 +109,24 @@ def test_the_motor_requirement_for_the_guide(designed):
     assert lines[1] == (f"Speed: 1 to {need.fastest_rpm:.0f} rpm keeps the motion smooth; faster, the parts' inertia "
                         "adds more than 10% to the torque (a geared motor of a few rpm suits it best).")
 
+
+
+def test_a_part_that_sits_visibly_off_its_pose_is_warned_of(designed):
+    """The Dragon's neck4 may sit 10.6 degrees off pose B (the play of 0.1 mm per pin): said, with the fixes; the
+    holes it advises halve that, as the play is linear in the clearance; the Excavator's 4.2 degrees pass."""
+    analysis = chacra.analyze(designed["dragon-neck"])
+    part = analysis.most_range_lost
+    assert part.body == "neck4" and part.range_lost_deg == pytest.approx(10.63, abs=0.01)
+    assert part.turn_deg == pytest.approx(4.0, abs=0.01)  # its own turn: a part turning little can still sit off
+    assert analysis.play_warning() == (
+        "at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (0.1 mm of clearance "
+        "per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm ({hole} 3.1) halve the "
+        "play, and a larger {alpha} may stiffen it")
+    tighter = chacra.analyze(designed["dragon-neck"], hole=3.1)
+    assert tighter.most_range_lost.range_lost_deg == pytest.approx(part.range_lost_deg / 2, rel=1e-3)
+    # at 0.05 mm per pin the holes are as tight as a laser cuts: only the stiffer rockers are advised
+    assert tighter.play_warning().endswith("(0.05 mm of clearance per pin): it looks loose and falls short of the "
+                                           "motion drawn; a larger {alpha} may stiffen it")
+    assert chacra.analyze(designed["excavator"]).play_warning() is None
+    assert analysis.to_dict()["play_warning"] == analysis.play_warning()
+    assert analysis.to_dict()["parts"]["neck4"]["turn_deg"] == pytest.approx(4.0, abs=0.01)

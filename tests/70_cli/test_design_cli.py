@@ -225,3 +225,42 @@ def test_a_missing_character_file_exits_2(tmp_path, capsys, monkeypatch):
     assert code == 2
     assert err.splitlines() == ["error: nowhere.chacra.json: no such file"]
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("limb, message", [
+    # its own crank cannot be geared out of phase: it is named, and so is the way out
+    ("thigh-left", "error: connection torso -> thigh-left: no crank for this limb can be geared to the motor without "
+                   "two gears clashing; move the limbs' joints apart on the root, or run thigh-left in phase with "
+                   "the others (leave it out of --out-of-phase)"),
+    ("thigh-right", "error: connection torso -> thigh-right: no crank for this limb can be geared to the motor "
+                    "without two gears clashing; move the limbs' joints apart on the root, or run thigh-right in "
+                    "phase with the others (leave it out of --out-of-phase)"),
+    # another limb fails, but the limb asked out of phase is what stops the design: the message says so
+    ("upper-arm-right", "error: connection torso -> thigh-left: it turns 20 degrees, and with 3 mm pins in 3.2 mm "
+                        "holes no arm reaches the 5.2 mm two holes need (5.1 mm at best); it needs at least 21 "
+                        "degrees, a part about 1.1 times longer, or --pin 2.5; with upper-arm-right in phase with "
+                        "the others a mechanism is found (leave it out of --out-of-phase)"),
+])
+def test_a_limb_out_of_phase_that_stops_the_design_is_named(tmp_path, capsys, monkeypatch, limb, message):
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "ballerina", "-o", "ballerina.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["design", "ballerina.chacra.json", "-o", "b.mechanism.json", "--out-of-phase", limb], capsys)
+    assert code == 1
+    assert err.splitlines() == [message]
+    assert not (tmp_path / "b.mechanism.json").exists()
+
+
+def test_a_part_loose_enough_to_see_is_a_warning_of_design_and_analyze(tmp_path, capsys, monkeypatch):
+    """The play of the pins lets the Dragon's neck4 sit 11 degrees off pose B: both commands say it, in the same
+    words, with what to change."""
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "dragon-neck", "-o", "dragon.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["design", "dragon.chacra.json", "-o", "dragon.mechanism.json"], capsys)
+    assert code == 0, err
+    warning = ("  warning: at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (0.1 mm "
+               "of clearance per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm "
+               "(--hole 3.1) halve the play, and a larger --alpha may stiffen it")
+    lines = out.splitlines()
+    assert lines[-3].startswith("motor: peak torque ") and lines[-2] == warning
+    code, out, err = cli(["analyze", "dragon.mechanism.json"], capsys)
+    assert code == 0 and warning in out.splitlines()

@@ -195,9 +195,28 @@ def test_the_report_gives_the_motor_torque_and_the_worst_play(client):
         f"(RMS {analysis.rms_torque_nmm:.1f} N·mm), worst play {analysis.worst_play.play_mm:.2f} mm "
         f"({analysis.worst_play.body}); the parts weigh {analysis.mass_g:.0f} g")
     assert torque[0]["parts"] == [analysis.worst_play.body]
+    assert motor["play_warning"] is None  # the bucket's 4 degrees of play at pose B pass
     # the analysis uses the build's hardware: a thicker plate weighs more
     thick = client.post("/api/build", json={"document": document, "options": {"thickness": 8}}).json()
     assert thick["report"]["motor"]["mass_g"] > motor["mass_g"]
+
+
+def test_a_part_loose_enough_to_see_is_a_warning_of_the_report_in_page_words(client):
+    """The Dragon's neck4 may sit 11 degrees off pose B: the sentence chacra design prints, in the page's words."""
+    from chacra.app.analysis import analyze
+    from chacra.app.designer import parse_mechanism_document
+    from chacra.app.designer.building import page_words
+
+    document = client.get("/api/examples/dragon-neck").json()["document"]
+    result = client.post("/api/build", json={"document": document}).json()
+    analysis = analyze(parse_mechanism_document(result["mechanism"], "<mechanism>"))
+    motor = result["report"]["motor"]
+    assert motor["play_warning"] == page_words(analysis.play_warning())
+    assert "holes of 3.1 mm (the hole size in Build options 3.1)" in motor["play_warning"]
+    assert "--" not in motor["play_warning"]
+    torque = [item for item in result["report"]["items"] if item["kind"] == "torque"]
+    assert len(torque) == 1 and torque[0]["severity"] == "warning" and torque[0]["parts"] == ["neck4"]
+    assert torque[0]["text"].endswith(motor["play_warning"])
 
 
 def test_a_mechanism_friction_locks_is_a_problem_of_the_report_in_page_words(client, monkeypatch):

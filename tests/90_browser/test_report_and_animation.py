@@ -29,6 +29,14 @@ def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
         assert any(problem.describe("page").split(";")[0] in text for text in texts), problem
     assert not any("--" in text for text in texts)
     tab.shot("13-4-report-warnings")
+    # the play that shows (neck4 may sit 11 degrees off pose B): a warning row, and a line of the motor card
+    torque = tab.page.locator("#report-items .report-row[data-kind=torque]")
+    assert "neck4 may sit up to 11 degrees off its pose" in torque.inner_text()
+    tab.page.locator("#motor-card").scroll_into_view_if_needed()
+    loose = tab.page.inner_text("#play-warning")
+    assert loose.startswith("at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins")
+    assert "holes of 3.1 mm (the hole size in Build options 3.1) halve the play" in loose
+    tab.shot("13-4-play-warning")
 
     # a row shows its parts on the canvas, everything else dimmed
     tab.page.click("#report-items .report-row:has-text('neck1 -> neck2: lever')")

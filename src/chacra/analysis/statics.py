@@ -40,6 +40,7 @@ from chacra.kinematics import Kinematics, lock_error, motor_angles
 from chacra.model import Mechanism
 
 __all__ = [
+    "RANGE_LOST_NOTICEABLE_DEG",
     "GRAVITY",
     "shapes_of",
     "Analysis",
@@ -128,6 +129,8 @@ class PartLoad:
         The play at the step closest to pose B.
     range_lost_deg : float or None
         Rotation the part may fall short of pose B by: its angular play there.
+    turn_deg : float or None
+        How far the part turns from pose A to pose B (degrees, the size of the motion that play eats into).
     """
 
     body: str
@@ -138,6 +141,12 @@ class PartLoad:
     angular_play_deg: float
     play_at_pose_b_mm: float | None
     range_lost_deg: float | None
+    turn_deg: float | None = None
+
+#: a part that may sit this many degrees off its pose at pose B (its angular play there) looks loose and
+#: falls visibly short of the motion drawn (the paper's Elephant lost its range of motion so): the design and
+#: the analysis say so
+RANGE_LOST_NOTICEABLE_DEG = 5.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,6 +225,28 @@ class Analysis:
         return max(self.parts.values(), key=lambda part: part.play_mm, default=None)
 
     @property
+    def most_range_lost(self) -> PartLoad | None:
+        """The part of the character that may fall furthest short of pose B (its angular play there)."""
+        parts = [p for p in self.parts.values() if p.role == "component" and p.range_lost_deg is not None]
+        return max(parts, key=lambda part: part.range_lost_deg, default=None)
+
+    def play_warning(self) -> str | None:
+        """A sentence when a part may sit visibly off its pose through the play of the pins
+        (:data:`RANGE_LOST_NOTICEABLE_DEG`), with the ways to lessen it (options named by key in braces, see
+        :mod:`chacra.wording`); else None. The play grows with the clearance: half of it halves the play."""
+        part = self.most_range_lost
+        if part is None or part.range_lost_deg < RANGE_LOST_NOTICEABLE_DEG:
+            return None
+        settings = self.settings
+        tighter = round(settings.pin + (settings.hole - settings.pin) / 2, 3)
+        # laser-cut holes hold about a tenth of a millimetre: a tighter fit than that is no advice
+        holes = f"holes of {tighter:g} mm ({{hole}} {tighter:g}) halve the play, and " if tighter - settings.pin >= 0.1 - 1e-9 \
+            else ""
+        return (f"at pose B {part.body} may sit up to {part.range_lost_deg:.0f} degrees off its pose through the play "
+                f"of the pins ({self.clearance_mm:g} mm of clearance per pin): it looks loose and falls short of the "
+                f"motion drawn; {holes}a larger {{alpha}} may stiffen it")
+
+    @property
     def most_loaded_bar(self) -> BarLoad | None:
         return max(self.bars.values(), key=lambda bar: max(bar.max_tension_n, bar.max_compression_n), default=None)
 
@@ -243,13 +274,15 @@ class Analysis:
             "clearance_mm": _number(self.clearance_mm),
             "pose_b_motor_deg": None if self.pose_b_motor_deg is None else _number(self.pose_b_motor_deg),
             "worst_play": None if worst is None else {"body": worst.body, "play_mm": _number(worst.play_mm)},
+            "play_warning": self.play_warning(),
             "most_loaded_bar": None if bar is None else bar.body,
             "weakest_bar": None if weakest is None else weakest.body,
             "parts": {part.body: {
                 "role": part.role, "mass_g": _number(part.mass_g), "play_mm": _number(part.play_mm),
                 "play_motor_deg": _number(part.play_motor_deg), "angular_play_deg": _number(part.angular_play_deg),
                 "play_at_pose_b_mm": None if part.play_at_pose_b_mm is None else _number(part.play_at_pose_b_mm),
-                "range_lost_deg": None if part.range_lost_deg is None else _number(part.range_lost_deg)}
+                "range_lost_deg": None if part.range_lost_deg is None else _number(part.range_lost_deg),
+                "turn_deg": None if part.turn_deg is None else _number(part.turn_deg)}
                 for part in self.parts.values()},
             "bars": {bar.body: {
                 "max_tension_n": _number(bar.max_tension_n), "max_compression_n": _number(bar.max_compression_n),
@@ -289,6 +322,11 @@ class Analysis:
             if lost:
                 most = max(lost, key=lambda p: p.range_lost_deg)
                 lines.append(f"  at pose B {most.body} may fall {most.range_lost_deg:.2f} degrees short")
+        warning = self.play_warning()
+        if warning is not None:
+            from chacra.wording import phrase
+
+            lines.append(f"  warning: {phrase(warning)}")
         return "\n".join(lines)
 
 
@@ -493,9 +531,11 @@ def analyze_mechanism(mechanism: Mechanism, settings: AnalysisSettings | None = 
         body = mechanism.bodies[b]
         at_b = None if pose_b is None else float(wander.at_pose_b[b])
         lost = None if pose_b is None else float(np.degrees(wander.angular_at_pose_b[b]))
+        # (the angles may wrap: the turn is the shorter way round, as a part's between its poses always is)
+        turn = None if pose_b is None else math.degrees(abs(math.remainder(angles[pose_b, b] - angles[0, b], math.tau)))
         parts[body_id] = PartLoad(body_id, body.role, masses[b].mass_g, float(wander.play[b]),
                                   float(motor_deg[wander.worst_step[b]]), float(np.degrees(wander.angular[b])),
-                                  at_b, lost)
+                                  at_b, lost, turn)
     return Analysis(mechanism.character, settings, motor_deg, gravity_torque, np.array(torque), compiled.body_ids,
                     shares, compiled.joint_ids, joint_force, parts, bars,
                     None if pose_b is None else float(motor_deg[pose_b]), settings.clearance, wander.steps,

@@ -157,7 +157,8 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
     try:
         return attempt(hardware, seed, allow_unbuildable)
     except DesignError as error:
-        raise blame(character, error, seed=seed, min_transmission_deg=min_transmission) from None
+        blamed = blame(character, error, seed=seed, min_transmission_deg=min_transmission)
+        raise _in_phase_hint(character, blamed, options, alpha, seed, min_transmission, hardware) from None
     except UnbuildableError as error:
         first = error
     others = tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1))
@@ -169,6 +170,25 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
                     f"so chacra used seed {other} (give that seed to get this design again)")
             return mechanism, dataclasses.replace(report, notes=report.notes + (note,)), check
     raise first.with_seeds_tried(others)
+
+
+def _in_phase_hint(character: Character, error: DesignError, options: dict, alpha: float, seed: int,
+                   min_transmission: float, hardware: Hardware) -> DesignError:
+    """``error``, told too when the limbs asked out of phase are what stops the design: with every limb in
+    phase the mechanism can be found (the search alone is tried again, only when the design failed)."""
+    limbs = tuple(options.get("out_of_phase", ()))
+    if not limbs or "in phase with the others" in error.hint:
+        return error
+    settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
+                              **{**options, "out_of_phase": ()})
+    try:
+        synthesize_with_report(character, settings)
+    except DesignError:
+        return error
+    named = " and ".join(limbs)
+    advice = f"with {named} in phase with the others a mechanism is found (leave {'it' if len(limbs) == 1 else 'them'} " \
+             "out of {out_of_phase})"
+    return DesignError(error.parent, error.child, error.reason, f"{error.hint}; {advice}" if error.hint else advice)
 
 
 def aimed_hardware(hardware: Hardware) -> Hardware | None:

@@ -34,6 +34,7 @@ from chacra.model import Character, Mechanism
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis import DesignReport
 from chacra.synthesis.assembly import body_ids
+from chacra.wording import phrase
 
 __all__ = ["Candidate", "SteeredDesign", "analysed", "connection_costs", "design_steered", "design_steered_to_file"]
 
@@ -80,8 +81,10 @@ class SteeredDesign:
         worst = analysis.worst_play
         play = "" if worst is None else f", worst play {worst.play_mm:.2f} mm ({worst.body})"
         tried = f" (best of {len(self.candidates)} candidates)" if len(self.candidates) > 1 else ""
+        warning = analysis.play_warning()  # the play that shows: said in the words of the command line
+        loose = "" if warning is None else f"\n  warning: {phrase(warning, 'cli')}"
         return (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS {analysis.rms_torque_nmm:.1f} N*mm)"
-                f"{play}{tried}")
+                f"{play}{tried}{loose}")
 
 
 def connection_costs(character: Character, analysis: Analysis, step: int) -> dict[tuple[str, str], float]:

@@ -551,6 +551,8 @@ class _Designer:
         self.motor_excess = 0.0 if relaxed else options.hardware.motor_hole_distance - self.minimum
         self.failures: dict[str, DesignError] = {}
         self.short_failures: set[str] = set()  # children whose failure is that every arm came out too short
+        # (limbs placed + 1, the failure) of the geared try that got furthest: its limb is blamed for clashing gears
+        self.gear_progress: tuple[int, DesignError | None] = (0, None)
         # a root with several children must leave room for the gear train between their cranks
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
@@ -1287,8 +1289,14 @@ class _Designer:
                 # thicker pins than the defaults need larger bosses and gears: thinner ones may fit
                 thinner = (f", or use thinner pins ({{pin}}, now {self.hardware.pin:g} mm)"
                            if self.hardware.pin > DEFAULT_HARDWARE.pin else "")
-                self.fail(connection, "no crank for this limb can be geared to the motor without two gears "
-                                      "clashing", "move the limbs' joints apart on the root" + thinner)
+                in_phase = (f", or run {connection.child} in phase with the others (leave it out of {{out_of_phase}})"
+                            if connection.child in self.options.out_of_phase else "")
+                reason = "no crank for this limb can be geared to the motor without two gears clashing"
+                hint = "move the limbs' joints apart on the root" + thinner + in_phase
+                self.fail(connection, reason, hint)
+                if len(limbs) >= self.gear_progress[0]:  # the limb that stopped the furthest try is to blame
+                    self.gear_progress = (len(limbs) + 1, DesignError(connection.parent, connection.child, reason,
+                                                                      hint))
                 return None
         return Structure(structure.motor, structure.pose_b_index, structure.placements, structure.rockers, train)
 
@@ -1339,7 +1347,13 @@ class _Designer:
         order = [c.child for c in self.character.connections]
         for child in order:
             if child in self.failures:
-                return self.failures[child]
+                found = self.failures[child]
+                blamed = self.gear_progress[1]
+                if blamed is not None and found.reason == blamed.reason:
+                    # gears that clash: not the first limb that failed, but the one that stopped the try that
+                    # placed the most limbs
+                    return blamed
+                return found
         connection = self.character.connections[0]
         return DesignError(connection.parent, connection.child, "no mechanism found", "move pose b")
 
@@ -1370,12 +1384,15 @@ def _designed(character: Character, options: DesignOptions, relaxed: bool = Fals
               shared: dict | None = None) -> Structure:
     """Design; a root whose gears clash is tried again with shorter cranks, which fit on smaller gears."""
     shared = {} if shared is None else shared
+    first = _Designer(character, options, relaxed, shared=shared)
     try:
-        return _Designer(character, options, relaxed, shared=shared).run()
+        return first.run()
     except DesignError as error:
         if len(character.children(character.root)) < 2 or "gears clashing" not in error.reason:
             raise
+        second = _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS, shared=shared)
         try:
-            return _Designer(character, options, relaxed, crank_gear=_SMALL_GEARS, shared=shared).run()
-        except DesignError:
-            raise error from None
+            return second.run()
+        except DesignError as small:
+            # the small gears' error only when they placed more limbs: then its limb is the one to blame
+            raise (small if second.gear_progress[0] > first.gear_progress[0] else error) from None

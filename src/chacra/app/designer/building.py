@@ -219,6 +219,11 @@ def motor_view(mechanism: Mechanism, hardware: dict[str, Any] | None = None,
     play = "" if worst is None else f", worst play {worst.play_mm:.2f} mm ({worst.body})"
     text = (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N·mm at motor {analysis.peak_motor_deg:.0f}° "
             f"(RMS {analysis.rms_torque_nmm:.1f} N·mm){play}; the parts weigh {analysis.mass_g:.0f} g")
+    warning = analysis.play_warning()  # the same sentence as chacra design and chacra analyze print
+    motor["play_warning"] = None if warning is None else page_words(warning)
+    if warning is not None:
+        loose = analysis.most_range_lost.body
+        return motor, _item("torque", f"{text}; {warning}", [loose], severity="warning")
     return motor, _item("torque", text, [worst.body] if worst is not None else [], severity="note")
 
 

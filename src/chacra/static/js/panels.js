@@ -279,6 +279,7 @@ function motorCard(motor) {
   const bar = Object.entries(motor.bars || {}).sort((a, b) => b[1].load_n - a[1].load_n)[0];
   return `<div class="card" id="motor-card"><h3>Motor</h3><div class="body small">
     <div class="motor-need" id="motor-line">${lines}</div>
+    ${motor.play_warning ? `<p class="small" id="play-warning" style="color:var(--warn);margin:6px 0 0">${h(motor.play_warning)}</p>` : ""}
     <div class="report-figures" style="margin-top:8px"><span>peak <b>${h(motor.peak_torque_nmm)} N·mm</b> at ${h(motor.peak_motor_deg)}°</span>
       <span>RMS <b>${h(motor.rms_torque_nmm)} N·mm</b></span><span>parts weigh <b>${h(motor.mass_g)} g</b></span>
       ${worst ? `<span>most play <b>${h(worst.play_mm)} mm</b> (${h(worst.body)})</span>` : ""}
