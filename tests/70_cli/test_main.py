@@ -947,3 +947,19 @@ def test_an_output_folder_inside_a_file_is_refused(folder, capsys, monkeypatch):
     assert code == 2
     assert err.splitlines() == [f"error: {CHARACTER}/: cannot be the folder to write into: it is a file; "
                                 "choose another -o"]
+
+
+def test_verify_against_another_character_is_a_mix_up_of_files(folder, capsys, monkeypatch):
+    """None of the character's parts is in the mechanism: the wrong file was given (exit 2, one line), not a
+    mechanism that misses its poses (exit 1, the report)."""
+    monkeypatch.chdir(folder)
+    assert cli(["examples", "nodding-bird", "-o", "bird.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["verify", MECHANISM, "--character", "bird.chacra.json"], capsys)
+    assert code == 2 and out == ""
+    from chacra.formats import load
+
+    mechanism = load(folder / MECHANISM)
+    designed = ", ".join(body.id for body in mechanism.bodies if body.role == "component")
+    assert err.splitlines() == [f"error: bird.chacra.json: not the character of {MECHANISM}: none of its parts "
+                                f"(body, neck, head) is in the mechanism, whose character has {designed}: give the "
+                                "character it was designed from"]

@@ -22,7 +22,7 @@ from chacra.fabrication.outputs import Export, export_files, slug
 from chacra.formats.files import load_mechanism, write_atomic
 from chacra.model import Mechanism
 
-__all__ = ["ExportReport", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory", "motor_text",
+__all__ = ["ExportReport", "check_mechanism", "check_mechanism_file", "export_archive", "export_mechanism", "export_to_directory", "motor_text",
            "PAPERS", "recorded_settings"]
 
 _ZIP_DATE = (1980, 1, 1, 0, 0, 0)  # fixed, so that the same mechanism gives the same archive
@@ -238,7 +238,12 @@ def check_mechanism_file(mechanism_path: str | Path,
     chacra.KinematicsError
         When the mechanism cannot be moved through its cycle.
     """
-    mechanism = load_mechanism(mechanism_path)
+    return check_mechanism(load_mechanism(mechanism_path), settings)
+
+
+def check_mechanism(mechanism: Mechanism, settings: FabricationSettings | None = None) -> FabricationCheck | None:
+    """The fabrication check of a mechanism with its layers as they are (with ``settings``, default the
+    hardware the mechanism records); None when it has no layers."""
     if any(body.layer is None for body in mechanism.bodies):
         return None
     return check_fabrication(mechanism, settings or recorded_settings(mechanism))

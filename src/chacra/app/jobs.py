@@ -14,12 +14,12 @@ from chacra.analysis import DynamicsReport, VerifyReport, verify, verify_dynamic
 from chacra.errors import ChacraError, FormatError
 from chacra.formats.files import load_character, load_mechanism, write_atomic
 from chacra.kinematics import simulate
-from chacra.model import Mechanism, Motion
+from chacra.model import Character, Mechanism, Motion
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis import DesignReport
 from chacra.synthesis.report import out_of_phase_character
 
-__all__ = ["Cancelled", "Job", "JobBoard", "JobOutput", "SimulationOutputs", "design_to_file", "simulate_to_files", "verify_dynamics_files", "verify_files",
+__all__ = ["Cancelled", "Job", "JobBoard", "JobOutput", "SimulationOutputs", "design_to_file", "simulate_to_files", "unrelated_character", "verify_dynamics_files", "verify_dynamics_mechanism", "verify_files", "verify_mechanism",
            "write_motion_outputs"]
 
 
@@ -64,14 +64,19 @@ def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int
 
 def verify_files(mechanism_path: str | Path, character_path: str | Path | None = None,
                  steps: int = 360, out_of_phase=()) -> VerifyReport:
-    """Verify a mechanism file, against a character file when one is given.
+    """Verify a mechanism file, against a character file when one is given (see :func:`verify_mechanism`)."""
+    character = load_character(character_path) if character_path is not None else None
+    return verify_mechanism(load_mechanism(mechanism_path), character, steps, out_of_phase)
+
+
+def verify_mechanism(mechanism: Mechanism, character: Character | None = None, steps: int = 360,
+                     out_of_phase=()) -> VerifyReport:
+    """Verify a mechanism, against its character when one is given.
 
     ``out_of_phase`` names the limbs the mechanism was designed to run half a
     turn out of phase: they are checked against the character with their poses exchanged.
-    Left empty, they are those the file names (``Mechanism.out_of_phase``).
+    Left empty, they are those the mechanism names (``Mechanism.out_of_phase``).
     """
-    mechanism = load_mechanism(mechanism_path)
-    character = load_character(character_path) if character_path is not None else None
     if character is not None:
         character = out_of_phase_character(character, tuple(out_of_phase) or mechanism.out_of_phase)
     return verify(mechanism, character, steps=steps)
@@ -79,12 +84,30 @@ def verify_files(mechanism_path: str | Path, character_path: str | Path | None =
 
 def verify_dynamics_files(mechanism_path: str | Path, character_path: str | Path | None = None,
                           out_of_phase=()) -> DynamicsReport:
-    """Drive the mechanism file in MuJoCo (see :func:`chacra.analysis.verify_dynamics`)."""
-    mechanism = load_mechanism(mechanism_path)
+    """Drive the mechanism file in MuJoCo (see :func:`verify_dynamics_mechanism`)."""
     character = load_character(character_path) if character_path is not None else None
+    return verify_dynamics_mechanism(load_mechanism(mechanism_path), character, out_of_phase)
+
+
+def verify_dynamics_mechanism(mechanism: Mechanism, character: Character | None = None,
+                              out_of_phase=()) -> DynamicsReport:
+    """Drive the mechanism in MuJoCo (see :func:`chacra.analysis.verify_dynamics`), its out-of-phase limbs as
+    :func:`verify_mechanism` takes them."""
     if character is not None:
         character = out_of_phase_character(character, tuple(out_of_phase) or mechanism.out_of_phase)
     return verify_dynamics(mechanism, character)
+
+
+def unrelated_character(mechanism: Mechanism, character: Character) -> str | None:
+    """Why ``character`` cannot be the one ``mechanism`` was designed for: none of its parts is a body of the
+    mechanism (a mix-up of files, not a mechanism that fails its poses); None when some are."""
+    bodies = {body.id for body in mechanism.bodies}
+    parts = [component.id for component in character.components]
+    if any(part in bodies for part in parts):
+        return None
+    designed = [body.id for body in mechanism.bodies if body.role == "component"]
+    return (f"none of its parts ({', '.join(parts)}) is in the mechanism, whose character has "
+            f"{', '.join(designed)}: give the character it was designed from")
 
 
 def design_to_file(character_path: str | Path, mechanism_path: str | Path, *, alpha: float = DESIGN_DEFAULTS.alpha, seed: int = 0,

@@ -12,7 +12,7 @@ from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError, default_hole
 from chacra.options import flag, option
 
-__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "number", "recorded_hardware"]
+__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "number"]
 
 
 def number(text: str) -> float:
@@ -40,13 +40,6 @@ def add_hardware_options(parser: argparse.ArgumentParser, what: str, recorded: b
                             f"{DEFAULT_HARDWARE.hole - DEFAULT_HARDWARE.pin:.1f})")
     parser.add_argument("--thickness", type=number, default=None, metavar="MM",
                         help=f"material thickness in mm (default {default}{DEFAULT_HARDWARE.thickness:g})")
-
-
-def recorded_hardware(mechanism_path: str) -> Hardware | None:
-    """The hardware a mechanism file says it was designed for (None when it does not say)."""
-    from chacra.formats.files import load_mechanism
-
-    return load_mechanism(mechanism_path).hardware
 
 
 def fill_hardware(arguments: argparse.Namespace, recorded: Hardware | None = None) -> None:

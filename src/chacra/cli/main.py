@@ -21,7 +21,7 @@ from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
 from chacra.cli.printing import print_design
-from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments, recorded_hardware
+from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
 __all__ = ["main", "build_parser"]
@@ -152,20 +152,22 @@ def _simulate(arguments) -> int:
 
 
 def _verify(arguments) -> int:
-    from chacra.app import verify_files
+    from chacra.app.export import check_mechanism
+    from chacra.app.jobs import unrelated_character, verify_dynamics_mechanism, verify_mechanism
+    from chacra.fabrication.settings import FabricationSettings
+    from chacra.formats.files import load_character, load_mechanism
 
-    fill_hardware(arguments, recorded_hardware(arguments.mechanism))
+    mechanism = load_mechanism(arguments.mechanism)  # each file read once
+    character = load_character(arguments.character) if arguments.character is not None else None
+    if character is not None and (mixed_up := unrelated_character(mechanism, character)) is not None:
+        raise FormatError(arguments.character, "", f"not the character of {arguments.mechanism}: {mixed_up}")
+    fill_hardware(arguments, mechanism.hardware)
     hardware = hardware_from_arguments(arguments)  # checked before the work, like design's
-    report = verify_files(arguments.mechanism, arguments.character, steps=arguments.steps,
-                          out_of_phase=arguments.out_of_phase)
+    report = verify_mechanism(mechanism, character, steps=arguments.steps, out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
     ok = report.ok
     if ok:  # a file with layers is meant to be cut: its parts must pass the fabrication check too
-        from chacra.app.export import check_mechanism_file
-
-        from chacra.fabrication.settings import FabricationSettings
-
-        check = check_mechanism_file(arguments.mechanism, FabricationSettings.from_hardware(hardware))
+        check = check_mechanism(mechanism, FabricationSettings.from_hardware(hardware))
         if check is not None:
             print(check.describe())
             ok = check.ok or arguments.allow_unbuildable
@@ -173,9 +175,7 @@ def _verify(arguments) -> int:
                 print(f"{Path(arguments.mechanism).name}: moves as designed, but its parts cannot be cut and "
                       "assembled as laid out (the problems above)")
     if arguments.dynamics and ok:
-        from chacra.app import verify_dynamics_files
-
-        dynamics = verify_dynamics_files(arguments.mechanism, arguments.character, arguments.out_of_phase)
+        dynamics = verify_dynamics_mechanism(mechanism, character, arguments.out_of_phase)
         print(dynamics.describe())
         ok = dynamics.ok
     return EXIT_OK if ok else EXIT_FAILED
