@@ -11,6 +11,20 @@ def open_excavator_pose(tab):
     tab.page.click("#gallery [data-example=excavator]")
     tab.page.wait_for_function("window.chacra.store.doc.name === 'Excavator'")
     tab.page.click(".stage[data-stage=pose]")
+    settled(tab)
+
+
+def settled(tab, part="cab"):
+    """Wait until the view stops moving (the stage's panels laid out and the view fitted): on a busy machine it
+    may still move after the click, which a test measuring the view's own panning would take for its pan."""
+    last = None
+    for _ in range(50):
+        tab.page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        point = tab.part_point(part)
+        if point == last:
+            return
+        last = point
+        tab.page.wait_for_timeout(50)
 
 
 def relative_turn(doc, child, parent):
