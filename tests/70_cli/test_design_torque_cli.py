@@ -6,6 +6,7 @@ import pytest
 import chacra
 from chacra.app.steering import connection_costs, design_steered
 from chacra.examples import example
+from chacra.wording import phrase
 from support.cli import cli
 
 
@@ -32,9 +33,12 @@ def test_a_budget_keeps_the_lightest_running_candidate(fish, tmp_path, capsys):
     # the file written is the chosen candidate, fabricated
     assert analysis.peak_torque_nmm == pytest.approx(chosen.peak_torque_nmm, rel=0.05)
     worst = analysis.worst_play
-    assert out.splitlines()[-2] == (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
-                                    f"{analysis.rms_torque_nmm:.1f} N*mm), worst play {worst.play_mm:.2f} mm "
-                                    f"({worst.body}) (best of {len(candidates)} candidates)")
+    # the fish's fin may sit 7 degrees off pose B: the play is judged on the line after the motor's
+    motor = [line for line in out.splitlines() if line.startswith("motor: ")]
+    assert motor == [(f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
+                      f"{analysis.rms_torque_nmm:.1f} N*mm), worst play {worst.play_mm:.2f} mm "
+                      f"({worst.body}) (best of {len(candidates)} candidates)")]
+    assert out.splitlines()[out.splitlines().index(motor[0]) + 1] == f"  warning: {phrase(analysis.play_warning())}"
     assert out.splitlines()[-1] == f"wrote {output}"
     # the default design (alpha 35) needs more here: the steering chose longer moment arms
     plain = chacra.analyze(chacra.design(example("fish-tail")))
@@ -81,9 +85,10 @@ def test_the_design_report_gives_the_motor_line(fish, tmp_path, capsys):
     assert code == 0
     analysis = chacra.analyze(chacra.load(output))
     worst = analysis.worst_play
-    assert out.splitlines()[-2] == (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
+    assert out.splitlines()[-3] == (f"motor: peak torque {analysis.peak_torque_nmm:.1f} N*mm (RMS "
                                     f"{analysis.rms_torque_nmm:.1f} N*mm), worst play {worst.play_mm:.2f} mm "
                                     f"({worst.body})")
+    assert out.splitlines()[-2] == f"  warning: {phrase(analysis.play_warning())}"
 
 
 def test_a_character_that_cannot_be_built_fails_as_without_a_budget(tmp_path, capsys):

@@ -426,9 +426,7 @@ def test_invalid_character_exits_2_as_a_process(folder, case):
 
 
 USAGE_ERRORS = [
-    [], ["frobnicate"], ["verify"], ["simulate", MECHANISM], ["simulate", MECHANISM, "-o", "x", "--steps", "0"],
-    ["simulate", MECHANISM, "-o", "x", "--steps", "abc"], ["simulate", MECHANISM, "-o", "x", "--steps", "-3"],
-    ["schema", "bogus"], ["schema"], ["verify", MECHANISM, "--bogus"], ["validate"],
+    [], ["frobnicate"], ["verify"], ["simulate", MECHANISM], ["schema", "bogus"], ["schema"], ["verify", MECHANISM, "--bogus"], ["validate"],
 ]
 
 
@@ -963,3 +961,25 @@ def test_verify_against_another_character_is_a_mix_up_of_files(folder, capsys, m
     assert err.splitlines() == [f"error: bird.chacra.json: not the character of {MECHANISM}: none of its parts "
                                 f"(body, neck, head) is in the mechanism, whose character has {designed}: give the "
                                 "character it was designed from"]
+
+
+@pytest.mark.parametrize(("arguments", "message"), [
+    (["design", CHARACTER, "-o", "x.json", "--seed", "abc"], "error: argument --seed: expected a whole number, got 'abc'"),
+    (["simulate", MECHANISM, "-o", "x", "--steps", "1.5"], "error: argument --steps: expected a whole number, got '1.5'"),
+    (["design", CHARACTER, "-o", "x.json", "--alpha", "abc"], "error: argument --alpha: expected a number, got 'abc'"),
+    (["export", MECHANISM, "-o", "x", "--kerf", "k"], "error: argument --kerf: expected a number, got 'k'"),
+    (["serve", "--port", "http"], "error: argument --port: expected a whole number, got 'http'"),
+    (["simulate", MECHANISM, "-o", "x", "--steps", "0"], "error: argument --steps: must be a whole number from 1 to "
+                                                        "100,000, got 0"),
+    (["simulate", MECHANISM, "-o", "x", "--steps", "abc"], "error: argument --steps: expected a whole number, got 'abc'"),
+    (["simulate", MECHANISM, "-o", "x", "--steps", "-3"], "error: argument --steps: must be a whole number from 1 to "
+                                                         "100,000, got -3"),
+    (["design", CHARACTER, "-o", "x.json", "--seed", "-1"],
+     "error: argument --seed: must be a whole number from 0 to 4294967295, got -1"),
+])
+def test_a_value_that_is_no_number_or_out_of_range_is_one_line(folder, capsys, monkeypatch, arguments, message):
+    """In the words of every other invalid input, without argparse's usage block or its type names."""
+    monkeypatch.chdir(folder)
+    code, out, err = cli(arguments, capsys)
+    assert code == 2
+    assert err.splitlines() == [message]

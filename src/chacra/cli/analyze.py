@@ -7,18 +7,12 @@ import json
 import math
 from pathlib import Path
 
-from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments, number
+from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments
 from chacra.cli.printing import print_design
+from chacra.cli.values import number, whole
 from chacra.errors import FormatError
 
 __all__ = ["add_parser", "design_within_torque", "motor_line", "run"]
-
-
-def _whole(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -37,7 +31,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                          help="friction coefficient between pins and holes (default 0.3)")
     add_hardware_options(analyze, "the pins the play and the friction are worked out for (as given to design)",
                          recorded=True)
-    analyze.add_argument("--steps", type=_whole, default=360, help="motor steps per revolution (default 360)")
+    analyze.add_argument("--steps", type=whole, default=360, help="motor steps per revolution (default 360)")
     analyze.add_argument("--modulus", type=number, default=8000.0, metavar="MPA",
                          help="Young's modulus of the plate in N/mm^2 (default 8000, plywood)")
 

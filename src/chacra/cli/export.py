@@ -10,6 +10,7 @@ import sys
 
 from chacra.errors import FormatError
 from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments
+from chacra.cli.values import number
 from chacra.hardware import Hardware
 
 __all__ = ["add_parser", "run", "settings_from_arguments"]
@@ -33,7 +34,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     export.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="the folder to write into")
     export.add_argument("--sheet", default=_DEFAULTS["sheet"], metavar="WxH",
                         help="sheet size in mm, width x height (default 600x400)")
-    export.add_argument("--kerf", type=float, default=_DEFAULTS["kerf"], metavar="MM",
+    export.add_argument("--kerf", type=number, default=_DEFAULTS["kerf"], metavar="MM",
                         help="laser kerf in mm: outlines grow and holes shrink by half of it (default 0.15)")
     export.add_argument("--no-kerf", action="store_true", help="cut at the nominal sizes (no kerf compensation)")
     add_hardware_options(export, "the pins the parts are cut for (as given to design)", recorded=True)

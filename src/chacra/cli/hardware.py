@@ -8,19 +8,12 @@ from __future__ import annotations
 import argparse
 import math
 
+from chacra.cli.values import number
 from chacra.errors import FormatError
 from chacra.hardware import DEFAULT_HARDWARE, Hardware, HardwareError, default_hole
 from chacra.options import flag, option
 
-__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments", "number"]
-
-
-def number(text: str) -> float:
-    """An option's number (argparse's type), or the one-line usage error every command gives."""
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+__all__ = ["add_hardware_options", "fill_hardware", "hardware_from_arguments"]
 
 
 def add_hardware_options(parser: argparse.ArgumentParser, what: str, recorded: bool = False) -> None:

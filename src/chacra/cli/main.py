@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -21,6 +22,7 @@ from chacra.cli import serve as serve_command
 from chacra.errors import ChacraError, FormatError
 from chacra.limits import MAX_SEED, MAX_STEPS
 from chacra.cli.printing import print_design
+from chacra.cli.values import number, whole
 from chacra.cli.hardware import add_hardware_options, fill_hardware, hardware_from_arguments
 from chacra.options import DESIGN_DEFAULTS, check_together, flag, option
 
@@ -30,13 +32,16 @@ EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line, exit 2, as for every invalid input
-        self.print_usage(sys.stderr)
+    def error(self, message: str):  # exit 2, as for every invalid input
+        # a value out of its range is told in one line, as every other invalid input; a command line that does
+        # not parse (a missing or unknown argument) shows the usage above it
+        if not re.match(r"argument [-\w/]+: (must be|expected) ", message):
+            self.print_usage(sys.stderr)
         self.exit(EXIT_INVALID, f"error: {message}\n")
 
 
 def _positive(text: str) -> int:
-    value = int(text)
+    value = whole(text)
     if value < 1:
         raise argparse.ArgumentTypeError("must be a whole number of at least 1")
     return value
@@ -44,7 +49,7 @@ def _positive(text: str) -> int:
 
 def _steps(text: str) -> int:
     """Motor steps: a whole number from 1 to ``MAX_STEPS`` (chacra.limits)."""
-    value = int(text)
+    value = whole(text)
     if not 1 <= value <= MAX_STEPS:
         raise argparse.ArgumentTypeError(f"must be a whole number from 1 to {MAX_STEPS:,}, got {value}")
     return value
@@ -52,7 +57,7 @@ def _steps(text: str) -> int:
 
 def _seed(text: str) -> int:
     """A sampling seed: a whole number from 0 to ``MAX_SEED`` (chacra.limits)."""
-    value = int(text)
+    value = whole(text)
     if not 0 <= value <= MAX_SEED:
         raise argparse.ArgumentTypeError(f"must be a whole number from 0 to {MAX_SEED}, got {value}")
     return value
@@ -87,24 +92,24 @@ def build_parser() -> argparse.ArgumentParser:
     design = commands.add_parser("design", help="build the mechanism that moves a character between its poses")
     design.add_argument("character", help="a .chacra.json file")
     design.add_argument("-o", "--output", required=True, help="the .mechanism.json file to write")
-    design.add_argument("--alpha", type=float, default=DESIGN_DEFAULTS.alpha,
+    design.add_argument("--alpha", type=number, default=DESIGN_DEFAULTS.alpha,
                         help=f"safety angle each rocker is tried with first, degrees (default {DESIGN_DEFAULTS.alpha:g}; "
                              f"the paper found 20 to 50 good)")
     design.add_argument("--seed", type=_seed, default=0, help="sampling seed (default 0): same seed, same mechanism")
-    design.add_argument("--min-transmission", type=float, default=DESIGN_DEFAULTS.min_transmission,
+    design.add_argument("--min-transmission", type=number, default=DESIGN_DEFAULTS.min_transmission,
                         help="smallest transmission angle allowed anywhere in the cycle, degrees "
                              f"(default {DESIGN_DEFAULTS.min_transmission:g})")
     design.add_argument("--out-of-phase", action="append", default=[], metavar="LIMB",
                         help="a part joined to the root whose limb runs half a turn out of phase: it starts in "
                              "pose b and is in pose a when the others reach pose b (repeat for several)")
-    design.add_argument("--max-torque", type=float, metavar="NMM",
+    design.add_argument("--max-torque", type=number, metavar="NMM",
                         help="the motor's torque in N*mm: keep the best of several candidates that needs at most "
                              "this at its peak (lower torque, smaller play), or fail naming the costliest connection")
     design.add_argument("--no-fabricate", action="store_true",
                         help="write the bare mechanism: no layers and no physical outlines for the added parts")
-    design.add_argument("--alpha-min", type=float, default=DESIGN_DEFAULTS.alpha_min,
+    design.add_argument("--alpha-min", type=number, default=DESIGN_DEFAULTS.alpha_min,
                         help=f"smallest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_min:g})")
-    design.add_argument("--alpha-max", type=float, default=DESIGN_DEFAULTS.alpha_max,
+    design.add_argument("--alpha-max", type=number, default=DESIGN_DEFAULTS.alpha_max,
                         help=f"largest safety angle a rocker may be given, degrees (default {DESIGN_DEFAULTS.alpha_max:g})")
     add_hardware_options(design, "every part keeps its holes a hole and a wall apart")
     design.add_argument("--no-levers", action="store_true",

@@ -12,6 +12,7 @@ import time
 import webbrowser
 from pathlib import Path
 
+from chacra.cli.values import whole
 from chacra.errors import FormatError
 
 __all__ = ["add_parser", "run", "serve", "DEFAULT_PORT", "DEFAULT_PROJECTS"]
@@ -27,7 +28,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     serve_parser = commands.add_parser("serve", help="start the interactive designer in the browser")
     serve_parser.add_argument("file", nargs="?", metavar="FILE",
                               help="a .chacra.json file to open (default: a built-in example)")
-    serve_parser.add_argument("--port", type=int, default=None,
+    serve_parser.add_argument("--port", type=whole, default=None,
                               help=f"port to listen on (default {DEFAULT_PORT}, or the next free one)")
     serve_parser.add_argument("--host", default="127.0.0.1",
                               help="address to listen on (default 127.0.0.1: only this computer)")
