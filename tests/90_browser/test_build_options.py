@@ -2,6 +2,8 @@
 
 import json
 
+from support.browser import wait_built
+
 SAVED = ("window.chacra.project && !window.chacra.autosave.dirty && !window.chacra.autosave.saving "
          "&& !window.chacra.autosave.conflict && window.chacra.store.pending === 0")
 
@@ -18,10 +20,6 @@ def builds(tab):
     tab.page.on("request", lambda request: sent.append(json.loads(request.post_data)["options"])
                 if request.url.endswith("/api/build") else None)
     return sent
-
-
-def wait_built(tab):
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
 
 
 def test_the_build_uses_the_options_typed_and_keeps_them(tab):

@@ -6,6 +6,7 @@ import math
 import pytest
 
 from chacra.formats import parse_character, parse_mechanism
+from support.browser import wait_built
 
 #: the page has saved its last edit into the projects folder
 SAVED = ("window.chacra.project && !window.chacra.autosave.dirty && !window.chacra.autosave.saving "
@@ -79,7 +80,7 @@ def test_sketch_connect_pose_build_play_export(tab, tmp_path):
     tab.shot("05-posed")
 
     tab.page.click("#build")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+    wait_built(tab)
     tab.page.wait_for_selector("#player.playing")
     first = tab.page.inner_text("#motor-angle")
     tab.page.wait_for_function(f"document.querySelector('#motor-angle').textContent !== {json.dumps(first)}")
@@ -188,7 +189,7 @@ def test_open_an_example_from_the_gallery_and_build_it(tab):
     assert tab.page.locator("#badges .badge.ok").count() == 5
     tab.shot("14-dragon-pose")
     tab.page.click(".stage[data-stage=build]")  # entering the step builds it
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+    wait_built(tab)
     tab.page.wait_for_selector("#player.playing")
     assert tab.page.locator("#report .report-item").count() == 5
     tab.shot("15-dragon-built")

@@ -8,12 +8,13 @@ import zipfile
 import chacra.fabrication.check as check_module
 import chacra.fabrication.outputs as outputs
 from support.slow import slow_frames
+from support.browser import wait_built
 
 
 def built(tab):
     tab.open()
     tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+    wait_built(tab)
 
 
 def test_a_failing_output_opens_a_dialog_and_the_others_download(tab, tmp_path, monkeypatch):

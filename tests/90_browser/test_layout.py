@@ -3,6 +3,7 @@
 import itertools
 
 import pytest
+from support.browser import wait_built
 
 SIZES = [(1024, 700), (1280, 800), (1440, 900), (1920, 1080), (2560, 1440)]
 
@@ -63,7 +64,7 @@ def test_every_step_is_laid_out_cleanly(new_tab, width, height):
             tab.page.click("#layer-parts [data-part=neck3]")
             tab.page.wait_for_selector("#badges .badge.ok")
         if stage == "build":
-            tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+            wait_built(tab)
             tab.page.wait_for_selector("#player.playing")
         tab.page.mouse.move(width / 2, height / 2)
         check_layout(tab, width, height, f"{width}x{height} {stage}")

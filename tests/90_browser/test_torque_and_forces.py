@@ -9,6 +9,7 @@ from chacra.app.analysis import analyze
 from chacra.app.designer import parse_mechanism_document
 from chacra.app.export import motor_text
 from chacra.fabrication.settings import FabricationSettings
+from support.browser import wait_built
 
 NO_VALUE_FILL = "#e9e3d9"  # forces.js: a part the load view says nothing of (not a bar)
 
@@ -19,7 +20,7 @@ def built_excavator(tab):
     tab.page.wait_for_function("window.chacra.store.doc.name === 'Excavator'")
     with tab.page.expect_response("**/api/build") as answer:
         tab.page.click(".stage[data-stage=build]")
-    tab.page.wait_for_selector("#build-result:not([data-state=fail])")  # built and verified (cut or not: the check decides)
+    wait_built(tab)
     response = answer.value
     return json.loads(response.request.post_data), response.json()
 
