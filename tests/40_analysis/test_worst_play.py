@@ -77,10 +77,10 @@ def test_the_rows_coupled_entry_by_entry_are_the_inverse_rows_too(designs, monke
     np.testing.assert_allclose(solved[:, :, places], expected, atol=1e-9)
 
 
-def test_the_bounds_summed_a_few_pins_at_a_time_are_those_of_every_pin(designs):
-    """The bound's sums over the pins, a few pins at a time over the columns they can be nonzero in, are the
-    sums over every pin and column."""
-    from chacra.analysis.play import _nonzero_widths, _norm_sums
+def test_the_bounds_summed_as_the_rows_are_solved_are_those_of_every_pin(designs):
+    """The bound's sums over the pins, from the rows of J^-1 block by block as they are solved (none kept), are
+    the sums over every pin and column of the whole rows."""
+    from chacra.analysis.play import _streamed_norm_sums
 
     jacobian, system, compiled, angles, vertices, parts = _inputs(designs["chain-12"], 49)
     pins = compiled.joint_count
@@ -89,8 +89,42 @@ def test_the_bounds_summed_a_few_pins_at_a_time_are_those_of_every_pin(designs):
     columns = np.array([3 * position[b] + axis for b in group for axis in range(3)])
     solved, places = jacobian.inverse_rows_unordered(columns)
     places = places.reshape(-1, 3)
-    rotation, translation = _norm_sums(solved[:2 * pins], places, _nonzero_widths(jacobian, system, columns, pins))
+    rotation, translation = _streamed_norm_sums(jacobian, columns, pins, 49)
     squares = np.square(solved[:2 * pins]).reshape(pins, 2, 49, -1).sum(axis=1)
-    np.testing.assert_allclose(rotation, np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0), rtol=1e-13)
+    np.testing.assert_allclose(rotation, np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0), rtol=1e-12)
     np.testing.assert_allclose(translation, np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]
-                                                    ).sum(axis=0), rtol=1e-13)
+                                                    ).sum(axis=0), rtol=1e-12)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_the_rows_solved_block_by_block_are_those_of_the_whole_solve(designs, name):
+    """inverse_rows_blocks yields each block's rows as inverse_rows_unordered has them, bit for bit."""
+    jacobian, system = _inputs(designs[name], 12)[:2]
+    columns = np.arange(system.n_variables)[::-1]
+    whole, places = jacobian.inverse_rows_unordered(columns)
+    streamed_places, blocks = jacobian.inverse_rows_blocks(columns)
+    assert np.array_equal(streamed_places, places)
+    seen = 0
+    for rows, solved in blocks:
+        count = solved.shape[2]
+        assert np.array_equal(whole[rows, :, :count], solved.transpose(1, 0, 2))
+        assert not whole[rows, :, count:].any()
+        seen += len(rows)
+    assert seen == system.n_equations
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_a_few_columns_solved_alone_like_all_of_them_are_the_same_numbers(designs, name):
+    """The rows of J^-1 for a few columns, each block coupled as for all the columns, are those of the solve
+    of all of them, bit for bit (worst_play evaluates the parts it needs so)."""
+    jacobian, system, compiled, angles, vertices, parts = _inputs(designs[name], 49)
+    group = [int(b) for b in system.free_bodies if b in parts]
+    position = {int(b): k for k, b in enumerate(system.free_bodies)}
+    columns = np.array([3 * position[b] + axis for b in group for axis in range(3)])
+    whole, places = jacobian.inverse_rows_unordered(columns)
+    for chosen in (group[:1], group[-1:], group[::3]):
+        wanted = np.array([3 * position[b] + axis for b in chosen for axis in range(3)])
+        alone, alone_places = jacobian.inverse_rows_unordered(wanted, like=columns)
+        q = [group.index(b) for b in chosen]
+        whole_columns = np.concatenate([places[3 * k:3 * k + 3] for k in q])
+        assert np.array_equal(alone[:, :, alone_places], whole[:, :, whole_columns])

@@ -231,49 +231,97 @@ def _body_play(sensitivity, influence, local, turned, clearance, pins, count):
     return wander, turn
 
 
-#: pins whose rows the bound of :func:`worst_play` squares at once (a few MB of temporaries, not the whole array)
-_PINS_AT_ONCE = 32
-
-
-def _norm_sums(sensitivity: np.ndarray, places: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _streamed_norm_sums(jacobian, columns: np.ndarray, pins: int, steps: int):
     """Per step and part (S, G): the sums over the pins of ``||g_j||`` (rotation) and ``||T_j||_F``
-    (translation).
+    (translation), for the parts' ``columns`` (3G,: theta, tx, ty of each).
 
-    ``sensitivity`` (2P, S, 3G): the rows of ``J^-1`` as solved, each part's theta, tx, ty side by side
-    (``places`` (G, 3): where); ``widths`` (P,): the columns each pin's rows can be nonzero in, a prefix
-    (:func:`_nonzero_widths`). A few pins at a time, over those columns only: the rows stay in the cache,
-    and a long chain's pins near its root, which move every part, are the only ones summed over all.
+    From the rows of ``J^-1`` block by block as they are solved (:meth:`BatchedJacobian.inverse_rows_blocks`),
+    none kept: a long chain's rows would take hundreds of MB, whose first touch costs more than the
+    arithmetic. Each row is nonzero in a prefix of the columns as sorted, and a pin's two rows may lie in two
+    blocks (the first waits for the second). None without blocks, or when a part's theta, tx and ty do not
+    come out side by side.
     """
-    pins, steps = len(widths), sensitivity.shape[1]
-    rotation = np.zeros((steps, sensitivity.shape[2] // 3))
-    translation = np.zeros_like(rotation)
-    for start in range(0, pins, _PINS_AT_ONCE):
-        stop = min(start + _PINS_AT_ONCE, pins)
-        columns = int(widths[start:stop].max(initial=0))
-        if columns == 0:
+    if jacobian.blocks is None:
+        return None
+    places, blocks = jacobian.inverse_rows_blocks(columns)
+    places = places.reshape(-1, 3)
+    if not (np.array_equal(places, places[:, :1] + np.arange(3)) and not np.any(places[:, 0] % 3)):
+        return None
+    parts = len(places)
+    rotation = np.zeros((steps, parts))
+    translation = np.zeros((steps, parts))
+    halves: dict[int, np.ndarray] = {}  # the squares of a pin's row whose other row is not solved yet
+
+    def add(squares: np.ndarray) -> None:  # (S, pins', count): both rows of some pins summed
+        width = 3 * math.ceil(squares.shape[2] / 3)
+        if width > squares.shape[2]:  # a part's variables in two blocks: the rest of it is 0 here
+            squares = np.pad(squares, ((0, 0), (0, 0), (0, width - squares.shape[2])))
+        squares = squares.reshape(steps, squares.shape[1], -1, 3)
+        rotation[:, :width // 3] += np.sqrt(squares[..., 0]).sum(axis=1)
+        translation[:, :width // 3] += np.sqrt(squares[..., 1] + squares[..., 2]).sum(axis=1)
+
+    for rows, solved in blocks:
+        rows = rows.tolist()
+        local = {row: i for i, row in enumerate(rows) if row < 2 * pins}
+        if not local:
             continue
-        squares = np.square(sensitivity[2 * start:2 * stop, :, :columns]).reshape(stop - start, 2, steps, -1, 3)
-        squares = squares[:, 0] + squares[:, 1]  # (P', S, columns / 3, 3)
-        rotation[:, :columns // 3] += np.sqrt(squares[..., 0]).sum(axis=0)
-        translation[:, :columns // 3] += np.sqrt(squares[..., 1] + squares[..., 2]).sum(axis=0)
+        squares = np.square(solved)  # (S, d, count)
+        first = [i for row, i in local.items() if row % 2 == 0 and row + 1 in local]
+        if first:  # pins with both rows in the block
+            add(squares[:, first, :] + squares[:, [local[rows[i] + 1] for i in first], :])
+        for row, i in local.items():
+            if (row ^ 1) in local:
+                continue
+            other = halves.pop(row ^ 1, None)
+            if other is None:
+                halves[row] = squares[:, i, :]
+                continue
+            mine = squares[:, i, :]
+            if other.shape[1] > mine.shape[1]:
+                mine, other = other, mine
+            both = mine.copy()
+            both[:, :other.shape[1]] += other
+            add(both[:, None, :])
+    for squares in halves.values():  # a pin whose other row is never nonzero
+        add(squares[:, None, :])
     part = places[:, 0] // 3
     return rotation[:, part], translation[:, part]
 
 
-def _nonzero_widths(jacobian, system, columns: np.ndarray, pins: int) -> np.ndarray | None:
-    """For each pin (P,), how many of the ``columns`` as :meth:`BatchedJacobian.inverse_rows_unordered` sorts
-    them its rows can be nonzero in: those of the blocks from its own on (the columns sorted by block, last
-    first); None without blocks."""
-    if jacobian.blocks is None:
-        return None
-    column_block = np.empty(system.n_variables, dtype=int)
-    row_block = np.empty(system.n_equations, dtype=int)
-    for k, block in enumerate(jacobian.blocks):
-        column_block[block.columns] = k
-        row_block[block.rows] = k
-    later = np.sort(column_block[columns])  # the sorted columns' blocks, first to last
-    rows = row_block[:2 * pins].reshape(pins, 2).min(axis=1)  # a pin's two rows may lie in two blocks
-    return len(later) - np.searchsorted(later, rows, side="left")
+def _influence(rows: np.ndarray, pins: int) -> np.ndarray:
+    """The pins (P,) that move a part at all, from its rows of J^-1 (2P, S, 3)."""
+    return np.any(rows != 0, axis=(1, 2)).reshape(pins, 2).any(axis=1)
+
+
+def _evaluate_bounded(jacobian, compiled, angles, vertices, clearance, pins, steps, group, columns, bound,
+                      values):
+    """The play of the parts whose ``bound`` (G,) may reach the largest play, into ``values`` (body -> mm).
+
+    The part of the largest bound first, then every part whose bound (with :data:`_BOUND_MARGIN`) reaches its
+    play: the others cannot be the worst. Their rows of J^-1 are solved for their columns alone, each block
+    coupled as in the solve of all ``columns`` (the same operations on the same numbers).
+    """
+    ranked = np.argsort(-bound, kind="stable")
+    evaluated: set[int] = set()
+    largest = 0.0
+    for wave in range(2):
+        if wave == 0:
+            chosen = [int(ranked[0])]
+        else:
+            chosen = [int(q) for q in ranked if bound[q] * (1.0 + _BOUND_MARGIN) >= largest and q not in evaluated]
+        if not chosen:
+            break
+        wanted = np.concatenate([columns[3 * q:3 * q + 3] for q in chosen])
+        solved, places = jacobian.inverse_rows_unordered(wanted, like=columns)
+        for k, q in enumerate(chosen):
+            rows = solved[:2 * pins, :, places[3 * k:3 * k + 3]]
+            b = group[q]
+            body = _body_play(rows, _influence(rows, pins), vertices[compiled.body_ids[b]], angles[:, b],
+                              clearance, pins, steps)
+            evaluated.add(q)
+            if body is not None:
+                values[b] = float(body[0].max())
+                largest = max(largest, values[b])
 
 
 #: relative margin on the bound of a body's play below which it cannot be the worst: far above rounding (the
@@ -290,7 +338,10 @@ def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[st
     code), in less time for a long chain: the play of each part is first bounded above, cheaply for all at
     once, by ``c sum_j (||T_j||_F + |p| ||g_j||)`` (``M_j(p) = T_j + perp(R p) g_j^T``, the triangle
     inequality), and a part whose bound is below the largest play already found cannot be the largest: it is
-    not evaluated. The parts are evaluated in the order of their bounds, largest first.
+    not evaluated. The part of the largest bound is evaluated first, then those whose bounds reach its play.
+    With blocks, the bounds come from the rows of ``J^-1`` as they are solved, none kept, and the rows of the
+    parts evaluated are solved for their columns alone, each block coupled as for all of them (the same
+    operations on the same numbers).
 
     Returns
     -------
@@ -314,28 +365,33 @@ def worst_play(jacobian, system, compiled, angles: np.ndarray, vertices: dict[st
     # all steps, as play evaluates them here; the columns as solved (in block order), read through ``places``
     position = {int(b): k for k, b in enumerate(system.free_bodies)}
     columns = np.array([3 * position[b] + axis for b in group for axis in range(3)], dtype=int)
+    reach = np.array([float(np.max(np.hypot(*vertices[compiled.body_ids[b]].T), initial=0.0)) for b in group])
+    values = {b: 0.0 for b in order}
+    streamed = _streamed_norm_sums(jacobian, columns, pins, steps)
+    if streamed is not None:
+        # the bounds from the rows as they are solved, none kept; then the rows of the parts that need them
+        rotation, translation = streamed
+        bound = clearance * (translation + reach * rotation).max(axis=0)  # (G,)
+        _evaluate_bounded(jacobian, compiled, angles, vertices, clearance, pins, steps, group, columns, bound,
+                          values)
+        worst = max(order, key=lambda k: values[k])
+        return values[worst], worst
     solved, places = jacobian.inverse_rows_unordered(columns)
     sensitivity = solved[:2 * pins]
     places = places.reshape(-1, 3)  # (G, 3): where each part's theta, tx, ty rows are
-    widths = _nonzero_widths(jacobian, system, columns, pins)
-    if widths is not None and np.array_equal(places, places[:, :1] + np.arange(3)) and not np.any(places[:, 0] % 3):
-        rotation, translation = _norm_sums(sensitivity, places, widths)
-    else:  # no blocks, or a part's variables apart: every pin over every column
-        squares = np.square(sensitivity).reshape(pins, 2, steps, -1)
-        squares = squares[:, 0] + squares[:, 1]  # (P, S, 3G)
-        rotation = np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0)  # (S, G)
-        translation = np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]).sum(axis=0)
-    reach = np.array([float(np.max(np.hypot(*vertices[compiled.body_ids[b]].T), initial=0.0)) for b in group])
+    squares = np.square(sensitivity).reshape(pins, 2, steps, -1)
+    squares = squares[:, 0] + squares[:, 1]  # (P, S, 3G)
+    rotation = np.sqrt(squares[:, :, places[:, 0]]).sum(axis=0)  # (S, G)
+    translation = np.sqrt(squares[:, :, places[:, 1]] + squares[:, :, places[:, 2]]).sum(axis=0)
     bound = clearance * (translation + reach * rotation).max(axis=0)  # (G,)
-    values = {b: 0.0 for b in order}
     largest = 0.0
     for q in np.argsort(-bound, kind="stable"):
         if bound[q] * (1.0 + _BOUND_MARGIN) < largest:
             break  # this part and all after it stay below the largest found
         b = group[q]
         rows = sensitivity[:, :, places[q]]  # (2P, S, 3): the same numbers as play's
-        influence = np.any(rows != 0, axis=(1, 2)).reshape(pins, 2).any(axis=1)
-        body = _body_play(rows, influence, vertices[compiled.body_ids[b]], angles[:, b], clearance, pins, steps)
+        body = _body_play(rows, _influence(rows, pins), vertices[compiled.body_ids[b]], angles[:, b], clearance,
+                          pins, steps)
         if body is not None:
             values[b] = float(body[0].max())
             largest = max(largest, values[b])

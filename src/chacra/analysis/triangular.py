@@ -188,24 +188,73 @@ class BatchedJacobian:
         result, places = self.inverse_rows_unordered(columns)
         return np.take(result, places, axis=2)  # back to the order asked for
 
-    def inverse_rows_unordered(self, columns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def inverse_rows_unordered(self, columns: np.ndarray, like: np.ndarray | None = None
+                               ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`inverse_rows` as it is solved, the columns in the order of their blocks, and where each is:
         ``result[:, :, places[q]]`` is the row ``columns[q]`` of ``J^-1`` (saves putting a large result in order
-        for a caller that reads it by column)."""
+        for a caller that reads it by column).
+
+        ``like`` (R',), columns that include ``columns``: each block couples its rows as it would solving for
+        those (matrix product or entry by entry, :data:`_FEW_COLUMNS`), so that a few columns come out as in
+        the solve of them all (the same operations on the same numbers).
+        """
         columns = np.asarray(columns, dtype=int)
         if self.blocks is None:
             return self._dense_pinv[:, columns, :].transpose(2, 0, 1).copy(), np.arange(len(columns))
+        order, ordered, block_of, counts = self._backward_order(columns)
+        result = np.zeros((self.shape[0], self.steps, len(columns)))
+        paths = None if like is None else self._backward_order(np.asarray(like, dtype=int))[3]
+        for block, count, solved in self._backward(ordered, block_of, counts, result, paths):
+            result[block.rows, :, :count] = solved.transpose(1, 0, 2)
+        return result, np.argsort(order, kind="stable")
+
+    def inverse_rows_blocks(self, columns: np.ndarray):
+        """The rows of :meth:`inverse_rows_unordered` block by block as they are solved, without keeping them.
+
+        Returns
+        -------
+        places : ndarray of int, shape (R,)
+            As :meth:`inverse_rows_unordered` gives.
+        blocks : iterator of (rows, solved)
+            For each block (last first), its equations ``rows`` (d,) and ``solved`` (S, d, count): their
+            entries in the first ``count`` columns as sorted (the others are 0). A row is held only until no
+            block still to be solved reads it: a long chain's rows never all at once.
+        """
+        columns = np.asarray(columns, dtype=int)
+        if self.blocks is None:
+            raise ValueError("a matrix without a block triangular form is solved whole")
+        order, ordered, block_of, counts = self._backward_order(columns)
+        solved_blocks = ((block.rows, solved) for block, _, solved in self._backward(ordered, block_of, counts))
+        return np.argsort(order, kind="stable"), solved_blocks
+
+    def _backward_order(self, columns: np.ndarray):
+        """The columns sorted by their block, last first: the order (R,), the sorted columns, their blocks,
+        and for each block how many of the sorted columns its rows can be nonzero in (a prefix)."""
         position = np.empty(self.shape[1], dtype=int)
         for k, block in enumerate(self.blocks):
             position[block.columns] = k
         order = np.argsort(-position[columns], kind="stable")
         ordered = columns[order]
-        result = np.zeros((self.shape[0], self.steps, len(columns)))
-        values = self.values.T  # (nnz, S)
         block_of = position[ordered]
-        # the columns each block's rows are nonzero for: a prefix, sorted by block, last first
         counts = np.searchsorted(-block_of, -np.arange(len(self.blocks)), side="right")
+        return order, ordered, block_of, counts
+
+    def _backward(self, ordered, block_of, counts, result: np.ndarray | None = None, paths=None):
+        """The backward substitution of ``J^T y = e_c`` for the sorted columns: yields (block, count, solved
+        (S, d, count)) for each block, last first.
+
+        The rows solved are read from ``result`` (m, S, R), which the caller fills with each block's rows
+        before the next is solved, or without it, from rows held here while a block still to be solved reads
+        them. ``paths`` (blocks,): the counts that choose how each block is coupled (default ``counts``).
+        """
+        paths = counts if paths is None else paths
+        values = self.values.T  # (nnz, S)
         row_count = np.zeros(self.shape[0], dtype=int)
+        held: dict[int, np.ndarray] = {}
+        if result is None:
+            last_reader = np.full(self.shape[0], -1)  # the last block solved (the first in order) reading a row
+            for k in range(len(self.blocks) - 1, -1, -1):
+                last_reader[self.rows[self.blocks[k].column_entries]] = k
         for k in range(len(self.blocks) - 1, -1, -1):
             block = self.blocks[k]
             count = int(counts[k])
@@ -216,8 +265,11 @@ class BatchedJacobian:
             own = np.flatnonzero(block_of[:count] == k)
             local_column = {int(column): i for i, column in enumerate(block.columns)}
             local[[local_column[int(c)] for c in ordered[own]], :, own] = 1.0
-            if len(block.column_entries) and count <= _FEW_COLUMNS:
-                known = values[block.column_entries][:, :, None] * result[self.rows[block.column_entries], :, :count]
+            if len(block.column_entries) and paths[k] <= _FEW_COLUMNS:
+                rows = self.rows[block.column_entries]
+                solved_rows = (result[rows, :, :count] if result is not None
+                               else _gathered(held, row_count, rows, self.steps, count))
+                known = values[block.column_entries][:, :, None] * solved_rows
                 local -= (block.column_scatter @ known.reshape(len(block.column_entries), -1)).reshape(
                     d, self.steps, count)
             elif len(block.column_entries):
@@ -226,17 +278,23 @@ class BatchedJacobian:
                 targets = np.argmax(block.column_scatter, axis=0)
                 for entry, target in zip(block.column_entries, targets):
                     row = self.rows[entry]
-                    width = row_count[row]
+                    width = min(row_count[row], count)
                     if width:
-                        local[target, :, :width] -= values[entry][:, None] * result[row, :, :width]
+                        solved_row = result[row, :, :width] if result is not None else held[int(row)][:, :width]
+                        local[target, :, :width] -= values[entry][:, None] * solved_row
             local = local.transpose(1, 0, 2)  # (S, d, count)
             if self._inverses is not None:
                 solved = np.matmul(self._inverses[k].transpose(0, 2, 1), local)
             else:
                 solved = _solve(self._diagonal[k].transpose(0, 2, 1), local)
-            result[block.rows, :, :count] = solved.transpose(1, 0, 2)
+            yield block, count, solved
             row_count[block.rows] = count
-        return result, np.argsort(order, kind="stable")
+            if result is None:
+                for i, row in enumerate(block.rows.tolist()):
+                    if last_reader[row] >= 0:
+                        held[row] = np.ascontiguousarray(solved[:, i, :])
+                for row in [r for r in held if last_reader[r] >= k]:  # read by no block still to be solved
+                    del held[row]
 
     def solve_transposed(self, rhs: np.ndarray) -> np.ndarray:
         """``y`` with ``J^T y = rhs`` at every step; rhs (S, n) or (S, n, R)."""
@@ -257,6 +315,17 @@ class BatchedJacobian:
                 else:
                     result[:, block.rows, :] = _solve(self._diagonal[k].transpose(0, 2, 1), local)
         return result[..., 0] if single else result
+
+
+def _gathered(held: dict, row_count: np.ndarray, rows: np.ndarray, steps: int, count: int) -> np.ndarray:
+    """The held rows ``rows`` (E,) over the first ``count`` columns, (E, S, count), zero beyond their widths (as
+    in the whole result)."""
+    gathered = np.zeros((len(rows), steps, count))
+    for e, row in enumerate(rows.tolist()):
+        width = min(int(row_count[row]), count)
+        if width:
+            gathered[e, :, :width] = held[row][:, :width]
+    return gathered
 
 
 def _solve(matrices: np.ndarray, rhs: np.ndarray) -> np.ndarray:
