@@ -8,6 +8,7 @@ import pytest
 import chacra
 from chacra.analysis.play import play, worst_play
 from chacra.analysis.statics import jacobians
+from chacra.analysis.triangular import BatchedJacobian
 from chacra.examples import chain_character, example, example_names
 from chacra.kinematics import Kinematics
 from chacra.synthesis.robustness import character_parts
@@ -128,3 +129,31 @@ def test_a_few_columns_solved_alone_like_all_of_them_are_the_same_numbers(design
         q = [group.index(b) for b in chosen]
         whole_columns = np.concatenate([places[3 * k:3 * k + 3] for k in q])
         assert np.array_equal(alone[:, :, alone_places], whole[:, :, whole_columns])
+
+
+def test_the_entries_of_a_block_come_in_rounds_of_distinct_columns():
+    from chacra.analysis.triangular import _rounds
+
+    entries, targets = np.array([10, 11, 12, 13, 14]), np.array([2, 0, 2, 2, 0])
+    rounds = _rounds(entries, targets)
+    assert [(list(e), list(t)) for e, t in rounds] == [([10, 11], [2, 0]), ([12, 14], [2, 0]), ([13], [2])]
+    assert _rounds(np.array([], dtype=int), np.array([], dtype=int)) == ()
+
+
+@pytest.mark.parametrize("name", ["chain-12", "dragon-neck", "ballerina"])
+def test_the_entries_subtracted_in_rounds_give_the_numbers_of_one_entry_at_a_time(designs, name, monkeypatch):
+    """A block's entries subtracted a round at a time give the rows of J^-1 bit for bit as one entry at a time
+    (each over its own row's width), in their order."""
+    import dataclasses
+    import sys
+
+    monkeypatch.setattr(sys.modules["chacra.analysis.triangular"], "_FEW_COLUMNS", 0)  # entry by entry always
+    jacobian, system = _inputs(designs[name], 12)[:2]
+    columns = np.arange(system.n_variables)
+    rounds, _ = jacobian.inverse_rows_unordered(columns)
+    one_by_one = [dataclasses.replace(block, column_rounds=tuple(
+        (block.column_entries[e:e + 1], np.argmax(block.column_scatter, axis=0)[e:e + 1])
+        for e in range(len(block.column_entries)))) for block in jacobian.blocks]
+    alone = BatchedJacobian(jacobian.rows, jacobian.columns, jacobian.values, jacobian.shape, one_by_one)
+    expected, _ = alone.factorize().inverse_rows_unordered(columns)  # as _inputs factorizes
+    assert np.array_equal(rounds, expected)

@@ -37,6 +37,9 @@ class _Block:
     row_scatter: np.ndarray  # (d, E) 0/1: the local row of each
     column_entries: np.ndarray  # entries in the block's columns, outside its rows (transposed solve)
     column_scatter: np.ndarray  # (d, E) 0/1: the local column of each
+    # the column entries in rounds, each (entries, their local columns) with no local column twice: round j
+    # holds the j-th entry of each local column, so that the rounds in turn subtract as the entries one by one
+    column_rounds: tuple
 
 
 class BatchedJacobian:
@@ -275,13 +278,15 @@ class BatchedJacobian:
             elif len(block.column_entries):
                 # each entry subtracts its value times the solved row it reads, over the columns that row is
                 # nonzero for (a later block's, often far fewer than this block's: a chain's far end)
-                targets = np.argmax(block.column_scatter, axis=0)
-                for entry, target in zip(block.column_entries, targets):
-                    row = self.rows[entry]
-                    width = min(row_count[row], count)
+                # (the entries of one round at once: beyond its row's width a row is 0, and subtracting 0 changes
+                # no number)
+                for entries, targets in block.column_rounds:
+                    rows = self.rows[entries]
+                    width = min(int(row_count[rows].max()), count)
                     if width:
-                        solved_row = result[row, :, :width] if result is not None else held[int(row)][:, :width]
-                        local[target, :, :width] -= values[entry][:, None] * solved_row
+                        solved_rows = (result[rows, :, :width] if result is not None
+                                       else _gathered(held, row_count, rows, self.steps, width))
+                        local[targets, :, :width] -= values[entries][:, :, None] * solved_rows
             local = local.transpose(1, 0, 2)  # (S, d, count)
             if self._inverses is not None:
                 solved = np.matmul(self._inverses[k].transpose(0, 2, 1), local)
@@ -392,11 +397,23 @@ def _block_triangular(rows: np.ndarray, columns: np.ndarray, shape: tuple[int, i
         row_entries = in_rows[~inside]
         column_entries = in_columns[entry_row_block[in_columns] != label]
         d = len(block_rows)
+        targets = local_column[columns[column_entries]]
         blocks.append(_Block(block_rows, block_columns, diagonal,
                              _scatter(local_row[rows[diagonal]] * d + local_column[columns[diagonal]], d * d).T,
                              row_entries, _scatter(local_row[rows[row_entries]], d),
-                             column_entries, _scatter(local_column[columns[column_entries]], d)))
+                             column_entries, _scatter(targets, d), _rounds(column_entries, targets)))
     return blocks
+
+
+def _rounds(entries: np.ndarray, targets: np.ndarray) -> tuple:
+    """The entries (E,) in rounds, each ``(entries, targets)`` with distinct targets: round j holds the j-th
+    entry (in their order) of each target."""
+    seen: dict[int, int] = {}
+    turn = np.empty(len(entries), dtype=int)
+    for e, target in enumerate(targets.tolist()):
+        turn[e] = seen.get(target, 0)
+        seen[target] = turn[e] + 1
+    return tuple((entries[turn == j], targets[turn == j]) for j in range(int(turn.max(initial=-1)) + 1))
 
 
 def _grouped(labels: np.ndarray, count: int) -> list[np.ndarray]:
