@@ -14,6 +14,7 @@ the largest margins is kept; the result is verified before it is returned.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -339,8 +340,8 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
         return [offset_bounds(o, rocker_a, rocker_b, p.attach_a, p.attach_b) for p in point_sets]
     low, high, finite = offset_bounds(o, rocker_a, rocker_b, np.concatenate([p.attach_a for p in point_sets]),
                                       np.concatenate([p.attach_b for p in point_sets]))
-    ends = np.cumsum([len(p.attach_a) for p in point_sets])[:-1]
-    return list(zip(np.split(low, ends), np.split(high, ends), np.split(finite, ends)))
+    ends = list(itertools.accumulate(len(p.attach_a) for p in point_sets))
+    return [(low[first:last], high[first:last], finite[first:last]) for first, last in zip([0] + ends[:-1], ends)]
 
 
 class _Grid:
@@ -380,7 +381,10 @@ class _ArmGrid:
 
     def part(self, offsets: slice, points: slice) -> _ArmGrid:
         """The candidates of some offsets and points (views)."""
-        return _ArmGrid(*(getattr(self, f.name)[offsets, points] for f in dataclasses.fields(self)))
+        return _ArmGrid(*(getattr(self, name)[offsets, points] for name in _ARM_GRID_FIELDS))
+
+
+_ARM_GRID_FIELDS = tuple(f.name for f in dataclasses.fields(_ArmGrid))  # in the constructor's order
 
 
 def _stages(reach: float | None) -> tuple[int, ...]:
@@ -567,6 +571,15 @@ class _Designer:
         self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
         self.pole_cache: dict[str, complex] = {}  # see pole
         self.toward_cache: dict[tuple, tuple] = {}  # see toward
+        # the character's parts and children by id, looked up once (its own lookups run through every part)
+        self.components = {component.id: component for component in character.components}
+        self.children_cache: dict[str, list[Connection]] = {}
+        for connection in character.connections:
+            self.children_cache.setdefault(connection.parent, []).append(connection)
+
+    def children(self, component: str) -> list[Connection]:
+        """``character.children(component)``: its connections to its children, in the character's order."""
+        return self.children_cache.get(component, [])
 
     # -- connectors ------------------------------------------------------
     def attach_points(self, connection: Connection, connector: Connector, frame_a: Frame, frame_b: Frame,
@@ -605,14 +618,14 @@ class _Designer:
     def polygon(self, component: str) -> shapely.Polygon:
         """The component's outline as a shapely polygon, made once per component."""
         if component not in self.polygons:
-            self.polygons[component] = shapely.Polygon(self.character.component(component).outline)
+            self.polygons[component] = shapely.Polygon(self.components[component].outline)
         return self.polygons[component]
 
     def samples(self, component: str, count: int) -> np.ndarray:
         """Regular samples of a component's outline (complex, (m,)), computed once per component."""
         key = (component, count)
         if key not in self.sample_cache:
-            self.sample_cache[key] = to_complex(regular_samples(self.character.component(component).outline, count))
+            self.sample_cache[key] = to_complex(regular_samples(self.components[component].outline, count))
         return self.sample_cache[key]
 
     def connectors_for(self, connection: Connection, stage: int) -> list[Connector]:
@@ -688,7 +701,7 @@ class _Designer:
         With ``motor_b`` given (a second limb, geared to the first), only cranks that reach pose b
         at that motor angle are tried, turning either way, away from the motor's gear.
         """
-        root = self.character.component(connection.parent)
+        root = self.components[connection.parent]
         frame_a, frame_b = self.relative_frames(connection)
         results = []
         for reach in self.lever_reaches(connection, math.pi):
@@ -930,7 +943,7 @@ class _Designer:
             shortest = np.minimum(np.minimum(size, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
         grid = _ArmGrid(gamma, direction_b, turn, size, flip, sign, end_a, coupler, shortest, keep,
                         coupler > _RELAXED_ARM)
-        ends = np.cumsum([0] + [len(p.attach_a) for p in point_sets])
+        ends = [0, *itertools.accumulate(len(p.attach_a) for p in point_sets)]
         return [(grid.part(slice(0, fractions), slice(first, last)), grid.part(slice(fractions, None), slice(first, last)))
                 for first, last in zip(ends[:-1], ends[1:])]
 
@@ -1050,7 +1063,7 @@ class _Designer:
         around = pin + np.concatenate([distance * f * np.exp(1j * np.linspace(0, 2 * math.pi, 12, endpoint=False))
                                        for f in (0.75, 1.0)])
         # M's pivot: on the part (child frame)
-        child_outline = character.component(component).outline
+        child_outline = self.components[component].outline
         child_holes = list(self.holes[component]) + [placement.connector.tip]
         if placement.connector.kind != "pin":
             child_holes.append(placement.connector.second_tip)
@@ -1065,7 +1078,7 @@ class _Designer:
         ok = (_nearest(pivots, child_holes) >= self.minimum) & (np.abs(pivots - held) >= self.minimum)
         pivots, pivot_levers = np.concatenate([[held], pivots[ok]]), np.concatenate([[0.0], pivot_levers[ok]])
         # N's pivot: on the parent (parent frame)
-        parent_outline = character.component(parent).outline
+        parent_outline = self.components[parent].outline
         parent_holes = list(self.holes[parent]) + [driver, placement.connector.pivot]
         if parent == character.root:
             parent_holes += self.root_busy
@@ -1091,9 +1104,9 @@ class _Designer:
         d_b = np.abs(anchors[None, :] - p_b[:, None])
         bar_m = np.abs(d_a - d_b) / (2.0 * math.cos(alpha))
         bar_n = np.minimum(d_a, d_b) - bar_m  # N is about as long as the pivots are apart, less M
-        children = [self.pole(c) for c in character.children(component)]
+        children = [self.pole(c) for c in self.children(component)]
         swing = math.sin(math.pi / 2 - alpha)
-        turns = [abs(_turn(*self.relative_frames(c))) for c in character.children(component)]
+        turns = [abs(_turn(*self.relative_frames(c))) for c in self.children(component)]
         reach = np.min([np.abs(pivots - c) * math.sin(max(t, 1e-3) / 2) / swing
                         for c, t in zip(children, turns)], axis=0) if children else np.full(len(pivots), np.inf)
         value = np.minimum(np.minimum(bar_m, bar_n), reach[:, None])
@@ -1121,7 +1134,7 @@ class _Designer:
         frame_a, frame_b = self.relative_frames(connection)
         rotation, translation = compose(frame_b, invert(frame_a))
         if abs(1 - rotation) < 1e-9:
-            pole = complex(np.mean(to_complex(self.character.component(connection.child).outline)))
+            pole = complex(np.mean(to_complex(self.components[connection.child].outline)))
         else:
             pole = complex(apply(invert(frame_a), translation / (1 - rotation)))
         self.pole_cache[connection.child] = pole
@@ -1144,7 +1157,7 @@ class _Designer:
         (Placement, Rocker, list of candidate lists)
             The placement carries the rocker's pivot.
         """
-        children = self.character.children(component)
+        children = self.children(component)
         comfortable = _COMFORTABLE * self.hardware.min_hole_distance
 
         def worth(rocker: Rocker, worst: float) -> float:
@@ -1184,7 +1197,7 @@ class _Designer:
 
         Returns the placement, with the pivot chosen for the part's rocker, or None when no way is found.
         """
-        children = self.character.children(component)
+        children = self.children(component)
         if not children:
             return placement
         self.active[component] = placement
@@ -1233,7 +1246,7 @@ class _Designer:
 
     def run(self) -> Structure:
         root = self.character.root
-        children = self.character.children(root)
+        children = self.children(root)
         if not children:
             raise DesignError(root, "nothing", "the root has no connected parts to move",
                               "connect a part to the root")
