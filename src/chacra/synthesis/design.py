@@ -51,6 +51,7 @@ _SMALL_TURN = 10.0  # degrees: a child turning less gets no trimmer because it h
 _LEVER_REACH = (0.6, 0.8, 1.0, 1.35)  # levers reach this many times the radius a long enough arm needs
 _LEVER_UNITS = np.exp(1j * np.linspace(0.0, 2 * math.pi, _LEVER_DIRECTIONS, endpoint=False))  # levers' directions
 _LEVER_LONGEST = (15.0, 0.3)  # a lever sticks out at most the larger of 15 mm and 0.3 times its part's size
+_AROUND_UNITS = np.exp(1j * np.linspace(0, 2 * math.pi, 12, endpoint=False))  # rocker pivots around a part's pin
 _ATTACH_SAMPLES = 40
 _PIVOT_SAMPLES = 60
 _ARM_ANGLES = 36  # offsets tried all around when no interval of offsets works whole
@@ -302,17 +303,19 @@ def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray
 
 def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
                    holes: list[complex], lever_reach: float | None = None,
-                   polygon: shapely.Polygon | None = None) -> AttachPoints:
+                   polygon: shapely.Polygon | None = None, samples: np.ndarray | None = None) -> AttachPoints:
     """Candidate points for bar L, each with how far it is from the rotor's other holes.
 
     Anywhere on the child for a pin (its other holes: the pin and the pins to its own children,
     ``holes``, child frame); with ``lever_reach``, only points beyond its outline at about that
     distance from the pin (a lever). For two bars, along the first bar (at its tip or as a lever).
+    ``polygon`` and ``samples`` (the outline's :data:`_ATTACH_SAMPLES` regular samples), when given, are the
+    caller's, made once.
     """
     if connector.kind == "pin":
         outline = character.component(connector.child).outline
         if lever_reach is None:
-            points = to_complex(regular_samples(outline, _ATTACH_SAMPLES))
+            points = to_complex(regular_samples(outline, _ATTACH_SAMPLES)) if samples is None else samples
             lever = np.zeros(len(points))
         else:
             points = _lever_points(outline, connector.tip, lever_reach)
@@ -593,7 +596,8 @@ class _Designer:
         if found is None or found[0] is not connector:
             found = (connector, _attach_points(self.character, connector, frame_a, frame_b,
                                                self.holes[connection.child], reach,
-                                               self.polygon(connection.child)))
+                                               self.polygon(connection.child),
+                                               self.samples(connection.child, _ATTACH_SAMPLES)))
             self.attach_cache[key] = found
         return found[1]
 
@@ -1060,8 +1064,7 @@ class _Designer:
         pin = complex(apply(frame_a, pole))  # the part's pin, parent frame, pose a
         comfortable = _COMFORTABLE * self.hardware.min_hole_distance
         distance = _SATISFIED * self.minimum * 2.0 * math.cos(alpha) / theta  # from the pin to the pivots' line
-        around = pin + np.concatenate([distance * f * np.exp(1j * np.linspace(0, 2 * math.pi, 12, endpoint=False))
-                                       for f in (0.75, 1.0)])
+        around = pin + np.concatenate([distance * f * _AROUND_UNITS for f in (0.75, 1.0)])
         # M's pivot: on the part (child frame)
         child_outline = self.components[component].outline
         child_holes = list(self.holes[component]) + [placement.connector.tip]
