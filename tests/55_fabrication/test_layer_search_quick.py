@@ -46,3 +46,19 @@ def test_every_place_scored_at_once_is_the_place_scored_one_by_one(seed, compact
         placed = quick.run(order, compact=compact)
         assert placed == general.run(order, compact=compact)
         assert quick.repair(placed[0], 40) == general.repair(placed[0], 40)
+
+
+@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("budget", [30, 150, 600, 20000])
+def test_a_repair_that_skips_parts_with_no_better_place_moves_as_the_one_scoring_every_place(seed, budget):
+    # the quick repair leaves out the parts where no place they may go to blocks fewer pins, and remembers them
+    # until a part they share a pin with or meet moves; the one-by-one repair scores every place of every part
+    # it tries, every move: the same moves, and (counting the places of the parts left out as tried) the same
+    # budget spent, so it stops at the same move
+    rng = np.random.default_rng(1000 + seed)
+    constraints = _random_constraints(rng, int(rng.integers(8, 40)))
+    quick, general = _Search(constraints), _OneByOne(constraints)
+    orders = general.orders(np.random.default_rng(seed))
+    for compact in (True, False):
+        placed = quick.run(next(orders), compact=compact)[0]
+        assert quick.repair(placed, 200, budget) == general.repair(placed, 200, budget)

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from itertools import accumulate
+from itertools import accumulate, chain
+from operator import add
 from functools import cached_property
 
 import numpy as np
@@ -674,11 +675,8 @@ class _Search:
                     steps[place] -= weight
                 else:  # above the seats: blocked when the node goes above it
                     steps[place + 1] += weight
-        found, running = [], always
-        for place in range(size):
-            running += steps[place]
-            found.append(running + alone[place])
-        return found
+        # the running sums from ``always`` on, each with its place's own part (the same sums, made in C)
+        return list(map(add, accumulate(steps[:size], initial=always), chain((0,), alone)))[1:]
 
     def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
@@ -699,6 +697,11 @@ class _Search:
         quick = self._quick()
         # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
         by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
+        # nodes found where no place they may go to blocks fewer pins: they stay so until they move or a part
+        # they share a pin with or meet moves (which places block how much depends only on where they lie among
+        # those parts' values, and every such lie stays free however the other parts move), so they are not
+        # scored again until then
+        quiet: set[str] = set()
         for _ in range(moves):
             if tried_places >= budget:
                 break
@@ -712,14 +715,20 @@ class _Search:
             rank = {value: index for index, value in enumerate(levels)}
             places = {value: 2 * index for index, value in enumerate(levels)}
             places.update({value: 2 * index + 1 for index, value in enumerate(slots)})
+            # the places a node is tried at: all but its own (never below the ground, which stays at the back)
+            counted = len(levels) + len(slots) - 1 - sum(1 for value in levels + slots if value < ground)
             best = None
             tried = set()
             for pin, obstacle in violations:
-                seats = sorted(self.pin_seats[pin], key=lambda n: position[n])
-                for node in (obstacle, seats[0], seats[-1]):
+                seats = self.pin_seats[pin]  # its back and front parts: the first lowest and the last highest
+                back, front = min(seats, key=position.__getitem__), max(reversed(seats), key=position.__getitem__)
+                for node in (obstacle, back, front):
                     if node == self.ground or node in tried:
                         continue
                     tried.add(node)
+                    if node in quiet:
+                        tried_places += counted
+                        continue
                     here = position[node]
                     context = self._context(position, node)
                     if quick:
@@ -727,13 +736,23 @@ class _Search:
                     else:
                         split = self._split(context)
                     before = everywhere[places[here]] if quick else self._evaluate_in(split, here)[0]
+                    met = {position[other] for other in self.neighbours[node]}  # the values of the parts it meets
+                    if quick and min(everywhere[1::2]) >= before and min(
+                            (everywhere[places[value]] for value in levels
+                             if value != here and value >= ground and value not in met), default=before) >= before:
+                        # no place it may go to (a new layer anywhere, or a layer free of the parts it meets) blocks
+                        # fewer pins: none of its moves unblocks one, and only such a move is ever taken; its places
+                        # count as tried all the same
+                        tried_places += counted
+                        quiet.add(node)
+                        continue
                     alone = len(occupants[here]) == 1
                     for value in levels + slots:
                         if value == here or value < ground:
                             continue
                         tried_places += 1
                         existing = value in occupants
-                        if existing and occupants[value] & self.neighbours[node]:
+                        if existing and value in met:
                             continue
                         after = everywhere[places[value]] if quick else self._evaluate_in(split, value)[0]
                         count = len(levels) + (0 if existing else 1) - (1 if alone else 0)
@@ -754,8 +773,19 @@ class _Search:
             occupants.setdefault(value, set()).add(node)
             for pin in self.pins_of[node]:
                 by_pin[pin] = self._pin_violations(pin, position)
+            quiet -= self._related[node]
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
+
+    @cached_property
+    def _related(self) -> dict[str, set[str]]:
+        """Every node with the nodes it shares a pin with (as a seat or an obstacle) or meets, itself among them."""
+        related = {node: {node} | self.neighbours[node] for node in self.nodes}
+        for pin, seats in self.pin_seats.items():
+            members = set(seats) | set(self.pin_obstacles[pin])
+            for node in members:
+                related[node] |= members
+        return related
 
     @cached_property
     def _blocking(self) -> list[tuple[list[str], list[tuple[str, int]]]]:
