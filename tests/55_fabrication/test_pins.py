@@ -75,3 +75,27 @@ def test_every_pin_of_the_examples_spans_its_parts(plans):
                 if entry.ring:
                     near = plan.constraints.passes.get(pin.id, set())
                     assert not [body for body in near if plan.layers[body] == entry.layer], (name, pin.id)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_closest_approaches_with_the_paths_boxes_are_those_worked_out_for_every_pair(seed):
+    # with the paths stacked and boxed, a pair whose boxes lie beyond the reach gets inf (its figure is beyond
+    # the reach too), every other pair the figure worked out without them, to the bit
+    from chacra.fabrication.pins import _closest_approaches, _Tracks
+
+    rng = np.random.default_rng(seed)
+    paths = {f"pin {k}": rng.normal(rng.uniform(-200, 200, 2), rng.uniform(1, 30), (36, 2)) for k in range(40)}
+    names = list(paths)
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+    reach = 12.0
+    plain, boxed = {}, {}
+    _closest_approaches(pairs, paths, plain)
+    _closest_approaches(pairs, paths, boxed, _Tracks.of(paths, reach))
+    assert set(plain) == set(boxed) == set(pairs)
+    far = [pair for pair in pairs if boxed[pair] == float("inf")]
+    assert far and len(far) < len(pairs)
+    for pair in pairs:
+        if pair in far:
+            assert plain[pair] > reach
+        else:
+            assert boxed[pair] == plain[pair]

@@ -8,6 +8,7 @@ instance). The motor's joint is the motor's shaft.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -239,27 +240,64 @@ def _runs(by_layer: dict[int, str]) -> list[tuple[int, ...]]:
 
 
 def _closest_approaches(pairs: list[tuple[str, str]], paths: dict[str, np.ndarray],
-                        apart: dict[tuple[str, str], float]) -> None:
+                        apart: dict[tuple[str, str], float], tracks: _Tracks | None = None) -> None:
     """Fill ``apart`` with the closest approach of every pair of pins not in it yet, all pairs at once.
 
     The same figures as one pair at a time: the least distance between their positions (paths of shape (S, 2)).
+    With ``tracks`` (the same paths), a pair whose paths' boxes lie farther apart than ``tracks.reach`` gets
+    ``inf`` instead (it never comes that near); the others their figure, as without.
     """
     missing = list(dict.fromkeys(pair for pair in pairs if pair not in apart))
     if not missing:
         return
-    first = np.stack([paths[a] for a, _ in missing])  # (K, S, 2)
-    second = np.stack([paths[b] for _, b in missing])
+    if tracks is None:
+        first = np.stack([paths[a] for a, _ in missing])  # (K, S, 2)
+        second = np.stack([paths[b] for _, b in missing])
+    else:
+        index = tracks.index
+        a = np.array([index[pin] for pin, _ in missing], dtype=np.int64)
+        b = np.array([index[pin] for _, pin in missing], dtype=np.int64)
+        low_a, high_a, low_b, high_b = tracks.low[a], tracks.high[a], tracks.low[b], tracks.high[b]
+        gap = np.maximum(np.maximum(low_a - high_b, low_b - high_a), 0.0)  # (K, 2): how far apart the boxes are
+        far = np.hypot(gap[:, 0], gap[:, 1]) > tracks.reach
+        apart.update((pair, math.inf) for pair, beyond in zip(missing, far.tolist()) if beyond)
+        near = np.flatnonzero(~far)
+        if not len(near):
+            return
+        missing = [missing[k] for k in near.tolist()]
+        first, second = tracks.paths[a[near]], tracks.paths[b[near]]  # the same values as stacked one by one
     gap = first - second
     closest = np.min(np.hypot(gap[..., 0], gap[..., 1]), axis=1)
     apart.update(zip(missing, closest.tolist()))
 
 
+@dataclass(frozen=True, eq=False)
+class _Tracks:
+    """Every pin's path stacked, shape (P, S, 2), its row by pin, and the box of each path (shape (P, 2) each)."""
+
+    paths: np.ndarray
+    index: dict[str, int]
+    low: np.ndarray
+    high: np.ndarray
+    reach: float
+
+    @classmethod
+    def of(cls, paths: dict[str, np.ndarray], reach: float) -> _Tracks:
+        names = list(paths)
+        stacked = np.stack([np.asarray(paths[name], dtype=float) for name in names]) if names else np.zeros((0, 1, 2))
+        return cls(stacked, {name: row for row, name in enumerate(names)}, stacked.min(axis=1), stacked.max(axis=1),
+                   reach)
+
+
+_BEYOND = 1e-6  # mm: pins whose paths' boxes are farther apart than a ring's reach and this never come that near
+
+
 def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[str, int], bool],
                      paths: dict[str, np.ndarray], settings: FabricationSettings,
-                     apart: dict[tuple[str, str], float]) -> tuple[str, int] | None:
+                     apart: dict[tuple[str, str], float], tracks: _Tracks | None = None) -> tuple[str, int] | None:
     """A ring run whose rings meet another pin's rings in some layer (the later pin's), or None.
 
-    ``apart`` caches the closest approach of two pins.
+    ``apart`` caches the closest approach of two pins (``inf`` for two that ``tracks`` shows far apart).
     """
     need = settings.spacer_diameter + settings.motion_clearance
     in_layer: dict[int, list[tuple[str, int]]] = {}
@@ -271,7 +309,7 @@ def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[
     for layer in sorted(in_layer):
         items = in_layer[layer]
         _closest_approaches([(items[i][0], items[j][0]) for i in range(len(items)) for j in range(i + 1, len(items))],
-                            paths, apart)
+                            paths, apart, tracks)
         for i in range(len(items)):
             for j in range(i + 1, len(items)):
                 key = (items[i][0], items[j][0])
@@ -320,7 +358,10 @@ def plan_pins(mechanism: Mechanism, groups: tuple[PinGroup, ...], layers: dict[s
             ringed[(pin, index)] = not near_layers.intersection(run)
     if paths is not None:
         apart: dict[tuple[str, str], float] = {}
-        while (meeting := _rings_that_meet(runs, ringed, paths, settings, apart)) is not None:
+        # the paths stacked once, with their boxes: two pins whose boxes lie farther apart than the rings' reach
+        # need no figure
+        tracks = _Tracks.of(paths, settings.spacer_diameter + settings.motion_clearance + _BEYOND)
+        while (meeting := _rings_that_meet(runs, ringed, paths, settings, apart, tracks)) is not None:
             ringed[meeting] = False
     pins = []
     bodies = {body.id: body for body in mechanism.bodies}
