@@ -4,7 +4,7 @@ them one by one gives."""
 import numpy as np
 import pytest
 
-from chacra.fabrication.layers import Constraints, _Search
+from chacra.fabrication.layers import _LARGE_REPAIR_PLACES, _REPAIR_MOVES, Constraints, _Search, assign_layers
 
 
 def _random_constraints(rng: np.random.Generator, bodies: int) -> Constraints:
@@ -62,3 +62,17 @@ def test_a_repair_that_skips_parts_with_no_better_place_moves_as_the_one_scoring
     for compact in (True, False):
         placed = quick.run(next(orders), compact=compact)[0]
         assert quick.repair(placed, 200, budget) == general.repair(placed, 200, budget)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_large_mechanisms_repair_runs_until_no_move_unblocks_a_pin(seed):
+    # above 60 bodies the one repair is not stopped by the places it tries: it ends where no move unblocks a
+    # pin (a second repair moves nothing), or at its bound on moves (with 20000 places, as for fewer bodies,
+    # these stop with many pins left that further moves unblock)
+    rng = np.random.default_rng(2000 + seed)
+    constraints = _random_constraints(rng, 200)
+    found = assign_layers(constraints, seed=seed)
+    search = _Search(constraints)
+    layer_of = {node: found.layers[node] for node in search.nodes}
+    moves = _REPAIR_MOVES + 2 * len(search.nodes)
+    assert search.repair(layer_of, moves, _LARGE_REPAIR_PLACES) == layer_of

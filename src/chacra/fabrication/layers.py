@@ -43,6 +43,11 @@ _LARGE = 60  # bodies: above this each greedy order is costly (its checks grow w
 _LARGE_ORDERS = 4  # ... only this many are tried
 _REPAIR_MOVES = 50  # moves that unblock pins after a greedy run, at most this and two per part
 _REPAIRED = 6  # the best greedy runs that are repaired
+_REPAIR_PLACES = 20000  # places a repair tries at most (see _Search.repair) ...
+# ... and those of a large mechanism's one repair: enough to run it until no move unblocks a pin. The parts with no
+# better place are not scored again, so its places cost next to nothing, and one stopped early leaves crossings
+# whose clearance slots (cut in every later round) cost far more than finishing it
+_LARGE_REPAIR_PLACES = 5_000_000
 _EPSILON = 1e-6  # mm: as the fabrication check's
 _PAIRS_AT_ONCE = 2048  # (pin, body) pairs whose steps pins_inside tests at once: memory bounded
 
@@ -678,7 +683,7 @@ class _Search:
         # the running sums from ``always`` on, each with its place's own part (the same sums, made in C)
         return list(map(add, accumulate(steps[:size], initial=always), chain((0,), alone)))[1:]
 
-    def repair(self, layer_of: dict[str, int], moves: int, budget: int = 20000) -> dict[str, int]:
+    def repair(self, layer_of: dict[str, int], moves: int, budget: int = _REPAIR_PLACES) -> dict[str, int]:
         """Move parts (to another layer, or a new one between two) until no pin crosses a part that passes over it.
 
         Each move takes a part of a blocked pin (the obstacle, or the pin's back or
@@ -924,7 +929,8 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
             break
         key = tuple(sorted(layer_of.items()))
         if key not in repairs:
-            repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes))
+            repaired = search.repair(layer_of, _REPAIR_MOVES + 2 * len(search.nodes),
+                                     _REPAIR_PLACES if len(constraints.bodies) <= _LARGE else _LARGE_REPAIR_PLACES)
             repairs[key] = search.score(repaired), repaired
         found, repaired = repairs[key]
         if found < best[0]:
