@@ -180,7 +180,8 @@ sizes = st.floats(min_value=0.5, max_value=1e3, allow_nan=False, allow_infinity=
 angles = st.floats(min_value=-1e4, max_value=1e4, allow_nan=False, allow_infinity=False)
 identifiers = st.text(min_size=1, max_size=6)
 optional_text = st.none() | st.text(max_size=6)
-optional_layer = st.none() | st.integers(min_value=-3, max_value=9)
+optional_layer = st.none() | st.integers(min_value=-3, max_value=9)  # a character's drawing order may be negative
+optional_plane = st.none() | st.integers(min_value=0, max_value=9)  # a mechanism's planes count from the back
 
 
 @st.composite
@@ -232,7 +233,7 @@ def mechanisms(draw):
                 draw(transforms()),
                 draw(transforms()) if is_component else draw(st.none() | transforms()),
                 draw(rectangles()) if is_component else draw(st.none() | rectangles()),
-                draw(optional_layer),
+                draw(optional_plane),
                 draw(optional_text),
                 draw(optional_text),
             )
@@ -342,3 +343,17 @@ def test_the_limbs_out_of_phase_are_written_and_read_back():
     with pytest.raises(FormatError) as raised:
         parse_mechanism(json.dumps(document), "bird.mechanism.json")
     assert str(raised.value).startswith("bird.mechanism.json: out_of_phase[0]: unknown body 'wing'")
+
+
+def test_a_mechanisms_plane_below_the_back_is_refused():
+    """Layers count from the back (the ground's 0): a negative one is a wrong file, named by its path."""
+    from pathlib import Path
+
+    from chacra.errors import FormatError
+
+    example = Path(__file__).resolve().parent.parent / "data" / "spec-examples" / "two-links.mechanism.json"
+    document = json.loads(example.read_bytes())
+    document["bodies"][1]["layer"] = -1
+    with pytest.raises(FormatError) as error:
+        parse_mechanism(json.dumps(document).encode(), "m.mechanism.json")
+    assert str(error.value) == "m.mechanism.json: bodies[1].layer: must be at least 0, got -1"

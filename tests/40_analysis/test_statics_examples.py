@@ -98,9 +98,13 @@ def test_the_motor_requirement_for_the_guide(designed):
     assert need.torque_nmm == pytest.approx(2 * peak)
     lines = motor_requirement(analysis).splitlines()
     assert len(lines) == 2
-    assert lines[0] == (f"Motor torque: at least {2 * peak:.0f} N*mm ({2 * peak / 98.0665:.2f} kg*cm), twice the "
-                        f"{peak:.1f} N*mm the mechanism needs at its peak, for the friction and the plywood that "
-                        "vary from build to build.")
+    # "at least": rounded up (the Dragon's 2 x 8.2 N*mm is 16.4: 17), and the kg*cm of the figure shown, rounded up
+    shown = math.ceil(2 * peak)
+    assert shown == 17
+    assert lines[0] == (f"Motor torque: at least {shown} N*mm ({math.ceil(shown / 98.0665 * 100) / 100:.2f} kg*cm), "
+                        f"twice the {peak:.1f} N*mm the mechanism needs at its peak, for the friction and the plywood "
+                        "that vary from build to build.")
+    assert "at least 17 N*mm (0.18 kg*cm)" in lines[0]
     # at the fastest smooth speed the inertia torque 1/2 dI/dmotor w^2 is a tenth of the peak
     inertia = analysis.inertia_g_mm2
     slope = np.abs((np.roll(inertia, -1) - np.roll(inertia, 1)) / (2 * math.radians(1.0))).max()
@@ -119,14 +123,14 @@ def test_a_part_that_sits_visibly_off_its_pose_is_warned_of(designed):
     assert part.body == "neck4" and part.range_lost_deg == pytest.approx(10.63, abs=0.01)
     assert part.turn_deg == pytest.approx(4.0, abs=0.01)  # its own turn: a part turning little can still sit off
     assert analysis.play_warning() == (
-        "at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (0.1 mm of clearance "
-        "per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm ({hole} 3.1) halve the "
-        "play, and a larger {alpha} may stiffen it")
+        "at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (at worst, with 0.1 mm "
+        "of clearance per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm ({hole} 3.1) "
+        "halve the play")
     tighter = chacra.analyze(designed["dragon-neck"], hole=3.1)
     assert tighter.most_range_lost.range_lost_deg == pytest.approx(part.range_lost_deg / 2, rel=1e-3)
-    # at 0.05 mm per pin the holes are as tight as a laser cuts: only the stiffer rockers are advised
-    assert tighter.play_warning().endswith("(0.05 mm of clearance per pin): it looks loose and falls short of the "
-                                           "motion drawn; a larger {alpha} may stiffen it")
+    # at 0.05 mm per pin the holes are as tight as a laser cuts: larger parts are the advice
+    assert tighter.play_warning().endswith("(at worst, with 0.05 mm of clearance per pin): it looks loose and falls "
+                                           "short of the motion drawn; the parts drawn larger (longer arms) play less")
     assert chacra.analyze(designed["excavator"]).play_warning() is None
     assert analysis.to_dict()["play_warning"] == analysis.play_warning()
     assert analysis.to_dict()["parts"]["neck4"]["turn_deg"] == pytest.approx(4.0, abs=0.01)

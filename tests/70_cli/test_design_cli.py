@@ -257,9 +257,9 @@ def test_a_part_loose_enough_to_see_is_a_warning_of_design_and_analyze(tmp_path,
     assert cli(["examples", "dragon-neck", "-o", "dragon.chacra.json"], capsys)[0] == 0
     code, out, err = cli(["design", "dragon.chacra.json", "-o", "dragon.mechanism.json"], capsys)
     assert code == 0, err
-    warning = ("  warning: at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (0.1 mm "
-               "of clearance per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm "
-               "(--hole 3.1) halve the play, and a larger --alpha may stiffen it")
+    warning = ("  warning: at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (at "
+               "worst, with 0.1 mm of clearance per pin): it looks loose and falls short of the motion drawn; holes "
+               "of 3.1 mm (--hole 3.1) halve the play")
     lines = out.splitlines()
     assert lines[-3].startswith("motor: peak torque ") and lines[-2] == warning
     code, out, err = cli(["analyze", "dragon.mechanism.json"], capsys)

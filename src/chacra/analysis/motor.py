@@ -60,8 +60,10 @@ def motor_need(analysis: Analysis) -> MotorNeed:
 def motor_requirement(analysis: Analysis) -> str:
     """Lines on the motor to buy, for the assembly guide and the command line."""
     need = motor_need(analysis)
-    kg_cm = need.torque_nmm / _NEWTON_MM_PER_KG_CM
-    torque = (f"Motor torque: at least {need.torque_nmm:.0f} N*mm ({kg_cm:.2f} kg*cm), twice the "
+    # "at least": the figure shown is rounded up, and the kg*cm are those of the figure shown
+    shown = max(math.ceil(need.torque_nmm - 1e-9), 1)
+    kg_cm = math.ceil(shown / _NEWTON_MM_PER_KG_CM * 100 - 1e-9) / 100
+    torque = (f"Motor torque: at least {shown} N*mm ({kg_cm:.2f} kg*cm), twice the "
               f"{need.peak_nmm:.1f} N*mm the mechanism needs at its peak, for the friction and the plywood "
               "that vary from build to build.")
     if need.fastest_rpm >= _FASTEST_RPM:

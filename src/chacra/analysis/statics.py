@@ -232,19 +232,20 @@ class Analysis:
 
     def play_warning(self) -> str | None:
         """A sentence when a part may sit visibly off its pose through the play of the pins
-        (:data:`RANGE_LOST_NOTICEABLE_DEG`), with the ways to lessen it (options named by key in braces, see
+        (:data:`RANGE_LOST_NOTICEABLE_DEG`), with the way to lessen it (an option named by key in braces, see
         :mod:`chacra.wording`); else None. The play grows with the clearance: half of it halves the play."""
         part = self.most_range_lost
         if part is None or part.range_lost_deg < RANGE_LOST_NOTICEABLE_DEG:
             return None
         settings = self.settings
         tighter = round(settings.pin + (settings.hole - settings.pin) / 2, 3)
-        # laser-cut holes hold about a tenth of a millimetre: a tighter fit than that is no advice
-        holes = f"holes of {tighter:g} mm ({{hole}} {tighter:g}) halve the play, and " if tighter - settings.pin >= 0.1 - 1e-9 \
-            else ""
+        # laser-cut holes hold about a tenth of a millimetre: a tighter fit than that is no advice (and a larger
+        # safety angle is none either: it stiffens one rocker and may loosen the chain)
+        fix = (f"holes of {tighter:g} mm ({{hole}} {tighter:g}) halve the play" if tighter - settings.pin >= 0.1 - 1e-9
+               else "the parts drawn larger (longer arms) play less")
         return (f"at pose B {part.body} may sit up to {part.range_lost_deg:.0f} degrees off its pose through the play "
-                f"of the pins ({self.clearance_mm:g} mm of clearance per pin): it looks loose and falls short of the "
-                f"motion drawn; {holes}a larger {{alpha}} may stiffen it")
+                f"of the pins (at worst, with {self.clearance_mm:g} mm of clearance per pin): it looks loose and "
+                f"falls short of the motion drawn; {fix}")
 
     @property
     def most_loaded_bar(self) -> BarLoad | None:

@@ -189,7 +189,7 @@ class BodyDocument(_Document):
     outline: Polygon | None = None
     pose_a: TransformDocument
     pose_b: TransformDocument | None = None
-    layer: StrictInt | None = None
+    layer: Annotated[StrictInt, Field(ge=0)] | None = None  # planes counted from the back, the ground's 0
     name: str | None = None
     color: str | None = None
 

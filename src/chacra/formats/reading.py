@@ -506,6 +506,8 @@ def _constraint_reason(error: dict[str, Any], location: tuple, kind: str, value:
         return "an id must not be empty"
     if kind == "greater_than":
         return f"must be greater than {context.get('gt')}, got {_show(value)}"
+    if kind == "greater_than_equal":
+        return f"must be at least {context.get('ge')}, got {_show(value)}"
     message = str(error.get("msg", "invalid value"))
     return message[:1].lower() + message[1:]
 
