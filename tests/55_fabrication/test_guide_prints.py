@@ -127,3 +127,22 @@ def test_every_part_label_is_at_least_2_mm_high(exports, settings):
             assert label.height >= 2.0 - 1e-9, (name, part.body, label.height)
         drawn = [d for sheet in export.sheets.drawings for d in sheet.parts if d.name in export.sheets.labels]
         assert all(d.engrave and d.label for d in drawn if export.sheets.labels[d.name] is not None), name
+
+
+def test_a_part_named_in_a_script_the_font_lacks_prints_without_a_word_to_the_terminal(tmp_path):
+    """Its name shows as boxes in the guide (its id is in the files); matplotlib's glyph warnings stay inside."""
+    import warnings
+
+    import chacra
+    from chacra.examples import example
+    from chacra.formats import parse_character
+    from chacra.formats.writing import character_to_json
+
+    text = character_to_json(example("nodding-bird")).decode().replace('"head"', '"首"')
+    mechanism = chacra.design(parse_character(text.encode(), "bird.chacra.json"), allow_unbuildable=True)
+    assert any(body.id == "首" for body in mechanism.bodies)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        export = export_files(mechanism)
+    assert not [w for w in caught if "Glyph" in str(w.message)]
+    assert any(name.endswith("-assembly.pdf") for name in export.files)

@@ -91,6 +91,8 @@ def test_no_kerf(bird, tmp_path):
     (["--pin", "3", "--hole", "2.5"], "error: --hole: must be larger than the pin (3 mm) to turn on it, got 2.5"),
     (["--clearance", "0"], "error: --clearance: must be more than 0 mm, got 0"),
     (["--kerf", "4"], "error: --kerf: must be less than the hole (3.2 mm), got 4"),
+    (["--kerf", "0.2", "--no-kerf"], "error: --no-kerf: contradicts --kerf 0.2: give one of them"),
+    (["--strict", "--allow-unbuildable"], "error: --strict: contradicts --allow-unbuildable: give one of them"),
 ])
 def test_invalid_options_exit_2_naming_the_option(bird, tmp_path, options, message, capsys):
     code = main(["export", str(bird), "-o", str(tmp_path / "out"), *options])

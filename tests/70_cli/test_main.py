@@ -904,9 +904,15 @@ def test_a_named_pipe_as_input_does_not_hang(folder):
 
 def test_an_unwritable_output_names_the_target(folder, capsys, monkeypatch):
     monkeypatch.chdir(folder)
-    code, out, err = cli(["examples", "dragon-neck", "-o", "no-such-folder/x.chacra.json"], capsys)
+    import chacra.formats.files as files
+
+    def refused(target):
+        raise OSError(13, "Permission denied", str(target))
+
+    monkeypatch.setattr(files, "_create_temporary", refused)  # (as root here, no folder refuses a file)
+    code, out, err = cli(["examples", "dragon-neck", "-o", "x.chacra.json"], capsys)
     assert code == 1
-    assert err == "error: no-such-folder/x.chacra.json: No such file or directory\n"
+    assert err == "error: x.chacra.json: Permission denied\n"
     assert ".tmp" not in err
 
 
@@ -983,3 +989,46 @@ def test_a_value_that_is_no_number_or_out_of_range_is_one_line(folder, capsys, m
     code, out, err = cli(arguments, capsys)
     assert code == 2
     assert err.splitlines() == [message]
+
+
+def test_an_example_never_replaces_a_file_of_its_name_without_force(folder, capsys, monkeypatch):
+    """The file written last time may hold the user's edits: refused (exit 2) unless --force or -o names it."""
+    monkeypatch.chdir(folder)
+    (folder / "fish-tail.chacra.json").write_text('{"edited": true}')
+    code, out, err = cli(["examples", "fish-tail"], capsys)
+    assert code == 2 and out == ""
+    assert err.splitlines() == ["error: fish-tail.chacra.json: is there already (your edits, maybe): give -o to write "
+                                "the example elsewhere, or --force to replace it"]
+    assert (folder / "fish-tail.chacra.json").read_text() == '{"edited": true}'
+    assert cli(["examples", "fish-tail", "--force"], capsys)[0] == 0
+    assert (folder / "fish-tail.chacra.json").read_text() != '{"edited": true}'
+
+
+@pytest.mark.parametrize("command", [["design", CHARACTER, "--no-fabricate"], ["examples", "fish-tail"],
+                                     ["simulate", MECHANISM, "--steps", "8"]])
+def test_an_output_in_a_missing_folder_makes_the_folder(folder, capsys, monkeypatch, command):
+    """As simulate and export always did, design and examples make the folders their file goes into."""
+    monkeypatch.chdir(folder)
+    code, out, err = cli([*command, "-o", os.path.join("missing", "deeper", "out.json")], capsys)
+    assert code == 0, err
+    written = "out.json" + (".motion.json" if command[0] == "simulate" else "")
+    assert (folder / "missing" / "deeper" / written).is_file()
+
+
+@pytest.mark.parametrize("command", [["design", CHARACTER], ["examples", "fish-tail"], ["simulate", MECHANISM]])
+def test_an_output_inside_a_file_is_refused_before_the_work(folder, capsys, monkeypatch, command):
+    monkeypatch.chdir(folder)
+    output = os.path.join(CHARACTER, "out.json")
+    code, out, err = cli([*command, "-o", output], capsys)
+    assert code == 2 and out == ""
+    written = output + (".motion.json" if command[0] == "simulate" else "")
+    assert err.splitlines() == [f"error: {written}: cannot be written: its folder is a file; choose another -o"]
+
+
+def test_simulate_into_a_folder_names_its_files_after_the_mechanism(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    (folder / "sim").mkdir()
+    code, out, err = cli(["simulate", MECHANISM, "-o", "sim", "--steps", "12"], capsys)
+    assert code == 0, err
+    assert (folder / "sim" / "two-links.motion.json").is_file()
+    assert not (folder / "sim.motion.json").exists()

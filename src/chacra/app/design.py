@@ -215,5 +215,6 @@ def design_file(character_path: str | Path, mechanism_path: str | Path,
     """
     character = load_character(character_path)
     mechanism, report, check = design_checked(character, **keywords)
+    Path(mechanism_path).parent.mkdir(parents=True, exist_ok=True)  # only once there is a design to write
     mechanism.save(mechanism_path)
     return report, check

@@ -34,7 +34,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     export.add_argument("-o", "--output", required=True, metavar="OUTDIR", help="the folder to write into")
     export.add_argument("--sheet", default=_DEFAULTS["sheet"], metavar="WxH",
                         help="sheet size in mm, width x height (default 600x400)")
-    export.add_argument("--kerf", type=number, default=_DEFAULTS["kerf"], metavar="MM",
+    export.add_argument("--kerf", type=number, default=None, metavar="MM",
                         help="laser kerf in mm: outlines grow and holes shrink by half of it (default 0.15)")
     export.add_argument("--no-kerf", action="store_true", help="cut at the nominal sizes (no kerf compensation)")
     add_hardware_options(export, "the pins the parts are cut for (as given to design)", recorded=True)
@@ -81,7 +81,9 @@ def settings_from_arguments(arguments: argparse.Namespace, recorded: Hardware | 
     from chacra.fabrication import FabricationSettings
 
     width, height = _sheet(arguments.sheet)
-    kerf = _length("--kerf", arguments.kerf, positive=False)
+    if arguments.no_kerf and arguments.kerf is not None:
+        raise FormatError("--no-kerf", "", f"contradicts --kerf {arguments.kerf:g}: give one of them")
+    kerf = _length("--kerf", _DEFAULTS["kerf"] if arguments.kerf is None else arguments.kerf, positive=False)
     hardware = hardware_from_arguments(arguments)  # the pins, holes and plates as design and verify read them
     if recorded is not None:
         hardware = dataclasses.replace(hardware, wall=recorded.wall, rim=recorded.rim)
@@ -99,6 +101,8 @@ def run(arguments: argparse.Namespace) -> int:
     from chacra.app.export import export_mechanism
     from chacra.formats.files import load_mechanism
 
+    if arguments.strict and arguments.allow_unbuildable:
+        raise FormatError("--strict", "", "contradicts --allow-unbuildable: give one of them")
     mechanism = load_mechanism(arguments.mechanism)  # read once: its hardware, then its parts
     fill_hardware(arguments, mechanism.hardware)
     settings = settings_from_arguments(arguments, mechanism.hardware)

@@ -120,7 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     examples = commands.add_parser("examples", help="list the built-in characters, or write one")
     examples.add_argument("name", nargs="?", help="the example to write")
-    examples.add_argument("-o", "--output", help="where to write it (default NAME.chacra.json)")
+    examples.add_argument("-o", "--output", help="where to write it (default NAME.chacra.json, which is never "
+                                                 "replaced without --force: it may hold your edits)")
+    examples.add_argument("--force", action="store_true", help="replace NAME.chacra.json when it is there already")
 
     schema = commands.add_parser("schema", help="print the JSON Schema of a file format")
     schema.add_argument("kind", choices=["character", "mechanism", "motion"])
@@ -219,6 +221,10 @@ def _examples(arguments) -> int:
     if wanted not in names:
         raise FormatError(arguments.name, "", f"no such example; choose one of {', '.join(names)}")
     output = arguments.output or f"{wanted}.chacra.json"
+    if arguments.output is None and os.path.lexists(output) and not arguments.force:
+        raise FormatError(output, "", "is there already (your edits, maybe): give -o to write the example elsewhere, "
+                                      "or --force to replace it")
+    Path(output).parent.mkdir(parents=True, exist_ok=True)  # as design and simulate do
     example(wanted).save(output)
     print(f"wrote {output}")
     return EXIT_OK
@@ -267,7 +273,7 @@ _COMMANDS = {"simulate": _simulate, "verify": _verify, "design": _design, "examp
 
 #: Which input and output files of each command must differ (an output over its input would lose it).
 def _outputs(arguments) -> list[str]:
-    if arguments.command == "design":
+    if arguments.command == "design" or (arguments.command == "examples" and arguments.output):
         return [arguments.output]
     if arguments.command == "simulate":
         return [arguments.output + suffix for suffix in (".motion.json", ".svg", ".gif", ".mp4")]
@@ -300,15 +306,18 @@ def _stem(path: str) -> str:
 def _into_folder(arguments) -> None:
     """A file's ``-o`` that names a folder (one that exists, or any name ending in a slash) gets the file's
     usual name in that folder, as ``cp`` does: ``design ballerina.chacra.json -o out/`` writes
-    ``out/ballerina.mechanism.json``; a folder ending in a slash that does not exist yet is made."""
+    ``out/ballerina.mechanism.json``, ``simulate m.mechanism.json -o out`` writes ``out/m.motion.json`` and the
+    rest; a folder ending in a slash that does not exist yet is made."""
     output = getattr(arguments, "output", None)
-    if arguments.command not in ("design", "examples") or not output or not output.strip():
+    if arguments.command not in ("design", "examples", "simulate") or not output or not output.strip():
         return
     slash = output.endswith(("/", os.sep))
     if not (slash or os.path.isdir(output)):
         return
     if arguments.command == "design":
         name = f"{_stem(arguments.character)}.mechanism.json"
+    elif arguments.command == "simulate":  # -o is the prefix of its files
+        name = _stem(arguments.mechanism)
     elif arguments.name is not None:
         name = f"{_example_name(arguments.name)}.chacra.json"
     else:
@@ -330,6 +339,10 @@ def _check_files(arguments) -> None:
             raise FormatError(read, "", "no such file")  # the readers' words (chacra.formats.files)
     _into_folder(arguments)
     for written in _outputs(arguments):
+        blocked = _not_a_folder(os.path.dirname(written) or ".")  # a missing folder is made when the file is written
+        if blocked is not None:
+            raise FormatError(written, "", f"cannot be written: {blocked.replace('it is', 'its folder is')}; "
+                                           "choose another -o")
         for read in _inputs(arguments):
             if _same_file(written, read):
                 raise FormatError(written, "", f"the output would replace the input file {read}; "

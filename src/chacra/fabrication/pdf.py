@@ -14,6 +14,7 @@ from __future__ import annotations
 import io
 import math
 import textwrap
+import warnings
 
 import numpy as np
 import shapely
@@ -458,7 +459,10 @@ def assembly_guide(plan: FabricationPlan, sheets: Sheets, problems=None, paper: 
     if paper not in PAPERS:
         raise ValueError(f"paper: must be one of {', '.join(PAPERS)}, got {paper!r}")
     stream = io.BytesIO()
-    with matplotlib.rc_context({"pdf.fonttype": 3, "pdf.compression": 6}):
+    # a part named in a script the font lacks (首) shows as a box in the guide: the core prints nothing to the
+    # terminal about it (its ids are in the mechanism file and on the cut sheets)
+    with matplotlib.rc_context({"pdf.fonttype": 3, "pdf.compression": 6}), warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"Glyph \d+ .* missing from font", category=UserWarning)
         with PdfPages(stream, metadata={"Title": f"{plan.mechanism.character}: assembly guide",
                                         "Creator": "chacra", "CreationDate": None}) as pdf:
             _text_pages(pdf, guide_lines(plan, sheets, problems, _columns(paper), motor), paper)
