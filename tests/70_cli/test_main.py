@@ -1032,3 +1032,26 @@ def test_simulate_into_a_folder_names_its_files_after_the_mechanism(folder, caps
     assert code == 0, err
     assert (folder / "sim" / "two-links.motion.json").is_file()
     assert not (folder / "sim.motion.json").exists()
+
+
+def test_verify_against_a_character_posed_again_says_to_design_it_again(folder, capsys, monkeypatch):
+    """Pose b moved after the design: the report fails, and its last line names the likely cause and the fix."""
+    monkeypatch.chdir(folder)
+    document = json.loads((folder / CHARACTER).read_text())
+    pose_b = document["poses"]["b"]
+    moved = next(iter(part for part in pose_b if part != document["root"]))
+    pose_b[moved]["rotation_deg"] = pose_b[moved].get("rotation_deg", 0.0) + 25.0
+    (folder / "posed.chacra.json").write_text(json.dumps(document))
+    code, out, err = cli(["verify", MECHANISM, "--character", "posed.chacra.json"], capsys)
+    assert code == 1 and err == ""
+    assert "pose B is not reached" in out
+    assert out.splitlines()[-1] == (f"{MECHANISM}: if posed.chacra.json was changed after the design, design it "
+                                    f"again (chacra design posed.chacra.json -o {MECHANISM})")
+
+
+def test_verify_out_of_phase_needs_the_character(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    code, out, err = cli(["verify", MECHANISM, "--out-of-phase", "C1"], capsys)
+    assert code == 2 and out == ""
+    assert err.splitlines() == ["error: --out-of-phase: needs --character: the limbs out of phase are checked "
+                                "against the character's poses"]

@@ -164,6 +164,9 @@ def _verify(arguments) -> int:
     from chacra.fabrication.settings import FabricationSettings
     from chacra.formats.files import load_character, load_mechanism
 
+    if arguments.out_of_phase and arguments.character is None:
+        raise FormatError("--out-of-phase", "", "needs --character: the limbs out of phase are checked against the "
+                                                "character's poses")
     mechanism = load_mechanism(arguments.mechanism)  # each file read once
     character = load_character(arguments.character) if arguments.character is not None else None
     if character is not None and (mixed_up := unrelated_character(mechanism, character)) is not None:
@@ -173,6 +176,10 @@ def _verify(arguments) -> int:
     report = verify_mechanism(mechanism, character, steps=arguments.steps, out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
     ok = report.ok
+    if character is not None and any(p.startswith("pose B is not reached") for p in report.problems):
+        # the likeliest cause: the character was posed again after its design
+        print(f"{Path(arguments.mechanism).name}: if {arguments.character} was changed after the design, design it "
+              f"again (chacra design {arguments.character} -o {arguments.mechanism})")
     if ok:  # a file with layers is meant to be cut: its parts must pass the fabrication check too
         check = check_mechanism(mechanism, FabricationSettings.from_hardware(hardware))
         if check is not None:
