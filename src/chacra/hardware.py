@@ -17,12 +17,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError", "MOTOR_SHAFT", "default_hole"]
+__all__ = ["Hardware", "DEFAULT_HARDWARE", "HardwareError", "MOTOR_SHAFT", "MOTOR_SHAFT_LENGTH", "default_hole"]
 
 
 #: Diameter (mm) of the motor's D-shaft (an N20 gear motor's): the crank it turns has a hole of this size, the
 #: root a running hole of it plus the pins' clearance
 MOTOR_SHAFT = 3.0
+#: Length (mm) of a standard N20 gear motor's shaft: a mechanism whose crank sits further out needs a motor with
+#: a longer shaft, or the shaft extended (the guide says so)
+MOTOR_SHAFT_LENGTH = 10.0
 
 
 class HardwareError(ValueError):

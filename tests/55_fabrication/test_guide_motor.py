@@ -36,3 +36,27 @@ def test_a_mechanism_that_cannot_be_analysed_says_so_in_the_guide(monkeypatch):
     text = motor_text(chacra.design(example("excavator")), FabricationSettings())
     assert text == ("Motor torque: not predicted: the mechanism locks at motor angle 42.00 degrees "
                     "(bucket cannot follow).")
+
+
+def test_a_shaft_longer_than_an_n20s_is_said_with_what_to_buy():
+    """The Excavator's shaft must stand out more than a standard N20's 10 mm: the guide says how to get there;
+    with the motor's own lines the speed is given once (theirs)."""
+    import math
+
+    from chacra.fabrication.pdf import guide_lines
+    from chacra.fabrication.plan import plan_fabrication
+    from chacra.fabrication.sheets import sheet_drawings
+    from chacra.hardware import MOTOR_SHAFT_LENGTH
+
+    mechanism = chacra.design(example("excavator"))
+    plan = plan_fabrication(mechanism)
+    shaft = next(pin for pin in plan.pins if pin.motor)
+    assert shaft.length > MOTOR_SHAFT_LENGTH == 10.0
+    sheets = sheet_drawings(plan)
+    motor = motor_text(mechanism, FabricationSettings())
+    lines = guide_lines(plan, sheets, motor=motor)
+    text = " ".join(lines)
+    assert (f"A standard N20's shaft is about 10 mm long: take a motor with a shaft of at least "
+            f"{math.ceil(shaft.length)} mm, or extend its shaft with a 3 mm shaft coupler and rod.") in text
+    assert "10 to 60 rpm" not in text and "rpm keeps the motion smooth" in text
+    assert "One geared motor (about 10 to 60 rpm) with a 3 mm D-shaft" in " ".join(guide_lines(plan, sheets))

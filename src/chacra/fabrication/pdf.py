@@ -25,6 +25,7 @@ from matplotlib.patches import Polygon as PolygonPatch
 from matplotlib.patches import Circle, Rectangle
 from shapely.geometry import Polygon
 
+from chacra.hardware import MOTOR_SHAFT_LENGTH
 from chacra.fabrication.plan import FabricationPlan
 from chacra.fabrication.sheets import Sheets
 from chacra.geometry import Transform
@@ -147,13 +148,18 @@ def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None, columns: i
     lines += ["", "## Motor", ""]
     if shaft is not None:
         x, y = shaft.position
-        lines += [f"One geared motor (about 10 to 60 rpm) with a {settings.motor_shaft:g} mm D-shaft "
+        speed = "" if motor else " (about 10 to 60 rpm)"  # the motor's lines below give its speeds
+        lines += [f"One geared motor{speed} with a {settings.motor_shaft:g} mm D-shaft "
                   f"({settings.motor_shaft_flat:g} mm across the flat), e.g. an N20 gear motor.",
                   f"Mount it behind {mechanism.ground} (layer 0) with its shaft through the hole at "
                   f"({x:.1f}, {y:.1f}) mm; the shaft turns {shaft.holder} (D-shaped hole, layer "
                   f"{plan.layers[shaft.holder]}) and must stand {shaft.length:.1f} mm out of the back part's back face.",
                   f"Motor joint: {mechanism.motor}. Turn it one way only; one turn swings the character from pose A "
                   "to pose B and back."]
+        if shaft.length > MOTOR_SHAFT_LENGTH:
+            lines.append(f"A standard N20's shaft is about {MOTOR_SHAFT_LENGTH:g} mm long: take a motor with a shaft "
+                         f"of at least {math.ceil(shaft.length):.0f} mm, or extend its shaft with a "
+                         f"{settings.motor_shaft:g} mm shaft coupler and rod.")
     if motor:
         lines += [""] + motor.splitlines()
     lines += ["\f", "# Pin stacks (back to front)", ""]
