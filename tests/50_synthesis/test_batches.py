@@ -5,7 +5,24 @@ import itertools
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from chacra.synthesis.batches import ranked_batches, ranked_batches_plainly
+from chacra.synthesis.batches import ranked_batches
+
+def ranked_batches_plainly(found, evaluate, bound, size: int, enough: float):
+    """Ranking each batch whole: every option of a batch is evaluated, and a batch holds ``size`` options that
+    count. :func:`ranked_batches` yields the same when every option counts."""
+    batch = []
+    for order, item in enumerate(found):
+        answer = evaluate(item)
+        if answer is None:
+            continue
+        batch.append(((answer[0], bound(item)[1], -order), item, answer[1]))
+        if answer[0] >= enough or len(batch) >= size:
+            batch.sort(key=lambda entry: entry[0], reverse=True)
+            yield from ((item, result) for _, item, result in batch)
+            batch = []
+    batch.sort(key=lambda entry: entry[0], reverse=True)
+    yield from ((item, result) for _, item, result in batch)
+
 
 # an option: (bound, tie-breaker, value or None); values never exceed their bounds, and few distinct
 # numbers make ties common (the search's bounds are often met exactly)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 import re
 import sys
@@ -86,7 +85,7 @@ def settings_from_arguments(arguments: argparse.Namespace, recorded: Hardware | 
     kerf = _length("--kerf", _DEFAULTS["kerf"] if arguments.kerf is None else arguments.kerf, positive=False)
     hardware = hardware_from_arguments(arguments)  # the pins, holes and plates as design and verify read them
     if recorded is not None:
-        hardware = dataclasses.replace(hardware, wall=recorded.wall, rim=recorded.rim)
+        hardware = hardware.with_options(wall=recorded.wall, rim=recorded.rim)
     try:
         return FabricationSettings.from_hardware(hardware, sheet_width=width, sheet_height=height, kerf=kerf,
                                                  compensate_kerf=not arguments.no_kerf,

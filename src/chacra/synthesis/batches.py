@@ -11,8 +11,8 @@ found (the first that does reach it ends the batch), then the others by their bo
 once no option left in its batch could rank before it, nor any of the options that would take the places of
 those left if they did not count. An option evaluates to nothing when it does not count (the rocker whose
 children find no candidates), and an option never evaluated counts: so when options left unevaluated would
-not have counted, a batch holds fewer options than ranking it whole would (:func:`ranked_batches_plainly`,
-kept for the tests). When every option counts, the two yield the same.
+not have counted, a batch holds fewer options than ranking it whole would (the plain ranking of
+the tests). When every option counts, the two yield the same.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["ranked_batches", "ranked_batches_plainly"]
+__all__ = ["ranked_batches"]
 
 
 @dataclass(frozen=True)
@@ -115,21 +115,3 @@ def ranked_batches(found: Iterable, evaluate: Callable, bound: Callable, size: i
                     evaluated.append(_Evaluated(option, *answer))
             else:  # (not reached: with nothing pending the best is yielded above)
                 break
-
-
-def ranked_batches_plainly(found: Iterable, evaluate: Callable, bound: Callable, size: int,
-                           enough: float) -> Iterator[tuple[Any, Any]]:
-    """Ranking each batch whole: every option of a batch is evaluated, and a batch holds ``size`` options that
-    count. :func:`ranked_batches` yields the same when every option counts."""
-    batch = []
-    for order, item in enumerate(found):
-        answer = evaluate(item)
-        if answer is None:
-            continue
-        batch.append(((answer[0], bound(item)[1], -order), item, answer[1]))
-        if answer[0] >= enough or len(batch) >= size:
-            batch.sort(key=lambda entry: entry[0], reverse=True)
-            yield from ((item, result) for _, item, result in batch)
-            batch = []
-    batch.sort(key=lambda entry: entry[0], reverse=True)
-    yield from ((item, result) for _, item, result in batch)
