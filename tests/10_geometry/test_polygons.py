@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from chacra.geometry import polygon_area, polygon_centroid, polygon_problem, regular_samples
+from chacra.geometry import polygon_area, polygon_centroid, polygon_gap, polygon_problem, regular_samples
 
 PROPERTY = settings(max_examples=40, deadline=None, database=None)
 
@@ -87,3 +87,11 @@ def test_rectangle_sample_count_is_about_right(width, height, count):
     aspect = max(width, height) / min(width, height)
     if aspect < 4:
         assert count / 4 <= len(samples) <= 2 * count
+
+
+def test_polygon_gap_is_the_distance_between_polygons():
+    square = [[0, 0], [10, 0], [10, 10], [0, 10]]
+    assert polygon_gap(square, [[13, 0], [20, 0], [20, 4]]) == pytest.approx(3.0)
+    assert polygon_gap(square, [[13, 14], [20, 14], [20, 20]]) == pytest.approx(5.0)  # corner to corner: 3-4-5
+    assert polygon_gap(square, [[10, 0], [20, 0], [20, 10]]) == 0.0  # touching
+    assert polygon_gap(square, [[2, 2], [4, 2], [4, 4]]) == 0.0  # inside

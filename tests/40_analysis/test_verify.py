@@ -108,10 +108,26 @@ def test_wrong_pose_b_is_not_reached(mechanism_document):
     assert report.pose_b_error_mm > report.tolerance_mm
     problems = [p for p in report.problems if p.startswith("pose B is not reached")]
     assert len(problems) == 1
-    assert f"within {report.pose_b_error_mm:.2f} mm" in problems[0]
-    assert "tolerance 1.00 mm" in problems[0]
-    assert "pose B: not reached" in report.describe()
-    assert report.describe().splitlines()[0].endswith("not valid")
+    # the problem names the part that misses its pose, by how much, and where the motor comes closest
+    assert problems[0] == (f"pose B is not reached: at best (motor angle {report.pose_b_motor_deg:.1f} degrees) "
+                           f"C2 stays {report.pose_b_error_mm:.2f} mm from its pose B, C1 6.48 mm (tolerance 1.00 mm)")
+    text = report.describe()
+    assert text.count("not reached") == 1  # said once, by the problem; the figures follow without the verdict
+    assert f"  pose B: closest at motor angle {report.pose_b_motor_deg:.2f} degrees" in text
+    assert text.splitlines()[0].endswith("not valid")
+
+
+def test_parts_off_pose_b_are_named_worst_first(character_document, shared_mechanism):
+    """Every part beyond the tolerance is named, the furthest first, with its distance; past three, a count."""
+    character = edited(character_document, lambda d: d["poses"]["b"]["C1"].update(rotation_deg=40.0))
+    report = verify(shared_mechanism, parse_character(json.dumps(character)))
+    [problem] = [p for p in report.problems if p.startswith("pose B is not reached")]
+    named = problem.split("degrees) ", 1)[1].split(" (tolerance")[0]
+    parts = named.replace(" stays", "").replace(" from its pose B", "").split(", ")
+    distances = [float(part.split()[1]) for part in parts]
+    assert distances == sorted(distances, reverse=True)
+    assert distances[0] == pytest.approx(report.pose_b_error_mm, abs=0.005)
+    assert all(d > report.tolerance_mm for d in distances)
 
 
 def test_character_pose_b_is_the_target(mechanism_document, character_document, shared_mechanism):

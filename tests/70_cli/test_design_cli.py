@@ -1,6 +1,7 @@
 """``chacra design``: writes a verified mechanism, or exits 1 naming the connection and writes nothing."""
 
 import cmath
+import dataclasses
 import math
 import os
 import subprocess
@@ -264,3 +265,24 @@ def test_a_part_loose_enough_to_see_is_a_warning_of_design_and_analyze(tmp_path,
     assert lines[-3].startswith("motor: peak torque ") and lines[-2] == warning
     code, out, err = cli(["analyze", "dragon.mechanism.json"], capsys)
     assert code == 0 and warning in out.splitlines()
+
+
+def region_off_the_arm() -> Character:
+    """The slide-away plate and arm, with the arm's region drawn 30 mm beyond the arm's end."""
+    character = slide_away()
+    connection = character.connections[0]
+    far = Connection(connection.parent, connection.child, connection.parent_region, rect(210, -5, 220, 5))
+    return dataclasses.replace(character, connections=(far,))
+
+
+def test_a_region_off_its_part_exits_2_naming_the_field_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    """A region that misses its part is a wrong input (exit 2), said before any search; the file still reads."""
+    monkeypatch.chdir(tmp_path)
+    region_off_the_arm().save("off.chacra.json")
+    assert load("off.chacra.json").connections[0].child_region is not None  # a file may hold it: it reads
+    code, out, err = cli(["design", "off.chacra.json", "-o", "off.mechanism.json"], capsys)
+    assert code == 2
+    assert err.splitlines() == ["error: off.chacra.json: connections[0].child_region: the region lies 30.0 mm "
+                                "outside 'arm': draw it over the part (in its sketch frame), where the connector "
+                                "may attach"]
+    assert not (tmp_path / "off.mechanism.json").exists()

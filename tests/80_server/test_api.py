@@ -134,6 +134,12 @@ def test_build_refuses_unconnected_and_unbuildable_characters(client, two_parts,
     document["poses"]["b"]["arm"] = {"rotation_deg": 70, "translation": [400, -300]}
     body = one_line_error(client.post("/api/build", json={"document": document}), 422, "connection body -> arm: ")
     assert body["kind"] == "design" and body["parent"] == "body" and body["child"] == "arm" and body["hint"]
+    off = two_parts()  # a region that misses its part: the same sentence as chacra design's, naming the field
+    off["connections"][0]["child_region"] = [[240, 20], [260, 20], [260, 40], [240, 40]]
+    body = one_line_error(client.post("/api/build", json={"document": off}), 400,
+                          "connections[0].child_region: the region lies 40.0 mm outside 'arm': draw it over the part "
+                          "(in its sketch frame), where the connector may attach")
+    assert body["kind"] == "format" and body["path"] == "connections[0].child_region"
     single = two_parts()
     single["components"], single["connections"], single["poses"] = single["components"][:1], [], {"a": {}, "b": {}}
     one_line_error(client.post("/api/build", json={"document": single}), 400, "nothing moves yet")

@@ -86,8 +86,8 @@ class VerifyReport:
         lines += [f"  problem: {problem}" for problem in self.problems]
         lines.append(f"  degrees of freedom: {self.degrees_of_freedom}")
         if self.pose_b_error_mm is not None:
-            verdict = "reached" if self.pose_b_reached else "not reached"
-            lines.append(f"  pose B: {verdict}, closest at motor angle {self.pose_b_motor_deg:.2f} degrees, "
+            verdict = "reached, " if self.pose_b_reached else ""  # else a problem above says so, with the parts
+            lines.append(f"  pose B: {verdict}closest at motor angle {self.pose_b_motor_deg:.2f} degrees, "
                          f"error {self.pose_b_error_mm:.4f} mm (tolerance {self.tolerance_mm:.2f} mm)")
         if self.return_error_mm is not None:
             back = "yes" if self.return_error_mm <= self.tolerance_mm else "no"
@@ -200,6 +200,18 @@ class _Targets:
             worst[steps] = np.maximum(worst[steps], np.abs(placed - goal_points).max(axis=1))
         return worst
 
+    def errors_by_body(self, angles: np.ndarray, positions: np.ndarray, goal: list[np.ndarray]) -> np.ndarray:
+        """Each body's largest vertex distance to ``goal`` in one pose (B,) and (B, 2); shape (len(bodies),)."""
+        worst = np.zeros(len(self.bodies))
+        if not len(self._points):
+            return worst
+        goal_points = self._goals[id(goal)] if id(goal) in self._goals else self._complex(goal)
+        owner = self._owner
+        placed = (positions[owner, 0] + 1j * positions[owner, 1]) + np.exp(1j * angles[owner]) * self._points
+        slot = np.repeat(np.arange(len(self.bodies)), [len(local) for local in self.local])  # each vertex's body
+        np.maximum.at(worst, slot, np.abs(placed - goal_points))
+        return worst
+
 
 def _character_problems(mechanism: Mechanism, character: Character) -> list[str]:
     problems = []
@@ -222,36 +234,61 @@ def _character_problems(mechanism: Mechanism, character: Character) -> list[str]
 
 
 def _refine_pose_b(kinematics: Kinematics, trace: Trace, targets: _Targets, errors: np.ndarray):
-    """Minimise the pose B error over the motor angle around the best step."""
+    """Minimise the pose B error over the motor angle around the best step.
+
+    Returns the best step, the error, the motor angle (radians) and the poses there: angles (B,) and
+    positions (B, 2), or None where the solver found none.
+    """
     best = int(np.argmin(errors))
+    at_best = trace.angles[best], trace.positions[best]
     step = float(trace.motor_rad[1] - trace.motor_rad[0]) if len(trace.motor_rad) > 1 else 0.0
     if step == 0.0:
-        return best, float(errors[best]), float(trace.motor_rad[best])
+        return best, float(errors[best]), float(trace.motor_rad[best]), at_best
     low, high = trace.motor_rad[best] - step, trace.motor_rad[best] + step
 
     if kinematics.plan.complete:
         solver = kinematics.closed_form
 
-        def error_at(motor: float) -> float:
+        def pose_at(motor: float):
             evaluation = solver.evaluate(np.array([motor]))
             angles = solver.angles(evaluation.rotation, np.array([motor]))
             positions = np.stack([evaluation.translation.real.T, evaluation.translation.imag.T], axis=-1)
-            return float(targets.error(angles, positions, targets.pose_b)[0])
+            return angles[0], positions[0]
     else:
         system = kinematics.system
         start = system.state_from_poses(trace.angles[best], trace.positions[best])
 
-        def error_at(motor: float) -> float:
+        def pose_at(motor: float):
             state, converged = solve_configuration(system, start, motor)
-            if not converged:
-                return math.inf
-            angles, positions = system.poses_from_state(state)
-            return float(targets.error(angles[None], positions[None], targets.pose_b)[0])
+            return system.poses_from_state(state) if converged else None
+
+    def error_at(motor: float) -> float:
+        pose = pose_at(motor)
+        if pose is None:
+            return math.inf
+        return float(targets.error(pose[0][None], pose[1][None], targets.pose_b)[0])
 
     result = minimize_scalar(error_at, bounds=(low, high), method="bounded", options={"xatol": 1e-9})
     if result.fun < errors[best]:
-        return best, float(result.fun), float(result.x)
-    return best, float(errors[best]), float(trace.motor_rad[best])
+        return best, float(result.fun), float(result.x), pose_at(float(result.x))
+    return best, float(errors[best]), float(trace.motor_rad[best]), at_best
+
+
+def _parts_off(kinematics: Kinematics, targets: _Targets, pose, tolerance: float, most: int = 3) -> str:
+    """The parts furthest from pose B in ``pose`` (angles (B,), positions (B, 2)), beyond the tolerance, with
+    their distances: "head stays 33.32 mm from its pose B, neck4 12.10 mm"; "" when there is no pose."""
+    if pose is None:
+        return ""
+    errors = targets.errors_by_body(pose[0], pose[1], targets.pose_b)
+    names = kinematics.compiled.body_ids
+    off = [(float(errors[k]), names[body]) for k, body in enumerate(targets.bodies) if errors[k] > tolerance]
+    off.sort(key=lambda item: -item[0])
+    words = [f"{name} stays {error:.2f} mm from its pose B" if i == 0 else f"{name} {error:.2f} mm"
+             for i, (error, name) in enumerate(off[:most])]
+    if len(off) > most:
+        words.append(f"{len(off) - most} more part{'s' if len(off) - most > 1 else ''} further than "
+                     f"{tolerance:.2f} mm")
+    return ", ".join(words)
 
 
 def _singular_values(kinematics: Kinematics, trace: Trace) -> tuple[float, float]:
@@ -520,11 +557,13 @@ class _Started:
             problems.append(f"the mechanism {finding.describe()}")
         pose_b_motor = pose_b_error = None
         if self.errors is not None:
-            _, pose_b_error, motor = _refine_pose_b(kinematics, trace, targets, self.errors)
+            _, pose_b_error, motor, pose = _refine_pose_b(kinematics, trace, targets, self.errors)
             pose_b_motor = math.degrees(motor)
             if pose_b_error > tolerance:
-                problems.append(f"pose B is not reached: the components come within {pose_b_error:.2f} mm of it "
-                                f"at best (motor angle {pose_b_motor:.1f} degrees; tolerance {tolerance:.2f} mm)")
+                off = _parts_off(kinematics, targets, pose, tolerance)
+                problems.append(f"pose B is not reached: at best (motor angle {pose_b_motor:.1f} degrees) "
+                                f"{off or f'the components stay {pose_b_error:.2f} mm from it'} "
+                                f"(tolerance {tolerance:.2f} mm)")
         return_error = self.return_error
         if return_error is not None and return_error > tolerance:
             problems.append(f"the character is not back in pose A after a full turn ({return_error:.2f} mm off)")

@@ -51,7 +51,7 @@ from chacra.formats.documents import (
     TransformDocument,
     describe_value,
 )
-from chacra.geometry import Transform, polygon_problem
+from chacra.geometry import Transform, polygon_gap, polygon_problem
 from chacra.hardware import Hardware, HardwareError, default_hole
 from chacra.limits import (
     MAX_ANGLE_DEG,
@@ -72,7 +72,7 @@ from chacra.limits import (
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 from chacra.tolerances import ROOT_POSE_TOLERANCE
 
-__all__ = ["parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
+__all__ = ["check_regions", "parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
 
 #: Longest rendering of an offending value inside a message.
 _SHOWN_LENGTH = 40
@@ -594,6 +594,30 @@ def _check_connections(document: CharacterDocument, ids: dict[str, int], source:
         _check_polygon(connection.child_region, f"{path}.child_region", source)
         parents[connection.child] = index
     return parents
+
+
+def check_regions(character: Character, source: str) -> None:
+    """Refuse a connection region that misses its part, before a design (a file may hold one: it reads).
+
+    A region marks where on the part, in its sketch frame, the connector may attach, so one that neither
+    overlaps nor touches the part's outline leaves nothing to attach to: the input is wrong, not the design.
+
+    Raises
+    ------
+    FormatError
+        Naming the region (``connections[i].child_region``), its part and how far off it lies.
+    """
+    outlines = {component.id: component.outline for component in character.components}
+    for index, connection in enumerate(character.connections):
+        for key, part, region in (("parent_region", connection.parent, connection.parent_region),
+                                  ("child_region", connection.child, connection.child_region)):
+            if region is None:
+                continue
+            gap = polygon_gap(region, outlines[part])
+            if gap > 0.0:
+                raise FormatError(source, f"connections[{index}].{key}",
+                                  f"the region lies {gap:.1f} mm outside '{part}': draw it over the part "
+                                  f"(in its sketch frame), where the connector may attach")
 
 
 def _check_link(

@@ -5,6 +5,7 @@ from chacra.geometry.gears import MIN_TEETH, mesh_phase, pitch_radius, spur_gear
 from chacra.geometry.polygons import (
     polygon_area,
     polygon_centroid,
+    polygon_gap,
     polygon_problem,
     regular_samples,
 )
@@ -20,6 +21,7 @@ __all__ = [
     "rotation_matrix",
     "polygon_area",
     "polygon_centroid",
+    "polygon_gap",
     "polygon_problem",
     "regular_samples",
 ]

@@ -11,7 +11,7 @@ from shapely.validation import explain_validity
 
 from chacra.tolerances import POLYGON_MIN_AREA
 
-__all__ = ["polygon_area", "polygon_centroid", "polygon_problem", "regular_samples"]
+__all__ = ["polygon_area", "polygon_centroid", "polygon_gap", "polygon_problem", "regular_samples"]
 
 
 def polygon_area(points) -> float:
@@ -57,6 +57,11 @@ def polygon_problem(points) -> str | None:
     if "Too few points" in explanation:
         return "polygon has too few distinct vertices"
     return f"polygon is not simple ({explanation.split('[')[0].strip().lower()}){where}"
+
+
+def polygon_gap(first, second) -> float:
+    """The distance between two simple polygons (n, 2) and (m, 2): 0 when they overlap or touch."""
+    return float(shapely.distance(Polygon(np.asarray(first, dtype=float)), Polygon(np.asarray(second, dtype=float))))
 
 
 def _covered_area(polygon: Polygon) -> float:
