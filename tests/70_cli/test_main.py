@@ -505,7 +505,10 @@ def test_simulate_output_in_a_new_folder(folder, capsys, monkeypatch):
     code, out, err = cli(["simulate", MECHANISM, "--steps", "8", "-o", "sub/dir/anim"], capsys)
     assert code == 0, err
     assert (folder / "sub" / "dir" / "anim.motion.json").exists()
-    assert out.startswith("wrote ")
+    # a line per file, each said as it is written (the animations take a while), the motion first
+    prefix = os.path.join("sub", "dir", "anim")
+    expected = [f"wrote {prefix}{suffix}" for suffix in (".motion.json", ".svg", ".gif", ".mp4")]
+    assert out.splitlines() == expected[:len(out.splitlines())] and len(out.splitlines()) >= 3
 
 
 def test_simulate_locking_mechanism_exits_1_and_writes_nothing(folder):

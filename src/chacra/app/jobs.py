@@ -7,6 +7,7 @@ import logging
 import threading
 import time
 import uuid
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,8 +35,14 @@ class SimulationOutputs:
     findings: tuple = ()  # what the simulation met: locks, singular configurations, branch jumps
 
 
-def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Path) -> SimulationOutputs:
-    """Write ``PREFIX.motion.json``, ``PREFIX.svg``, ``PREFIX.gif`` and, when possible, ``PREFIX.mp4``."""
+def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Path,
+                         written: Callable[[Path], None] | None = None) -> SimulationOutputs:
+    """Write ``PREFIX.motion.json``, ``PREFIX.svg``, ``PREFIX.gif`` and, when possible, ``PREFIX.mp4``.
+
+    ``written`` is told each path as soon as its file is written: the animations take many seconds, and a
+    person waiting should see the files come.
+    """
+    told = written or (lambda path: None)
     # the renderers (matplotlib) load here, not with the module: designing and verifying do not need them
     from chacra.app.pictures import drawn_as_cut
     from chacra.render import animated_svg, gif_bytes, mp4_bytes
@@ -44,21 +51,27 @@ def write_motion_outputs(mechanism: Mechanism, motion: Motion, prefix: str | Pat
     prefix.parent.mkdir(parents=True, exist_ok=True)
     paths = {suffix: prefix.with_name(prefix.name + suffix) for suffix in (".motion.json", ".svg", ".gif", ".mp4")}
     write_atomic(paths[".motion.json"], motion.to_json())
+    told(paths[".motion.json"])
     drawn = drawn_as_cut(mechanism)  # a lever's pin on its tab, not beside its part
     write_atomic(paths[".svg"], animated_svg(drawn, motion))
+    told(paths[".svg"])
     write_atomic(paths[".gif"], gif_bytes(drawn, motion))
+    told(paths[".gif"])
     video = mp4_bytes(drawn, motion)
     if video is not None:
         write_atomic(paths[".mp4"], video)
+        told(paths[".mp4"])
     return SimulationOutputs(paths[".motion.json"], paths[".svg"], paths[".gif"],
                              paths[".mp4"] if video is not None else None)
 
 
-def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int = 360) -> SimulationOutputs:
-    """Simulate the mechanism file for one motor revolution and write its motion and animations."""
+def simulate_to_files(mechanism_path: str | Path, prefix: str | Path, steps: int = 360,
+                      written: Callable[[Path], None] | None = None) -> SimulationOutputs:
+    """Simulate the mechanism file for one motor revolution and write its motion and animations
+    (``written``: see :func:`write_motion_outputs`)."""
     mechanism = load_mechanism(mechanism_path)
     motion = simulate(mechanism, steps=steps)
-    outputs = write_motion_outputs(mechanism, motion, prefix)
+    outputs = write_motion_outputs(mechanism, motion, prefix, written)
     return dataclasses.replace(outputs, findings=tuple(motion.findings))
 
 

@@ -145,9 +145,9 @@ def build_parser() -> argparse.ArgumentParser:
 def _simulate(arguments) -> int:
     from chacra.app import simulate_to_files
 
-    outputs = simulate_to_files(arguments.mechanism, arguments.output, steps=arguments.steps)
-    written = [outputs.motion, outputs.svg, outputs.gif] + ([outputs.mp4] if outputs.mp4 else [])
-    print("wrote " + ", ".join(str(p) for p in written))
+    # each file is said as it is written: the GIF and the MP4 take many seconds each
+    outputs = simulate_to_files(arguments.mechanism, arguments.output, steps=arguments.steps,
+                                written=lambda path: print(f"wrote {path}", flush=True))
     if outputs.mp4 is None:
         print("note: no ffmpeg available, so no .mp4 was written")
     for finding in outputs.findings:  # the motion was written, but a real build would not run smoothly
