@@ -61,3 +61,20 @@ def test_stl_parts_are_closed_solids_of_the_material(exports, settings):
         volume = np.einsum("ij,ij->i", triangles[:, 0], np.cross(triangles[:, 1], triangles[:, 2])).sum() / 6
         area = Polygon(part.outline).area - sum(np.pi * (h.diameter / 2) ** 2 for h in part.holes)
         assert volume == pytest.approx(area * settings.thickness, rel=0.01)
+
+
+def test_the_bill_of_materials_keeps_its_columns_for_long_names(plans):
+    """The Ballerina's part names run to 39 characters: every row's role, layer and sheet stand under their
+    headings all the same (the columns are as wide as their longest entry)."""
+    from chacra.fabrication.pdf import guide_lines
+    from chacra.fabrication.sheets import sheet_drawings
+
+    plan = plans["ballerina"]
+    lines = guide_lines(plan, sheet_drawings(plan))
+    start = lines.index("## Parts") + 2
+    header, rows = lines[start], lines[start + 1: start + 1 + len(plan.parts)]
+    assert max(len(part.body) for part in plan.parts) > 36
+    role_at, layer_end = header.index("role"), header.index("layer") + len("layer")
+    for row, part in zip(rows, plan.parts):
+        assert row[role_at:].startswith(part.role + " "), row
+        assert row[:layer_end].endswith(f" {plan.layers[part.body]}"), row

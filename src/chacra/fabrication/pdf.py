@@ -120,12 +120,15 @@ def guide_lines(plan: FabricationPlan, sheets: Sheets, problems=None, columns: i
             lines += textwrap.wrap("- " + problem.describe(), columns, subsequent_indent="  ")
         lines.append("")
 
+    # the columns as wide as their longest entry (a Ballerina's part names run to 39 characters)
+    name = max([len("part")] + [len(part.body) for part in plan.parts])
+    role = max([len("role")] + [len(part.role) for part in plan.parts])
     lines += ["\f", "# Bill of materials", "", "## Parts", "",
-              f"{'no.':>4}  {'part':<36} {'role':<10} {'layer':>5} {'sheet':>5}  {'size (mm)':>11}  label"]
+              f"{'no.':>4}  {'part':<{name}} {'role':<{role}} {'layer':>5} {'sheet':>5}  {'size (mm)':>11}  label"]
     for index, part in enumerate(plan.parts):
         label = sheets.labels.get(part.body)
         shown = "(none)" if label is None else f"{label.text}" + (" (beside)" if label.beside else "")
-        lines.append(f"{index + 1:>4}  {part.body:<36} {part.role:<10} {plan.layers[part.body]:>5} "
+        lines.append(f"{index + 1:>4}  {part.body:<{name}} {part.role:<{role}} {plan.layers[part.body]:>5} "
                      f"{sheets.sheet_of(part.body):>5}  {_size(part.outline):>11}  {shown}")
     lines += ["", "## Pins", "", f"{'pin':<12} {'diameter':>8} {'length':>8} {'layers':>8} {'spacers':>8} "
                                    f"{'washers':>8}  joints"]
