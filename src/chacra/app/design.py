@@ -177,7 +177,7 @@ def _in_phase_hint(character: Character, error: DesignError, options: dict, alph
     """``error``, told too when the limbs asked out of phase are what stops the design: with every limb in
     phase the mechanism can be found (the search alone is tried again, only when the design failed)."""
     limbs = tuple(options.get("out_of_phase", ()))
-    if not limbs or "in phase with the others" in error.hint:
+    if not limbs or "{out_of_phase}" in error.hint:  # its advice names the option already (the gear train's)
         return error
     settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
                               **{**options, "out_of_phase": ()})
