@@ -251,6 +251,19 @@ def test_a_limb_out_of_phase_that_stops_the_design_is_named(tmp_path, capsys, mo
     assert not (tmp_path / "b.mechanism.json").exists()
 
 
+def test_levers_forbidden_that_stop_the_design_are_named(tmp_path, capsys, monkeypatch):
+    """Without levers the Ballerina's thigh finds no crank whose gears clear the others; with them it does: the
+    message says so, with the option to drop."""
+    monkeypatch.chdir(tmp_path)
+    assert cli(["examples", "ballerina", "-o", "ballerina.chacra.json"], capsys)[0] == 0
+    code, out, err = cli(["design", "ballerina.chacra.json", "-o", "b.mechanism.json", "--no-levers"], capsys)
+    assert code == 1
+    assert err.splitlines() == ["error: connection torso -> thigh-left: no crank for this limb can be geared to the "
+                                "motor without two gears clashing; move the limbs' joints apart on the root; a "
+                                "mechanism with levers (drop --no-levers) is found"]
+    assert not (tmp_path / "b.mechanism.json").exists()
+
+
 def test_a_part_loose_enough_to_see_is_a_warning_of_design_and_analyze(tmp_path, capsys, monkeypatch):
     """The play of the pins lets the Dragon's neck4 sit 11 degrees off pose B: both commands say it, in the same
     words, with what to change."""

@@ -158,7 +158,7 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
         return attempt(hardware, seed, allow_unbuildable)
     except DesignError as error:
         blamed = blame(character, error, seed=seed, min_transmission_deg=min_transmission)
-        raise _in_phase_hint(character, blamed, options, alpha, seed, min_transmission, hardware) from None
+        raise _relaxed_hint(character, blamed, options, alpha, seed, min_transmission, hardware) from None
     except UnbuildableError as error:
         first = error
     others = tuple(range(seed + 1, min(seed + LAYOUT_SEEDS, MAX_SEED) + 1))
@@ -172,23 +172,33 @@ def design_checked(character: Character, *, alpha: float = DESIGN_DEFAULTS.alpha
     raise first.with_seeds_tried(others)
 
 
-def _in_phase_hint(character: Character, error: DesignError, options: dict, alpha: float, seed: int,
-                   min_transmission: float, hardware: Hardware) -> DesignError:
-    """``error``, told too when the limbs asked out of phase are what stops the design: with every limb in
-    phase the mechanism can be found (the search alone is tried again, only when the design failed)."""
+def _relaxed_hint(character: Character, error: DesignError, options: dict, alpha: float, seed: int,
+                  min_transmission: float, hardware: Hardware) -> DesignError:
+    """``error``, told too when a restriction asked for is what stops the design: the limbs asked out of phase,
+    or ``levers=False``. The search alone is tried again without that restriction (only when the design failed);
+    when it then finds a mechanism, the error says so, naming the option to change."""
+    relaxations = []
     limbs = tuple(options.get("out_of_phase", ()))
-    if not limbs or "{out_of_phase}" in error.hint:  # its advice names the option already (the gear train's)
+    if limbs and "{out_of_phase}" not in error.hint:  # unless its advice names the option already (the gears')
+        named = " and ".join(limbs)
+        relaxations.append(({"out_of_phase": ()}, f"with {named} in phase with the others a mechanism is found "
+                                                   f"(leave {'it' if len(limbs) == 1 else 'them'} out of "
+                                                   "{out_of_phase})"))
+    if options.get("levers") is False and "{levers}" not in error.hint:
+        relaxations.append(({"levers": True}, "a mechanism with {levers} is found"))
+    advice = []
+    for relaxed, sentence in relaxations:
+        settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
+                                  **{**options, **relaxed})
+        try:
+            synthesize_with_report(character, settings)
+        except DesignError:
+            continue
+        advice.append(sentence)
+    if not advice:
         return error
-    settings = design_options(alpha=alpha, seed=seed, min_transmission=min_transmission, hardware=hardware,
-                              **{**options, "out_of_phase": ()})
-    try:
-        synthesize_with_report(character, settings)
-    except DesignError:
-        return error
-    named = " and ".join(limbs)
-    advice = f"with {named} in phase with the others a mechanism is found (leave {'it' if len(limbs) == 1 else 'them'} " \
-             "out of {out_of_phase})"
-    return DesignError(error.parent, error.child, error.reason, f"{error.hint}; {advice}" if error.hint else advice)
+    hint = "; ".join(([error.hint] if error.hint else []) + advice)
+    return DesignError(error.parent, error.child, error.reason, hint)
 
 
 def aimed_hardware(hardware: Hardware) -> Hardware | None:
