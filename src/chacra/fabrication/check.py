@@ -337,6 +337,15 @@ class _Occupant(NamedTuple):
     path: np.ndarray  # (S, 2) world
     low: np.ndarray  # (2,): the box the path stays in, made once per pin (a pin is in many layers)
     high: np.ndarray  # (2,)
+    track: int = -1  # the pin's row in :class:`_Tracks` (its path, low and high there)
+
+
+class _Tracks(NamedTuple):
+    """Every pin's path and box, stacked once: the occupants of a layer are taken from here by row."""
+
+    paths: np.ndarray  # (P, S, 2)
+    low: np.ndarray  # (P, 2)
+    high: np.ndarray  # (P, 2)
 
 
 def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -358,10 +367,20 @@ def _pin_paths(plan: FabricationPlan, rows: dict[str, np.ndarray]) -> dict[str, 
     return {pin.id: swept[index] for index, pin in enumerate(plan.pins)}
 
 
-def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int, list[_Occupant]]:
+def _tracks(paths: dict[str, np.ndarray]) -> tuple[dict[str, int], _Tracks]:
+    """The pins' paths (shape (S, 2) each) stacked, with their boxes (:func:`point_bounds`, all at once:
+    the same values), and every pin's row there."""
+    rows = {pin: index for index, pin in enumerate(paths)}
+    stacked = np.stack([np.asarray(path, dtype=float) for path in paths.values()]) if paths else np.zeros((0, 0, 2))
+    low, high = point_bounds(stacked) if len(stacked) else (np.zeros((0, 2)), np.zeros((0, 2)))
+    return rows, _Tracks(stacked, low, high)
+
+
+def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray],
+               tracks: tuple[dict[str, int], _Tracks] | None = None) -> dict[int, list[_Occupant]]:
     settings = plan.settings
     by_layer: dict[int, list[_Occupant]] = {}
-    boxes = {pin: point_bounds(path) for pin, path in paths.items()}
+    rows, stacked = _tracks(paths) if tracks is None else tracks
     for pin in plan.pins:
         taken = {entry.layer for entry in pin.stack if entry.body is not None}
         rings = {entry.layer for entry in pin.stack if entry.body is None and entry.ring}
@@ -371,7 +390,9 @@ def _occupants(plan: FabricationPlan, paths: dict[str, np.ndarray]) -> dict[int,
                 continue
             ring = layer in rings  # else the bare pin: beyond its stack, or a free layer inside it
             radius = settings.spacer_diameter / 2 if ring else shank
-            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id], *boxes[pin.id]))
+            track = rows[pin.id]
+            by_layer.setdefault(layer, []).append(_Occupant(pin, layer, radius, ring, paths[pin.id],
+                                                            stacked.low[track], stacked.high[track], track))
     return by_layer
 
 
@@ -405,34 +426,70 @@ _OCCUPANTS_AT_ONCE = 256  # occupants of a layer compared with its bodies at onc
 _RING_PAIRS_AT_ONCE = 1 << 16  # pairs of a layer's rings and pin ends compared at once: memory bounded
 
 
+class _Frames(NamedTuple):
+    """Every body's origin, its box and its turn at every step, stacked once (a layer's bodies are taken by row)."""
+
+    index: dict[str, int]
+    origins: np.ndarray  # (B, S, 2)
+    low: np.ndarray  # (B, 2): the box the origin stays in
+    high: np.ndarray  # (B, 2)
+    cos: np.ndarray  # (B, S)
+    sin: np.ndarray  # (B, S)
+    origin_x: np.ndarray  # (B, S), contiguous
+    origin_y: np.ndarray  # (B, S)
+
+
+def _frames(bodies: list[str], rows: dict[str, np.ndarray]) -> _Frames:
+    """:class:`_Frames` of ``bodies`` at pose ``rows`` (shape (S, 3) each), all at once: the values one
+    body at a time gives (the same element-wise sums)."""
+    poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies])  # (B, S, 3)
+    origins = np.ascontiguousarray(poses[..., 1:3])
+    low, high = point_bounds(origins)
+    angle = np.radians(poses[..., 0])
+    return _Frames({body: index for index, body in enumerate(bodies)}, origins, low, high, np.cos(angle),
+                   np.sin(angle), np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1]))
+
+
+def _chunk_tracks(items: list[_Occupant], tracks: _Tracks | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The occupants' paths (K, S, 2), lows and highs (K, 2): taken by row from ``tracks`` when every
+    occupant has one, else stacked from the occupants (the same values)."""
+    if tracks is not None and items and all(item.track >= 0 for item in items):
+        rows = np.array([item.track for item in items], dtype=np.int64)
+        return tracks.paths[rows], tracks.low[rows], tracks.high[rows]
+    return (np.stack([item.path for item in items]), np.array([item.low for item in items]),
+            np.array([item.high for item in items]))
+
+
 def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
                polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float,
-               owners: dict[str, frozenset[str]]):
+               owners: dict[str, frozenset[str]], tracks: _Tracks | None = None,
+               frames: _Frames | None = None):
     """The bodies of a layer that pass over its occupants (pins and rings): (body index, occupant, the
     occupant's path in the body's frame, the first step), by occupant then body.
 
     A body whose box over the motion (a disc of its reach about its origin, with a margin) never meets the
     occupant's, or whose disc never comes near it, is far from it at every step; of the rest, only the steps
-    where the occupant is near the outline's box get the exact test. ``owners`` holds every pin's own bodies.
+    where the occupant is near the outline's box get the exact test. ``owners`` holds every pin's own bodies;
+    ``tracks`` the occupants' paths and boxes by their ``track``, ``frames`` the bodies' (taken from there,
+    the same values).
     """
     if not bodies or not items:
         return
-    origins = np.stack([rows[body][:, 1:3] for body in bodies])  # (B, S, 2)
+    frames = _frames(bodies, rows) if frames is None else frames
+    at = np.array([frames.index[body] for body in bodies], dtype=np.int64)
+    origins = frames.origins[at]  # (B, S, 2)
     reaches = np.array([reach[body] for body in bodies])
-    low, high = point_bounds(origins)
+    low, high = frames.low[at], frames.high[at]
     box_low = low - reaches[:, None] - 1.0
     box_high = high + reaches[:, None] + 1.0
-    # each body's turn at every step, as _local makes it for one body
-    angles = [np.radians(rows[body][:, 0]) for body in bodies]
-    cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
+    cos, sin = frames.cos[at], frames.sin[at]  # each body's turn at every step, as _local makes it for one body
     outline_boxes = np.array([bounds[body] for body in bodies], dtype=float).reshape(-1, 4)
-    origin_x, origin_y = np.ascontiguousarray(origins[..., 0]), np.ascontiguousarray(origins[..., 1])  # (B, S)
+    origin_x, origin_y = frames.origin_x[at], frames.origin_y[at]  # (B, S)
     for begin in range(0, len(items), _OCCUPANTS_AT_ONCE):
         chunk = items[begin:begin + _OCCUPANTS_AT_ONCE]
-        paths = np.stack([occupant.path for occupant in chunk])  # (K, S, 2)
+        paths, low, high = _chunk_tracks(chunk, tracks)
         radii = np.array([occupant.radius for occupant in chunk])
         margins = (radii + clearance)[:, None, None]
-        low, high = np.array([occupant.low for occupant in chunk]), np.array([occupant.high for occupant in chunk])
         meets = _both((box_low[None] <= high[:, None] + margins)
                       & (box_high[None] >= low[:, None] - margins))  # (K, B)
         which, index = np.nonzero(meets)
@@ -471,7 +528,8 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     rows = pose_rows(plan.mechanism, motion)
     degrees = np.asarray(motion.motor_deg, dtype=float)
     paths = _pin_paths(plan, rows)
-    occupants = _occupants(plan, paths)
+    tracks = _tracks(paths)
+    occupants = _occupants(plan, paths, tracks)
     layers = plan.layers
     # the material a pin meets: the outline less the part's clearance slots (its own holes hold its own pins)
     polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float),
@@ -486,10 +544,11 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
 
     bounds = dict(zip(polygons, shapely.bounds(list(polygons.values()))))  # (4,) each: the outlines' boxes
     owners = {pin.id: frozenset(pin.bodies) for pin in plan.pins}  # made once: a pin's bodies are worked out
+    frames = _frames([part.body for part in plan.parts], rows) if plan.parts else None
     for layer, items in sorted(occupants.items()):
         bodies = [body for body in in_layer.get(layer, ())]
         for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance,
-                                                       owners):
+                                                       owners, tracks[1], frames):
             body, pin = bodies[index], occupant.pin
             where = f"at motor angle {degrees[step]:.1f} degrees"
             span = f"{pin.id} runs through layers {pin.back} to {pin.front}"
@@ -506,11 +565,9 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
                                   pin=pin.id, motor_deg=float(degrees[step]))
                 pins_found.append(problem)
         if len(items) > 1:  # rings (and pin ends) of one layer against each other, all pairs at once
-            paths = np.stack([item.path for item in items])  # (K, S, 2)
+            paths, low, high = _chunk_tracks(items, tracks[1])  # (K, S, 2), and the box each path stays in
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
-            low = np.array([item.low for item in items])  # (K, 2): the box each path stays in
-            high = np.array([item.high for item in items])
             count = len(items)
             for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
                 # the pairs (i, j), i < j, of some rows i at once, in the order of i then j

@@ -29,7 +29,7 @@ from shapely.geometry import Polygon
 from chacra.model import Mechanism, Motion
 
 __all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "point_bounds", "pose_rows",
-           "step_motion", "sweep"]
+           "step_motion", "step_motions", "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -157,6 +157,61 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
         np.multiply(move_y, move_y, out=move_y)
         largest = max(largest, float(np.max(np.add(move_x, move_y, out=move_x))))
     return float(np.sqrt(largest))
+
+
+def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np.ndarray:
+    """:func:`step_motion` of many bodies at once, each its body-frame points (n, 2) at its pose rows (S, 3).
+
+    The same values: every point's move is the same sums, the largest kept per body (the per-body Python
+    work, not the arithmetic, is what many small bodies cost one at a time).
+
+    Returns
+    -------
+    ndarray, shape (B,)
+    """
+    count = len(point_sets)
+    result = np.zeros(count)
+    kept, owners, index = [], [], []
+    for body, (points, rows) in enumerate(zip(point_sets, row_sets)):
+        points, rows = np.asarray(points, dtype=float).reshape(-1, 2), np.asarray(rows, dtype=float)
+        if len(rows) < 2 or not len(points):
+            continue
+        if len(points) > _HULL_ABOVE or (index and len(rows) != len(row_sets[index[0]])):
+            result[body] = step_motion(points, rows)  # as step_motion does it (its hull, or steps of their own)
+            continue
+        kept.append(points)
+        owners.append(np.full(len(points), len(index), dtype=np.int64))
+        index.append(body)
+    if not index:
+        return result
+    rows = np.stack([np.asarray(row_sets[body], dtype=float) for body in index])  # (K, S, 3)
+    angle = np.radians(rows[..., 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    steps = rows.shape[1]
+    following = np.arange(1, steps + 1)
+    following[-1] = 0
+    # (S, K) each: a body's column is step_motion's (S, 1) column
+    d_cos, d_sin = (cos[:, following] - cos).T, (sin[:, following] - sin).T
+    d_x, d_y = (rows[:, following, 1] - rows[..., 1]).T, (rows[:, following, 2] - rows[..., 2]).T
+    points, owner = np.concatenate(kept), np.concatenate(owners)
+    largest = np.zeros(len(index))
+    for begin in range(0, len(points), _CHUNK):
+        which = owner[begin:begin + _CHUNK]
+        x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
+        body_cos, body_sin = d_cos[:, which], d_sin[:, which]
+        # step_motion's sums in its order, element by element
+        move_x, move_y, other = body_cos * x, body_sin * x, body_sin * y
+        np.subtract(move_x, other, out=move_x)
+        np.add(move_x, d_x[:, which], out=move_x)
+        np.multiply(body_cos, y, out=other)
+        np.add(move_y, other, out=move_y)
+        np.add(move_y, d_y[:, which], out=move_y)
+        np.multiply(move_x, move_x, out=move_x)
+        np.multiply(move_y, move_y, out=move_y)
+        column = np.max(np.add(move_x, move_y, out=move_x), axis=0)  # (k,): each point's largest move
+        np.maximum.at(largest, which, column)
+    result[index] = np.sqrt(largest)
+    return result
 
 
 def _placed(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
@@ -390,9 +445,10 @@ class MotionShapes:
         bodies = tuple(outlines)
         grow = {}
         shapes = [np.asarray(outlines[body], dtype=float) for body in bodies]
-        for body, outline in zip(bodies, shapes):
-            moving = np.zeros((1, 2)) if body in round_bodies else outline
-            grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
+        moving = [np.zeros((1, 2)) if body in round_bodies else outline for body, outline in zip(bodies, shapes)]
+        motions = step_motions(moving, [np.asarray(rows[body], dtype=float) for body in bodies]).tolist()
+        for body, motion in zip(bodies, motions):
+            grow[body] = clearance / 2 + motion / 2
         grown = grown_outlines(shapes, [grow[body] for body in bodies])
         boxes = [point_bounds(g) for g in grown]
         centres = np.array([(low + high) / 2 for low, high in boxes]).reshape(-1, 2)
