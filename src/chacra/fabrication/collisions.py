@@ -86,6 +86,7 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
 _HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
+_STEP_ENTRIES = 1 << 15  # points times steps moved at a time by step_motions
 
 
 def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
@@ -104,6 +105,23 @@ def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.nd
             shape = max(shape.geoms, key=lambda g: g.area)
         result.append(np.asarray(shape.exterior.coords, dtype=float)[:-1])
     return result
+
+
+def _boxes_and_radii(outlines: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every outline's box centre (B, 2), the radius about it that holds the outline (B,) and the box's half
+    width and height (B, 2): all outlines at once, the values one at a time gives (the same sums)."""
+    if not outlines:
+        return np.zeros((0, 2)), np.zeros(0), np.zeros((0, 2))
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    flat = np.concatenate([np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines])
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    x, y = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
+    low = np.column_stack([np.minimum.reduceat(x, starts), np.minimum.reduceat(y, starts)])
+    high = np.column_stack([np.maximum.reduceat(x, starts), np.maximum.reduceat(y, starts)])
+    centres = (low + high) / 2
+    owner = np.repeat(np.arange(len(outlines)), sizes)
+    radii = np.maximum.reduceat(np.hypot(x - centres[owner, 0], y - centres[owner, 1]), starts)
+    return centres, radii, (high - low) / 2
 
 
 def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
@@ -190,26 +208,28 @@ def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np
     steps = rows.shape[1]
     following = np.arange(1, steps + 1)
     following[-1] = 0
-    # (S, K) each: a body's column is step_motion's (S, 1) column
-    d_cos, d_sin = (cos[:, following] - cos).T, (sin[:, following] - sin).T
-    d_x, d_y = (rows[:, following, 1] - rows[..., 1]).T, (rows[:, following, 2] - rows[..., 2]).T
+    # (K, S) each: a body's row is step_motion's (S, 1) column
+    d_cos, d_sin = cos[:, following] - cos, sin[:, following] - sin
+    d_x, d_y = rows[:, following, 1] - rows[..., 1], rows[:, following, 2] - rows[..., 2]
     points, owner = np.concatenate(kept), np.concatenate(owners)
-    largest = np.zeros(len(index))
-    for begin in range(0, len(points), _CHUNK):
-        which = owner[begin:begin + _CHUNK]
-        x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
-        body_cos, body_sin = d_cos[:, which], d_sin[:, which]
+    largest = np.zeros(len(points))
+    at_once = max(1, _STEP_ENTRIES // steps)  # points a time: their moves stay small enough for the cache
+    for begin in range(0, len(points), at_once):
+        which = owner[begin:begin + at_once]
+        x, y = points[begin:begin + at_once, 0:1], points[begin:begin + at_once, 1:2]
+        body_cos, body_sin = d_cos[which], d_sin[which]  # (k, S): the point's body's, step by step
         # step_motion's sums in its order, element by element
         move_x, move_y, other = body_cos * x, body_sin * x, body_sin * y
         np.subtract(move_x, other, out=move_x)
-        np.add(move_x, d_x[:, which], out=move_x)
+        np.add(move_x, d_x[which], out=move_x)
         np.multiply(body_cos, y, out=other)
         np.add(move_y, other, out=move_y)
-        np.add(move_y, d_y[:, which], out=move_y)
+        np.add(move_y, d_y[which], out=move_y)
         np.multiply(move_x, move_x, out=move_x)
         np.multiply(move_y, move_y, out=move_y)
-        column = np.max(np.add(move_x, move_y, out=move_x), axis=0)  # (k,): each point's largest move
-        np.maximum.at(largest, which, column)
+        largest[begin:begin + at_once] = np.max(np.add(move_x, move_y, out=move_x), axis=1)  # each point's largest
+    starts = np.r_[0, np.cumsum([len(points) for points in kept])[:-1]]
+    largest = np.maximum.reduceat(largest, starts)  # each body's (every body kept has a point)
     result[index] = np.sqrt(largest)
     return result
 
@@ -450,10 +470,7 @@ class MotionShapes:
         for body, motion in zip(bodies, motions):
             grow[body] = clearance / 2 + motion / 2
         grown = grown_outlines(shapes, [grow[body] for body in bodies])
-        boxes = [point_bounds(g) for g in grown]
-        centres = np.array([(low + high) / 2 for low, high in boxes]).reshape(-1, 2)
-        radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
-        extents = np.array([(high - low) / 2 for low, high in boxes]).reshape(-1, 2)
+        centres, radii, extents = _boxes_and_radii(grown)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
         angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
         cos, sin = np.cos(angle), np.sin(angle)

@@ -116,6 +116,11 @@ def ring(centre, radius: float, segments: int) -> np.ndarray:
     return np.asarray(centre, dtype=float) + radius * np.column_stack([np.cos(angles), np.sin(angles)])
 
 
+def _simple(geometry) -> bool:
+    """Whether ``geometry`` is one polygon with some area and no holes (:func:`polygon_of`'s usual case)."""
+    return isinstance(geometry, Polygon) and not shapely.get_num_interior_rings(geometry) and geometry.area > 0
+
+
 def polygon_of(geometry) -> np.ndarray:
     """The counter-clockwise exterior of a polygon, closing vertex dropped, shape (n, 2).
 
@@ -128,7 +133,7 @@ def polygon_of(geometry) -> np.ndarray:
     ValueError
         When the geometry holds no area at all (it collapsed to lines or points).
     """
-    if (isinstance(geometry, Polygon) and not shapely.get_num_interior_rings(geometry) and geometry.area > 0):
+    if _simple(geometry):
         # one piece, no holes (the usual case): its exterior, as the general way below finds it
         return shapely.get_coordinates(shapely.orient_polygons(geometry).exterior)[:-1]
     pieces = [piece for piece in shapely.get_parts(geometry) if piece.geom_type in ("Polygon", "MultiPolygon")]
@@ -266,6 +271,10 @@ def _valid(outline: Polygon, subject: str) -> Polygon:
     try:
         if not outline.is_valid:
             outline = shapely.make_valid(outline)
+        elif _simple(outline):
+            # one piece, no holes (the usual case): the polygon of polygon_of's exterior is the polygon turned
+            # counter-clockwise, the same coordinates, without taking them out and building it again
+            return shapely.orient_polygons(outline)
         return Polygon(polygon_of(outline))
     except ValueError as error:
         raise FabricationError(subject, str(error), "draw the part with some area") from None
