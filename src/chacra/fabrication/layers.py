@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from itertools import accumulate, chain
+from itertools import accumulate, chain, islice
 from operator import add
 from functools import cached_property
 
@@ -594,20 +594,33 @@ class _Search:
                 best = (cost, layer, True)
         return best
 
-    def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
+    def run(self, order: list[str], compact: bool = False, start: tuple | None = None,
+            keep: dict[int, tuple] | None = None) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
         A node goes where it blocks the fewest pins, then into an existing
         layer rather than a new one, then where the pins stay shortest; with
         ``compact``, into an existing layer first (fewer layers, and a search
         that stays fast on large mechanisms, whose blocked pins the repair then moves).
+
+        ``start`` is a state ``keep`` took (``(k, layer_of, classes, blocked)`` after the first ``k`` nodes of an
+        order that begins as this one does): placing goes on from there, as it would have gone (a node's place
+        depends on nothing but the nodes placed before it). ``keep``, keyed by such ``k``, gets the state after
+        the first ``k`` nodes of this order.
         """
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
         blocked_total = 0
+        begin = 0
+        if start is not None:
+            begin, layer_of, classes, blocked_total = start
+            layer_of, classes = dict(layer_of), [set(members) for members in classes]
         # with pins that reach no layer beyond their parts (the defaults), every place is scored at once
         place = self._place_quick if self._quick() else self._place
-        for node in order:
+        for index in range(begin, len(order)):
+            if keep is not None and index in keep:
+                keep[index] = (index, dict(layer_of), [set(members) for members in classes], blocked_total)
+            node = order[index]
             if node == self.ground:
                 continue
             best = place(self._context(layer_of, node), classes, self.neighbours[node], layer_of, node, compact)
@@ -872,6 +885,23 @@ def largest_clique(nodes: list[str], neighbours: dict[str, set[str]]) -> int:
     return best
 
 
+def _shared_beginnings(orders: list[list[str]]) -> list[tuple[int | None, int]]:
+    """For every order, the earlier order it shares the longest beginning with and that beginning's length
+    (the first such order; ``(None, 0)`` for none). An order met before shares all of it (its run is looked up)."""
+    found: list[tuple[int | None, int]] = []
+    for number, order in enumerate(orders):
+        best: tuple[int | None, int] = (None, 0)
+        for earlier in range(number):
+            other, length = orders[earlier], 0
+            limit = min(len(order), len(other))
+            while length < limit and order[length] == other[length]:
+                length += 1
+            if length > best[1]:
+                best = (earlier, length)
+        found.append(best)
+    return found
+
+
 def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = None,
                   compact: bool | None = None) -> Layering:
     """The fewest layers (then the shortest pins) found that meet the constraints.
@@ -910,10 +940,21 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     # a greedy run and a repair depend on nothing but their order or layers: one met again (small mechanisms
     # draw the same shuffled order now and then) is looked up, not worked out again
     runs: dict[tuple[str, ...], tuple[dict[str, int], int, int, int]] = {}
-    for order in search.orders(rng):
+    # the orders drawn up front (the same draws as one at a time): an order that begins as an earlier one
+    # goes on from the state that one had there (the same places), found by their longest common beginning
+    drawn = list(islice(search.orders(rng), orders))
+    shared = _shared_beginnings(drawn) if not large else [(None, 0)] * len(drawn)
+    states: list[dict[int, tuple]] = [{} for _ in drawn]
+    for earlier, length in shared:
+        if earlier is not None and length > 0:
+            states[earlier].setdefault(length, None)
+    for number, order in enumerate(drawn):
         key = tuple(order)
         if key not in runs:
-            layer_of, count, span, _ = search.run(order, compact=compact)
+            earlier, length = shared[number]
+            start = states[earlier].get(length) if earlier is not None and length > 0 else None
+            layer_of, count, span, _ = search.run(order, compact=compact, start=start,
+                                                  keep=states[number] or None)
             # the pins blocked in the end (a later new layer can move a part)
             runs[key] = layer_of, count, span, search.blocked(layer_of)
         layer_of, count, span, blocked = runs[key]

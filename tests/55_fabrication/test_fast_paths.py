@@ -1,0 +1,124 @@
+"""The fabrication's quick ways give what the plain ways give, value for value (speed: benchmarks/layout.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from chacra.fabrication import plan_fabrication
+from chacra.fabrication.check import _frames, _local, _occupants, _pin_paths, _tracks
+from chacra.fabrication.collisions import _boxes_and_radii, point_bounds, pose_rows, step_motion, step_motions
+from chacra.fabrication.layers import _Search, _shared_beginnings
+from chacra.fabrication.parts import _valid, polygon_of
+
+
+def _poses(rng, steps):
+    return np.column_stack([rng.normal(size=steps).cumsum() * 5, rng.normal(size=steps).cumsum(),
+                            rng.normal(size=steps).cumsum()])
+
+
+def test_step_motions_are_step_motion_body_by_body():
+    rng = np.random.default_rng(3)
+    # outlines of many sizes (some above step_motion's hull limit), a point, nothing, and one of too few steps
+    point_sets = [rng.normal(size=(int(n), 2)) * 40 for n in rng.integers(1, 400, 120)]
+    point_sets += [np.zeros((1, 2)), np.zeros((0, 2)), rng.normal(size=(5, 2))]
+    row_sets = [_poses(rng, 180) for _ in point_sets[:-1]] + [_poses(rng, 1)]
+    expected = np.array([step_motion(points, rows) for points, rows in zip(point_sets, row_sets)])
+    found = step_motions(point_sets, row_sets)
+    assert found.shape == (len(point_sets),)
+    assert np.array_equal(found, expected)  # the same floats, not nearly
+    assert found[-2] == 0.0 and found[-1] == 0.0
+    assert step_motions([], []).shape == (0,)
+
+
+def test_boxes_and_radii_are_those_of_each_outline():
+    rng = np.random.default_rng(5)
+    outlines = [rng.normal(size=(int(n), 2)) * 50 + rng.normal(size=2) * 100 for n in rng.integers(3, 600, 80)]
+    centres, radii, extents = _boxes_and_radii(outlines)
+    for outline, centre, radius, extent in zip(outlines, centres, radii, extents):
+        low, high = point_bounds(outline)
+        assert np.array_equal(centre, (low + high) / 2)
+        assert np.array_equal(extent, (high - low) / 2)
+        assert radius == float(np.max(np.hypot(*(outline - centre).T)))
+    square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 4.0], [0.0, 4.0]])  # known answer
+    centres, radii, extents = _boxes_and_radii([square])
+    assert centres.tolist() == [[1.0, 2.0]] and extents.tolist() == [[1.0, 2.0]]
+    assert radii[0] == np.hypot(1.0, 2.0)
+
+
+def test_valid_outline_is_the_polygon_of_its_exterior():
+    from shapely.geometry import Point
+
+    clockwise = Polygon([(0, 0), (0, 3), (4, 3), (4, 0)])
+    for shape in (clockwise, clockwise.reverse(), Point(1, 1).buffer(3).union(Point(5, 1).buffer(2))):
+        found = _valid(shape, "part x")
+        assert shapely.get_coordinates(found).tolist() == \
+            shapely.get_coordinates(Polygon(polygon_of(shape))).tolist()
+        assert found.exterior.is_ccw
+
+
+def test_stacked_tracks_and_frames_hold_each_pin_and_body(designed):
+    plan = plan_fabrication(designed["dragon-neck"])
+    rows = pose_rows(plan.mechanism, plan.motion)
+    paths = _pin_paths(plan, rows)
+    index, tracks = _tracks(paths)
+    for pin, path in paths.items():
+        low, high = point_bounds(path)
+        assert np.array_equal(tracks.paths[index[pin]], path)
+        assert np.array_equal(tracks.low[index[pin]], low) and np.array_equal(tracks.high[index[pin]], high)
+    for occupants in _occupants(plan, paths).values():
+        for occupant in occupants:
+            assert np.array_equal(tracks.paths[occupant.track], occupant.path)
+    bodies = [part.body for part in plan.parts]
+    frames = _frames(bodies, rows)
+    for body in bodies:
+        at = frames.index[body]
+        angle = np.radians(rows[body][:, 0])
+        assert np.array_equal(frames.cos[at], np.cos(angle)) and np.array_equal(frames.sin[at], np.sin(angle))
+        assert np.array_equal(frames.origins[at], rows[body][:, 1:3])
+        assert np.array_equal(frames.origin_x[at], rows[body][:, 1])
+        low, high = point_bounds(rows[body][:, 1:3])
+        assert np.array_equal(frames.low[at], low) and np.array_equal(frames.high[at], high)
+        # what the bodies' frames are for: a path seen from a body, as _local sees it
+        path = next(iter(paths.values()))
+        dx, dy = path[:, 0] - frames.origin_x[at], path[:, 1] - frames.origin_y[at]
+        local = np.column_stack([frames.cos[at] * dx + frames.sin[at] * dy, -frames.sin[at] * dx + frames.cos[at] * dy])
+        assert np.array_equal(local, _local(path, rows[body]))
+
+
+def test_shared_beginnings_known_answer():
+    orders = [list("gabcd"), list("gabdc"), list("gbacd"), list("gabdc"), list("xabcd")]
+    assert _shared_beginnings(orders) == [(None, 0), (0, 3), (0, 1), (1, 5), (None, 0)]
+
+
+def test_a_run_from_a_kept_state_places_as_a_run_from_the_start(plans):
+    for name in ("dragon-neck", "ballerina"):
+        search = _Search(plans[name].constraints)
+        orders = [order for order, _ in zip(search.orders(np.random.default_rng(1)), range(6))]
+        for compact in (False, True):
+            for order in orders:
+                whole = search.run(order, compact=compact)
+                for length in (1, len(order) // 2, len(order) - 1):
+                    keep = {length: None}
+                    assert search.run(order, compact=compact, keep=keep) == whole
+                    other = order[:length] + sorted(order[length:])  # the same beginning, then another order
+                    assert search.run(other, compact=compact, start=keep[length]) == \
+                        search.run(other, compact=compact), (name, length)
+
+
+def test_layers_are_those_of_the_plain_search(plans):
+    """assign_layers' orders sharing beginnings give the layers that every order run from the start gives."""
+    from chacra.fabrication.layers import assign_layers
+
+    plan = plans["dragon-neck"]
+    search = _Search(plan.constraints)
+    rng = np.random.default_rng(0)
+    scores = []
+    for tried, order in zip(range(24), search.orders(rng)):
+        layer_of, count, span, _ = search.run(order)
+        scores.append(((search.blocked(layer_of), count, span), tried))
+    found = assign_layers(plan.constraints)
+    assert found.orders == 24
+    best = min(scores)[0]
+    assert search.score({n: found.layers[search.members[n][0]] for n in search.nodes}) <= (best[0], best[1], best[2])
