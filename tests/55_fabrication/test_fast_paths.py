@@ -122,3 +122,26 @@ def test_layers_are_those_of_the_plain_search(plans):
     assert found.orders == 24
     best = min(scores)[0]
     assert search.score({n: found.layers[search.members[n][0]] for n in search.nodes}) <= (best[0], best[1], best[2])
+
+
+def test_points_surely_farther_than_a_distance_are_so():
+    from chacra.fabrication.collisions import outline_supports, surely_farther
+
+    rng = np.random.default_rng(11)
+    outlines = [shapely.get_coordinates(shapely.Point(rng.uniform(0, 1, 2)).buffer(rng.uniform(1, 15), 4)
+                                        .union(shapely.box(0, 0, rng.uniform(1, 40), rng.uniform(1, 5))).exterior)[:-1]
+                for _ in range(30)]
+    supports = outline_supports(outlines)
+    assert supports.shape == (30, 8, 2)
+    polygons = [Polygon(outline) for outline in outlines]
+    owner = rng.integers(0, 30, 4000)
+    x, y = rng.uniform(-60, 80, 4000), rng.uniform(-60, 60, 4000)
+    distance = rng.uniform(0.0, 10.0, 4000)
+    beyond = surely_farther(x, y, supports[owner], distance)
+    exact = np.array([polygons[k].distance(shapely.Point(px, py)) for k, px, py in zip(owner, x, y)])
+    assert np.all(exact[beyond] > distance[beyond])  # never says so of a point within the distance
+    assert beyond.sum() > 1000 and (~beyond & (exact > distance + 5)).sum() < beyond.sum()  # and says it often
+    square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])  # known answers
+    found = surely_farther(np.array([5.0, 3.0, 1.0]), np.array([1.0, 1.0, 1.0]), outline_supports([square])[[0, 0, 0]],
+                           1.5)
+    assert found.tolist() == [True, False, False]

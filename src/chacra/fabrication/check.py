@@ -31,7 +31,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-from chacra.fabrication.collisions import point_bounds, pose_rows, sweep
+from chacra.fabrication.collisions import outline_supports, point_bounds, pose_rows, surely_farther, sweep
 from chacra.fabrication.layers import meshing_groups
 from chacra.fabrication.parts import Part
 from chacra.fabrication.pins import Pin, layers_crossed
@@ -463,7 +463,7 @@ def _chunk_tracks(items: list[_Occupant], tracks: _Tracks | None) -> tuple[np.nd
 def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.ndarray], reach: dict[str, float],
                polygons: dict[str, Polygon], bounds: dict[str, np.ndarray], clearance: float,
                owners: dict[str, frozenset[str]], tracks: _Tracks | None = None,
-               frames: _Frames | None = None):
+               frames: _Frames | None = None, supports: np.ndarray | None = None):
     """The bodies of a layer that pass over its occupants (pins and rings): (body index, occupant, the
     occupant's path in the body's frame, the first step), by occupant then body.
 
@@ -471,11 +471,13 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
     occupant's, or whose disc never comes near it, is far from it at every step; of the rest, only the steps
     where the occupant is near the outline's box get the exact test. ``owners`` holds every pin's own bodies;
     ``tracks`` the occupants' paths and boxes by their ``track``, ``frames`` the bodies' (taken from there,
-    the same values).
+    the same values); ``supports`` (:func:`chacra.fabrication.collisions.outline_supports` of the outlines,
+    by the rows of ``frames``) leaves out the steps surely beyond an outline's half-planes.
     """
     if not bodies or not items:
         return
-    frames = _frames(bodies, rows) if frames is None else frames
+    if frames is None:
+        frames, supports = _frames(bodies, rows), None  # supports come by the rows of the frames given
     at = np.array([frames.index[body] for body in bodies], dtype=np.int64)
     origins = frames.origins[at]  # (B, S, 2)
     reaches = np.array([reach[body] for body in bodies])
@@ -511,6 +513,11 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
         out_x = np.maximum(np.maximum(box[:, 0:1] - local_x, local_x - box[:, 2:3]), 0.0)
         out_y = np.maximum(np.maximum(box[:, 1:2] - local_y, local_y - box[:, 3:4]), 0.0)
         within = np.hypot(out_x, out_y) <= limits[:, None] + 1e-9  # the other steps are farther from the outline
+        if supports is not None:  # and so are those surely beyond one of the outline's half-planes
+            pair, step = np.nonzero(within)
+            beyond = surely_farther(local_x[pair, step], local_y[pair, step], supports[at[index[pair]]],
+                                    limits[pair])
+            within[pair[beyond], step[beyond]] = False
         for p in np.flatnonzero(within.any(axis=1)).tolist():
             k, b = int(which[p]), int(index[p])
             tested = np.flatnonzero(within[p])
@@ -545,10 +552,11 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     bounds = dict(zip(polygons, shapely.bounds(list(polygons.values()))))  # (4,) each: the outlines' boxes
     owners = {pin.id: frozenset(pin.bodies) for pin in plan.pins}  # made once: a pin's bodies are worked out
     frames = _frames([part.body for part in plan.parts], rows) if plan.parts else None
+    supports = outline_supports([np.asarray(part.outline, dtype=float) for part in plan.parts]) if plan.parts else None
     for layer, items in sorted(occupants.items()):
         bodies = [body for body in in_layer.get(layer, ())]
         for index, occupant, local, step in _over_pins(bodies, items, rows, reach, polygons, bounds, clearance,
-                                                       owners, tracks[1], frames):
+                                                       owners, tracks[1], frames, supports):
             body, pin = bodies[index], occupant.pin
             where = f"at motor angle {degrees[step]:.1f} degrees"
             span = f"{pin.id} runs through layers {pin.back} to {pin.front}"

@@ -28,8 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "point_bounds", "pose_rows",
-           "step_motion", "step_motions", "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "outline_supports", "point_bounds",
+           "pose_rows", "step_motion", "step_motions", "surely_farther", "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -122,6 +122,35 @@ def _boxes_and_radii(outlines: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray
     owner = np.repeat(np.arange(len(outlines)), sizes)
     radii = np.maximum.reduceat(np.hypot(x - centres[owner, 0], y - centres[owner, 1]), starts)
     return centres, radii, (high - low) / 2
+
+
+_DIRECTIONS = np.column_stack([np.cos(np.arange(8) * np.pi / 8), np.sin(np.arange(8) * np.pi / 8)])  # (D, 2)
+_FARTHER_SLACK = 1e-6  # mm: far more than the rounding of the projections, far less than any clearance
+
+
+def outline_supports(outlines: list[np.ndarray]) -> np.ndarray:
+    """How far every outline reaches along a few directions, both ways: shape (B, D, 2), the least and the
+    greatest projection of its vertices on each of :data:`_DIRECTIONS` (a polygon's projection is its
+    vertices'). Together they bound the outline by ``2 D`` half-planes (see :func:`surely_farther`)."""
+    if not outlines:
+        return np.zeros((0, len(_DIRECTIONS), 2))
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    flat = np.concatenate([np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines])
+    projections = flat @ _DIRECTIONS.T  # (N, D)
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    return np.stack([np.minimum.reduceat(projections, starts, axis=0),
+                     np.maximum.reduceat(projections, starts, axis=0)], axis=-1)
+
+
+def surely_farther(x: np.ndarray, y: np.ndarray, supports: np.ndarray, distance) -> np.ndarray:
+    """Whether each point (``x``, ``y``, shape (k,)) lies farther than ``distance`` (scalar or (k,)) from
+    the outline of its ``supports`` (shape (k, D, 2), :func:`outline_supports`): beyond one of its half-planes
+    by more than that and a slack. True only where a distance test would surely say so; False says nothing.
+    """
+    projections = np.asarray(x, dtype=float)[:, None] * _DIRECTIONS[:, 0] + \
+        np.asarray(y, dtype=float)[:, None] * _DIRECTIONS[:, 1]  # (k, D)
+    margin = (np.asarray(distance, dtype=float) + _FARTHER_SLACK).reshape(-1, 1)
+    return np.any((projections - supports[..., 1] > margin) | (supports[..., 0] - projections > margin), axis=1)
 
 
 def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
@@ -482,6 +511,11 @@ class MotionShapes:
                    poses, grow, float(reach))
 
     @cached_property
+    def supports(self) -> np.ndarray:
+        """:func:`outline_supports` of the grown outlines, shape (B, D, 2)."""
+        return outline_supports(list(self.outlines))
+
+    @cached_property
     def turns(self) -> tuple[np.ndarray, np.ndarray]:
         """Cosine and sine of every body's turn at every step, shape (B, S) each (made once, looked up after)."""
         angle = np.radians(self.poses[..., 0])
@@ -667,8 +701,14 @@ class MotionShapes:
             cos, sin = cos_flat[at], sin_flat[at]
             return cos * dx + sin * dy, -sin * dx + cos * dy
 
+        supports = self.supports
+
         def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-            return np.asarray(shapely.dwithin(self.polygons[b], shapely.points(x, y), reach[g]), dtype=bool)
+            # the points surely beyond the reach of the outline's half-planes need no exact test (they are not near)
+            result = np.zeros(len(g), dtype=bool)
+            open_ = np.flatnonzero(~surely_farther(x, y, supports[b], reach[g]))
+            result[open_] = shapely.dwithin(self.polygons[b[open_]], shapely.points(x[open_], y[open_]), reach[g[open_]])
+            return result
 
         # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
         # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
@@ -708,8 +748,11 @@ class MotionShapes:
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
                 if len(rest):
-                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
-                    settled[pair[rest][found]] = True
+                    # a few entries of each pair at a time (a pair that meets is mostly settled by the first
+                    # few): whether a pair is near is the same, found with fewer points tested
+                    found = rest[_rounds(pair[rest], lambda k: test(i[pair[rest[k]]], j[pair[rest[k]]],
+                                                                    x[rest[k]], y[rest[k]]))]
+                    settled[pair[found]] = True
             met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
         for g, b in zip(point[met].tolist(), body[met].tolist()):
