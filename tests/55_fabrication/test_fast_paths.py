@@ -145,3 +145,32 @@ def test_points_surely_farther_than_a_distance_are_so():
     found = surely_farther(np.array([5.0, 3.0, 1.0]), np.array([1.0, 1.0, 1.0]), outline_supports([square])[[0, 0, 0]],
                            1.5)
     assert found.tolist() == [True, False, False]
+
+
+def test_rings_that_meet_are_those_every_pair_of_a_layer_shows(designed):
+    """The check finds meeting rings among the pairs whose boxes come near: the pairs that comparing every pair finds."""
+    import dataclasses
+
+    from chacra.fabrication import FabricationSettings
+    from chacra.fabrication.check import check_plan
+
+    settings = dataclasses.replace(FabricationSettings(), motion_clearance=6.0)  # wide rings' reach: some meet
+    plan = plan_fabrication(designed["dragon-neck"], settings)
+    rows = pose_rows(plan.mechanism, plan.motion)
+    degrees = np.asarray(plan.motion.motor_deg, dtype=float)
+    expected = []
+    for layer, items in sorted(_occupants(plan, _pin_paths(plan, rows)).items()):
+        for i in range(len(items)):
+            for j in range(i + 1, len(items)):
+                first, second = items[i], items[j]
+                if not (first.spacer or second.spacer):
+                    continue
+                need = first.radius + second.radius + settings.motion_clearance
+                apart = np.hypot(*(second.path - first.path).T)
+                close = np.flatnonzero(apart < need - 1e-6)
+                if len(close):
+                    expected.append((layer, first.pin.id, second.pin.id, float(degrees[close[0]])))
+    found = [(int(problem.subject.split()[-1]), problem.parts, problem.motor_deg) for problem in check_plan(plan).problems
+             if problem.kind == "spacer" and " meet at " in problem.reason]
+    assert expected  # the case holds some
+    assert [(layer, degree) for layer, _, _, degree in expected] == [(layer, degree) for layer, _, degree in found]

@@ -31,7 +31,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
-from chacra.fabrication.collisions import outline_supports, point_bounds, pose_rows, surely_farther, sweep
+from chacra.fabrication.collisions import _box_pairs, outline_supports, point_bounds, pose_rows, surely_farther, sweep
 from chacra.fabrication.layers import meshing_groups
 from chacra.fabrication.parts import Part
 from chacra.fabrication.pins import Pin, layers_crossed
@@ -423,7 +423,7 @@ def _pin_hint(plan: FabricationPlan, body: str, pin: Pin, local: np.ndarray) -> 
 
 
 _OCCUPANTS_AT_ONCE = 256  # occupants of a layer compared with its bodies at once: memory bounded
-_RING_PAIRS_AT_ONCE = 1 << 16  # pairs of a layer's rings and pin ends compared at once: memory bounded
+_RING_PAIRS_AT_ONCE = 1 << 12  # pairs of a layer's rings and pin ends compared at once (their steps): memory bounded
 
 
 class _Frames(NamedTuple):
@@ -576,19 +576,17 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
             paths, low, high = _chunk_tracks(items, tracks[1])  # (K, S, 2), and the box each path stays in
             radii = np.array([item.radius for item in items])
             spacer = np.array([item.spacer for item in items])
-            count = len(items)
-            for begin in range(0, count - 1, max(1, _RING_PAIRS_AT_ONCE // count)):
-                # the pairs (i, j), i < j, of some rows i at once, in the order of i then j
-                rows_i = np.arange(begin, min(begin + max(1, _RING_PAIRS_AT_ONCE // count), count - 1))
-                first_of = np.repeat(rows_i, count - 1 - rows_i)
-                second_of = np.arange(len(first_of)) - np.repeat(np.cumsum(count - 1 - rows_i) - (count - 1 - rows_i),
-                                                                 count - 1 - rows_i) + first_of + 1
+            # only pairs with a ring whose boxes come near (a margin over the need) can meet: the pairs (i, j),
+            # i < j, whose boxes grown by their share of it meet, in the order of i then j
+            share = (radii + clearance / 2 + 0.5)[:, None]
+            boxes = np.column_stack([low - share, high + share])
+            candidates_i, candidates_j = _box_pairs(boxes, boxes)
+            keep = (candidates_i < candidates_j) & (spacer[candidates_i] | spacer[candidates_j])
+            candidates_i, candidates_j = candidates_i[keep], candidates_j[keep]
+            for begin in range(0, len(candidates_i), _RING_PAIRS_AT_ONCE):
+                first_of = candidates_i[begin:begin + _RING_PAIRS_AT_ONCE]
+                second_of = candidates_j[begin:begin + _RING_PAIRS_AT_ONCE]
                 need = radii[first_of] + radii[second_of] + clearance
-                # only pairs with a ring whose boxes come near (a margin over the need) can meet
-                near = ((spacer[first_of] | spacer[second_of])
-                        & _both(low[second_of] <= high[first_of] + need[:, None] + 1.0)
-                        & _both(high[second_of] >= low[first_of] - need[:, None] - 1.0))
-                first_of, second_of, need = first_of[near], second_of[near], need[near]
                 apart = np.hypot(*(paths[second_of] - paths[first_of]).transpose(2, 0, 1))  # (N, S)
                 close = apart < need[:, None] - _EPSILON
                 for k in np.flatnonzero(close.any(axis=1)):
