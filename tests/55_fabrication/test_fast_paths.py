@@ -174,3 +174,29 @@ def test_rings_that_meet_are_those_every_pair_of_a_layer_shows(designed):
              if problem.kind == "spacer" and " meet at " in problem.reason]
     assert expected  # the case holds some
     assert [(layer, degree) for layer, _, _, degree in expected] == [(layer, degree) for layer, _, degree in found]
+
+
+
+def test_first_close_pair_is_the_first_that_every_pair_one_by_one_finds():
+    from chacra.fabrication.pins import _BEYOND, _closest_approaches, _first_close_pair, _Tracks
+
+    rng = np.random.default_rng(7)
+    phase = np.linspace(0.0, 2 * np.pi, 90, endpoint=False)
+    need = 9.0
+    met = 0
+    for trial in range(40):
+        count = int(rng.integers(2, 25))
+        spread = rng.uniform(20, 300)
+        paths = {f"p{k}": np.column_stack([rng.uniform(-spread, spread) + rng.uniform(0, 15) * np.cos(phase + k),
+                                           rng.uniform(-spread, spread) + rng.uniform(0, 15) * np.sin(phase)])
+                 for k in range(count)}
+        pins = list(paths)
+        apart: dict = {}
+        pairs = [(pins[i], pins[j]) for i in range(count) for j in range(i + 1, count)]
+        _closest_approaches(pairs, paths, apart)  # the plain figures, every pair
+        expected = next((j for i in range(count) for j in range(i + 1, count) if apart[(pins[i], pins[j])] < need),
+                        None)
+        found = _first_close_pair(pins, _Tracks.of(paths, need + _BEYOND), need)
+        assert found == expected, trial
+        met += expected is not None
+    assert 5 < met < 40  # both kinds of case were met

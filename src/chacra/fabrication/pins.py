@@ -292,12 +292,39 @@ class _Tracks:
 _BEYOND = 1e-6  # mm: pins whose paths' boxes are farther apart than a ring's reach and this never come that near
 
 
+_PAIRS_AT_ONCE = 1 << 12  # pairs of pins whose closest approach is worked out at once (their steps): memory bounded
+
+
+def _first_close_pair(pins: list[str], tracks: _Tracks, need: float) -> int | None:
+    """Of the pairs ``(i, j)``, ``i < j``, of ``pins`` in the order of ``i`` then ``j``, the first whose
+    closest approach is less than ``need``: its ``j`` (None when none).
+
+    The figures of :func:`_closest_approaches` with ``tracks`` (``inf`` for a pair whose boxes lie farther
+    apart than ``tracks.reach``, which is at least ``need``), all pairs at once.
+    """
+    if len(pins) < 2:
+        return None
+    rows = np.array([tracks.index[pin] for pin in pins], dtype=np.int64)
+    first, second = np.triu_indices(len(pins), 1)  # in the order of i then j
+    a, b = rows[first], rows[second]
+    gap = np.maximum(np.maximum(tracks.low[a] - tracks.high[b], tracks.low[b] - tracks.high[a]), 0.0)
+    near = np.flatnonzero(~(np.hypot(gap[:, 0], gap[:, 1]) > tracks.reach))
+    for begin in range(0, len(near), _PAIRS_AT_ONCE):
+        pairs = near[begin:begin + _PAIRS_AT_ONCE]
+        offset = tracks.paths[a[pairs]] - tracks.paths[b[pairs]]
+        close = np.flatnonzero(np.min(np.hypot(offset[..., 0], offset[..., 1]), axis=1) < need)
+        if len(close):
+            return int(second[pairs[close[0]]])
+    return None
+
+
 def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[str, int], bool],
                      paths: dict[str, np.ndarray], settings: FabricationSettings,
                      apart: dict[tuple[str, str], float], tracks: _Tracks | None = None) -> tuple[str, int] | None:
     """A ring run whose rings meet another pin's rings in some layer (the later pin's), or None.
 
-    ``apart`` caches the closest approach of two pins (``inf`` for two that ``tracks`` shows far apart).
+    ``apart`` caches the closest approach of two pins (``inf`` for two that ``tracks`` shows far apart);
+    with ``tracks`` every layer's pairs are compared at once instead (:func:`_first_close_pair`, the same run).
     """
     need = settings.spacer_diameter + settings.motion_clearance
     in_layer: dict[int, list[tuple[str, int]]] = {}
@@ -308,6 +335,11 @@ def _rings_that_meet(runs: dict[str, list[tuple[int, ...]]], ringed: dict[tuple[
                     in_layer.setdefault(layer, []).append((pin, index))
     for layer in sorted(in_layer):
         items = in_layer[layer]
+        if tracks is not None:  # every pair of the layer at once, as the pairs one by one below find them
+            first = _first_close_pair([pin for pin, _ in items], tracks, need)
+            if first is not None:
+                return items[first]
+            continue
         _closest_approaches([(items[i][0], items[j][0]) for i in range(len(items)) for j in range(i + 1, len(items))],
                             paths, apart, tracks)
         for i in range(len(items)):
