@@ -748,11 +748,8 @@ class MotionShapes:
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
                 if len(rest):
-                    # a few entries of each pair at a time (a pair that meets is mostly settled by the first
-                    # few): whether a pair is near is the same, found with fewer points tested
-                    found = rest[_rounds(pair[rest], lambda k: test(i[pair[rest[k]]], j[pair[rest[k]]],
-                                                                    x[rest[k]], y[rest[k]]))]
-                    settled[pair[found]] = True
+                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
+                    settled[pair[rest][found]] = True
             met[begin:begin + at_once] = settled
         near: dict[str, set[str]] = {name: set() for name in names}
         for g, b in zip(point[met].tolist(), body[met].tolist()):

@@ -28,7 +28,7 @@ from functools import cached_property
 import numpy as np
 import shapely
 
-from chacra.fabrication.collisions import MotionShapes, _polygons, _rounds, outline_supports, surely_farther
+from chacra.fabrication.collisions import MotionShapes, _polygons, outline_supports, surely_farther
 from chacra.fabrication.errors import FabricationError
 from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
@@ -228,20 +228,12 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
         near[rows_near, first] = False
         pair, step = np.nonzero(near)
         if len(pair):
-            # a few steps of each pair at a time (:func:`chacra.fabrication.collisions._rounds`): a pair that
-            # meets is mostly settled by the first few, and whether it meets is the same
-            limits = limit[part]
-
-            def test(k: np.ndarray) -> np.ndarray:
-                # the points surely beyond the limit of the outline's half-planes need no exact test
-                px, py, body = x[pair[k], step[k]], y[pair[k], step[k]], bi[pair[k]]
-                result = np.zeros(len(k), dtype=bool)
-                open_ = np.flatnonzero(~surely_farther(px, py, supports[body], limits[pair[k]]))
-                result[open_] = shapely.dwithin(polygons[body[open_]], shapely.points(px[open_], py[open_]),
-                                                limits[pair[k[open_]]])
-                return result
-
-            settled[pair[_rounds(pair, test)]] = True
+            # the points surely beyond the limit of the outline's half-planes need no exact test
+            px, py = x[pair, step], y[pair, step]
+            open_ = np.flatnonzero(~surely_farther(px, py, supports[bi[pair]], limit[part][pair]))
+            pair = pair[open_]
+            met = shapely.dwithin(polygons[bi[pair]], shapely.points(px[open_], py[open_]), limit[part][pair])
+            settled[pair[met]] = True
         hit[part] = settled
     for (pin, body), inside in zip(pairs, hit.tolist()):
         if inside:
