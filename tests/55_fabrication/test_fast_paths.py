@@ -29,6 +29,7 @@ def test_step_motions_are_step_motion_body_by_body():
     assert found.shape == (len(point_sets),)
     assert np.array_equal(found, expected)  # the same floats, not nearly
     assert found[-2] == 0.0 and found[-1] == 0.0
+    assert np.array_equal(step_motions(point_sets[:10], row_sets[:10]), expected[:10])  # few bodies: one at a time
     assert step_motions([], []).shape == (0,)
 
 

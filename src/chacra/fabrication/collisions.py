@@ -87,6 +87,7 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
 _HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
 _STEP_ENTRIES = 1 << 15  # points times steps moved at a time by step_motions
+_FEW_BODIES = 60  # bodies: step_motions moves so few one at a time
 
 
 def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
@@ -217,6 +218,8 @@ def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np
     ndarray, shape (B,)
     """
     count = len(point_sets)
+    if count <= _FEW_BODIES:  # the gathers cost more than the calls they spare: one body at a time
+        return np.array([step_motion(points, rows) for points, rows in zip(point_sets, row_sets)], dtype=float)
     result = np.zeros(count)
     kept, owners, index = [], [], []
     for body, (points, rows) in enumerate(zip(point_sets, row_sets)):
