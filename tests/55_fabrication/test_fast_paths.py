@@ -201,3 +201,17 @@ def test_first_close_pair_is_the_first_that_every_pair_one_by_one_finds():
         assert found == expected, trial
         met += expected is not None
     assert 5 < met < 40  # both kinds of case were met
+
+
+def test_places_among_many_layers_are_those_scored_in_turn(plans, monkeypatch):
+    """_place_quick's way for many layers (taken here for any count) places every part as scoring every place does."""
+    from chacra.fabrication import layers as layer_module
+
+    for name in ("dragon-neck", "ballerina", "nodding-bird"):
+        search = _Search(plans[name].constraints)
+        orders = [order for order, _ in zip(search.orders(np.random.default_rng(2)), range(8))]
+        for compact in (False, True):
+            plain = [search.run(order, compact=compact) for order in orders]
+            with monkeypatch.context() as patched:
+                patched.setattr(layer_module, "_MANY_LAYERS", 0)
+                assert [search.run(order, compact=compact) for order in orders] == plain, (name, compact)

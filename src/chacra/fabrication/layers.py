@@ -50,6 +50,7 @@ _REPAIR_PLACES = 20000  # places a repair tries at most (see _Search.repair) ...
 _LARGE_REPAIR_PLACES = 5_000_000
 _EPSILON = 1e-6  # mm: as the fabrication check's
 _PAIRS_AT_ONCE = 2048  # (pin, body) pairs whose steps pins_inside tests at once: memory bounded
+_MANY_LAYERS = 24  # layers: above this a part's place is found among the least blocked first (quicker there)
 
 
 @dataclass(frozen=True, eq=False)
@@ -563,6 +564,8 @@ class _Search:
                         new[value + 1] += weight
         kept, new, inside = list(accumulate(kept)), list(accumulate(new)), list(accumulate(inside))
         taken = {layer_of[other] for other in neighbours if other in layer_of}  # layers of the parts it meets
+        if count > _MANY_LAYERS:
+            return self._cheapest_of_many(count, kept, kept_at, new, inside, base, ranges, taken, compact)
         at = 1 if compact else 0  # where the pins blocked stand in a cost
         best = None
         for layer in range(1, count):  # the existing layers
@@ -598,6 +601,26 @@ class _Search:
             if best is None or cost < best[0]:
                 best = (cost, layer, True)
         return best
+
+    @staticmethod
+    def _cheapest_of_many(count: int, kept: list[int], kept_at: list[int], new: list[int], inside: list[int],
+                          base: int, ranges: list[tuple[int, int]], taken: set[int], compact: bool) -> tuple:
+        """:meth:`_place_quick`'s place among many layers, from its sums: the same place as scoring every place
+        in turn. The least pins blocked first (in an existing layer rather than a new one at the same count;
+        with ``compact`` any existing layer first), then the shortest pins, then the lowest place: the span is
+        worked out only where the count is least (with many layers, most places are passed over so)."""
+        free = [layer for layer in range(1, count) if layer not in taken]  # the existing layers it may go to
+        least = min([kept[layer] + kept_at[layer] for layer in free]) if free else None
+        fewest = None if compact and free else min(new[1:count + 1])  # a new layer before 1 .. count
+        if free and (compact or least <= fewest):
+            span, layer = min((base + sum(low - layer if layer < low else layer - high if layer > high else 0
+                                          for low, high in ranges), layer)
+                              for layer in free if kept[layer] + kept_at[layer] == least)
+            return ((False, least, span, layer) if compact else (least, False, span, layer)), layer, False
+        span, layer = min((base + inside[layer] + sum(low - layer + 1 if layer <= low else layer - high if layer > high
+                                                      else 1 for low, high in ranges), layer)
+                          for layer in range(1, count + 1) if new[layer] == fewest)
+        return ((True, fewest, span, layer) if compact else (fewest, True, span, layer)), layer, True
 
     def run(self, order: list[str], compact: bool = False, start: tuple | None = None,
             keep: dict[int, tuple] | None = None) -> tuple[dict[str, int], int, int, int]:
