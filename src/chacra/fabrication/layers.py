@@ -243,17 +243,19 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
 
 
 def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes: MotionShapes,
-                      settings: FabricationSettings, outlines: dict[str, np.ndarray] | None = None) -> Constraints:
+                      settings: FabricationSettings, outlines: dict[str, np.ndarray] | None = None,
+                      paths: dict[str, np.ndarray] | None = None) -> Constraints:
     """The conflicts, shared layers and pin obstacles of a mechanism over its checked motion.
 
     With the parts' ``outlines`` (body frame, shape (n, 2) each), a pin's obstacles are the parts that
     the fabrication check would find over it; without, every part whose grown outline comes near it.
+    ``paths`` are :func:`pin_paths` at ``shapes.rows`` when already made.
     """
     same = meshing_groups(mechanism)
     together = {body: group for group in same for body in group}
     conflicts = {pair: step for pair, step in shapes.close_pairs().items()
                  if not (pair[0] in together and pair[1] in together.get(pair[0], ()))}
-    paths = pin_paths(mechanism, groups, shapes.rows)
+    paths = pin_paths(mechanism, groups, shapes.rows) if paths is None else paths
     seats = {group.id: group.bodies for group in groups}
     # the bare pin (the motor's shaft is no thicker than a pin at the defaults) blocks a layer; a ring only
     # where no part of its layer passes, so the parts near a ring's reach are kept apart for the pins' plan

@@ -238,8 +238,9 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
     reach = settings.spacer_diameter / 2 + settings.motion_clearance
     gears = frozenset(part.body for part in parts if part.role == "gear")
     shapes = MotionShapes.build(outlines, rows, clearance=settings.motion_clearance, reach=reach, round_bodies=gears)
+    paths = pin_paths(mechanism, groups, rows)  # every pin's path at the checked steps, made once for all
     constraints = layer_constraints(mechanism, groups, shapes, settings,
-                                    outlines={part.body: part.outline for part in parts})
+                                    outlines={part.body: part.outline for part in parts}, paths=paths)
     timings["collisions"] = time.perf_counter() - mark
 
     mark = time.perf_counter()
@@ -250,7 +251,7 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
         found = [] if keep_layers == "always" else layering_problems(existing, constraints, pins=False)
         if not found and keep_layers != "always":
             _, failed = _slotted({part.body: part for part in parts}, pin_crossings(existing, constraints),
-                                 pin_paths(mechanism, groups, rows), rows, {g.id for g in groups if g.motor}, settings)
+                                 paths, rows, {g.id for g in groups if g.motor}, settings)
             found = [f"{body} in layer {existing[body]} passes over {pin}" for pin, body, _ in failed]
         if not found:
             count = len(set(existing.values()))
@@ -266,7 +267,6 @@ def plan_fabrication(mechanism: Mechanism, settings: FabricationSettings | None 
         else:
             notes.append(Problem("layers", f"laid out in new layers: the file's layers do not suit these pins and "
                                            f"plates ({found[0]})", severity="note"))
-    paths = pin_paths(mechanism, groups, rows)
     # what neither the layers nor a slot can avoid, the check reports
     known: dict = {}  # the slots tried, and their cuts (handed on to the check)
     layering, slotted, failed = _layers_and_slots(constraints, layering, {part.body: part for part in parts}, paths,
