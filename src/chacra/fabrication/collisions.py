@@ -28,8 +28,8 @@ from shapely.geometry import Polygon
 
 from chacra.model import Mechanism, Motion
 
-__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "point_bounds", "pose_rows",
-           "step_motion", "sweep"]
+__all__ = ["MotionShapes", "collision_outline", "grown_outline", "grown_outlines", "outline_supports", "point_bounds",
+           "pose_rows", "step_motion", "step_motions", "surely_farther", "sweep"]
 
 _SIMPLIFY = 0.25  # mm: outlines tested for collisions may stand out this much more
 
@@ -86,6 +86,8 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
 _HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
+_STEP_ENTRIES = 1 << 15  # points times steps moved at a time by step_motions
+_FEW_BODIES = 60  # bodies: step_motions moves so few one at a time
 
 
 def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
@@ -104,6 +106,52 @@ def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.nd
             shape = max(shape.geoms, key=lambda g: g.area)
         result.append(np.asarray(shape.exterior.coords, dtype=float)[:-1])
     return result
+
+
+def _boxes_and_radii(outlines: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every outline's box centre (B, 2), the radius about it that holds the outline (B,) and the box's half
+    width and height (B, 2): all outlines at once, the values one at a time gives (the same sums)."""
+    if not outlines:
+        return np.zeros((0, 2)), np.zeros(0), np.zeros((0, 2))
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    flat = np.concatenate([np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines])
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    x, y = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
+    low = np.column_stack([np.minimum.reduceat(x, starts), np.minimum.reduceat(y, starts)])
+    high = np.column_stack([np.maximum.reduceat(x, starts), np.maximum.reduceat(y, starts)])
+    centres = (low + high) / 2
+    owner = np.repeat(np.arange(len(outlines)), sizes)
+    radii = np.maximum.reduceat(np.hypot(x - centres[owner, 0], y - centres[owner, 1]), starts)
+    return centres, radii, (high - low) / 2
+
+
+_DIRECTIONS = np.column_stack([np.cos(np.arange(8) * np.pi / 8), np.sin(np.arange(8) * np.pi / 8)])  # (D, 2)
+_FARTHER_SLACK = 1e-6  # mm: far more than the rounding of the projections, far less than any clearance
+
+
+def outline_supports(outlines: list[np.ndarray]) -> np.ndarray:
+    """How far every outline reaches along a few directions, both ways: shape (B, D, 2), the least and the
+    greatest projection of its vertices on each of :data:`_DIRECTIONS` (a polygon's projection is its
+    vertices'). Together they bound the outline by ``2 D`` half-planes (see :func:`surely_farther`)."""
+    if not outlines:
+        return np.zeros((0, len(_DIRECTIONS), 2))
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    flat = np.concatenate([np.asarray(outline, dtype=float).reshape(-1, 2) for outline in outlines])
+    projections = flat @ _DIRECTIONS.T  # (N, D)
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    return np.stack([np.minimum.reduceat(projections, starts, axis=0),
+                     np.maximum.reduceat(projections, starts, axis=0)], axis=-1)
+
+
+def surely_farther(x: np.ndarray, y: np.ndarray, supports: np.ndarray, distance) -> np.ndarray:
+    """Whether each point (``x``, ``y``, shape (k,)) lies farther than ``distance`` (scalar or (k,)) from
+    the outline of its ``supports`` (shape (k, D, 2), :func:`outline_supports`): beyond one of its half-planes
+    by more than that and a slack. True only where a distance test would surely say so; False says nothing.
+    """
+    projections = np.asarray(x, dtype=float)[:, None] * _DIRECTIONS[:, 0] + \
+        np.asarray(y, dtype=float)[:, None] * _DIRECTIONS[:, 1]  # (k, D)
+    margin = (np.asarray(distance, dtype=float) + _FARTHER_SLACK).reshape(-1, 1)
+    return np.any((projections - supports[..., 1] > margin) | (supports[..., 0] - projections > margin), axis=1)
 
 
 def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
@@ -157,6 +205,65 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
         np.multiply(move_y, move_y, out=move_y)
         largest = max(largest, float(np.max(np.add(move_x, move_y, out=move_x))))
     return float(np.sqrt(largest))
+
+
+def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np.ndarray:
+    """:func:`step_motion` of many bodies at once, each its body-frame points (n, 2) at its pose rows (S, 3).
+
+    The same values: every point's move is the same sums, the largest kept per body (the per-body Python
+    work, not the arithmetic, is what many small bodies cost one at a time).
+
+    Returns
+    -------
+    ndarray, shape (B,)
+    """
+    count = len(point_sets)
+    if count <= _FEW_BODIES:  # the gathers cost more than the calls they spare: one body at a time
+        return np.array([step_motion(points, rows) for points, rows in zip(point_sets, row_sets)], dtype=float)
+    result = np.zeros(count)
+    kept, owners, index = [], [], []
+    for body, (points, rows) in enumerate(zip(point_sets, row_sets)):
+        points, rows = np.asarray(points, dtype=float).reshape(-1, 2), np.asarray(rows, dtype=float)
+        if len(rows) < 2 or not len(points):
+            continue
+        if len(points) > _HULL_ABOVE or (index and len(rows) != len(row_sets[index[0]])):
+            result[body] = step_motion(points, rows)  # as step_motion does it (its hull, or steps of their own)
+            continue
+        kept.append(points)
+        owners.append(np.full(len(points), len(index), dtype=np.int64))
+        index.append(body)
+    if not index:
+        return result
+    rows = np.stack([np.asarray(row_sets[body], dtype=float) for body in index])  # (K, S, 3)
+    angle = np.radians(rows[..., 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    steps = rows.shape[1]
+    following = np.arange(1, steps + 1)
+    following[-1] = 0
+    # (K, S) each: a body's row is step_motion's (S, 1) column
+    d_cos, d_sin = cos[:, following] - cos, sin[:, following] - sin
+    d_x, d_y = rows[:, following, 1] - rows[..., 1], rows[:, following, 2] - rows[..., 2]
+    points, owner = np.concatenate(kept), np.concatenate(owners)
+    largest = np.zeros(len(points))
+    at_once = max(1, _STEP_ENTRIES // steps)  # points a time: their moves stay small enough for the cache
+    for begin in range(0, len(points), at_once):
+        which = owner[begin:begin + at_once]
+        x, y = points[begin:begin + at_once, 0:1], points[begin:begin + at_once, 1:2]
+        body_cos, body_sin = d_cos[which], d_sin[which]  # (k, S): the point's body's, step by step
+        # step_motion's sums in its order, element by element
+        move_x, move_y, other = body_cos * x, body_sin * x, body_sin * y
+        np.subtract(move_x, other, out=move_x)
+        np.add(move_x, d_x[which], out=move_x)
+        np.multiply(body_cos, y, out=other)
+        np.add(move_y, other, out=move_y)
+        np.add(move_y, d_y[which], out=move_y)
+        np.multiply(move_x, move_x, out=move_x)
+        np.multiply(move_y, move_y, out=move_y)
+        largest[begin:begin + at_once] = np.max(np.add(move_x, move_y, out=move_x), axis=1)  # each point's largest
+    starts = np.r_[0, np.cumsum([len(points) for points in kept])[:-1]]
+    largest = np.maximum.reduceat(largest, starts)  # each body's (every body kept has a point)
+    result[index] = np.sqrt(largest)
+    return result
 
 
 def _placed(points: np.ndarray, rows: np.ndarray) -> np.ndarray:
@@ -390,14 +497,12 @@ class MotionShapes:
         bodies = tuple(outlines)
         grow = {}
         shapes = [np.asarray(outlines[body], dtype=float) for body in bodies]
-        for body, outline in zip(bodies, shapes):
-            moving = np.zeros((1, 2)) if body in round_bodies else outline
-            grow[body] = clearance / 2 + step_motion(moving, np.asarray(rows[body], dtype=float)) / 2
+        moving = [np.zeros((1, 2)) if body in round_bodies else outline for body, outline in zip(bodies, shapes)]
+        motions = step_motions(moving, [np.asarray(rows[body], dtype=float) for body in bodies]).tolist()
+        for body, motion in zip(bodies, motions):
+            grow[body] = clearance / 2 + motion / 2
         grown = grown_outlines(shapes, [grow[body] for body in bodies])
-        boxes = [point_bounds(g) for g in grown]
-        centres = np.array([(low + high) / 2 for low, high in boxes]).reshape(-1, 2)
-        radii = np.array([float(np.max(np.hypot(*(g - c).T))) for g, c in zip(grown, centres)])
-        extents = np.array([(high - low) / 2 for low, high in boxes]).reshape(-1, 2)
+        centres, radii, extents = _boxes_and_radii(grown)
         poses = np.stack([np.asarray(rows[body], dtype=float) for body in bodies]) if bodies else np.zeros((0, 0, 3))
         angle = np.radians(poses[..., 0])  # the centres at every step, all bodies at once
         cos, sin = np.cos(angle), np.sin(angle)
@@ -407,6 +512,11 @@ class MotionShapes:
         shapely.prepare(polygons)
         return cls(bodies, {body: rows[body] for body in bodies}, tuple(grown), polygons, centres, radii, extents, paths,
                    poses, grow, float(reach))
+
+    @cached_property
+    def supports(self) -> np.ndarray:
+        """:func:`outline_supports` of the grown outlines, shape (B, D, 2)."""
+        return outline_supports(list(self.outlines))
 
     @cached_property
     def turns(self) -> tuple[np.ndarray, np.ndarray]:
@@ -594,8 +704,14 @@ class MotionShapes:
             cos, sin = cos_flat[at], sin_flat[at]
             return cos * dx + sin * dy, -sin * dx + cos * dy
 
+        supports = self.supports
+
         def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-            return np.asarray(shapely.dwithin(self.polygons[b], shapely.points(x, y), reach[g]), dtype=bool)
+            # the points surely beyond the reach of the outline's half-planes need no exact test (they are not near)
+            result = np.zeros(len(g), dtype=bool)
+            open_ = np.flatnonzero(~surely_farther(x, y, supports[b], reach[g]))
+            result[open_] = shapely.dwithin(self.polygons[b[open_]], shapely.points(x[open_], y[open_]), reach[g[open_]])
+            return result
 
         # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
         # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it

@@ -21,14 +21,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from itertools import accumulate, chain
+from itertools import accumulate, chain, islice
 from operator import add
 from functools import cached_property
 
 import numpy as np
 import shapely
 
-from chacra.fabrication.collisions import MotionShapes, _polygons
+from chacra.fabrication.collisions import MotionShapes, _polygons, outline_supports, surely_farther
 from chacra.fabrication.errors import FabricationError
 from chacra.fabrication.pins import PinGroup, layers_crossed
 from chacra.fabrication.settings import FabricationSettings
@@ -50,6 +50,7 @@ _REPAIR_PLACES = 20000  # places a repair tries at most (see _Search.repair) ...
 _LARGE_REPAIR_PLACES = 5_000_000
 _EPSILON = 1e-6  # mm: as the fabrication check's
 _PAIRS_AT_ONCE = 2048  # (pin, body) pairs whose steps pins_inside tests at once: memory bounded
+_MANY_LAYERS = 24  # layers: above this a part's place is found among the least blocked first (quicker there)
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,6 +193,7 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
     polygons = _polygons([np.asarray(outlines[body], dtype=float) for body in bodies])  # made at once, the same
     shapely.prepare(polygons)  # many points are tested against each outline
     bounds = shapely.bounds(polygons)  # (B, 4)
+    supports = outline_supports([np.asarray(outlines[body], dtype=float) for body in bodies])
     # every body's pose and every pin's path at all steps; the turns per body, as local_path makes them
     angles = [np.radians(np.asarray(rows[body], dtype=float)[:, 0]) for body in bodies]
     cos, sin = np.stack([np.cos(angle) for angle in angles]), np.stack([np.sin(angle) for angle in angles])
@@ -227,7 +229,11 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
         near[rows_near, first] = False
         pair, step = np.nonzero(near)
         if len(pair):
-            met = shapely.dwithin(polygons[bi[pair]], shapely.points(x[pair, step], y[pair, step]), limit[part][pair])
+            # the points surely beyond the limit of the outline's half-planes need no exact test
+            px, py = x[pair, step], y[pair, step]
+            open_ = np.flatnonzero(~surely_farther(px, py, supports[bi[pair]], limit[part][pair]))
+            pair = pair[open_]
+            met = shapely.dwithin(polygons[bi[pair]], shapely.points(px[open_], py[open_]), limit[part][pair])
             settled[pair[met]] = True
         hit[part] = settled
     for (pin, body), inside in zip(pairs, hit.tolist()):
@@ -237,17 +243,19 @@ def pins_inside(outlines: dict[str, np.ndarray], rows: dict[str, np.ndarray], pa
 
 
 def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes: MotionShapes,
-                      settings: FabricationSettings, outlines: dict[str, np.ndarray] | None = None) -> Constraints:
+                      settings: FabricationSettings, outlines: dict[str, np.ndarray] | None = None,
+                      paths: dict[str, np.ndarray] | None = None) -> Constraints:
     """The conflicts, shared layers and pin obstacles of a mechanism over its checked motion.
 
     With the parts' ``outlines`` (body frame, shape (n, 2) each), a pin's obstacles are the parts that
     the fabrication check would find over it; without, every part whose grown outline comes near it.
+    ``paths`` are :func:`pin_paths` at ``shapes.rows`` when already made.
     """
     same = meshing_groups(mechanism)
     together = {body: group for group in same for body in group}
     conflicts = {pair: step for pair, step in shapes.close_pairs().items()
                  if not (pair[0] in together and pair[1] in together.get(pair[0], ()))}
-    paths = pin_paths(mechanism, groups, shapes.rows)
+    paths = pin_paths(mechanism, groups, shapes.rows) if paths is None else paths
     seats = {group.id: group.bodies for group in groups}
     # the bare pin (the motor's shaft is no thicker than a pin at the defaults) blocks a layer; a ring only
     # where no part of its layer passes, so the parts near a ring's reach are kept apart for the pins' plan
@@ -558,6 +566,8 @@ class _Search:
                         new[value + 1] += weight
         kept, new, inside = list(accumulate(kept)), list(accumulate(new)), list(accumulate(inside))
         taken = {layer_of[other] for other in neighbours if other in layer_of}  # layers of the parts it meets
+        if count > _MANY_LAYERS:
+            return self._cheapest_of_many(count, kept, kept_at, new, inside, base, ranges, taken, compact)
         at = 1 if compact else 0  # where the pins blocked stand in a cost
         best = None
         for layer in range(1, count):  # the existing layers
@@ -594,20 +604,53 @@ class _Search:
                 best = (cost, layer, True)
         return best
 
-    def run(self, order: list[str], compact: bool = False) -> tuple[dict[str, int], int, int, int]:
+    @staticmethod
+    def _cheapest_of_many(count: int, kept: list[int], kept_at: list[int], new: list[int], inside: list[int],
+                          base: int, ranges: list[tuple[int, int]], taken: set[int], compact: bool) -> tuple:
+        """:meth:`_place_quick`'s place among many layers, from its sums: the same place as scoring every place
+        in turn. The least pins blocked first (in an existing layer rather than a new one at the same count;
+        with ``compact`` any existing layer first), then the shortest pins, then the lowest place: the span is
+        worked out only where the count is least (with many layers, most places are passed over so)."""
+        free = [layer for layer in range(1, count) if layer not in taken]  # the existing layers it may go to
+        least = min([kept[layer] + kept_at[layer] for layer in free]) if free else None
+        fewest = None if compact and free else min(new[1:count + 1])  # a new layer before 1 .. count
+        if free and (compact or least <= fewest):
+            span, layer = min((base + sum(low - layer if layer < low else layer - high if layer > high else 0
+                                          for low, high in ranges), layer)
+                              for layer in free if kept[layer] + kept_at[layer] == least)
+            return ((False, least, span, layer) if compact else (least, False, span, layer)), layer, False
+        span, layer = min((base + inside[layer] + sum(low - layer + 1 if layer <= low else layer - high if layer > high
+                                                      else 1 for low, high in ranges), layer)
+                          for layer in range(1, count + 1) if new[layer] == fewest)
+        return ((True, fewest, span, layer) if compact else (fewest, True, span, layer)), layer, True
+
+    def run(self, order: list[str], compact: bool = False, start: tuple | None = None,
+            keep: dict[int, tuple] | None = None) -> tuple[dict[str, int], int, int, int]:
         """Place the nodes in ``order``; returns layers by node, layer count, pin span and pins blocked.
 
         A node goes where it blocks the fewest pins, then into an existing
         layer rather than a new one, then where the pins stay shortest; with
         ``compact``, into an existing layer first (fewer layers, and a search
         that stays fast on large mechanisms, whose blocked pins the repair then moves).
+
+        ``start`` is a state ``keep`` took (``(k, layer_of, classes, blocked)`` after the first ``k`` nodes of an
+        order that begins as this one does): placing goes on from there, as it would have gone (a node's place
+        depends on nothing but the nodes placed before it). ``keep``, keyed by such ``k``, gets the state after
+        the first ``k`` nodes of this order.
         """
         layer_of = {self.ground: 0}
         classes: list[set[str]] = [{self.ground}]
         blocked_total = 0
+        begin = 0
+        if start is not None:
+            begin, layer_of, classes, blocked_total = start
+            layer_of, classes = dict(layer_of), [set(members) for members in classes]
         # with pins that reach no layer beyond their parts (the defaults), every place is scored at once
         place = self._place_quick if self._quick() else self._place
-        for node in order:
+        for index in range(begin, len(order)):
+            if keep is not None and index in keep:
+                keep[index] = (index, dict(layer_of), [set(members) for members in classes], blocked_total)
+            node = order[index]
             if node == self.ground:
                 continue
             best = place(self._context(layer_of, node), classes, self.neighbours[node], layer_of, node, compact)
@@ -872,6 +915,23 @@ def largest_clique(nodes: list[str], neighbours: dict[str, set[str]]) -> int:
     return best
 
 
+def _shared_beginnings(orders: list[list[str]]) -> list[tuple[int | None, int]]:
+    """For every order, the earlier order it shares the longest beginning with and that beginning's length
+    (the first such order; ``(None, 0)`` for none). An order met before shares all of it (its run is looked up)."""
+    found: list[tuple[int | None, int]] = []
+    for number, order in enumerate(orders):
+        best: tuple[int | None, int] = (None, 0)
+        for earlier in range(number):
+            other, length = orders[earlier], 0
+            limit = min(len(order), len(other))
+            while length < limit and order[length] == other[length]:
+                length += 1
+            if length > best[1]:
+                best = (earlier, length)
+        found.append(best)
+    return found
+
+
 def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = None,
                   compact: bool | None = None) -> Layering:
     """The fewest layers (then the shortest pins) found that meet the constraints.
@@ -910,10 +970,21 @@ def assign_layers(constraints: Constraints, seed: int = 0, orders: int | None = 
     # a greedy run and a repair depend on nothing but their order or layers: one met again (small mechanisms
     # draw the same shuffled order now and then) is looked up, not worked out again
     runs: dict[tuple[str, ...], tuple[dict[str, int], int, int, int]] = {}
-    for order in search.orders(rng):
+    # the orders drawn up front (the same draws as one at a time): an order that begins as an earlier one
+    # goes on from the state that one had there (the same places), found by their longest common beginning
+    drawn = list(islice(search.orders(rng), orders))
+    shared = _shared_beginnings(drawn) if not large else [(None, 0)] * len(drawn)
+    states: list[dict[int, tuple]] = [{} for _ in drawn]
+    for earlier, length in shared:
+        if earlier is not None and length > 0:
+            states[earlier].setdefault(length, None)
+    for number, order in enumerate(drawn):
         key = tuple(order)
         if key not in runs:
-            layer_of, count, span, _ = search.run(order, compact=compact)
+            earlier, length = shared[number]
+            start = states[earlier].get(length) if earlier is not None and length > 0 else None
+            layer_of, count, span, _ = search.run(order, compact=compact, start=start,
+                                                  keep=states[number] or None)
             # the pins blocked in the end (a later new layer can move a part)
             runs[key] = layer_of, count, span, search.blocked(layer_of)
         layer_of, count, span, blocked = runs[key]
