@@ -143,10 +143,14 @@ def hole_gaps(mechanism: Mechanism) -> list[HoleGap]:
     return gaps
 
 
-def short_gaps(mechanism: Mechanism, hardware: Hardware) -> list[HoleGap]:
-    """The bodies whose closest holes are nearer than the hardware allows, shortest first."""
+def short_gaps(mechanism: Mechanism, hardware: Hardware, gaps: list[HoleGap] | None = None) -> list[HoleGap]:
+    """The bodies whose closest holes are nearer than the hardware allows, shortest first.
+
+    ``gaps``, when given, are ``hole_gaps(mechanism)`` found by the caller.
+    """
     minimum = hardware.min_hole_distance - 1e-6
-    return sorted((g for g in hole_gaps(mechanism) if g.distance < minimum), key=lambda g: g.distance)
+    gaps = hole_gaps(mechanism) if gaps is None else gaps
+    return sorted((g for g in gaps if g.distance < minimum), key=lambda g: g.distance)
 
 
 def shortest_gap(mechanism: Mechanism) -> HoleGap | None:

@@ -119,7 +119,7 @@ def _covers(region, points: np.ndarray, tolerance: float = 1e-6) -> np.ndarray:
     points = np.atleast_1d(points)
     inside = shapely.contains_xy(region, points.real, points.imag)
     if not inside.all():
-        near = shapely.distance(region, shapely.points(points.real, points.imag)) <= tolerance
+        near = shapely.distance(region, shapely.points(np.column_stack([points.real, points.imag]))) <= tolerance
         inside = inside | near
     return inside
 

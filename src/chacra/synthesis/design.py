@@ -14,6 +14,7 @@ the largest margins is kept; the result is verified before it is returned.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.batches import ranked_batches
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, meet_rotor, side_of
+from chacra.synthesis.dyads import CHUNK_ROWS, circle_meet, elided, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -283,7 +284,8 @@ def _outside(outline: np.ndarray, points: np.ndarray, polygon: shapely.Polygon |
     ``polygon``, when given, is ``shapely.Polygon(outline)`` made once by the caller.
     """
     polygon = shapely.Polygon(outline) if polygon is None else polygon
-    return shapely.distance(polygon, shapely.points(points.real, points.imag))
+    # points from one (n, 2) array: made in half the time of points(x, y), the same points
+    return shapely.distance(polygon, shapely.points(np.column_stack([points.real, points.imag])))
 
 
 def _longest_lever(outline: np.ndarray) -> float:
@@ -490,6 +492,35 @@ def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarr
     return pivots[inside], which[inside], turn[inside]
 
 
+class _HalfTurns:
+    """:func:`_half_turn_samples` (N, samples+1) row by row: ``shape``, and ``motor[rows]`` for a slice or an
+    index, the same numbers as those rows of the whole array."""
+
+    def __init__(self, motor_b: np.ndarray, samples: int) -> None:
+        self.motor_b, self.samples = motor_b, samples
+        self.shape = (len(motor_b), samples // 2 * 2 + 1)
+
+    def __getitem__(self, rows) -> np.ndarray:
+        if isinstance(rows, slice):
+            return _half_turn_samples(self.motor_b[rows], self.samples)
+        return _half_turn_samples(self.motor_b[[rows]], self.samples)[0]
+
+
+def _crank_ends(o: np.ndarray, reach: np.ndarray, turn: np.ndarray, motor) -> np.ndarray:
+    """The cranks' ends (N, S): ``o[:, None] + reach * np.exp(1j * turn[:, None] * motor)``, the same numbers.
+
+    A large array a few rows at a time (see :func:`chacra.synthesis.dyads.meet_rotor`; numpy does not multiply
+    the temporary in place here: ``reach`` (N, 1) is broadcast). ``motor`` (N, S) may be a :class:`_HalfTurns`.
+    """
+    if not elided(motor.shape) or len(o) <= CHUNK_ROWS:
+        return o[:, None] + reach * np.exp(1j * turn[:, None] * motor[:])
+    ends = np.empty(motor.shape, dtype=complex)
+    for first in range(0, len(o), CHUNK_ROWS):
+        part = slice(first, first + CHUNK_ROWS)
+        ends[part] = o[part, None] + reach[part] * np.exp(1j * turn[part, None] * motor[part])
+    return ends
+
+
 def _score(margin_deg, shortest, minimum, coupler, extent, exact, compact: float = 0.0) -> np.ndarray:
     """Longer shortest arms score highest, then larger transmission margins; exact pins a little more.
 
@@ -564,6 +595,9 @@ class _Designer:
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
         self.short: dict[str, _Shortfall] = {}  # child id -> the longest arm found below the minimum
+        # child id -> simulations of too short arms not run yet: they only tell how short the arms fall, which a
+        # message needs when the child fails (see shortfall)
+        self.short_pending: dict[str, list] = {}
         self.short_propagators: dict[str, float] = {}  # part id -> its longest propagator bar below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
@@ -680,9 +714,18 @@ class _Designer:
             return f"turn the child more between the poses (it turns only {turn:.0f} degree{'' if round(turn) == 1 else 's'})"
         return otherwise
 
+    def shortfall(self, child: str) -> _Shortfall | None:
+        """The longest arm below the minimum found for ``child`` so far, its pending simulations run first.
+
+        ``self.short`` alone may be lower (never higher): enough to leave out arms that cannot change it.
+        """
+        for simulate in self.short_pending.pop(child, ()):
+            simulate()
+        return self.short.get(child)
+
     def short_arm_failure(self, connection: Connection) -> None:
         """Fail a connection whose arms all came out shorter than the hardware allows, with the cheapest fix."""
-        shortfall = self.short.get(connection.child)
+        shortfall = self.shortfall(connection.child)
         if shortfall is None or shortfall.longest <= 0 or shortfall.longest >= self.minimum:
             return
         frame_a, frame_b = self.relative_frames(connection)
@@ -783,22 +826,22 @@ class _Designer:
         if not (keep & (shortest >= self.minimum)).any():
             # none is long enough: the longest are simulated only to tell how short they fall (note_short),
             # and those no longer than the longest found before cannot change what it tells
-            known = self.short.get(connection.child)
+            known = self.shortfall(connection.child)
             keep &= shortest > (known.longest if known is not None else 0.0)
         if not keep.any():
             return []
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
             v[keep] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest))
         points = points.take(keep)
-        if motor is None:
-            motor = _half_turn_samples(motor_b, self.options.samples)
+        if motor is None:  # each row's samples made where they are needed (a large array takes fresh pages)
+            motor = _HalfTurns(motor_b, self.options.samples)
         else:
             motor = np.broadcast_to(motor, (len(o), len(motor)))
         pivot = np.full(len(o), connector.pivot)
         pose_b_index = self.options.samples // 2
         minimum_margin = self.options.min_transmission_deg
         reach = (crank * direction_a)[:, None]
-        arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
+        arm_end = _crank_ends(o, reach, turn, motor)
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin,
                              both_ways=False)  # few rows are swept
         # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
@@ -995,6 +1038,10 @@ class _Designer:
                 return []
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
             chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
+            if len(chosen):  # their simulation only tells note_short how short they fall: run when a message asks
+                self.short_pending.setdefault(connection.child, []).append(functools.partial(
+                    self._simulate_short, connection, connector, o, flat, chosen, grid, points, rocker, pose_b_index))
+            return []
         if not len(chosen):
             return []
         gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
@@ -1039,6 +1086,31 @@ class _Designer:
                                      attach_child=(complex(points.rocker_pivots[k]) if connector.kind == "pin"
                                                    else None)))
         return results
+
+    def _simulate_short(self, connection, connector, o, flat: _Grid, chosen: np.ndarray, grid: _ArmGrid,
+                        points: AttachPoints, rocker, pose_b_index: int) -> None:
+        """The part of :meth:`evaluate_arms` for candidates ``chosen`` none of whose arms is long enough: their
+        simulation, for :meth:`note_short` (the candidates no longer than the longest known are left out: they
+        cannot change it)."""
+        known = self.short.get(connection.child)
+        if known is not None and known.longest >= self.minimum:
+            return
+        chosen = chosen[flat(grid.shortest, chosen) > (known.longest if known is not None else 0.0)]
+        if not len(chosen):
+            return
+        turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
+            grid.turn, points.attach_a, points.attach_b, grid.size, grid.coupler, grid.shortest))
+        pivot = np.full(len(x_a), connector.pivot)
+        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index,
+                             min_margin_deg=self.options.min_transmission_deg)
+        rows = np.flatnonzero(meeting.hopeful)
+        if not len(rows):
+            return
+        moves, _ = meeting.sweeps(rows, pose_b_index)
+        valid = np.zeros(len(x_a), dtype=bool)
+        valid[rows[moves]] = True
+        self.note_short(connection, shortest, valid)
 
     # -- the search over the tree ---------------------------------------------
     def propagator_pivots(self, component: str, placement: Placement, pose_b_index: int, alpha_deg: float):

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "finite"]
+__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "finite", "elided", "times",
+           "CHUNK_ROWS"]
 
 _LARGEST = np.finfo(float).max
 
@@ -136,6 +137,50 @@ def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_s
     pass ``both_ways=False``: rows that turn both ways are then left hopeful (their sweeps say they do
     not move monotonically), which saves the screen when most rows are never swept.
     """
+    rows = arm_end.shape[0]
+    swapped = elided(arm_end.shape)
+    if not swapped or rows <= CHUNK_ROWS:
+        return _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_margin_deg, both_ways,
+                     swapped)
+    # a large call a few rows at a time (each row's numbers are its own): its temporaries stay small, where
+    # whole they would each take fresh pages from the system; the numbers are those of the whole call
+    offsets = np.empty(arm_end.shape, dtype=complex)
+    parts = []
+    for first in range(0, rows, CHUNK_ROWS):
+        part = slice(first, first + CHUNK_ROWS)
+        met = _meet(pivot[part], x_a[part], x_b[part], arm_end[part], coupler[part], pose_b_index, monotonic_slack,
+                    min_margin_deg, both_ways, swapped)
+        offsets[part] = met.offsets
+        parts.append(met)
+    hopeful, margin, branch, start = (np.concatenate([getattr(met, name) for met in parts])
+                                      for name in ("hopeful", "margin_deg", "branch", "start"))
+    return RotorMeeting(hopeful, margin, branch, offsets, start)
+
+
+#: numpy multiplies a temporary array of at least this many bytes in place (``a * temporary`` as
+#: ``temporary *= a``, NPY_MIN_ELIDE_BYTES, when ``a`` has the temporary's shape); for complex numbers the
+#: product's last bits depend on the order
+_ELIDE_BYTES = 256 * 1024
+#: rows a large :func:`meet_rotor` call meets at once (complex temporaries of 64 x 121 samples: 124 kB, below
+#: the 128 kB beyond which an allocation takes fresh pages from the system)
+CHUNK_ROWS = 64
+
+
+def elided(shape) -> bool:
+    """Whether numpy computes ``a * b`` for a temporary complex ``b`` of this shape as ``b * a`` (in place)."""
+    return math.prod(shape) * 16 >= _ELIDE_BYTES
+
+
+def times(first, temporary, swapped: bool):
+    """``first * temporary`` (both of one shape) as numpy computes it for a temporary of the whole call's size
+    (``swapped``: see :func:`elided`), on a part of its rows."""
+    return np.multiply(temporary, first, out=temporary) if swapped else first * temporary
+
+
+def _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_margin_deg, both_ways,
+          swapped: bool) -> RotorMeeting:
+    """:func:`meet_rotor` of some rows, computing as numpy does for a call whose temporaries are elided
+    (``swapped``) or not."""
     pivot, x_a, x_b = pivot[:, None], x_a[:, None], x_b[:, None]
     start = x_a - pivot
     radius = np.abs(start)
@@ -154,7 +199,7 @@ def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_s
         height_squared -= along ** 2
         height = np.maximum(height_squared, 0.0)
         np.sqrt(height, out=height)
-        x = pivot + span * (along + 1j * branch * height)
+        x = pivot + times(span, along + 1j * branch * height, swapped)
         sine = span_squared * height
         sine /= radius * coupler[:, None]
     closes = height_squared.min(axis=1) > 0

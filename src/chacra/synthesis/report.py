@@ -205,7 +205,7 @@ def _attempt(character: Character, options: DesignOptions):
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
     gaps = hole_gaps(mechanism)
-    short = short_gaps(mechanism, hardware)
+    short = short_gaps(mechanism, hardware, gaps)
     if short and not options.allow_unbuildable:
         gap = short[0]
         connection = character.parent_connection(_owner(character, gap.body)) or character.connections[0]
@@ -265,7 +265,9 @@ def _stiffest(character: Character, options: DesignOptions):
     (naming the connection of the part that wanders furthest) unless ``allow_unbuildable``.
     """
     first = _attempt(character, options)
-    ratio, part = wander_ratio(first[1], first[2].tolerance_mm, first[0].motor_b)
+    # kept anyway when hopeless (see below): then whether it is, not how far its worst part wanders, is asked
+    ratio, part = wander_ratio(first[1], first[2].tolerance_mm, first[0].motor_b,
+                               beyond=HOPELESS_WANDER if options.allow_unbuildable else None)
     if ratio <= WANDER_LIMIT:
         return first
     tried = [(ratio, part, first)]

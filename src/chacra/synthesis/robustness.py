@@ -29,7 +29,7 @@ from chacra.analysis.statics import jacobians
 from chacra.kinematics import prepared
 from chacra.model import Mechanism
 
-__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "worst_wander", "wander_ratio"]
+__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "furthest_part", "worst_wander", "wander_ratio"]
 
 #: mm of radial clearance per pin the ratio is measured with (3 mm pins in 3.2 mm holes), whatever the
 #: hardware: the same character gets the same mechanism with any pins
@@ -68,8 +68,26 @@ def character_parts(mechanism: Mechanism, compiled) -> tuple[set[int], dict[str,
     return parts, vertices
 
 
+def furthest_part(mechanism: Mechanism, compiled, parts: set[int]) -> int:
+    """The part (index into ``compiled.body_ids``, one of ``parts``) most pins away from the ground.
+
+    The play of a chain compounds along it: its far end wanders most, as a rule.
+    """
+    neighbours: dict[str, list[str]] = {}
+    for joint in mechanism.joints:
+        neighbours.setdefault(joint.body_a, []).append(joint.body_b)
+        neighbours.setdefault(joint.body_b, []).append(joint.body_a)
+    depth, frontier = {mechanism.ground: 0}, [mechanism.ground]
+    for body in frontier:  # breadth first: ``frontier`` grows while it is read
+        for other in neighbours.get(body, ()):
+            if other not in depth:
+                depth[other] = depth[body] + 1
+                frontier.append(other)
+    return max(sorted(parts), key=lambda k: depth.get(compiled.body_ids[k], -1))
+
+
 def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, motor_b_rad: float | None = None,
-                 steps: int = _STEPS) -> tuple[float, str | None]:
+                 steps: int = _STEPS, at_least: float | None = None) -> tuple[float, str | None]:
     """The largest distance (mm) a vertex of the character's parts can wander through the pins' clearance.
 
     Parameters
@@ -81,6 +99,10 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     motor_b_rad : float, optional
         The motor angle of pose b, evaluated besides the ``steps`` even samples.
     steps : int
+    at_least : float, optional
+        When the part furthest from the ground (:func:`furthest_part`) alone wanders further than this
+        (mm), its distance and name are returned: a lower bound of the worst, enough for a caller that
+        only asks whether the worst is beyond ``at_least``. The other parts are then not looked at.
 
     Returns
     -------
@@ -101,14 +123,30 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     if not parts:
         return 0.0, None
     jacobian = jacobians(kinematics, trace.angles).factorize()
+    if at_least is not None and len(parts) > 1:
+        furthest = furthest_part(mechanism, compiled, parts)
+        distance, _ = worst_play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance,
+                                 {furthest})
+        if distance > at_least:
+            return float(distance), compiled.body_ids[furthest]
     # the worst of the parts only (the figure and part of play(..., detailed=parts), without the bars' play or
     # the parts that provably wander less)
     distance, worst = worst_play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance, parts)
     return float(distance), compiled.body_ids[worst]
 
 
-def wander_ratio(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None = None) -> tuple[float, str | None]:
+def wander_ratio(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None = None,
+                 beyond: float | None = None) -> tuple[float, str | None]:
     """:func:`worst_wander` at :data:`REFERENCE_CLEARANCE`, in pose tolerances (compare with :data:`WANDER_LIMIT`),
-    with the part that wanders furthest."""
-    distance, part = worst_wander(mechanism, REFERENCE_CLEARANCE, motor_b_rad)
-    return distance / max(tolerance_mm, 1e-9), part
+    with the part that wanders furthest.
+
+    With ``beyond`` (a ratio), a design whose part furthest from the ground alone wanders more than that
+    is answered with that part's ratio, a lower bound of the worst (for a caller that only asks whether
+    the ratio is beyond it: a long floppy chain's worst part costs most of the work to find).
+    """
+    scale = max(tolerance_mm, 1e-9)
+    # a relative margin far above rounding: the furthest part's figure, made from its own rows of J^-1, may
+    # differ in its last bits from the same part's among all of them
+    at_least = None if beyond is None else beyond * scale * (1.0 + 1e-6)
+    distance, part = worst_wander(mechanism, REFERENCE_CLEARANCE, motor_b_rad, at_least=at_least)
+    return distance / scale, part
