@@ -147,3 +147,44 @@ def test_a_stiff_design_gets_its_whole_wander_figure():
     mechanism = chacra.design(character, fabricate=False)
     tolerance = verify(mechanism, character).tolerance_mm
     assert wander_ratio(mechanism, tolerance, beyond=80.0) == wander_ratio(mechanism, tolerance)
+
+
+def _driven_rotors(seed: int, count: int, samples: int = 121):
+    """Rotors turning ``theta`` about their pivots, driven through bars L of equal length in both poses by arms K
+    on a rocker swinging ``beta`` and back (as arm_grids finds K): many reach pose b."""
+    rng = np.random.default_rng(seed)
+    pivot = rng.normal(size=count) * 20 + 1j * rng.normal(size=count) * 20
+    x_a = pivot + rng.uniform(5, 40, count) * np.exp(1j * rng.uniform(0, 6.3, count))
+    x_b = pivot + (x_a - pivot) * np.exp(1j * rng.uniform(-0.8, 0.8, count))
+    o = rng.normal(size=count) * 30 + 1j * rng.normal(size=count) * 30
+    half = samples // 2
+    beta = rng.uniform(-1.5, 1.5)
+    swing = np.exp(1j * beta * np.concatenate([np.linspace(0, 1, half + 1), np.linspace(1, 0, samples - half)[1:]]))
+    u_a = np.exp(1j * rng.uniform(0, 6.3, count))
+    u_b = u_a * swing[half]
+    v_a, v_b = x_a - o, x_b - o
+    with np.errstate(divide="ignore", invalid="ignore"):
+        arm = (np.abs(v_a) ** 2 - np.abs(v_b) ** 2) / (2.0 * ((np.conj(u_a) * v_a).real - (np.conj(u_b) * v_b).real))
+    arm = np.nan_to_num(arm, nan=1.0, posinf=1.0, neginf=1.0)
+    arm_end = o[:, None] + (arm * u_a)[:, None] * swing[None, :]
+    return pivot, x_a, x_b, arm_end, np.abs(arm_end[:, 0] - x_a), half
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000), st.integers(1, 300), st.sampled_from([10.0, 25.0, 40.0]))
+def test_the_pose_screen_leaves_out_no_hopeful_rotor(seed, count, minimum):
+    from chacra.synthesis.design import _pose_screen
+
+    pivot, x_a, x_b, arm_end, coupler, half = _driven_rotors(seed, count)
+    for pivot_value in (pivot[0],):  # one rotor pivot for all, as a connector has
+        pivots = np.full(count, pivot_value)
+        rotors = pivot_value + (x_a - pivot)
+        turned = pivot_value + (x_b - pivot)
+        whole = meet_rotor(pivots, rotors, turned, arm_end, coupler, half, min_margin_deg=minimum)
+        kept = _pose_screen(arm_end, rotors, turned, pivot_value, half, minimum)
+        assert set(np.flatnonzero(whole.hopeful)) <= set(kept.tolist())
+        part = meet_rotor(pivots[kept], rotors[kept], turned[kept], arm_end[kept], coupler[kept], half,
+                          min_margin_deg=minimum, call_rows=count)
+        assert np.array_equal(part.hopeful, whole.hopeful[kept])
+        assert part.margin_deg.tobytes() == whole.margin_deg[kept].tobytes()
+        assert part.offsets.tobytes() == whole.offsets[kept].tobytes()

@@ -454,6 +454,25 @@ def _sine(first, second) -> np.ndarray:
     return np.abs((np.conj(first) * second).imag) / np.maximum(np.abs(first) * np.abs(second), 1e-300)
 
 
+#: how far below the sine of the minimum margin the pose screen rejects (:func:`_pose_screen`): far above the
+#: rounding of two formulas for one sine
+_POSE_SLACK = 1e-6
+
+
+def _pose_screen(arm_end: np.ndarray, x_a: np.ndarray, x_b: np.ndarray, pivot: complex, pose_b_index: int,
+                 minimum_margin_deg: float) -> np.ndarray:
+    """The rows (indices) of a :func:`meet_rotor` call that may keep ``minimum_margin_deg`` at both poses.
+
+    A row starts at ``x_a`` and must arrive at ``x_b``, where bar L runs from the arm's end ``arm_end[:, 0]``
+    (``arm_end[:, pose_b_index]``) and the rotor's arm from ``pivot``: its transmission angle there is that of
+    those triangles, whose sides are the bars'. A row whose sine at either pose is below the minimum's (less
+    :data:`_POSE_SLACK`) keeps a smaller margin, or misses a pose: it is not hopeful.
+    """
+    at_poses = np.minimum(_sine(x_a - arm_end[:, 0], x_a - pivot),
+                          _sine(x_b - arm_end[:, pose_b_index], x_b - pivot))
+    return np.flatnonzero(at_poses >= math.sin(math.radians(minimum_margin_deg)) - _POSE_SLACK)
+
+
 def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, configurations: int = 20):
     """Whether ``|x - o|`` changes monotonically as the rotor turns from pose a to pose b (the paper's test)."""
     turns = np.exp(1j * connector.sweep * np.linspace(0.0, 1.0, configurations))
@@ -833,17 +852,31 @@ class _Designer:
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
             v[keep] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest))
         points = points.take(keep)
+        pose_b_index = self.options.samples // 2
+        minimum_margin = self.options.min_transmission_deg
+        reach = (crank * direction_a)[:, None]
+        # the pose screen (_pose_screen) on the cranks' ends at the two poses alone (the numbers of those samples)
+        if motor is None:
+            at_poses = np.linspace(0.0, 1.0, pose_b_index + 1)[None, [0, pose_b_index]] * motor_b[:, None]
+        else:
+            at_poses = np.broadcast_to(motor[[0, pose_b_index]], (len(o), 2))
+        screened = _pose_screen(o[:, None] + reach * np.exp(1j * turn[:, None] * at_poses), x_a, x_b,
+                                connector.pivot, 1, minimum_margin)
+        if not len(screened):  # none is hopeful: nothing to choose, nothing for note_short
+            return []
+        call_rows = len(o)  # the rows screened out are not met: the others get the numbers of the whole call
+        if len(screened) < len(o):
+            o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest, reach = (
+                v[screened] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest, reach))
+            points = points.take(screened)
         if motor is None:  # each row's samples made where they are needed (a large array takes fresh pages)
             motor = _HalfTurns(motor_b, self.options.samples)
         else:
             motor = np.broadcast_to(motor, (len(o), len(motor)))
         pivot = np.full(len(o), connector.pivot)
-        pose_b_index = self.options.samples // 2
-        minimum_margin = self.options.min_transmission_deg
-        reach = (crank * direction_a)[:, None]
         arm_end = _crank_ends(o, reach, turn, motor)
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin,
-                             both_ways=False)  # few rows are swept
+                             both_ways=False, call_rows=call_rows)  # few rows are swept
         # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
         # not need the sweep, so only the best of them are unwrapped, best first, until enough are found
         # far enough apart (as _spread_top picks among the rows that work)
@@ -1051,12 +1084,22 @@ class _Designer:
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        # a rotor whose transmission angle at pose a or pose b is already below the margin is not hopeful: only
+        # the others are met (each row's numbers are its own)
+        screened = _pose_screen(arm_end, x_a, x_b, connector.pivot, pose_b_index, minimum_margin)
+        if not len(screened):  # none can be valid: nothing for note_short either
+            return []
+        if len(screened) < len(x_a):
+            meeting = meet_rotor(pivot[screened], x_a[screened], x_b[screened], arm_end[screened], coupler[screened],
+                                 pose_b_index, min_margin_deg=minimum_margin)
+        else:
+            meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
-        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
-        rows = np.flatnonzero(meeting.hopeful)
+        met = np.flatnonzero(meeting.hopeful)
+        rows = screened[met]
         if not len(rows):  # none can be valid: nothing for note_short either
             return []
-        moves, sweep = meeting.sweeps(rows, pose_b_index)
+        moves, sweep = meeting.sweeps(met, pose_b_index)
         valid = np.zeros(len(x_a), dtype=bool)
         valid[rows[moves]] = True
         self.note_short(connection, shortest, valid)
@@ -1064,9 +1107,9 @@ class _Designer:
         if not works.any():
             return []
         # only the rows that work are scored (the others are never chosen)
-        ok, sweep = rows[works], sweep[works]
-        gamma, turn, x_a, x_b, arm, coupler, shortest, margin = (
-            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, meeting.margin_deg))
+        ok, sweep, margin = rows[works], sweep[works], meeting.margin_deg[met[works]]
+        gamma, turn, x_a, x_b, arm, coupler, shortest = (
+            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest))
         points = points.take(index[ok])
         progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step

@@ -129,16 +129,19 @@ class RotorMeeting:
 
 
 def meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index: int, monotonic_slack: float = 1e-9,
-               min_margin_deg: float | None = None, both_ways: bool = True) -> RotorMeeting:
+               min_margin_deg: float | None = None, both_ways: bool = True,
+               call_rows: int | None = None) -> RotorMeeting:
     """The first half of :func:`drive_rotor` (same parameters): where bar L holds each rotor, and its margin.
 
     :func:`drive_rotor` is ``meet_rotor`` and then :meth:`RotorMeeting.sweeps` of the hopeful rows; a
     caller that needs the sweeps of a few rows only (the best by margin, say) asks for those, and may
     pass ``both_ways=False``: rows that turn both ways are then left hopeful (their sweeps say they do
-    not move monotonically), which saves the screen when most rows are never swept.
+    not move monotonically), which saves the screen when most rows are never swept. ``call_rows``: the
+    rows are some of a call of that many, whose numbers they get (numpy computes a large call's products
+    in another order, see :func:`elided`).
     """
     rows = arm_end.shape[0]
-    swapped = elided(arm_end.shape)
+    swapped = elided((rows if call_rows is None else call_rows, arm_end.shape[1]))
     if not swapped or rows <= CHUNK_ROWS:
         return _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_margin_deg, both_ways,
                      swapped)
