@@ -188,3 +188,15 @@ def test_the_pose_screen_leaves_out_no_hopeful_rotor(seed, count, minimum):
         assert np.array_equal(part.hopeful, whole.hopeful[kept])
         assert part.margin_deg.tobytes() == whole.margin_deg[kept].tobytes()
         assert part.offsets.tobytes() == whole.offsets[kept].tobytes()
+
+
+def test_wander_beyond_looks_at_long_designs_only():
+    from chacra.synthesis.robustness import wander_beyond
+
+    character = chain_character(40, link_length=80.0, link_width=30.0, turn_deg=20.0)
+    mechanism = chacra.design(character, allow_unbuildable=True, fabricate=False)
+    tolerance = verify(mechanism, character).tolerance_mm
+    assert wander_beyond(mechanism, tolerance, None, 80.0)
+    assert not wander_beyond(mechanism, tolerance, None, 1e9)
+    fish = chacra.design(example("fish-tail"), fabricate=False)
+    assert not wander_beyond(fish, verify(fish, example("fish-tail")).tolerance_mm, None, 0.0)  # too few parts

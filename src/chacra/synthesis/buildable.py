@@ -143,14 +143,10 @@ def hole_gaps(mechanism: Mechanism) -> list[HoleGap]:
     return gaps
 
 
-def short_gaps(mechanism: Mechanism, hardware: Hardware, gaps: list[HoleGap] | None = None) -> list[HoleGap]:
-    """The bodies whose closest holes are nearer than the hardware allows, shortest first.
-
-    ``gaps``, when given, are ``hole_gaps(mechanism)`` found by the caller.
-    """
+def short_gaps(mechanism: Mechanism, hardware: Hardware) -> list[HoleGap]:
+    """The bodies whose closest holes are nearer than the hardware allows, shortest first."""
     minimum = hardware.min_hole_distance - 1e-6
-    gaps = hole_gaps(mechanism) if gaps is None else gaps
-    return sorted((g for g in gaps if g.distance < minimum), key=lambda g: g.distance)
+    return sorted((g for g in hole_gaps(mechanism) if g.distance < minimum), key=lambda g: g.distance)
 
 
 def shortest_gap(mechanism: Mechanism) -> HoleGap | None:

@@ -15,7 +15,7 @@ from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.assembly import assemble, body_ids
 from chacra.synthesis.buildable import HoleGap, hole_gaps, short_gaps
 from chacra.synthesis.design import DesignOptions, Structure, synthesize
-from chacra.synthesis.robustness import REFERENCE_CLEARANCE, WANDER_LIMIT, wander_ratio
+from chacra.synthesis.robustness import REFERENCE_CLEARANCE, WANDER_LIMIT, wander_beyond, wander_ratio
 from chacra.threads import single_threaded
 
 __all__ = ["ConnectionReport", "DesignReport", "design", "design_options", "design_with_report", "gap_sentence"]
@@ -205,7 +205,7 @@ def _attempt(character: Character, options: DesignOptions):
     structure = synthesize(character, options)
     mechanism = assemble(character, structure)
     gaps = hole_gaps(mechanism)
-    short = short_gaps(mechanism, hardware, gaps)
+    short = short_gaps(mechanism, hardware)
     if short and not options.allow_unbuildable:
         gap = short[0]
         connection = character.parent_connection(_owner(character, gap.body)) or character.connections[0]
@@ -265,9 +265,10 @@ def _stiffest(character: Character, options: DesignOptions):
     (naming the connection of the part that wanders furthest) unless ``allow_unbuildable``.
     """
     first = _attempt(character, options)
-    # kept anyway when hopeless (see below): then whether it is, not how far its worst part wanders, is asked
-    ratio, part = wander_ratio(first[1], first[2].tolerance_mm, first[0].motor_b,
-                               beyond=HOPELESS_WANDER if options.allow_unbuildable else None)
+    if options.allow_unbuildable and wander_beyond(first[1], first[2].tolerance_mm, first[0].motor_b,
+                                                   HOPELESS_WANDER):
+        return first  # hopeless, and kept anyway (as below): how far its worst part wanders is not asked
+    ratio, part = wander_ratio(first[1], first[2].tolerance_mm, first[0].motor_b)
     if ratio <= WANDER_LIMIT:
         return first
     tried = [(ratio, part, first)]

@@ -29,7 +29,8 @@ from chacra.analysis.statics import jacobians
 from chacra.kinematics import prepared
 from chacra.model import Mechanism
 
-__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "furthest_part", "worst_wander", "wander_ratio"]
+__all__ = ["REFERENCE_CLEARANCE", "WANDER_LIMIT", "character_parts", "furthest_part", "worst_wander", "wander_beyond",
+           "wander_ratio"]
 
 #: mm of radial clearance per pin the ratio is measured with (3 mm pins in 3.2 mm holes), whatever the
 #: hardware: the same character gets the same mechanism with any pins
@@ -133,6 +134,22 @@ def worst_wander(mechanism: Mechanism, clearance: float = REFERENCE_CLEARANCE, m
     # the parts that provably wander less)
     distance, worst = worst_play(jacobian, kinematics.system, compiled, trace.angles, vertices, clearance, parts)
     return float(distance), compiled.body_ids[worst]
+
+
+#: the fewest parts whose design :func:`wander_beyond` looks at (fewer parts never wander that far, as a rule: the
+#: whole figure answers for them)
+_BEYOND_PARTS = 16
+
+
+def wander_beyond(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None, ratio: float) -> bool:
+    """Whether :func:`wander_ratio` is certainly beyond ``ratio``, from the part furthest from the ground alone.
+
+    False when that part alone does not show it (or the mechanism has fewer than :data:`_BEYOND_PARTS`
+    parts): ask :func:`wander_ratio` then.
+    """
+    if sum(body.role == "component" for body in mechanism.bodies) < _BEYOND_PARTS:
+        return False
+    return wander_ratio(mechanism, tolerance_mm, motor_b_rad, beyond=ratio)[0] > ratio
 
 
 def wander_ratio(mechanism: Mechanism, tolerance_mm: float, motor_b_rad: float | None = None,
