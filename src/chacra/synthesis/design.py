@@ -1072,8 +1072,10 @@ class _Designer:
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
             chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
             if len(chosen):  # their simulation only tells note_short how short they fall: run when a message asks
+                # (with their own values alone: the grid is not kept)
                 self.short_pending.setdefault(connection.child, []).append(functools.partial(
-                    self._simulate_short, connection, connector, o, flat, chosen, grid, points, rocker, pose_b_index))
+                    self._simulate_short, connection, connector.pivot, o, rocker.direction, pose_b_index,
+                    *(flat(v, chosen) for v in (turn, x_a, x_b, size, coupler, shortest))))
             return []
         if not len(chosen):
             return []
@@ -1130,21 +1132,21 @@ class _Designer:
                                                    else None)))
         return results
 
-    def _simulate_short(self, connection, connector, o, flat: _Grid, chosen: np.ndarray, grid: _ArmGrid,
-                        points: AttachPoints, rocker, pose_b_index: int) -> None:
-        """The part of :meth:`evaluate_arms` for candidates ``chosen`` none of whose arms is long enough: their
-        simulation, for :meth:`note_short` (the candidates no longer than the longest known are left out: they
+    def _simulate_short(self, connection, rotor_pivot: complex, o, direction: np.ndarray, pose_b_index: int,
+                        turn, x_a, x_b, arm, coupler, shortest) -> None:
+        """The part of :meth:`evaluate_arms` for candidates none of whose arms is long enough (their values (n,)):
+        their simulation, for :meth:`note_short` (those no longer than the longest known are left out: they
         cannot change it)."""
         known = self.short.get(connection.child)
         if known is not None and known.longest >= self.minimum:
             return
-        chosen = chosen[flat(grid.shortest, chosen) > (known.longest if known is not None else 0.0)]
-        if not len(chosen):
+        longer = shortest > (known.longest if known is not None else 0.0)
+        if not longer.any():
             return
-        turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
-            grid.turn, points.attach_a, points.attach_b, grid.size, grid.coupler, grid.shortest))
-        pivot = np.full(len(x_a), connector.pivot)
-        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        if not longer.all():
+            turn, x_a, x_b, arm, coupler, shortest = (v[longer] for v in (turn, x_a, x_b, arm, coupler, shortest))
+        pivot = np.full(len(x_a), rotor_pivot)
+        arm_end = o + (arm * turn)[:, None] * direction[None, :]
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index,
                              min_margin_deg=self.options.min_transmission_deg)
         rows = np.flatnonzero(meeting.hopeful)
