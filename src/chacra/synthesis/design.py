@@ -14,6 +14,7 @@ the largest margins is kept; the result is verified before it is returned.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -29,7 +30,7 @@ from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.batches import ranked_batches
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import circle_meet, meet_rotor, side_of
+from chacra.synthesis.dyads import CHUNK_ROWS, circle_meet, elided, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -283,7 +284,8 @@ def _outside(outline: np.ndarray, points: np.ndarray, polygon: shapely.Polygon |
     ``polygon``, when given, is ``shapely.Polygon(outline)`` made once by the caller.
     """
     polygon = shapely.Polygon(outline) if polygon is None else polygon
-    return shapely.distance(polygon, shapely.points(points.real, points.imag))
+    # points from one (n, 2) array: made in half the time of points(x, y), the same points
+    return shapely.distance(polygon, shapely.points(np.column_stack([points.real, points.imag])))
 
 
 def _longest_lever(outline: np.ndarray) -> float:
@@ -452,6 +454,25 @@ def _sine(first, second) -> np.ndarray:
     return np.abs((np.conj(first) * second).imag) / np.maximum(np.abs(first) * np.abs(second), 1e-300)
 
 
+#: how far below the sine of the minimum margin the pose screen rejects (:func:`_pose_screen`): far above the
+#: rounding of two formulas for one sine
+_POSE_SLACK = 1e-6
+
+
+def _pose_screen(arm_end: np.ndarray, x_a: np.ndarray, x_b: np.ndarray, pivot: complex, pose_b_index: int,
+                 minimum_margin_deg: float) -> np.ndarray:
+    """The rows (indices) of a :func:`meet_rotor` call that may keep ``minimum_margin_deg`` at both poses.
+
+    A row starts at ``x_a`` and must arrive at ``x_b``, where bar L runs from the arm's end ``arm_end[:, 0]``
+    (``arm_end[:, pose_b_index]``) and the rotor's arm from ``pivot``: its transmission angle there is that of
+    those triangles, whose sides are the bars'. A row whose sine at either pose is below the minimum's (less
+    :data:`_POSE_SLACK`) keeps a smaller margin, or misses a pose: it is not hopeful.
+    """
+    at_poses = np.minimum(_sine(x_a - arm_end[:, 0], x_a - pivot),
+                          _sine(x_b - arm_end[:, pose_b_index], x_b - pivot))
+    return np.flatnonzero(at_poses >= math.sin(math.radians(minimum_margin_deg)) - _POSE_SLACK)
+
+
 def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, configurations: int = 20):
     """Whether ``|x - o|`` changes monotonically as the rotor turns from pose a to pose b (the paper's test)."""
     turns = np.exp(1j * connector.sweep * np.linspace(0.0, 1.0, configurations))
@@ -488,6 +509,35 @@ def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarr
     inside = shapely.contains_xy(shapely.Polygon(outline), pivots.real, pivots.imag)
     inside &= np.abs(pivots - motor_pivot) >= clearance
     return pivots[inside], which[inside], turn[inside]
+
+
+class _HalfTurns:
+    """:func:`_half_turn_samples` (N, samples+1) row by row: ``shape``, and ``motor[rows]`` for a slice or an
+    index, the same numbers as those rows of the whole array."""
+
+    def __init__(self, motor_b: np.ndarray, samples: int) -> None:
+        self.motor_b, self.samples = motor_b, samples
+        self.shape = (len(motor_b), samples // 2 * 2 + 1)
+
+    def __getitem__(self, rows) -> np.ndarray:
+        if isinstance(rows, slice):
+            return _half_turn_samples(self.motor_b[rows], self.samples)
+        return _half_turn_samples(self.motor_b[[rows]], self.samples)[0]
+
+
+def _crank_ends(o: np.ndarray, reach: np.ndarray, turn: np.ndarray, motor) -> np.ndarray:
+    """The cranks' ends (N, S): ``o[:, None] + reach * np.exp(1j * turn[:, None] * motor)``, the same numbers.
+
+    A large array a few rows at a time (see :func:`chacra.synthesis.dyads.meet_rotor`; numpy does not multiply
+    the temporary in place here: ``reach`` (N, 1) is broadcast). ``motor`` (N, S) may be a :class:`_HalfTurns`.
+    """
+    if not elided(motor.shape) or len(o) <= CHUNK_ROWS:
+        return o[:, None] + reach * np.exp(1j * turn[:, None] * motor[:])
+    ends = np.empty(motor.shape, dtype=complex)
+    for first in range(0, len(o), CHUNK_ROWS):
+        part = slice(first, first + CHUNK_ROWS)
+        ends[part] = o[part, None] + reach[part] * np.exp(1j * turn[part, None] * motor[part])
+    return ends
 
 
 def _score(margin_deg, shortest, minimum, coupler, extent, exact, compact: float = 0.0) -> np.ndarray:
@@ -564,6 +614,9 @@ class _Designer:
         self.compact = 0.5 if len(character.children(character.root)) > 1 else 0.0
         self.thin_rockers: dict[str, float] = {}  # child id -> best rejected propagator margin (degrees)
         self.short: dict[str, _Shortfall] = {}  # child id -> the longest arm found below the minimum
+        # child id -> simulations of too short arms not run yet: they only tell how short the arms fall, which a
+        # message needs when the child fails (see shortfall)
+        self.short_pending: dict[str, list] = {}
         self.short_propagators: dict[str, float] = {}  # part id -> its longest propagator bar below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
@@ -680,9 +733,18 @@ class _Designer:
             return f"turn the child more between the poses (it turns only {turn:.0f} degree{'' if round(turn) == 1 else 's'})"
         return otherwise
 
+    def shortfall(self, child: str) -> _Shortfall | None:
+        """The longest arm below the minimum found for ``child`` so far, its pending simulations run first.
+
+        ``self.short`` alone may be lower (never higher): enough to leave out arms that cannot change it.
+        """
+        for simulate in self.short_pending.pop(child, ()):
+            simulate()
+        return self.short.get(child)
+
     def short_arm_failure(self, connection: Connection) -> None:
         """Fail a connection whose arms all came out shorter than the hardware allows, with the cheapest fix."""
-        shortfall = self.short.get(connection.child)
+        shortfall = self.shortfall(connection.child)
         if shortfall is None or shortfall.longest <= 0 or shortfall.longest >= self.minimum:
             return
         frame_a, frame_b = self.relative_frames(connection)
@@ -783,24 +845,38 @@ class _Designer:
         if not (keep & (shortest >= self.minimum)).any():
             # none is long enough: the longest are simulated only to tell how short they fall (note_short),
             # and those no longer than the longest found before cannot change what it tells
-            known = self.short.get(connection.child)
+            known = self.shortfall(connection.child)
             keep &= shortest > (known.longest if known is not None else 0.0)
         if not keep.any():
             return []
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
             v[keep] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest))
         points = points.take(keep)
-        if motor is None:
-            motor = _half_turn_samples(motor_b, self.options.samples)
-        else:
-            motor = np.broadcast_to(motor, (len(o), len(motor)))
-        pivot = np.full(len(o), connector.pivot)
         pose_b_index = self.options.samples // 2
         minimum_margin = self.options.min_transmission_deg
         reach = (crank * direction_a)[:, None]
-        arm_end = o[:, None] + reach * np.exp(1j * turn[:, None] * motor)
+        # the pose screen (_pose_screen) on the cranks' ends at the two poses alone (the numbers of those samples)
+        if motor is None:
+            at_poses = np.linspace(0.0, 1.0, pose_b_index + 1)[None, [0, pose_b_index]] * motor_b[:, None]
+        else:
+            at_poses = np.broadcast_to(motor[[0, pose_b_index]], (len(o), 2))
+        screened = _pose_screen(o[:, None] + reach * np.exp(1j * turn[:, None] * at_poses), x_a, x_b,
+                                connector.pivot, 1, minimum_margin)
+        if not len(screened):  # none is hopeful: nothing to choose, nothing for note_short
+            return []
+        call_rows = len(o)  # the rows screened out are not met: the others get the numbers of the whole call
+        if len(screened) < len(o):
+            o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest, reach = (
+                v[screened] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest, reach))
+            points = points.take(screened)
+        if motor is None:  # each row's samples made where they are needed (a large array takes fresh pages)
+            motor = _HalfTurns(motor_b, self.options.samples)
+        else:
+            motor = np.broadcast_to(motor, (len(o), len(motor)))
+        pivot = np.full(len(o), connector.pivot)
+        arm_end = _crank_ends(o, reach, turn, motor)
         meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin,
-                             both_ways=False)  # few rows are swept
+                             both_ways=False, call_rows=call_rows)  # few rows are swept
         # the rows that close, reach the poses and keep the margin, with arms long enough: their score does
         # not need the sweep, so only the best of them are unwrapped, best first, until enough are found
         # far enough apart (as _spread_top picks among the rows that work)
@@ -995,6 +1071,12 @@ class _Designer:
                 return []
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
             chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
+            if len(chosen):  # their simulation only tells note_short how short they fall: run when a message asks
+                # (with their own values alone: the grid is not kept)
+                self.short_pending.setdefault(connection.child, []).append(functools.partial(
+                    self._simulate_short, connection, connector.pivot, o, rocker.direction, pose_b_index,
+                    *(flat(v, chosen) for v in (turn, x_a, x_b, size, coupler, shortest))))
+            return []
         if not len(chosen):
             return []
         gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
@@ -1004,12 +1086,22 @@ class _Designer:
         pivot = np.full(len(x_a), connector.pivot)
         minimum_margin = self.options.min_transmission_deg
         arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        # a rotor whose transmission angle at pose a or pose b is already below the margin is not hopeful: only
+        # the others are met (each row's numbers are its own)
+        screened = _pose_screen(arm_end, x_a, x_b, connector.pivot, pose_b_index, minimum_margin)
+        if not len(screened):  # none can be valid: nothing for note_short either
+            return []
+        if len(screened) < len(x_a):
+            meeting = meet_rotor(pivot[screened], x_a[screened], x_b[screened], arm_end[screened], coupler[screened],
+                                 pose_b_index, min_margin_deg=minimum_margin)
+        else:
+            meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
         # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
-        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
-        rows = np.flatnonzero(meeting.hopeful)
+        met = np.flatnonzero(meeting.hopeful)
+        rows = screened[met]
         if not len(rows):  # none can be valid: nothing for note_short either
             return []
-        moves, sweep = meeting.sweeps(rows, pose_b_index)
+        moves, sweep = meeting.sweeps(met, pose_b_index)
         valid = np.zeros(len(x_a), dtype=bool)
         valid[rows[moves]] = True
         self.note_short(connection, shortest, valid)
@@ -1017,9 +1109,9 @@ class _Designer:
         if not works.any():
             return []
         # only the rows that work are scored (the others are never chosen)
-        ok, sweep = rows[works], sweep[works]
-        gamma, turn, x_a, x_b, arm, coupler, shortest, margin = (
-            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest, meeting.margin_deg))
+        ok, sweep, margin = rows[works], sweep[works], meeting.margin_deg[met[works]]
+        gamma, turn, x_a, x_b, arm, coupler, shortest = (
+            v[ok] for v in (gamma, turn, x_a, x_b, arm, coupler, shortest))
         points = points.take(index[ok])
         progress = sweep / sweep[:, pose_b_index: pose_b_index + 1]
         # a child that lags or leads its parent compounds down a chain into a snap: keep them in step
@@ -1039,6 +1131,31 @@ class _Designer:
                                      attach_child=(complex(points.rocker_pivots[k]) if connector.kind == "pin"
                                                    else None)))
         return results
+
+    def _simulate_short(self, connection, rotor_pivot: complex, o, direction: np.ndarray, pose_b_index: int,
+                        turn, x_a, x_b, arm, coupler, shortest) -> None:
+        """The part of :meth:`evaluate_arms` for candidates none of whose arms is long enough (their values (n,)):
+        their simulation, for :meth:`note_short` (those no longer than the longest known are left out: they
+        cannot change it)."""
+        known = self.short.get(connection.child)
+        if known is not None and known.longest >= self.minimum:
+            return
+        longer = shortest > (known.longest if known is not None else 0.0)
+        if not longer.any():
+            return
+        if not longer.all():
+            turn, x_a, x_b, arm, coupler, shortest = (v[longer] for v in (turn, x_a, x_b, arm, coupler, shortest))
+        pivot = np.full(len(x_a), rotor_pivot)
+        arm_end = o + (arm * turn)[:, None] * direction[None, :]
+        meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index,
+                             min_margin_deg=self.options.min_transmission_deg)
+        rows = np.flatnonzero(meeting.hopeful)
+        if not len(rows):
+            return
+        moves, _ = meeting.sweeps(rows, pose_b_index)
+        valid = np.zeros(len(x_a), dtype=bool)
+        valid[rows[moves]] = True
+        self.note_short(connection, shortest, valid)
 
     # -- the search over the tree ---------------------------------------------
     def propagator_pivots(self, component: str, placement: Placement, pose_b_index: int, alpha_deg: float):
