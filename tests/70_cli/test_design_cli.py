@@ -10,6 +10,8 @@ import sys
 import numpy as np
 import pytest
 
+import chacra
+from chacra.errors import DesignError
 from chacra.formats import load
 from chacra.geometry import Transform
 from chacra.model import Character, Component, Connection, Mechanism
@@ -299,3 +301,11 @@ def test_a_region_off_its_part_exits_2_naming_the_field_and_writes_nothing(tmp_p
                                 "outside 'arm': draw it over the part (in its sketch frame), where the connector "
                                 "may attach"]
     assert not (tmp_path / "off.mechanism.json").exists()
+
+
+def test_the_python_api_names_a_region_off_its_part():
+    """chacra.design is given no file: the shared check of the joint names the region and what to do."""
+    with pytest.raises(DesignError) as error:
+        chacra.design(region_off_the_arm())
+    assert str(error.value) == ("connection base -> arm: the child region lies 30.0 mm outside 'arm'; draw it over "
+                                "the part (in its sketch frame), where the connector may attach")

@@ -44,6 +44,16 @@ def test_check_answers_regions_and_feasibility(client, two_parts):
     assert connection["regions"]["default_parent"] and connection["regions"]["default_child"]
 
 
+def test_a_region_off_its_part_is_red_with_the_reason_build_gives(client, two_parts):
+    """While drawing, a region that misses its part marks its connection red, in the words chacra design uses."""
+    document = two_parts()
+    document["connections"][0]["child_region"] = [[240, 20], [260, 20], [260, 40], [240, 40]]
+    feasibility = client.post("/api/check", json={"document": document}).json()["connections"][0]["feasibility"]
+    assert (feasibility["state"], feasibility["feasible"]) == ("fail", False)
+    assert feasibility["message"] == ("body -> arm: the child region lies 40.0 mm outside 'arm'; draw it over the "
+                                      "part (in its sketch frame), where the connector may attach")
+
+
 def test_an_unposed_connection_is_neither_green_nor_red(client, two_parts):
     view = client.post("/api/check", json={"document": two_parts(posed=False)}).json()
     assert view["connections"][0]["feasibility"]["state"] == "unposed"

@@ -72,7 +72,7 @@ from chacra.limits import (
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 from chacra.tolerances import ROOT_POSE_TOLERANCE
 
-__all__ = ["check_regions", "parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
+__all__ = ["REGION_ADVICE", "check_regions", "region_missing_part", "parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
 
 #: Longest rendering of an offending value inside a message.
 _SHOWN_LENGTH = 40
@@ -596,6 +596,23 @@ def _check_connections(document: CharacterDocument, ids: dict[str, int], source:
     return parents
 
 
+#: What to do about a region that misses its part (:func:`check_regions`, and the page's check of a joint).
+REGION_ADVICE = "draw it over the part (in its sketch frame), where the connector may attach"
+
+
+def region_missing_part(character: Character, connection: Connection) -> tuple[str, str, float] | None:
+    """The first of a connection's regions that neither overlaps nor touches its part's outline: its key
+    (``"parent_region"`` or ``"child_region"``), the part and how far off it lies (mm); None when both meet
+    their parts (or are not given)."""
+    for key, part, region in (("parent_region", connection.parent, connection.parent_region),
+                              ("child_region", connection.child, connection.child_region)):
+        if region is not None:
+            gap = polygon_gap(region, character.component(part).outline)
+            if gap > 0.0:
+                return key, part, gap
+    return None
+
+
 def check_regions(character: Character, source: str) -> None:
     """Refuse a connection region that misses its part, before a design (a file may hold one: it reads).
 
@@ -607,17 +624,12 @@ def check_regions(character: Character, source: str) -> None:
     FormatError
         Naming the region (``connections[i].child_region``), its part and how far off it lies.
     """
-    outlines = {component.id: component.outline for component in character.components}
     for index, connection in enumerate(character.connections):
-        for key, part, region in (("parent_region", connection.parent, connection.parent_region),
-                                  ("child_region", connection.child, connection.child_region)):
-            if region is None:
-                continue
-            gap = polygon_gap(region, outlines[part])
-            if gap > 0.0:
-                raise FormatError(source, f"connections[{index}].{key}",
-                                  f"the region lies {gap:.1f} mm outside '{part}': draw it over the part "
-                                  f"(in its sketch frame), where the connector may attach")
+        missing = region_missing_part(character, connection)
+        if missing is not None:
+            key, part, gap = missing
+            raise FormatError(source, f"connections[{index}].{key}",
+                              f"the region lies {gap:.1f} mm outside '{part}': {REGION_ADVICE}")
 
 
 def _check_link(

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from chacra.errors import DesignError
+from chacra.formats.reading import REGION_ADVICE, region_missing_part
 from chacra.model import Character, Connection
 from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.feasibility import Feasibility, feasibility
@@ -89,6 +90,11 @@ def unposed_error(connection: Connection) -> DesignError:
 def check_joint(character: Character, connection: Connection, *, seed: int = 0,
                 min_transmission_deg: float = DESIGN_DEFAULTS.min_transmission) -> JointCheck:
     """The shared check of one joint (fast: connectors only, see :func:`chacra.feasibility`)."""
+    missing = region_missing_part(character, connection)
+    if missing is not None:  # nothing to attach to: said before any search, as chacra design's reader says it
+        key, part, gap = missing
+        return JointCheck(connection.parent, connection.child, "fail",
+                          f"the {key.replace('_', ' ')} lies {gap:.1f} mm outside '{part}'", REGION_ADVICE)
     if is_unposed(character, connection):
         error = unposed_error(connection)
         return JointCheck(connection.parent, connection.child, "unposed", error.reason, error.hint)
