@@ -173,6 +173,7 @@ class _Targets:
         # every body's vertices in one array, with the body of each: one pass over all of them per step
         self._owner = np.concatenate([np.full(len(local), body) for body, local in zip(self.bodies, self.local)]
                                      ) if self.bodies else np.zeros(0, dtype=int)
+        self._slot = np.repeat(np.arange(len(self.bodies)), [len(local) for local in self.local])  # its place in bodies
         local = np.vstack(self.local) if self.bodies else np.zeros((0, 2))
         self._points = local[:, 0] + 1j * local[:, 1]
         self._goals = {id(goal): self._complex(goal) for goal in (self.pose_a, self.pose_b)}
@@ -208,8 +209,7 @@ class _Targets:
         goal_points = self._goals[id(goal)] if id(goal) in self._goals else self._complex(goal)
         owner = self._owner
         placed = (positions[owner, 0] + 1j * positions[owner, 1]) + np.exp(1j * angles[owner]) * self._points
-        slot = np.repeat(np.arange(len(self.bodies)), [len(local) for local in self.local])  # each vertex's body
-        np.maximum.at(worst, slot, np.abs(placed - goal_points))
+        np.maximum.at(worst, self._slot, np.abs(placed - goal_points))
         return worst
 
 

@@ -607,10 +607,21 @@ def region_missing_part(character: Character, connection: Connection) -> tuple[s
     for key, part, region in (("parent_region", connection.parent, connection.parent_region),
                               ("child_region", connection.child, connection.child_region)):
         if region is not None:
-            gap = polygon_gap(region, character.component(part).outline)
+            gap = _gap(_key(region), _key(character.component(part).outline))
             if gap > 0.0:
                 return key, part, gap
     return None
+
+
+def _key(points: np.ndarray) -> bytes:
+    return np.ascontiguousarray(points, dtype=float).tobytes()
+
+
+@functools.lru_cache(maxsize=1024)
+def _gap(region: bytes, outline: bytes) -> float:
+    """:func:`polygon_gap` of two polygons given by their coordinates' bytes, remembered: the page's check of a
+    joint asks at every mouse move of a drag, while the outlines and regions (in their sketch frames) stay put."""
+    return polygon_gap(np.frombuffer(region).reshape(-1, 2), np.frombuffer(outline).reshape(-1, 2))
 
 
 def check_regions(character: Character, source: str) -> None:
