@@ -41,6 +41,7 @@ __all__ = [
     "MAX_STEPS",
     "MAX_SEED",
     "MAX_TEXT_LENGTH",
+    "MIN_LARGEST_PART",
     "check_steps",
     "check_seed",
     "check_count",
@@ -73,6 +74,10 @@ MAX_STEPS = 100_000
 MAX_SEED = 2**32 - 1
 #: Longest text (an id, a name, a colour) in characters.
 MAX_TEXT_LENGTH = 10_000
+#: Smallest size (mm) of a character's largest part: below it the lengths are surely not in millimetres (a
+#: figure drawn in metres, say). It is a limit of the input, not of the pins: a part this small holds no two
+#: holes of any pin, and chacra's characters have parts of 20 to 300 mm.
+MIN_LARGEST_PART = 5.0
 
 
 def check_count(count: int, limit: int, what: str, source: str, path: str) -> None:

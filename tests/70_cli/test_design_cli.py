@@ -303,6 +303,37 @@ def test_a_region_off_its_part_exits_2_naming_the_field_and_writes_nothing(tmp_p
     assert not (tmp_path / "off.mechanism.json").exists()
 
 
+def test_a_character_drawn_in_metres_exits_2_saying_lengths_are_millimetres(tmp_path, capsys, monkeypatch):
+    """Every length a thousand times too small: not a design failure to blame on a joint, but the units."""
+    monkeypatch.chdir(tmp_path)
+    character = slide_away()
+    metres = dataclasses.replace(character, components=tuple(
+        dataclasses.replace(c, outline=c.outline / 1000.0) for c in character.components))
+    metres = dataclasses.replace(metres, connections=tuple(
+        Connection(c.parent, c.child) for c in character.connections))
+    metres.save("metres.chacra.json")
+    code, out, err = cli(["design", "metres.chacra.json", "-o", "metres.mechanism.json"], capsys)
+    assert code == 2 and out == ""
+    largest = max(character.components, key=lambda c: np.ptp(c.outline, axis=0).max())
+    size = np.ptp(largest.outline, axis=0).max() / 1000.0
+    assert err.splitlines() == [f"error: metres.chacra.json: components: the largest part, '{largest.id}', is only "
+                                f"{size:.2g} mm across: lengths are in millimetres (parts are usually 20 to 300 mm "
+                                f"across); scale the drawing up (if it was drawn in metres, multiply every coordinate "
+                                f"by 1000)"]
+    assert not (tmp_path / "metres.mechanism.json").exists()
+
+
+def test_a_small_part_in_a_character_of_ordinary_size_is_not_refused_for_its_units():
+    from chacra.formats import check_size
+    from chacra.limits import MIN_LARGEST_PART
+
+    character = slide_away()
+    check_size(character, "x.chacra.json")  # no error
+    tiny = dataclasses.replace(character.components[1], outline=np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0]]))
+    check_size(dataclasses.replace(character, components=(character.components[0], tiny)), "x.chacra.json")
+    assert MIN_LARGEST_PART == 5.0
+
+
 def test_the_python_api_names_a_region_off_its_part():
     """chacra.design is given no file: the shared check of the joint names the region and what to do."""
     with pytest.raises(DesignError) as error:

@@ -129,6 +129,23 @@ def test_verify_wrong_pose_b_exits_1(folder, capsys, monkeypatch):
     assert "pose B is not reached" in out
 
 
+def test_verify_dynamics_without_mujoco_says_so_before_any_report(folder, capsys, monkeypatch):
+    monkeypatch.chdir(folder)
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # an install that lost it: import mujoco fails
+    code, out, err = cli(["verify", MECHANISM, "--dynamics"], capsys)
+    assert code == 1 and out == ""
+    assert err == "error: verify --dynamics needs MuJoCo, which chacra installs: pip install mujoco\n"
+
+
+def test_mujoco_is_a_dependency_of_chacra_itself():
+    # a design drives a floppy design's alternatives in MuJoCo: without it, what is designed would depend on
+    # whether the test extra was installed
+    import tomllib
+
+    project = tomllib.loads((Path(__file__).parents[2] / "pyproject.toml").read_text())["project"]
+    assert any(d.startswith("mujoco") for d in project["dependencies"])
+
+
 # ------------------------------------------------------------ invalid files
 
 

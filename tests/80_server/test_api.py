@@ -150,6 +150,12 @@ def test_build_refuses_unconnected_and_unbuildable_characters(client, two_parts,
                           "connections[0].child_region: the region lies 40.0 mm outside 'arm': draw it over the part "
                           "(in its sketch frame), where the connector may attach")
     assert body["kind"] == "format" and body["path"] == "connections[0].child_region"
+    metres = two_parts()  # drawn in metres: the units, not a joint, are to blame
+    for component in metres["components"]:
+        component["outline"] = [[x / 1000.0, y / 1000.0] for x, y in component["outline"]]
+    body = one_line_error(client.post("/api/build", json={"document": metres}), 400,
+                          "components: the largest part, ")
+    assert "lengths are in millimetres" in body["error"] and body["kind"] == "format"
     single = two_parts()
     single["components"], single["connections"], single["poses"] = single["components"][:1], [], {"a": {}, "b": {}}
     one_line_error(client.post("/api/build", json={"document": single}), 400, "nothing moves yet")

@@ -22,7 +22,7 @@ from chacra.geometry import polygon_area
 from chacra.kinematics import Kinematics
 from chacra.model import Character, Mechanism
 
-__all__ = ["DynamicsReport", "verify_dynamics"]
+__all__ = ["DynamicsReport", "require_mujoco", "verify_dynamics"]
 
 _METRE = 0.001  # the model is in metres
 _DENSITY = 600.0  # kg / m^3, plywood
@@ -148,6 +148,21 @@ def _model_xml(mechanism: Mechanism, bars_as_cut: bool = False) -> str:
             f'<actuator><position name="motor" joint="{mechanism.motor}" kp="20" kv="0.5"/></actuator></mujoco>')
 
 
+def require_mujoco():
+    """The ``mujoco`` module (a dependency of chacra; a broken install gets this one-line message instead).
+
+    Raises
+    ------
+    ChacraError
+        When MuJoCo cannot be imported.
+    """
+    try:
+        import mujoco
+    except ImportError as error:  # pragma: no cover - depends on the environment
+        raise ChacraError("verify --dynamics needs MuJoCo, which chacra installs: pip install mujoco") from error
+    return mujoco
+
+
 def verify_dynamics(mechanism: Mechanism, character: Character | None = None, *, turns: float = 1.0,
                     samples: int = 240, bars_as_cut: bool = False) -> DynamicsReport:
     """Drive the mechanism in MuJoCo one full revolution and compare it with the kinematic motion.
@@ -161,10 +176,7 @@ def verify_dynamics(mechanism: Mechanism, character: Character | None = None, *,
     ChacraError
         When MuJoCo is not installed, or the mechanism's motor joint is not a hinge of the tree.
     """
-    try:
-        import mujoco
-    except ImportError as error:  # pragma: no cover - depends on the environment
-        raise ChacraError("verify --dynamics needs MuJoCo: pip install mujoco") from error
+    mujoco = require_mujoco()
     from chacra.analysis.verify import verify
 
     kinematic = verify(mechanism, character)

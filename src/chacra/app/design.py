@@ -17,7 +17,7 @@ from chacra.fabrication import FabricationSettings
 from chacra.fabrication.check import FabricationCheck, check_plan
 from chacra.fabrication.errors import UnbuildableError
 from chacra.fabrication.plan import plan_fabrication
-from chacra.formats import check_regions, load_character
+from chacra.formats import check_designable, load_character
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.limits import MAX_SEED, check_seed
 from chacra.model import Character, Mechanism
@@ -224,7 +224,7 @@ def design_file(character_path: str | Path, mechanism_path: str | Path,
     ``keywords`` are those of :func:`design`.
     """
     character = load_character(character_path)
-    check_regions(character, str(character_path))
+    check_designable(character, str(character_path))
     mechanism, report, check = design_checked(character, **keywords)
     Path(mechanism_path).parent.mkdir(parents=True, exist_ok=True)  # only once there is a design to write
     mechanism.save(mechanism_path)

@@ -28,7 +28,7 @@ from chacra.app.design import design_checked
 from chacra.errors import ChacraError, DesignError, KinematicsError
 from chacra.fabrication.check import FabricationCheck
 from chacra.fabrication.errors import UnbuildableError
-from chacra.formats import check_regions
+from chacra.formats import check_designable
 from chacra.formats.files import load_character
 from chacra.hardware import DEFAULT_HARDWARE, Hardware
 from chacra.model import Character, Mechanism
@@ -209,7 +209,7 @@ def _over_budget(character: Character, tried: list[Candidate], max_torque: float
 def design_steered_to_file(character_path: str | Path, mechanism_path: str | Path, **options) -> SteeredDesign:
     """:func:`design_steered` of a character file, written to ``mechanism_path`` (nothing written on failure)."""
     character = load_character(character_path)
-    check_regions(character, str(character_path))
+    check_designable(character, str(character_path))
     result = design_steered(character, **options)
     result.mechanism.save(mechanism_path)
     return result

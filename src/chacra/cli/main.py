@@ -160,6 +160,7 @@ def _simulate(arguments) -> int:
 
 def _verify(arguments) -> int:
     from chacra.app.export import check_mechanism
+    from chacra.analysis.dynamics import require_mujoco
     from chacra.app.jobs import unrelated_character, verify_dynamics_mechanism, verify_mechanism
     from chacra.fabrication.settings import FabricationSettings
     from chacra.formats.files import load_character, load_mechanism
@@ -173,6 +174,8 @@ def _verify(arguments) -> int:
         raise FormatError(arguments.character, "", f"not the character of {arguments.mechanism}: {mixed_up}")
     fill_hardware(arguments, mechanism.hardware)
     hardware = hardware_from_arguments(arguments)  # checked before the work, like design's
+    if arguments.dynamics:
+        require_mujoco()  # before the report, not after it
     report = verify_mechanism(mechanism, character, steps=arguments.steps, out_of_phase=arguments.out_of_phase)
     print(report.describe(Path(arguments.mechanism).name))
     ok = report.ok

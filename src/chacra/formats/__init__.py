@@ -17,7 +17,9 @@ from chacra.formats.files import (
 )
 from chacra.formats.reading import (
     parse_any_document,
+    check_designable,
     check_regions,
+    check_size,
     parse_character,
     parse_document,
     parse_mechanism,
@@ -27,7 +29,9 @@ from chacra.formats.schemas import schema, shipped_schema, write_schema_files
 from chacra.formats.writing import character_to_json, mechanism_to_json, motion_to_json, to_json
 
 __all__ = [
+    "check_designable",
     "check_regions",
+    "check_size",
     "parse_character",
     "parse_mechanism",
     "parse_motion",

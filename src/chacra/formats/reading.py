@@ -66,13 +66,14 @@ from chacra.limits import (
     MAX_STEPS,
     MAX_TEXT_LENGTH,
     MAX_TOTAL_VERTICES,
+    MIN_LARGEST_PART,
     check_count,
     text_problem,
 )
 from chacra.model import Body, Character, Component, Connection, GearPair, Joint, Mechanism, Motion
 from chacra.tolerances import ROOT_POSE_TOLERANCE
 
-__all__ = ["REGION_ADVICE", "check_regions", "region_missing_part", "parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
+__all__ = ["REGION_ADVICE", "check_designable", "check_regions", "check_size", "region_missing_part", "parse_character", "parse_mechanism", "parse_motion", "parse_document", "parse_any_document"]
 
 #: Longest rendering of an offending value inside a message.
 _SHOWN_LENGTH = 40
@@ -641,6 +642,36 @@ def check_regions(character: Character, source: str) -> None:
             key, part, gap = missing
             raise FormatError(source, f"connections[{index}].{key}",
                               f"the region lies {gap:.1f} mm outside '{part}': {REGION_ADVICE}")
+
+
+def check_size(character: Character, source: str) -> None:
+    """Refuse a character whose largest part is smaller than :data:`chacra.limits.MIN_LARGEST_PART`: its
+    lengths are surely not millimetres (drawn in metres, as a rule), and no design could say why itself.
+
+    Raises
+    ------
+    FormatError
+        Naming the largest part and its size, and what to do.
+    """
+    sizes = [(float(np.ptp(c.outline, axis=0).max()), c.id) for c in character.components if len(c.outline)]
+    size, part = max(sizes, default=(math.inf, ""))
+    if size < MIN_LARGEST_PART:
+        raise FormatError(source, "components",
+                          f"the largest part, '{part}', is only {size:.2g} mm across: lengths are in millimetres "
+                          f"(parts are usually 20 to 300 mm across); scale the drawing up (if it was drawn in "
+                          f"metres, multiply every coordinate by 1000)")
+
+
+def check_designable(character: Character, source: str) -> None:
+    """What a design refuses in the input before any search: a character too small to be in millimetres
+    (:func:`check_size`), a region that misses its part (:func:`check_regions`).
+
+    Raises
+    ------
+    FormatError
+    """
+    check_size(character, source)
+    check_regions(character, source)
 
 
 def _check_link(

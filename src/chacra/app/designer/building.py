@@ -15,7 +15,7 @@ from chacra.app.analysis import analyze
 from chacra.app.design import design_with_report
 from chacra.app.designer.documents import checked_draft
 from chacra.app.designer.drafts import EXTENSION
-from chacra.formats import check_regions
+from chacra.formats import check_designable
 from chacra.app.designer.options import check_together, defaults, design_keywords, read_options
 from chacra.errors import FormatError, KinematicsError
 from chacra.fabrication.plan import plan_fabrication
@@ -456,7 +456,7 @@ def build(document: dict[str, Any] | bytes | str, source: str = "<document>",
                           "connect each part to the character or delete it")
     if not draft.character.connections:
         raise FormatError(source, "connections", "nothing moves yet: draw a second part and connect it to the root")
-    check_regions(draft.character, source)
+    check_designable(draft.character, source)
     check_together(options.values)
     keywords = options.keywords()
     # the fabrication is laid out once: its plan gives the mechanism ready to cut (layers, physical outlines)
