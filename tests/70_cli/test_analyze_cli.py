@@ -109,14 +109,16 @@ def test_a_missing_file_exits_2(tmp_path, capsys):
 def test_a_mechanism_that_locks_exits_1(files, capsys):
     code, out, err = cli(["analyze", files["locks"]], capsys)
     assert code == 1 and out == ""
-    assert err.splitlines() == ["error: the mechanism locks at motor angle 52.41 degrees (rocker, coupler cannot follow)"]
+    assert err.splitlines() == ["error: locks.mechanism.json: the mechanism locks at motor angle 52.41 degrees (rocker, "
+                                "coupler cannot follow); chacra verify locks.mechanism.json lists what is wrong with it"]
 
 
 def test_a_mechanism_that_cannot_move_exits_1(files, capsys):
     code, _, err = cli(["analyze", files["braced"], "--json"], capsys)
     assert code == 1
-    assert err.splitlines() == [("error: the mechanism has 0 degrees of freedom, not 1: its constraints leave the "
-                                 "motor no room to turn")]
+    assert err.splitlines() == [("error: braced.mechanism.json: the mechanism has 0 degrees of freedom, not 1: its "
+                                 "constraints leave the motor no room to turn; chacra verify braced.mechanism.json "
+                                 "lists what is wrong with it")]
 
 
 def test_friction_that_locks_exits_1(files, capsys):

@@ -146,6 +146,17 @@ def test_mujoco_is_a_dependency_of_chacra_itself():
     assert any(d.startswith("mujoco") for d in project["dependencies"])
 
 
+@pytest.mark.parametrize("command", [["simulate", "-o", "out"], ["export", "-o", "cut"], ["analyze"]])
+def test_a_mechanism_that_cannot_turn_is_named_with_what_to_run(folder, capsys, monkeypatch, command):
+    monkeypatch.chdir(folder)
+    write_mechanism(folder, "locks.mechanism.json", four_bar(40.0, 30.0, 45.0, 50.0, input_deg=60.0))
+    code, out, err = cli([command[0], "locks.mechanism.json", *command[1:]], capsys)
+    assert code == 1
+    assert err.startswith("error: locks.mechanism.json: the mechanism locks at motor angle 52.41 degrees")
+    assert err.endswith("; chacra verify locks.mechanism.json lists what is wrong with it\n")
+    assert err.count("\n") == 1
+
+
 # ------------------------------------------------------------ invalid files
 
 
@@ -545,8 +556,9 @@ def test_simulate_undetermined_mechanism_exits_1(folder, capsys, monkeypatch):
     result = Captured(*cli(["simulate", "loose.mechanism.json", "-o", "loose"], capsys))
     assert result.returncode == 1
     assert_one_error_line(result, "degrees of freedom")
-    assert result.stderr == ("error: the mechanism has 3 degrees of freedom, not 1: the motor does not determine "
-                             "every body; free to move: C2, L12\n")
+    assert result.stderr == ("error: loose.mechanism.json: the mechanism has 3 degrees of freedom, not 1: the motor "
+                             "does not determine every body; free to move: C2, L12; chacra verify loose.mechanism.json "
+                             "lists what is wrong with it\n")
     assert not (folder / "loose.motion.json").exists()
     code, out, err = cli(["verify", "loose.mechanism.json"], capsys)
     assert code == 1 and err == ""
@@ -613,7 +625,8 @@ def test_valid_mechanism_that_fails_exits_1(folder, capsys, monkeypatch, case):
         assert err.startswith("warning: singular configuration at motor angle ")  # ... with a warning
         assert err.rstrip().endswith("; run chacra verify for the report")
     else:
-        assert (code, out, err) == (1, "", f"error: {simulate_error}\n")
+        assert (code, out, err) == (1, "", f"error: {name}: {simulate_error}; chacra verify {name} lists what is "
+                                           f"wrong with it\n")
         assert files_in(folder) == before
 
 

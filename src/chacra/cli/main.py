@@ -19,7 +19,7 @@ from pathlib import Path
 from chacra.cli import analyze as analyze_command
 from chacra.cli import export as export_command
 from chacra.cli import serve as serve_command
-from chacra.errors import ChacraError, FormatError
+from chacra.errors import ChacraError, DegreesOfFreedomError, FormatError, LockError, OpenJointsError
 from chacra.limits import MAX_SEED, MAX_STEPS
 from chacra.cli.printing import print_design
 from chacra.cli.values import number, whole
@@ -414,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
     for stream in (sys.stdout, sys.stderr):  # a name that is not UTF-8 is shown escaped, not fatal
         with contextlib.suppress(AttributeError, ValueError, TypeError):
             stream.reconfigure(errors="backslashreplace")
-    command = "chacra"
+    command, arguments = "chacra", None
     try:
         arguments = build_parser().parse_args(argv)
         command = arguments.command
@@ -428,6 +428,16 @@ def main(argv: list[str] | None = None) -> int:
     except FormatError as error:
         print(f"error: {error}{_next_step(error)}", file=sys.stderr)
         return EXIT_INVALID
+    except (LockError, OpenJointsError, DegreesOfFreedomError) as error:  # a mechanism file that cannot move
+        # (changed by hand, as a rule): name it, and what tells the rest
+        source = getattr(arguments, "mechanism", None) if arguments is not None else None
+        if source is None:
+            print(f"error: {error}", file=sys.stderr)
+        else:
+            name = Path(source).name
+            hint = f"; chacra verify {name} lists what is wrong with it" if command != "verify" else ""
+            print(f"error: {name}: {error}{hint}", file=sys.stderr)
+        return EXIT_FAILED
     except ChacraError as error:
         print(f"error: {error}", file=sys.stderr)
         return EXIT_FAILED
