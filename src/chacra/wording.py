@@ -1,4 +1,5 @@
-"""How each design option is called where a person meets it: on the command line or in the designer.
+"""How each design option (and posing a part) is called where a person meets it: on the command line or in the
+designer.
 
 A message that gives advice names options by key in braces (``"raise {alpha}
 (now 25)"``); :func:`phrase` fills them in for one audience, so the command
@@ -32,6 +33,9 @@ OPTION_WORDS: dict[str, tuple[str, str]] = {
     "max_torque": ("--max-torque", "the torque budget in Build options"),
     "out_of_phase": ("--out-of-phase", "the out-of-phase limbs in Build options"),
     "steps": ("--steps", "the number of steps"),
+    # not options, but how a part is posed: in the file's poses, or by hand on the page
+    "move_part": ("give", "drag"),
+    "in_pose_b": ("a place in poses.b other than its place in poses.a", "(or turn its handle) in pose B"),
 }
 
 

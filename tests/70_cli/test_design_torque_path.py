@@ -41,7 +41,8 @@ def test_a_joint_not_posed_is_refused_by_the_pre_check(tmp_path, capsys):
     code, out, err = cli(["design", tmp_path / "unposed.chacra.json", "-o", output, "--max-torque", "100"], capsys)
     assert code == 1 and out == ""
     assert err.splitlines() == ["error: connection a -> b: not posed yet: b does not move relative to a between "
-                                "pose a and pose b; drag b (or turn its handle) in pose B: every joint must move"]
+                                "pose a and pose b; give b a place in poses.b other than its place in poses.a: every joint "
+                                "must move"]
     assert not output.exists()
 
 

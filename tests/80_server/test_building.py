@@ -172,8 +172,8 @@ def test_chacra_design_refuses_the_unposed_joint_with_exit_1(tmp_path, capsys):
     out = capsys.readouterr()
     assert code == 1
     assert out.err.strip().endswith("connection fore -> hand: not posed yet: hand does not move relative to fore "
-                                    "between pose a and pose b; drag hand (or turn its handle) in pose B: every "
-                                    "joint must move")
+                                    "between pose a and pose b; give hand a place in poses.b other than its place "
+                                    "in poses.a: every joint must move")  # the file's terms, not the page's
     assert not (tmp_path / "arm.mechanism.json").exists()
 
 

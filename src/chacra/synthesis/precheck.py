@@ -37,7 +37,7 @@ __all__ = [
 UNPOSED_MM = 1e-3
 
 _UNPOSED_REASON = "not posed yet: {child} does not move relative to {parent} between pose a and pose b"
-_UNPOSED_HINT = "drag {child} (or turn its handle) in pose B: every joint must move"
+_UNPOSED_HINT = "{{move_part}} {child} {{in_pose_b}}: every joint must move"  # (chacra.wording)
 
 
 @dataclass(frozen=True)
