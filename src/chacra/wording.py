@@ -9,9 +9,18 @@ line and the page give the same advice, each in its own terms.
 'raise --alpha (now 25)'
 >>> phrase("raise {alpha} (now 25)", "page")
 'raise the safety angle in Build options (now 25)'
+
+An option given a value is written ``{key=value}``:
+
+>>> phrase("holes of 3.1 mm ({hole=3.1}) halve the play", "cli")
+'holes of 3.1 mm (--hole 3.1) halve the play'
+>>> phrase("holes of 3.1 mm ({hole=3.1}) halve the play", "page")
+'holes of 3.1 mm (the hole size in Build options set to 3.1) halve the play'
 """
 
 from __future__ import annotations
+
+import re
 
 __all__ = ["AUDIENCES", "OPTION_WORDS", "phrase"]
 
@@ -47,7 +56,17 @@ def phrase(template: str, audience: str = "cli") -> str:
     if audience not in AUDIENCES:
         raise ValueError(f"audience: must be one of {', '.join(AUDIENCES)}, got {audience!r}")
     column = AUDIENCES.index(audience)
-    text = template
+
+    def valued(match: re.Match) -> str:
+        words = OPTION_WORDS.get(match.group(1))
+        if words is None:
+            return match.group(0)
+        return f"{words[0]} {match.group(2)}" if column == 0 else f"{words[1]} set to {match.group(2)}"
+
+    text = _VALUED.sub(valued, template)
     for key, words in OPTION_WORDS.items():
         text = text.replace("{" + key + "}", words[column])
     return text
+
+
+_VALUED = re.compile(r"\{(\w+)=([^{}]+)\}")  # {hole=3.1}

@@ -124,7 +124,7 @@ def test_a_part_that_sits_visibly_off_its_pose_is_warned_of(designed):
     assert part.turn_deg == pytest.approx(4.0, abs=0.01)  # its own turn: a part turning little can still sit off
     assert analysis.play_warning() == (
         "at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins (at worst, with 0.1 mm "
-        "of clearance per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm ({hole} 3.1) "
+        "of clearance per pin): it looks loose and falls short of the motion drawn; holes of 3.1 mm ({hole=3.1}) "
         "halve the play")
     tighter = chacra.analyze(designed["dragon-neck"], hole=3.1)
     assert tighter.most_range_lost.range_lost_deg == pytest.approx(part.range_lost_deg / 2, rel=1e-3)

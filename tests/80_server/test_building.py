@@ -212,7 +212,7 @@ def test_a_part_loose_enough_to_see_is_a_warning_of_the_report_in_page_words(cli
     analysis = analyze(parse_mechanism_document(result["mechanism"], "<mechanism>"))
     motor = result["report"]["motor"]
     assert motor["play_warning"] == page_words(analysis.play_warning())
-    assert "holes of 3.1 mm (the hole size in Build options 3.1)" in motor["play_warning"]
+    assert "holes of 3.1 mm (the hole size in Build options set to 3.1)" in motor["play_warning"]
     assert "--" not in motor["play_warning"]
     torque = [item for item in result["report"]["items"] if item["kind"] == "torque"]
     assert len(torque) == 1 and torque[0]["severity"] == "warning" and torque[0]["parts"] == ["neck4"]

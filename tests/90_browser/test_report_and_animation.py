@@ -35,7 +35,7 @@ def test_the_report_lists_every_warning_of_the_command_line(tab, tmp_path):
     tab.page.locator("#motor-card").scroll_into_view_if_needed()
     loose = tab.page.inner_text("#play-warning")
     assert loose.startswith("at pose B neck4 may sit up to 11 degrees off its pose through the play of the pins")
-    assert "holes of 3.1 mm (the hole size in Build options 3.1) halve the play" in loose
+    assert "holes of 3.1 mm (the hole size in Build options set to 3.1) halve the play" in loose
     tab.shot("13-4-play-warning")
 
     # a row shows its parts on the canvas, everything else dimmed

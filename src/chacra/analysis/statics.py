@@ -241,7 +241,7 @@ class Analysis:
         tighter = round(settings.pin + (settings.hole - settings.pin) / 2, 3)
         # laser-cut holes hold about a tenth of a millimetre: a tighter fit than that is no advice (and a larger
         # safety angle is none either: it stiffens one rocker and may loosen the chain)
-        fix = (f"holes of {tighter:g} mm ({{hole}} {tighter:g}) halve the play" if tighter - settings.pin >= 0.1 - 1e-9
+        fix = (f"holes of {tighter:g} mm ({{hole={tighter:g}}}) halve the play" if tighter - settings.pin >= 0.1 - 1e-9
                else "the parts drawn larger (longer arms) play less")
         return (f"at pose B {part.body} may sit up to {part.range_lost_deg:.0f} degrees off its pose through the play "
                 f"of the pins (at worst, with {self.clearance_mm:g} mm of clearance per pin): it looks loose and "
