@@ -30,12 +30,12 @@ from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.batches import ranked_batches
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import CHUNK_ROWS, circle_meet, elided, meet_rotor, side_of
+from chacra.synthesis.dyads import CHUNK_ROWS, elided, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
 from chacra.synthesis.regions import DEFAULT_REACH, connection_regions
-from chacra.synthesis.trimmers import crank_directions, offset_bounds, trimmer_lengths
+from chacra.synthesis.trimmers import crank_directions, offset_bounds, offset_bounds_toward, trimmer_lengths
 
 __all__ = ["DesignOptions", "Placement", "Rocker", "Structure", "synthesize"]
 
@@ -305,14 +305,15 @@ def _lever_points(outline: np.ndarray, tip: complex, reach: float) -> np.ndarray
 
 def _attach_points(character: Character, connector: Connector, frame_a: Frame, frame_b: Frame,
                    holes: list[complex], lever_reach: float | None = None,
-                   polygon: shapely.Polygon | None = None, samples: np.ndarray | None = None) -> AttachPoints:
+                   polygon: shapely.Polygon | None = None, samples: np.ndarray | None = None,
+                   longest: float | None = None) -> AttachPoints:
     """Candidate points for bar L, each with how far it is from the rotor's other holes.
 
     Anywhere on the child for a pin (its other holes: the pin and the pins to its own children,
     ``holes``, child frame); with ``lever_reach``, only points beyond its outline at about that
     distance from the pin (a lever). For two bars, along the first bar (at its tip or as a lever).
-    ``polygon`` and ``samples`` (the outline's :data:`_ATTACH_SAMPLES` regular samples), when given, are the
-    caller's, made once.
+    ``polygon``, ``samples`` (the outline's :data:`_ATTACH_SAMPLES` regular samples) and ``longest``
+    (:func:`_longest_lever` of the outline), when given, are the caller's, made once.
     """
     if connector.kind == "pin":
         outline = character.component(connector.child).outline
@@ -322,7 +323,7 @@ def _attach_points(character: Character, connector: Connector, frame_a: Frame, f
         else:
             points = _lever_points(outline, connector.tip, lever_reach)
             lever = _outside(outline, points, polygon)
-            usable = (lever > 0) & (lever <= _longest_lever(outline))
+            usable = (lever > 0) & (lever <= (_longest_lever(outline) if longest is None else longest))
             points, lever = points[usable], lever[usable]
         clearance = np.minimum(np.abs(points - connector.tip), _nearest(points, holes))
         return AttachPoints(apply(frame_a, points), apply(frame_b, points), points, clearance, lever)
@@ -349,47 +350,42 @@ def _offset_bounds_of(point_sets: list[AttachPoints], o: complex, rocker_a: comp
     return [(low[first:last], high[first:last], finite[first:last]) for first, last in zip([0] + ends[:-1], ends)]
 
 
-class _Grid:
-    """Elements of arrays over a grid of candidates (k, n), or of one value per point (n,), at flat positions."""
-
-    def __init__(self, shape: tuple[int, int]) -> None:
-        self.shape = shape
-
-    def __call__(self, values: np.ndarray, positions: np.ndarray) -> np.ndarray:
-        if values.ndim == 1:  # one value per point (n,)
-            return values[positions % self.shape[1]]
-        return values.ravel()[positions]
-
-
-@dataclass(frozen=True, eq=False)
 class _ArmGrid:
-    """Arm K's candidates for a connector: each array (k, n), offset j of K from bar M and attach point i.
+    """Arm K's candidates for a connector: a block (k, n) of a stage's arrays, offset j of K from bar M and
+    attach point i (rows ``rows`` and columns ``columns`` of each array of ``arrays``, by name).
 
     ``gamma`` is the offset, ``turn`` K's turn from bar M (half a turn more where K's length comes out
     negative, ``flip``; ``sign`` -1 there), ``size`` K's length, ``direction_b`` K's direction in pose b
     before the flip, ``end_a`` K's end in pose a, ``coupler`` bar L, ``shortest`` the shortest of K, L,
     the point's clearance and K's end from bar M's far hole; ``keep`` where K is finite and between 1 mm and
     twice the character's extent, ``fits`` where L is longer than 1 mm.
+
+    The block's elements are read where they are, without views of every array (:meth:`view` of one array,
+    :meth:`at` of the candidates at some flat positions of the block: those of the block's ``ravel()``).
     """
 
-    gamma: np.ndarray
-    direction_b: np.ndarray
-    turn: np.ndarray
-    size: np.ndarray
-    flip: np.ndarray
-    sign: np.ndarray
-    end_a: np.ndarray
-    coupler: np.ndarray
-    shortest: np.ndarray
-    keep: np.ndarray
-    fits: np.ndarray
+    __slots__ = ("arrays", "rows", "columns", "shape", "width", "first")
 
-    def part(self, offsets: slice, points: slice) -> _ArmGrid:
-        """The candidates of some offsets and points (views)."""
-        return _ArmGrid(*(getattr(self, name)[offsets, points] for name in _ARM_GRID_FIELDS))
+    def __init__(self, arrays: dict[str, np.ndarray], rows: slice, columns: slice) -> None:
+        self.arrays, self.rows, self.columns = arrays, rows, columns
+        height, width = arrays["keep"].shape
+        first_row, last_row, _ = rows.indices(height)
+        first_column, last_column, _ = columns.indices(width)
+        self.shape = (last_row - first_row, last_column - first_column)
+        self.width, self.first = width, first_row * width + first_column
 
+    def view(self, name: str) -> np.ndarray:
+        """The block of one array (k, n), a view."""
+        return self.arrays[name][self.rows, self.columns]
 
-_ARM_GRID_FIELDS = tuple(f.name for f in dataclasses.fields(_ArmGrid))  # in the constructor's order
+    def locate(self, positions: np.ndarray) -> np.ndarray:
+        """Where the block's flat positions (its ``ravel()`` order) are in the whole (contiguous) arrays."""
+        columns = self.shape[1]
+        return self.first + (positions // columns) * self.width + positions % columns
+
+    def at(self, name: str, located: np.ndarray) -> np.ndarray:
+        """The values of one array at positions from :meth:`locate`: ``view(name).ravel()[positions]``."""
+        return self.arrays[name].ravel()[located]
 
 
 def _stages(reach: float | None) -> tuple[int, ...]:
@@ -481,8 +477,12 @@ def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, co
     return (steps > 0).all(axis=1) | (steps < 0).all(axis=1)
 
 
+#: the ratios ``r`` of :func:`_geared_pivots`
+_GEARED_RATIOS = np.concatenate([np.geomspace(0.3, 0.88, 8), np.geomspace(1.14, 3.3, 8)])
+
+
 def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarray, motor_b: float,
-                   motor_pivot: complex, clearance: float):
+                   motor_pivot: complex, clearance: float, polygon: shapely.Polygon | None = None):
     """Crank pivots on the root from which a crank reaches pose b at motor angle ``motor_b``.
 
     A crank stretched toward ``x`` in one pose and folded away in the other turns by
@@ -494,7 +494,7 @@ def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarr
     -------
     pivots : complex array (n,), attach index (n,), turn (n,)
     """
-    ratios = np.concatenate([np.geomspace(0.3, 0.88, 8), np.geomspace(1.14, 3.3, 8)])
+    ratios = _GEARED_RATIOS
     found = []
     for turn in (1.0, -1.0):
         counter_clockwise = motor_b if turn > 0 else 2 * math.pi - motor_b
@@ -506,7 +506,7 @@ def _geared_pivots(outline: np.ndarray, attach_a: np.ndarray, attach_b: np.ndarr
     pivots = np.concatenate([f[0] for f in found])
     which = np.concatenate([f[1] for f in found])
     turn = np.concatenate([f[2] for f in found])
-    inside = shapely.contains_xy(shapely.Polygon(outline), pivots.real, pivots.imag)
+    inside = shapely.contains_xy(shapely.Polygon(outline) if polygon is None else polygon, pivots.real, pivots.imag)
     inside &= np.abs(pivots - motor_pivot) >= clearance
     return pivots[inside], which[inside], turn[inside]
 
@@ -563,6 +563,38 @@ def _lever_penalty(lever: np.ndarray, shortest: np.ndarray, minimum: float) -> n
     comfortable = _COMFORTABLE * minimum
     beyond_need = np.minimum(shortest, comfortable) - np.minimum(shortest, _SATISFIED * minimum)
     return np.where(lever > 0, 2.0 + 4.0 * beyond_need / comfortable + _LEVER_PER_MM * lever, 0.0)
+
+
+def _ranked_pairs(order: np.ndarray, value: np.ndarray, columns: int, chunk: int = 32):
+    """The (row, column) pairs of ``value`` (2-d) at the flat positions ``order``, in that order, up to the first
+    value that is not finite: what a loop over ``order`` testing ``np.isfinite(value[i, j])`` visits, a chunk
+    of positions converted at a time (a search stops after a few)."""
+    flat_values = value.ravel()
+    for first in range(0, len(order), chunk):
+        positions = order[first: first + chunk]
+        for position, usable in zip(positions.tolist(), np.isfinite(flat_values[positions]).tolist()):
+            if not usable:
+                return
+            yield divmod(position, columns)
+
+
+def _meeting_of(first_centre: np.ndarray, first_radius: float, second_centre: complex, second_radius: float,
+                branch) -> tuple[np.ndarray, bool, float]:
+    """:func:`chacra.synthesis.dyads.circle_meet` of a path of first centres (complex (S,)) and one second centre,
+    with what a rocker asks of it: the meeting points (the same numbers), whether the circles meet at every
+    sample (``height_squared.min() > 0``) and the smallest sine (``finite(sine, nan=0).min()``; NaN where they
+    never meet counts 0), without making the arrays finite first: the same verdicts (a NaN squared height fails
+    both tests; the sines are >= 0 or NaN, and infinities clip to 1 either way)."""
+    span = second_centre - first_centre
+    span_squared = np.abs(span) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        along = 0.5 + 0.5 * (first_radius ** 2 - second_radius ** 2) / span_squared
+        height_squared = first_radius ** 2 / span_squared - along ** 2
+        height = np.sqrt(np.maximum(height_squared, 0.0))
+        meeting = first_centre + span * (along + 1j * branch * height)
+        sine = span_squared * height / (first_radius * second_radius)
+    least = float(sine.min())
+    return meeting, bool((height_squared > 0).all()), (0.0 if least != least else least)
 
 
 def _poles(character: Character) -> dict[str, list[complex]]:
@@ -627,6 +659,7 @@ class _Designer:
         self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
         self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
         self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
+        self.lever_limits: dict[str, float] = {}  # see longest_lever
         self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
         self.pole_cache: dict[str, complex] = {}  # see pole
         self.toward_cache: dict[tuple, tuple] = {}  # see toward
@@ -653,20 +686,31 @@ class _Designer:
             found = (connector, _attach_points(self.character, connector, frame_a, frame_b,
                                                self.holes[connection.child], reach,
                                                self.polygon(connection.child),
-                                               self.samples(connection.child, _ATTACH_SAMPLES)))
+                                               self.samples(connection.child, _ATTACH_SAMPLES),
+                                               self.longest_lever(connection.child)))
             self.attach_cache[key] = found
         return found[1]
 
     def toward(self, points: AttachPoints, o: complex):
-        """The attach points less the rocker's pivot ``o`` in both poses (n,), and the difference of their
-        squared lengths (n,): what every offset of arm K shares, computed once per points and pivot."""
+        """The attach points less the rocker's pivot ``o`` in both poses (n,), the difference of their
+        squared lengths (n,) and their lengths (n,): what every offset of arm K shares, computed once per points
+        and pivot."""
         key = (id(points), o)
         found = self.toward_cache.get(key)
         if found is None or found[0] is not points:
             v_a, v_b = points.attach_a - o, points.attach_b - o
-            found = (points, (v_a, v_b, np.abs(v_a) ** 2 - np.abs(v_b) ** 2))
+            distance_a, distance_b = np.abs(v_a), np.abs(v_b)
+            found = (points, (v_a, v_b, distance_a ** 2 - distance_b ** 2, distance_a, distance_b))
             self.toward_cache[key] = found
         return found[1]
+
+    def towards(self, point_sets: list[AttachPoints], o: complex) -> tuple[np.ndarray, ...]:
+        """:meth:`toward` of several sets of attach points, concatenated: (v_a, v_b, numerator, distance_a,
+        distance_b), each (n,) for the n points of all sets (element by element each set's values)."""
+        found = [self.toward(points, o) for points in point_sets]
+        if len(found) == 1:
+            return found[0]
+        return tuple(np.concatenate([t[i] for t in found]) for i in range(5))
 
     def relative_frames(self, connection: Connection) -> tuple[Frame, Frame]:
         """:func:`relative_frames` of a connection (the child in the parent's frame in both poses), computed once."""
@@ -791,7 +835,7 @@ class _Designer:
                                  np.ones(len(pivots) * len(points.attach_a)))
                     else:
                         picks = _geared_pivots(root.outline, points.attach_a, points.attach_b, motor_b, motor_pivot,
-                                               2 * GearSpec(1.0, 18).crank_radius + 4.0)
+                                               2 * GearSpec(1.0, 18).crank_radius + 4.0, self.polygon(root.id))
                     o, which, turn = picks
                     results += self.evaluate_crank(connection, connector, o, points.take(which), frame_a, turn,
                                                    motor, limit or self.options.breadth)
@@ -917,13 +961,15 @@ class _Designer:
 
     # -- rockers and the trimmers they drive -------------------------------
     def rocker(self, placement: Placement, side: float, pose_b_index: int, alpha_deg: float,
-               anchor: complex | None = None, levers: tuple[float, float] = (0.0, 0.0)) -> Rocker | None:
+               anchor: complex | None = None, levers: tuple[float, float] = (0.0, 0.0),
+               path: np.ndarray | None = None) -> Rocker | None:
         """The propagator that turns the child's rocker about ``placement.rocker_pivot`` (None when none fits).
 
         Bar N turns on the parent about ``anchor`` (default: the driving arm's pivot, one hole for both).
+        ``path``, when given, is :meth:`rocker_path` of the placement, made once by the caller for both sides.
         """
-        rotation, translation = placement.frames
-        p = translation + rotation * placement.rocker_pivot  # the child's rocker pivot, parent frame
+        rotation = placement.frames[0]
+        p = self.rocker_path(placement) if path is None else path  # the child's rocker pivot, parent frame
         r = placement.driver_pivot if anchor is None else anchor
         found = propagator(r, complex(p[0]), complex(p[pose_b_index]), math.radians(alpha_deg), side)
         if found is None:
@@ -934,9 +980,9 @@ class _Designer:
             self.short_propagators[child] = max(bars, self.short_propagators.get(child, 0.0))
             return None
         branch = side_of(p[0], r, found.joint_a)
-        q, height_squared, sine = circle_meet(p, found.length_m, r, found.length_n, branch)
-        margin = float(np.degrees(np.arcsin(np.clip(sine.min(), 0.0, 1.0))))
-        if height_squared.min() <= 0 or abs(q[pose_b_index] - found.joint_b) > 1e-6 * (1 + abs(found.joint_b)):
+        q, closes, least = _meeting_of(p, found.length_m, r, found.length_n, branch)
+        margin = float(np.degrees(np.arcsin(min(max(least, 0.0), 1.0))))
+        if not closes or abs(q[pose_b_index] - found.joint_b) > 1e-6 * (1 + abs(found.joint_b)):
             return None
         # the propagator meets its safety angle exactly at the poses: a user who asks for a
         # smaller alpha than the minimum transmission angle accepts that margin for it
@@ -945,6 +991,12 @@ class _Designer:
             return None
         direction = (q - p) / (found.length_m * rotation)
         return Rocker(child, found, direction, margin, alpha_deg, complex(r), levers)
+
+    @staticmethod
+    def rocker_path(placement: Placement) -> np.ndarray:
+        """Where the child's rocker pivot is at every motor sample (parent frame, complex (S+1,))."""
+        rotation, translation = placement.frames
+        return translation + rotation * placement.rocker_pivot
 
     def arm_placements(self, connection: Connection, parent: Placement, rocker: Rocker, pose_b_index: int):
         frame_a, frame_b = self.relative_frames(connection)
@@ -966,10 +1018,16 @@ class _Designer:
                 # §5, Fig. 9: K and L never become collinear for offsets between the bounds; the paper takes
                 # the middle, and a quarter either side of it gives the search two alternatives. The bounds of
                 # every connector in one call (point by point the same values; a few may go unused)
-                bounds = _offset_bounds_of([points for _, points in usable], o, rocker.direction[0],
-                                           rocker.direction[pose_b_index])
-                grids = self.arm_grids([points for _, points in usable], bounds, o, rocker, pose_b_index)
-                for (connector, points), (_, _, finite), (within, around) in zip(usable, bounds, grids):
+                if not usable:
+                    continue
+                point_sets = [points for _, points in usable]
+                towards = self.towards(point_sets, o)
+                # (offset_bounds of the points, from what arm_grids shares)
+                low, high, finite = offset_bounds_toward(*towards, rocker.direction[0], rocker.direction[pose_b_index])
+                grids = self.arm_grids(point_sets, towards, low, high, o, rocker, pose_b_index)
+                ends = list(itertools.accumulate(len(p.attach_a) for p in point_sets))
+                finites = [finite[first:last] for first, last in zip([0] + ends[:-1], ends)]
+                for (connector, points), finite, (within, around) in zip(usable, finites, grids):
                     # K passes through infinity where the bounds are not finite
                     found = self.evaluate_arms(connection, connector, o, within, points, rocker, frame_a,
                                                pose_b_index, parent.progress, usable=finite)
@@ -992,21 +1050,24 @@ class _Designer:
                       self.turn_hint(connection, "turn the child less between the poses") + ", or lower {alpha}")
         return results[: self.options.breadth]
 
-    def arm_grids(self, point_sets: list[AttachPoints], bounds, o: complex, rocker: Rocker, pose_b_index: int):
+    def arm_grids(self, point_sets: list[AttachPoints], towards, low: np.ndarray, high: np.ndarray, o: complex,
+                  rocker: Rocker, pose_b_index: int):
         """Arm K's candidates on the rocker for a stage's connectors, computed in one go.
 
-        For each set of attach points (n of them, with its bounds from :func:`_offset_bounds_of`), a pair of
-        :class:`_ArmGrid`: at ``_FRACTIONS`` of each point's interval of offsets (3, n), and at the offsets all
-        around (``_OFFSETS``, 36, n). Every operation acts element by element on small arrays: the values are
-        those each connector's candidates would have alone.
+        For each set of attach points (n of them), a pair of :class:`_ArmGrid`: at ``_FRACTIONS`` of each point's
+        interval of offsets (3, n), and at the offsets all around (``_OFFSETS``, 36, n). ``towards`` is
+        :meth:`towards` of the sets, ``low`` and ``high`` the bounds of their points' intervals (concatenated,
+        :func:`chacra.synthesis.trimmers.offset_bounds_toward`). Every operation acts element by element on small
+        arrays: the values are those each connector's candidates would have alone.
         """
         if not point_sets:
             return []
-        towards = [self.toward(points, o) for points in point_sets]
-        v_a, v_b, numerator = (np.concatenate([t[i] for t in towards]) for i in range(3))
-        x_a = np.concatenate([p.attach_a for p in point_sets])
-        clearance = np.concatenate([p.clearance for p in point_sets])
-        low, high = (np.concatenate([b[i] for b in bounds]) for i in (0, 1))
+        v_a, v_b, numerator = towards[:3]
+        if len(point_sets) == 1:
+            x_a, clearance = point_sets[0].attach_a, point_sets[0].clearance
+        else:
+            x_a = np.concatenate([p.attach_a for p in point_sets])
+            clearance = np.concatenate([p.clearance for p in point_sets])
         fractions = len(_ARM_FRACTIONS)
         gamma = np.empty((fractions + _ARM_ANGLES, len(x_a)))
         gamma[:fractions] = low + _FRACTIONS * (high - low)  # (fractions, points)
@@ -1029,10 +1090,11 @@ class _Designer:
             end_a = o + size * direction_a * sign
             joint_a = o + rocker.propagator.length_m * rocker.direction[0]  # bar M's far hole, on the same rocker
             shortest = np.minimum(np.minimum(size, coupler), np.minimum(clearance, np.abs(end_a - joint_a)))
-        grid = _ArmGrid(gamma, direction_b, turn, size, flip, sign, end_a, coupler, shortest, keep,
-                        coupler > _RELAXED_ARM)
+        arrays = {"gamma": gamma, "direction_b": direction_b, "turn": turn, "size": size, "flip": flip, "sign": sign,
+                  "end_a": end_a, "coupler": coupler, "shortest": shortest, "keep": keep, "fits": coupler > _RELAXED_ARM}
         ends = [0, *itertools.accumulate(len(p.attach_a) for p in point_sets)]
-        return [(grid.part(slice(0, fractions), slice(first, last)), grid.part(slice(fractions, None), slice(first, last)))
+        within, around = slice(0, fractions), slice(fractions, None)
+        return [(_ArmGrid(arrays, within, slice(first, last)), _ArmGrid(arrays, around, slice(first, last)))
                 for first, last in zip(ends[:-1], ends[1:])]
 
     def evaluate_arms(self, connection, connector, o, grid: _ArmGrid, points: AttachPoints, rocker, frame_a,
@@ -1044,23 +1106,22 @@ class _Designer:
         """
         x_a, x_b = points.attach_a, points.attach_b
         count = len(x_a)
-        keep = grid.keep if usable is None else grid.keep & usable
-        if not keep.any():  # nothing to try (and nothing for note_short)
+        keep = grid.view("keep") if usable is None else grid.view("keep") & usable
+        if not np.count_nonzero(keep):  # nothing to try (and nothing for note_short)
             return []
-        keep = keep & grid.fits
-        gamma, direction_b, turn, size, flip = grid.gamma, grid.direction_b, grid.turn, grid.size, grid.flip
-        sign, end_a, coupler, shortest = grid.sign, grid.end_a, grid.coupler, grid.shortest
+        keep = keep & grid.view("fits")
+        shortest = grid.view("shortest")
         long_enough = keep & (shortest >= self.minimum)
-        flat = _Grid(keep.shape)
-        if long_enough.any():
+        if np.count_nonzero(long_enough):
             chosen = long_enough.ravel().nonzero()[0]
             if len(chosen) > _SIMULATED_ARMS:  # the best by arms first, then transmission at the poses
-                at_a, at_b = flat(x_a, chosen), flat(x_b, chosen)
-                end_b = o + flat(size, chosen) * flat(direction_b, chosen) * flat(sign, chosen)
-                at_poses = np.minimum(_sine(at_a - flat(end_a, chosen), at_a - connector.pivot),
+                located = grid.locate(chosen)
+                at_a, at_b = x_a[chosen % count], x_b[chosen % count]
+                end_b = o + grid.at("size", located) * grid.at("direction_b", located) * grid.at("sign", located)
+                at_poses = np.minimum(_sine(at_a - grid.at("end_a", located), at_a - connector.pivot),
                                       _sine(at_b - end_b, at_b - connector.pivot))
                 comfortable = _COMFORTABLE * self.hardware.min_hole_distance
-                rank = np.minimum(flat(shortest, chosen), comfortable) / comfortable + at_poses
+                rank = np.minimum(grid.at("shortest", located), comfortable) / comfortable + at_poses
                 threshold = np.partition(rank, -_SIMULATED_ARMS)[-_SIMULATED_ARMS]
                 chosen = chosen[rank >= threshold]
         else:
@@ -1070,32 +1131,39 @@ class _Designer:
             if known is not None and known.longest >= self.minimum:
                 return []
             chosen = np.flatnonzero(keep & _largest(np.where(keep, shortest, -np.inf), _SIMULATED_ARMS))
-            chosen = chosen[flat(shortest, chosen) > (known.longest if known is not None else 0.0)]
+            located = grid.locate(chosen)
+            longer = grid.at("shortest", located) > (known.longest if known is not None else 0.0)
+            chosen, located = chosen[longer], located[longer]
             if len(chosen):  # their simulation only tells note_short how short they fall: run when a message asks
                 # (with their own values alone: the grid is not kept)
+                index = chosen % count
                 self.short_pending.setdefault(connection.child, []).append(functools.partial(
                     self._simulate_short, connection, connector.pivot, o, rocker.direction, pose_b_index,
-                    *(flat(v, chosen) for v in (turn, x_a, x_b, size, coupler, shortest))))
+                    grid.at("turn", located), x_a[index], x_b[index],
+                    *(grid.at(name, located) for name in ("size", "coupler", "shortest"))))
             return []
         if not len(chosen):
             return []
-        gamma, flip, turn, x_a, x_b, arm, coupler, shortest = (flat(v, chosen) for v in (
-            gamma, flip, turn, x_a, x_b, size, coupler, shortest))
-        gamma = np.where(flip, gamma + math.pi, gamma)
         index = chosen % count
-        pivot = np.full(len(x_a), connector.pivot)
+        located = grid.locate(chosen)
+        gamma, flip, turn, arm, coupler, shortest = (grid.at(name, located) for name in (
+            "gamma", "flip", "turn", "size", "coupler", "shortest"))
+        x_a, x_b = x_a[index], x_b[index]
+        gamma = np.where(flip, gamma + math.pi, gamma)
         minimum_margin = self.options.min_transmission_deg
-        arm_end = o + (arm * turn)[:, None] * rocker.direction[None, :]
+        reach = arm * turn
         # a rotor whose transmission angle at pose a or pose b is already below the margin is not hopeful: only
-        # the others are met (each row's numbers are its own)
-        screened = _pose_screen(arm_end, x_a, x_b, connector.pivot, pose_b_index, minimum_margin)
+        # the others are met (each row's numbers are its own). The screen looks at the arm's ends at the two
+        # poses alone (its slack is far above any rounding of them), the rotors left get them at every sample
+        screened = _pose_screen(o + reach[:, None] * rocker.direction[None, [0, pose_b_index]], x_a, x_b,
+                                connector.pivot, 1, minimum_margin)
         if not len(screened):  # none can be valid: nothing for note_short either
             return []
-        if len(screened) < len(x_a):
-            meeting = meet_rotor(pivot[screened], x_a[screened], x_b[screened], arm_end[screened], coupler[screened],
-                                 pose_b_index, min_margin_deg=minimum_margin)
-        else:
-            meeting = meet_rotor(pivot, x_a, x_b, arm_end, coupler, pose_b_index, min_margin_deg=minimum_margin)
+        whole = len(screened) == len(x_a)
+        rows_met = slice(None) if whole else screened
+        arm_end = o + reach[rows_met, None] * rocker.direction[None, :]
+        meeting = meet_rotor(np.full(len(screened), connector.pivot), x_a[rows_met], x_b[rows_met], arm_end,
+                             coupler[rows_met], pose_b_index, min_margin_deg=minimum_margin)
         # drive_rotor's valid rows with at least the margin, and their sweeps, without the rest
         met = np.flatnonzero(meeting.hopeful)
         rows = screened[met]
@@ -1200,7 +1268,8 @@ class _Designer:
         if self.options.levers:
             extra = apply(invert(frame_a), around)
             outside = _outside(child_outline, extra, self.polygon(component))
-            extra, outside = extra[outside <= _longest_lever(child_outline)], outside[outside <= _longest_lever(child_outline)]
+            fits = outside <= self.longest_lever(component)
+            extra, outside = extra[fits], outside[fits]
             pivots = np.concatenate([pivots, extra])
             pivot_levers = np.concatenate([pivot_levers, outside])
         ok = (_nearest(pivots, child_holes) >= self.minimum) & (np.abs(pivots - held) >= self.minimum)
@@ -1221,7 +1290,7 @@ class _Designer:
         anchor_levers = np.zeros(len(anchors))
         if self.options.levers:
             outside = _outside(parent_outline, around, self.polygon(parent))
-            fits = outside <= _longest_lever(parent_outline)
+            fits = outside <= self.longest_lever(parent)
             anchors = np.concatenate([anchors, around[fits]])
             anchor_levers = np.concatenate([anchor_levers, outside[fits]])
         ok = _nearest(anchors, parent_holes) >= self.minimum
@@ -1243,9 +1312,8 @@ class _Designer:
         value[0, 0] = max(value[0, 0], -1e9)  # the old way, one hole for both, is always tried
         order = np.argsort(-value, axis=None, kind="stable")
         chosen, seen = [], set()
-        for flat in order:
-            i, j = divmod(int(flat), len(anchors))
-            if not np.isfinite(value[i, j]) or len(chosen) >= _ROCKER_PIVOTS + 1:
+        for i, j in _ranked_pairs(order, value, len(anchors)):
+            if len(chosen) >= _ROCKER_PIVOTS + 1:
                 break
             key = (round(pivots[i].real), round(pivots[i].imag))
             if key in seen:
@@ -1254,6 +1322,13 @@ class _Designer:
             chosen.append((complex(pivots[i]), None if j == 0 else complex(anchors[j]),
                            (float(pivot_levers[i]), float(anchor_levers[j]))))
         return chosen or [(held, None, (0.0, 0.0))]
+
+    def longest_lever(self, component: str) -> float:
+        """:func:`_longest_lever` of a component's outline, computed once per component."""
+        found = self.lever_limits.get(component)
+        if found is None:
+            found = self.lever_limits[component] = _longest_lever(self.components[component].outline)
+        return found
 
     def pole(self, connection: Connection) -> complex:
         """The pole of a connection's displacement, in the child's frame (its pin, for a pin connector)."""
@@ -1315,8 +1390,9 @@ class _Designer:
         for alpha in self.options.alphas():
             for pivot, anchor, levers in self.propagator_pivots(component, placement, pose_b_index, alpha):
                 pivoted = dataclasses.replace(placement, rocker_pivot=pivot)
+                path = self.rocker_path(pivoted)  # the same for both sides
                 for side in (1.0, -1.0):
-                    rocker = self.rocker(pivoted, side, pose_b_index, alpha, anchor, levers)
+                    rocker = self.rocker(pivoted, side, pose_b_index, alpha, anchor, levers, path)
                     if rocker is not None:
                         yield pivoted, rocker
 

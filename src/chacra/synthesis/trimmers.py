@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["trimmer_lengths", "crank_directions", "rocker_arm_length", "ArmOffsets", "arm_offsets",
-           "offset_bounds"]
+           "offset_bounds", "offset_bounds_toward"]
 
 
 def trimmer_lengths(distance_a, distance_b):
@@ -162,18 +162,35 @@ def offset_bounds(o, rocker_a, rocker_b, x_a: np.ndarray, x_b: np.ndarray):
     return low, high, finite
 
 
+def offset_bounds_toward(toward_a: np.ndarray, toward_b: np.ndarray, numerator: np.ndarray, distance_a: np.ndarray,
+                         distance_b: np.ndarray, rocker_a, rocker_b):
+    """:func:`offset_bounds` from what the caller already has of its points: the same values.
+
+    ``toward_a = x_a - o``, ``toward_b = x_b - o``, ``numerator = distance_a ** 2 - distance_b ** 2``,
+    ``distance_a = np.abs(toward_a)`` and ``distance_b = np.abs(toward_b)`` (arrays (n,)).
+    """
+    low, high, _, _, finite = _offsets_toward(toward_a, toward_b, distance_a, distance_b, numerator, rocker_a,
+                                              rocker_b)
+    return low, high, finite
+
+
 def _offsets(o, rocker_a, rocker_b, x_a, x_b):
     """low, high, middle (not wrapped), arm at the middle and finite, as described in :func:`arm_offsets`."""
     toward_a, toward_b = x_a - o, x_b - o
+    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
+    return _offsets_toward(toward_a, toward_b, distance_a, distance_b, distance_a ** 2 - distance_b ** 2, rocker_a,
+                           rocker_b)
+
+
+def _offsets_toward(toward_a, toward_b, distance_a, distance_b, numerator, rocker_a, rocker_b):
+    """:func:`_offsets` from the points less ``o``, their lengths and ``distance_a ** 2 - distance_b ** 2``."""
     ratio_a, ratio_b = toward_a / rocker_a, toward_b / rocker_b
     gamma_a, gamma_b = np.arctan2(ratio_a.imag, ratio_a.real), np.arctan2(ratio_b.imag, ratio_b.real)
     delta = np.mod(gamma_b - gamma_a + math.pi, 2 * math.pi) - math.pi  # _wrap
     low = gamma_a + np.maximum(delta, 0.0)
     high = gamma_a + np.pi + np.minimum(delta, 0.0)
     middle = 0.5 * (low + high)
-    # rocker_arm_length at offset gamma, what does not depend on gamma computed once
-    distance_a, distance_b = np.abs(toward_a), np.abs(toward_b)
-    numerator = distance_a ** 2 - distance_b ** 2
+    # rocker_arm_length at offset gamma, what does not depend on gamma computed once (numerator: the caller's)
 
     def arm_at(gamma):
         turn = np.exp(1j * gamma)
