@@ -55,6 +55,8 @@ _MIN_BAR = DEFAULT_HARDWARE.min_hole_distance  # mm: shorter bars cannot carry t
 _EDGES = 12  # best-ranked edges combined two by two into approximate couplings (66 pairs, both orders)
 _SWEEP_GRID = 9  # first-bar turns tried around the best one in each refinement ...
 _SWEEP_ROUNDS = 5  # ... each a quarter as wide: 4^-5 of a quarter of the turn, a few micro-radians
+_PATH_FRACTIONS = np.linspace(0.0, 1.0, _PATH_SAMPLES + 1)  # of bar 1's turn, at the configurations checked
+_SWEEP_STEPS = np.linspace(-1.0, 1.0, _SWEEP_GRID)  # of a refinement's width
 
 
 @dataclass(frozen=True)
@@ -297,7 +299,7 @@ def _coupling_paths(pivot, tip_a, second_pivot, second_tip_a, sweep, branch, min
     second_tip : complex array (N,)
         Where bar 2's tip arrives.
     """
-    fractions = np.linspace(0.0, 1.0, _PATH_SAMPLES + 1)
+    fractions = _PATH_FRACTIONS
     tip, second_tip, height, sine = bar_tip_path(pivot[:, None], tip_a[:, None], second_pivot[:, None],
                                                  second_tip_a[:, None], sweep[:, None] * fractions[None, :],
                                                  branch[:, None])
@@ -327,13 +329,14 @@ def _two_bar_connectors(connection: Connection, regions: ConnectionRegions, fram
         return []
     sweep = np.angle((at_b[first] - pivots[first]) / (at_a[first] - pivots[first]))
     branch = _branch(at_a[first], pivots[second], at_a[second])
-    good, margin, arrival = _coupling_paths(pivots[first], at_a[first], pivots[second], at_a[second], sweep,
-                                            branch, min_transmission_deg)
-    good &= np.abs(arrival - at_b[second]) < 1e-6 * (1 + np.abs(at_b[second]))
+    columns = (pivots[first], at_a[first], pivots[second], at_a[second], sweep, branch, at_b[second])
+    if limit is None:
+        ranked, margin = _ranked_couplings(columns, min_transmission_deg, np.arange(len(sweep)))
+    else:
+        ranked, margin = _best_couplings(columns, min_transmission_deg, limit)
     crossing = _crossing(pivots[first], at_a[first], pivots[second], at_a[second])
-    chosen = np.nonzero(good)[0]
     found = []
-    for k in chosen[np.argsort(_two_bar_ranks(margin[chosen], sweep[chosen]), kind="stable")][:limit].tolist():
+    for k in ranked[:limit].tolist():
         kind = "cross" if crossing[k] else "parallel"
         found.append(Connector(kind, connection.parent, connection.child, complex(pivots[first[k]]),
                                complex(tips[first[k]]), float(sweep[k]), complex(pivots[second[k]]),
@@ -363,7 +366,7 @@ def _best_turns(pivot, tip_a, second_pivot, second_tip_a, branch, child_tip, chi
     kept = np.arange(len(start))
     width = np.maximum(0.25 * np.abs(start), 0.01)
     centre = start
-    steps = np.linspace(-1.0, 1.0, _SWEEP_GRID)
+    steps = _SWEEP_STEPS
     columns = (pivot, tip_a, second_pivot, second_tip_a, branch, child_tip, child_second_tip)
     for _ in range(_SWEEP_ROUNDS):
         p, t, q, u, side, c, d = (v[kept] for v in columns)
@@ -383,6 +386,55 @@ def _best_turns(pivot, tip_a, second_pivot, second_tip_a, branch, child_tip, chi
         if not len(kept):
             break
     return kept, centre, lowest
+
+
+def _ranked_couplings(columns, min_transmission_deg: float, rows: np.ndarray):
+    """The couplings ``rows`` (indices into ``columns``) that work, by rank (:func:`_two_bar_ranks`, ties in the
+    order of ``rows``), with the margins of all of them (nan where not simulated).
+
+    ``columns`` are (pivot, tip_a, second_pivot, second_tip_a, sweep, branch, second_tip_b), arrays (N,): a
+    coupling works when :func:`_coupling_paths` finds it good and it brings bar 2's tip to ``second_tip_b``.
+    """
+    pivot, tip_a, second_pivot, second_tip_a, sweep, branch, second_tip_b = (v[rows] for v in columns)
+    good, margin, arrival = _coupling_paths(pivot, tip_a, second_pivot, second_tip_a, sweep, branch,
+                                            min_transmission_deg)
+    good &= np.abs(arrival - second_tip_b) < 1e-6 * (1 + np.abs(second_tip_b))
+    chosen = np.nonzero(good)[0]
+    margins = np.full(len(columns[4]), np.nan)
+    margins[rows] = margin
+    return rows[chosen[np.argsort(_two_bar_ranks(margin[chosen], sweep[chosen]), kind="stable")]], margins
+
+
+def _best_couplings(columns, min_transmission_deg: float, limit: int, chunk: int = 32):
+    """The first ``limit`` of :func:`_ranked_couplings` of every coupling, simulating no more than they need.
+
+    A coupling's rank is at least that of a margin of 60 degrees (the best a margin can do): the couplings are
+    simulated a chunk at a time in the order of that bound (then of their index), until ``limit`` working ones
+    rank before anything left (a rank and an index). Each row's numbers are its own (element by element, the
+    arrays small), so the couplings found, their order and their margins are those of simulating them all.
+    """
+    sweep = columns[4]
+    lower = _two_bar_ranks(np.full(len(sweep), 60.0), sweep)
+    visit = np.argsort(lower, kind="stable")
+    ranked = np.zeros(0, dtype=int)
+    margins = np.full(len(sweep), np.nan)
+    position = 0
+    while position < len(visit):
+        rows = np.sort(visit[position: position + chunk])
+        position, chunk = position + chunk, 2 * chunk
+        found, margin = _ranked_couplings(columns, min_transmission_deg, rows)
+        margins[rows] = margin[rows]
+        ranked = np.concatenate([ranked, found])
+        # every coupling found so far by (rank, index), as the plain ranking orders them
+        ranks = _two_bar_ranks(margins[ranked], sweep[ranked])
+        ranked = ranked[np.lexsort((ranked, ranks))]
+        if len(ranked) >= limit and position < len(visit):
+            last = ranked[limit - 1]
+            rank = _two_bar_ranks(margins[last: last + 1], sweep[last: last + 1])[0]
+            following = visit[position]
+            if (rank, last) < (lower[following], following):
+                break
+    return ranked, margins
 
 
 def _approximate_two_bars(connection: Connection, regions: ConnectionRegions, frame_a: Frame, frame_b: Frame,

@@ -233,11 +233,19 @@ def no_connector_reason(character: Character, connection: Connection, regions, p
     return f"no connector reaches pose b: {detail}", "enlarge the regions or bring pose b closer"
 
 
+@functools.lru_cache(maxsize=16)
+def _unit_steps(count: int) -> np.ndarray:
+    """``np.linspace(0.0, 1.0, count)``, made once per count (read only)."""
+    steps = np.linspace(0.0, 1.0, count)
+    steps.flags.writeable = False
+    return steps
+
+
 def _half_turn_samples(motor_b: np.ndarray, samples: int) -> np.ndarray:
     """Motor samples (N, samples+1): 0 to motor_b, then on to a full turn; sample samples/2 is pose b."""
     half = samples // 2
-    forward = np.linspace(0.0, 1.0, half + 1)[None, :] * motor_b[:, None]
-    backward = motor_b[:, None] + np.linspace(0.0, 1.0, half + 1)[None, 1:] * (2 * math.pi - motor_b[:, None])
+    forward = _unit_steps(half + 1)[None, :] * motor_b[:, None]
+    backward = motor_b[:, None] + _unit_steps(half + 1)[None, 1:] * (2 * math.pi - motor_b[:, None])
     return np.concatenate([forward, backward], axis=1)
 
 
@@ -471,7 +479,7 @@ def _pose_screen(arm_end: np.ndarray, x_a: np.ndarray, x_b: np.ndarray, pivot: c
 
 def _monotonic_distance(connector: Connector, o: np.ndarray, x_a: np.ndarray, configurations: int = 20):
     """Whether ``|x - o|`` changes monotonically as the rotor turns from pose a to pose b (the paper's test)."""
-    turns = np.exp(1j * connector.sweep * np.linspace(0.0, 1.0, configurations))
+    turns = np.exp(1j * connector.sweep * _unit_steps(configurations))
     distance = np.abs(connector.pivot + turns[None, :] * (x_a - connector.pivot)[:, None] - o[:, None])
     steps = np.diff(distance, axis=1)
     return (steps > 0).all(axis=1) | (steps < 0).all(axis=1)
@@ -652,6 +660,7 @@ class _Designer:
         self.short_propagators: dict[str, float] = {}  # part id -> its longest propagator bar below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
+        self.root_inside: dict[complex, bool] = {}  # see on_root
         self.connectors: dict[str, list[Connector]] = {}
         self.holes = _poles(character)
         self.active: dict[str, Placement] = {}  # the placement being tried for each part on the current path
@@ -901,7 +910,7 @@ class _Designer:
         reach = (crank * direction_a)[:, None]
         # the pose screen (_pose_screen) on the cranks' ends at the two poses alone (the numbers of those samples)
         if motor is None:
-            at_poses = np.linspace(0.0, 1.0, pose_b_index + 1)[None, [0, pose_b_index]] * motor_b[:, None]
+            at_poses = _unit_steps(pose_b_index + 1)[None, [0, pose_b_index]] * motor_b[:, None]
         else:
             at_poses = np.broadcast_to(motor[[0, pose_b_index]], (len(o), 2))
         screened = _pose_screen(o[:, None] + reach * np.exp(1j * turn[:, None] * at_poses), x_a, x_b,
@@ -1515,7 +1524,11 @@ class _Designer:
         An idler of tip radius ``tip`` keeps its teeth a hole's radius and a wall from the root's other pins:
         a pin fixed on the root goes round inside a turning gear, which no layer order or slot can clear.
         """
-        if not shapely.contains_xy(self.root_outline, centre.real, centre.imag):
+        inside = self.root_inside.get(centre)
+        if inside is None:  # the same centres come back for every gear train tried
+            inside = self.root_inside[centre] = bool(shapely.contains_xy(self.root_outline, centre.real,
+                                                                         centre.imag))
+        if not inside:
             return False
         clear = max(self.minimum, tip + self.hardware.hole / 2 + self.hardware.wall) if tip else self.minimum
         gaps = [abs(centre - hole) for hole in holes]

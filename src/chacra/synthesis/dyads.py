@@ -123,8 +123,8 @@ class RotorMeeting:
         steps = sweep[:, 1:] - sweep[:, :-1]
         steps *= np.sign(total)[:, None]
         slack = monotonic_slack * np.maximum(np.abs(total), 1e-9)[:, None]
-        monotonic = ((steps[:, :pose_b_index] >= -slack).all(axis=1)
-                     & (steps[:, pose_b_index:] <= slack).all(axis=1))
+        monotonic = (np.logical_and.reduce(steps[:, :pose_b_index] >= -slack, axis=1)
+                     & np.logical_and.reduce(steps[:, pose_b_index:] <= slack, axis=1))
         return monotonic & (np.abs(total) > 1e-6), sweep
 
 
@@ -205,18 +205,18 @@ def _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_
         x = pivot + times(span, along + 1j * branch * height, swapped)
         sine = span_squared * height
         sine /= radius * coupler[:, None]
-    closes = height_squared.min(axis=1) > 0
+    closes = np.minimum.reduce(height_squared, axis=1) > 0  # (the ndarray.min of the same reduction)
     scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
     arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
     starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
-    least = sine.min(axis=1)
+    least = np.minimum.reduce(sine, axis=1)
     least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
     margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
     hopeful = closes & arrives & starts
     offsets = x - pivot
     if min_margin_deg is not None:
         hopeful &= margin >= min_margin_deg
-    if min_margin_deg is not None and both_ways and hopeful.any():
+    if min_margin_deg is not None and both_ways and np.count_nonzero(hopeful):
         hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
     return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
 
@@ -270,6 +270,6 @@ def _turns_both_ways(offsets: np.ndarray, radius: np.ndarray, pose_b_index: int,
     if not 0 < pose_b_index < cross.shape[1]:  # no way out or no way back: one direction throughout
         return (cross.max(axis=1, initial=-np.inf) > clear) & (cross.min(axis=1, initial=np.inf) < -clear)
     out, back = cross[:, :pose_b_index], cross[:, pose_b_index:]  # on the way back the rotor turns the other way
-    ahead = (out.max(axis=1) > clear) | (back.min(axis=1) < -clear)
-    astern = (out.min(axis=1) < -clear) | (back.max(axis=1) > clear)
+    ahead = (np.maximum.reduce(out, axis=1) > clear) | (np.minimum.reduce(back, axis=1) < -clear)
+    astern = (np.minimum.reduce(out, axis=1) < -clear) | (np.maximum.reduce(back, axis=1) > clear)
     return ahead & astern
