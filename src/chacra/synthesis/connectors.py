@@ -493,7 +493,8 @@ def _two_bar_ranks(margin_deg: np.ndarray, sweep: np.ndarray) -> np.ndarray:
 def find_connectors(character: Character, connection: Connection, *, rng: np.random.Generator | None = None,
                     pairs: int = 400, min_transmission_deg: float = 20.0, regions: ConnectionRegions | None = None,
                     two_bars: bool = True, min_bar: float = _MIN_BAR, spacing: tuple[float, float] | None = None,
-                    limit: int | None = None):
+                    limit: int | None = None, frames: tuple[Frame, Frame] | None = None,
+                    known_pin: tuple | None = None):
     """Candidate connectors for one connection, best first, with what was found about the motion.
 
     Parameters
@@ -516,6 +517,11 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
     limit : int, optional
         At most this many exact two-bar couplings are returned (the best; default: all). The random
         draws, and so the generator's state afterwards, do not depend on it.
+    frames : (Frame, Frame), optional
+        :func:`relative_frames` of the connection, when the caller has them.
+    known_pin : (Connector or None, complex or None), optional
+        The pin and the pole an earlier call found for the same connection and regions (the first
+        connector it returned when that is a pin, and its pole), when the caller has them.
 
     Returns
     -------
@@ -528,8 +534,8 @@ def find_connectors(character: Character, connection: Connection, *, rng: np.ran
     """
     rng = rng if rng is not None else np.random.default_rng(0)
     regions = regions if regions is not None else connection_regions(character, connection)
-    frame_a, frame_b = relative_frames(character, connection)
-    pin, pole = _pin(connection, regions, frame_a, frame_b)
+    frame_a, frame_b = relative_frames(character, connection) if frames is None else frames
+    pin, pole = _pin(connection, regions, frame_a, frame_b) if known_pin is None else known_pin
     found = [pin] if pin is not None else []
     if two_bars or pin is None:
         found += _two_bar_connectors(connection, regions, frame_a, frame_b, rng, pairs, min_transmission_deg,

@@ -660,18 +660,23 @@ class _Designer:
         self.short_propagators: dict[str, float] = {}  # part id -> its longest propagator bar below the minimum
         self.root_outline = shapely.Polygon(character.component(character.root).outline)
         shapely.prepare(self.root_outline)  # asked once per candidate idler
-        self.root_inside: dict[complex, bool] = {}  # see on_root
+        self.root_bounds = self.root_outline.bounds
+        # what follows from the character alone, kept for every designer of one call (by name in ``shared``)
+        self.root_inside: dict[complex, bool] = self.shared.setdefault("root inside", {})  # see on_root
         self.connectors: dict[str, list[Connector]] = {}
+        self.pins: dict[tuple, tuple] = {}  # (child, regions) -> the pin (or None) and pole find_connectors found
         self.holes = _poles(character)
         self.active: dict[str, Placement] = {}  # the placement being tried for each part on the current path
         self.root_busy: list[complex] = []  # holes of the root taken by the limbs placed so far (and their gears)
-        self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = {}  # see attach_points
-        self.sample_cache: dict[tuple[str, int], np.ndarray] = {}  # see samples
-        self.polygons: dict[str, shapely.Polygon] = {}  # see polygon
-        self.lever_limits: dict[str, float] = {}  # see longest_lever
-        self.frame_cache: dict[str, tuple[Frame, Frame]] = {}  # see relative_frames
-        self.pole_cache: dict[str, complex] = {}  # see pole
-        self.toward_cache: dict[tuple, tuple] = {}  # see toward
+        # (attach points and their differences are kept by connector and points, held while kept: a designer
+        # that shares a connector shares its points)
+        self.attach_cache: dict[tuple, tuple[Connector, AttachPoints]] = self.shared.setdefault("attach", {})
+        self.sample_cache: dict[tuple[str, int], np.ndarray] = self.shared.setdefault("samples", {})
+        self.polygons: dict[str, shapely.Polygon] = self.shared.setdefault("polygons", {})  # see polygon
+        self.lever_limits: dict[str, float] = self.shared.setdefault("lever limits", {})  # see longest_lever
+        self.frame_cache: dict[str, tuple[Frame, Frame]] = self.shared.setdefault("frames", {})
+        self.pole_cache: dict[str, complex] = self.shared.setdefault("poles", {})  # see pole
+        self.toward_cache: dict[tuple, tuple] = self.shared.setdefault("toward", {})  # see toward
         # the character's parts and children by id, looked up once (its own lookups run through every part)
         self.components = {component.id: component for component in character.components}
         self.children_cache: dict[str, list[Connection]] = {}
@@ -755,11 +760,16 @@ class _Designer:
                 generator.state = after
             else:
                 regions = connection_regions(self.character, connection)
+                # stage 1 after stage 0: the pin and pole are those stage 0 found (the same regions and frames)
                 found, pole = find_connectors(self.character, connection, rng=self.rng, regions=regions,
                                               min_transmission_deg=self.options.min_transmission_deg,
                                               two_bars=stage == 1, min_bar=self.minimum,
-                                              limit=_TWO_BAR_CANDIDATES)  # no more are ever tried
+                                              limit=_TWO_BAR_CANDIDATES,  # no more are ever tried
+                                              frames=self.relative_frames(connection),
+                                              known_pin=self.pins.get((connection.child, regions)))
                 self.shared[known] = (regions, found, pole, generator.state)
+            pin = found[0] if found and found[0].kind == "pin" else None
+            self.pins.setdefault((connection.child, regions), (pin, pole))
             self.connectors[key] = ([c for c in found if c.kind == "pin"] if stage == 0
                                     else [c for c in found if c.kind != "pin"][:_TWO_BAR_CANDIDATES])
             if stage == 1 and not self.connectors[(connection.child, 0)] and not self.connectors[key]:
@@ -773,7 +783,7 @@ class _Designer:
 
     def note_short(self, connection: Connection, shortest: np.ndarray, valid: np.ndarray) -> None:
         """Remember the longest shortest-arm of the working candidates, for the message when all are too short."""
-        if valid.any():
+        if np.count_nonzero(valid):
             best = float(shortest[valid].max())
             entry = self.short.setdefault(connection.child, _Shortfall())
             entry.longest = max(entry.longest, best)
@@ -895,12 +905,12 @@ class _Designer:
             keep &= crank <= spec.crank_radius - 1.25 * spec.module - self.hardware.hole / 2 - self.hardware.wall
         keep[keep] = _monotonic_distance(connector, o[keep], x_a[keep])  # the costly test on the rows left
         keep = _preselect(keep, shortest, shortest, self.minimum)
-        if not (keep & (shortest >= self.minimum)).any():
+        if not np.count_nonzero(keep & (shortest >= self.minimum)):
             # none is long enough: the longest are simulated only to tell how short they fall (note_short),
             # and those no longer than the longest found before cannot change what it tells
             known = self.shortfall(connection.child)
             keep &= shortest > (known.longest if known is not None else 0.0)
-        if not keep.any():
+        if not np.count_nonzero(keep):
             return []
         o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest = (
             v[keep] for v in (o, x_a, x_b, crank, coupler, direction_a, motor_b, turn, shortest))
@@ -1183,7 +1193,7 @@ class _Designer:
         valid[rows[moves]] = True
         self.note_short(connection, shortest, valid)
         works = moves & (shortest[rows] >= self.minimum)
-        if not works.any():
+        if not np.count_nonzero(works):
             return []
         # only the rows that work are scored (the others are never chosen)
         ok, sweep, margin = rows[works], sweep[works], meeting.margin_deg[met[works]]
@@ -1321,10 +1331,11 @@ class _Designer:
         value[0, 0] = max(value[0, 0], -1e9)  # the old way, one hole for both, is always tried
         order = np.argsort(-value, axis=None, kind="stable")
         chosen, seen = [], set()
+        pivot_list = pivots.tolist()  # Python numbers: rounded as numpy's, faster
         for i, j in _ranked_pairs(order, value, len(anchors)):
             if len(chosen) >= _ROCKER_PIVOTS + 1:
                 break
-            key = (round(pivots[i].real), round(pivots[i].imag))
+            key = (round(pivot_list[i].real), round(pivot_list[i].imag))
             if key in seen:
                 continue
             seen.add(key)
@@ -1526,8 +1537,11 @@ class _Designer:
         """
         inside = self.root_inside.get(centre)
         if inside is None:  # the same centres come back for every gear train tried
-            inside = self.root_inside[centre] = bool(shapely.contains_xy(self.root_outline, centre.real,
-                                                                         centre.imag))
+            low_x, low_y, high_x, high_y = self.root_bounds
+            # a point outside the outline's bounding box (or on it) is not inside the outline
+            inside = self.root_inside[centre] = (low_x < centre.real < high_x and low_y < centre.imag < high_y
+                                                 and bool(shapely.contains_xy(self.root_outline, centre.real,
+                                                                              centre.imag)))
         if not inside:
             return False
         clear = max(self.minimum, tip + self.hardware.hole / 2 + self.hardware.wall) if tip else self.minimum
