@@ -538,7 +538,15 @@ def _crank_ends(o: np.ndarray, reach: np.ndarray, turn: np.ndarray, motor) -> np
 
     A large array a few rows at a time (see :func:`chacra.synthesis.dyads.meet_rotor`; numpy does not multiply
     the temporary in place here: ``reach`` (N, 1) is broadcast). ``motor`` (N, S) may be a :class:`_HalfTurns`.
+    When every row has the same motor samples (a geared limb's: one row broadcast) and the cranks turn with the
+    motor or against it (``turn`` +1 or -1), the turns ``exp(1j * turn * motor)`` are those of two rows: each
+    is computed once (element by element the same numbers).
     """
+    if (isinstance(motor, np.ndarray) and motor.ndim == 2 and motor.strides[0] == 0 and len(o) > 2
+            and np.all((turn == 1.0) | (turn == -1.0))):
+        signs = np.array([1.0, -1.0])
+        spins = np.exp(1j * signs[:, None] * motor[:2])
+        return o[:, None] + reach * spins[(turn < 0).astype(int)]
     if not elided(motor.shape) or len(o) <= CHUNK_ROWS:
         return o[:, None] + reach * np.exp(1j * turn[:, None] * motor[:])
     ends = np.empty(motor.shape, dtype=complex)
