@@ -14,7 +14,7 @@ from chacra.synthesis.connectors import (_best_couplings, _branch, _ranked_coupl
                                          _two_bar_ranks, relative_frames)
 from chacra.synthesis.design import (_ArmGrid, _geared_pivots, _meeting_of, _pose_screen, _ranked_pairs,
                                      _unit_steps)
-from chacra.synthesis.dyads import circle_meet
+from chacra.synthesis.dyads import circle_meet, drive_rotor, meet_rotor
 from chacra.synthesis.regions import connection_regions
 from chacra.synthesis.trimmers import offset_bounds, offset_bounds_toward
 
@@ -109,6 +109,22 @@ def test_the_pose_screen_on_the_two_pose_ends_is_the_screen_on_every_sample(seed
     assert _same(_pose_screen(ends, x_a, x_b, 3 + 4j, 1, 20.0), _pose_screen(whole, x_a, x_b, 3 + 4j, pose_b, 20.0))
 
 
+def _rotors(seed: int, count: int, samples: int = 121):
+    """``count`` random rotors driven by arms turning on a rocker (as in test_search_work), some never closing."""
+    rng = np.random.default_rng(seed)
+    pivot = rng.normal(size=count) * 20 + 1j * rng.normal(size=count) * 20
+    x_a = pivot + rng.uniform(3, 30, count) * np.exp(1j * rng.uniform(0, 6.3, count))
+    x_b = pivot + (x_a - pivot) * np.exp(1j * rng.uniform(-1, 1, count))
+    o = rng.normal(size=count) * 10 + 1j * rng.normal(size=count) * 10
+    arm = rng.uniform(3, 20, count) * np.exp(1j * rng.uniform(0, 6.3, count))
+    half = samples // 2
+    swing = np.exp(1j * rng.uniform(0.2, 1.2) * np.concatenate([np.linspace(0, 1, half + 1),
+                                                                 np.linspace(1, 0, samples - half)[1:]]))
+    arm_end = o[:, None] + arm[:, None] * swing[None, :]
+    coupler = np.abs(arm_end[:, 0] - x_a) * np.where(rng.uniform(size=count) < 0.2, 0.3, 1.0)
+    return pivot, x_a, x_b, arm_end, coupler, half
+
+
 def _couplings(seed: int, count: int):
     """Random four-bars (as _two_bar_connectors builds them): (pivot, tip_a, second_pivot, second_tip_a, sweep,
     branch, second_tip_b)."""
@@ -166,3 +182,29 @@ def test_geared_pivots_on_the_designers_polygon_are_those_of_the_outline():
 def test_unit_steps_are_linspace_and_read_only():
     assert _same(_unit_steps(61), np.linspace(0.0, 1.0, 61)) and not _unit_steps(61).flags.writeable
     assert math.isclose(_unit_steps(20)[-1], 1.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2 ** 31), count=st.integers(1, 200), both_ways=st.booleans())
+def test_meet_rotors_margin_is_the_least_sine_of_every_sample(seed, count, both_ways):
+    """meet_rotor divides the least of each row's products by the row's factor (dividing by a positive number
+    keeps the order): the margins of dividing every sample first, bit for bit; the rows all hopeful or not."""
+    pivot, x_a, x_b, arm_end, coupler, half = _rotors(seed, count)
+    met = meet_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=20.0, both_ways=both_ways)
+    p, a = pivot[:, None], x_a[:, None]
+    span = arm_end - p
+    span_squared = np.abs(span) ** 2
+    radius = np.abs(a - p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        along = (0.5 * (radius ** 2 - coupler[:, None] ** 2)) / span_squared + 0.5
+        height = np.sqrt(np.maximum(radius ** 2 / span_squared - along ** 2, 0.0))
+        sine = span_squared * height
+        sine /= radius * coupler[:, None]
+    least = sine.min(axis=1)
+    least[least != least] = 0.0
+    assert _same(met.margin_deg, np.degrees(np.arcsin(np.clip(least, 0.0, 1.0))))
+    # the rows that may be valid are drive_rotor's: hopeful rows whose sweep moves are exactly its valid rows
+    motion = drive_rotor(pivot, x_a, x_b, arm_end, coupler, half, min_margin_deg=20.0)
+    rows = np.flatnonzero(met.hopeful)
+    moves, _ = met.sweeps(rows, half)
+    assert np.array_equal(np.sort(rows[moves]), np.flatnonzero(motion.valid & (motion.margin_deg >= 20.0)))

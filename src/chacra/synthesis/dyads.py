@@ -203,13 +203,19 @@ def _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_
         height = np.maximum(height_squared, 0.0)
         np.sqrt(height, out=height)
         x = pivot + times(span, along + 1j * branch * height, swapped)
-        sine = span_squared * height
-        sine /= radius * coupler[:, None]
+        sine = span_squared * height  # times the sine: its rows' own factors divide it below
     closes = np.minimum.reduce(height_squared, axis=1) > 0  # (the ndarray.min of the same reduction)
     scale = 1e-6 * (1.0 + np.abs(x_b[:, 0]))
     arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
     starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
-    least = np.minimum.reduce(sine, axis=1)
+    factor = radius[:, 0] * coupler
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if np.all((factor > 0) & (factor < np.inf)):
+            # dividing by a positive finite number is monotonic, rounding included: the least of the quotients
+            # is the quotient of the least (NaN stays NaN)
+            least = np.minimum.reduce(sine, axis=1) / factor
+        else:
+            least = np.minimum.reduce(sine / factor[:, None], axis=1)
     least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
     margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
     hopeful = closes & arrives & starts
@@ -217,7 +223,11 @@ def _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_
     if min_margin_deg is not None:
         hopeful &= margin >= min_margin_deg
     if min_margin_deg is not None and both_ways and np.count_nonzero(hopeful):
-        hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index, monotonic_slack)
+        if hopeful.all():  # (every row: the same values without a copy)
+            hopeful[:] = ~_turns_both_ways(offsets, radius[:, 0], pose_b_index, monotonic_slack)
+        else:
+            hopeful[hopeful] = ~_turns_both_ways(offsets[hopeful], radius[hopeful, 0], pose_b_index,
+                                                 monotonic_slack)
     return RotorMeeting(hopeful, margin, branch[:, 0], offsets, start)
 
 
