@@ -209,12 +209,12 @@ def _meet(pivot, x_a, x_b, arm_end, coupler, pose_b_index, monotonic_slack, min_
     arrives = np.abs(x[:, pose_b_index] - x_b[:, 0]) < scale
     starts = np.abs(x[:, 0] - x_a[:, 0]) < scale
     factor = radius[:, 0] * coupler
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if np.all((factor > 0) & (factor < np.inf)):
-            # dividing by a positive finite number is monotonic, rounding included: the least of the quotients
-            # is the quotient of the least (NaN stays NaN)
-            least = np.minimum.reduce(sine, axis=1) / factor
-        else:
+    if np.logical_and.reduce((factor > 0) & (factor < np.inf)):
+        # dividing by a positive finite number is monotonic, rounding included: the least of the quotients is
+        # the quotient of the least (NaN stays NaN; nothing here divides by zero)
+        least = np.minimum.reduce(sine, axis=1) / factor
+    else:
+        with np.errstate(divide="ignore", invalid="ignore"):
             least = np.minimum.reduce(sine / factor[:, None], axis=1)
     least[least != least] = 0.0  # NaN (a row that never closes): as finite(sine) did before the minimum
     margin = np.degrees(np.arcsin(np.minimum(np.maximum(least, 0.0), 1.0)))
