@@ -13,7 +13,7 @@ the largest margins is kept; the result is verified before it is returned.
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import functools
 import itertools
 import math
@@ -579,6 +579,14 @@ def _lever_penalty(lever: np.ndarray, shortest: np.ndarray, minimum: float) -> n
     comfortable = _COMFORTABLE * minimum
     beyond_need = np.minimum(shortest, comfortable) - np.minimum(shortest, _SATISFIED * minimum)
     return np.where(lever > 0, 2.0 + 4.0 * beyond_need / comfortable + _LEVER_PER_MM * lever, 0.0)
+
+
+def _with_rocker_pivot(placement: Placement, pivot: complex) -> Placement:
+    """``dataclasses.replace(placement, rocker_pivot=pivot)`` (a Placement has no ``__post_init__``), without
+    running the frozen class's ``__init__`` over every field."""
+    pivoted = copy.copy(placement)
+    object.__setattr__(pivoted, "rocker_pivot", pivot)
+    return pivoted
 
 
 def _ranked_pairs(order: np.ndarray, value: np.ndarray, columns: int, chunk: int = 32):
@@ -1417,7 +1425,7 @@ class _Designer:
         of propagator pivots (most promising first) and side. Yields (placement with the rocker's pivot, Rocker)."""
         for alpha in self.options.alphas():
             for pivot, anchor, levers in self.propagator_pivots(component, placement, pose_b_index, alpha):
-                pivoted = dataclasses.replace(placement, rocker_pivot=pivot)
+                pivoted = _with_rocker_pivot(placement, pivot)
                 path = self.rocker_path(pivoted)  # the same for both sides
                 for side in (1.0, -1.0):
                     rocker = self.rocker(pivoted, side, pose_b_index, alpha, anchor, levers, path)
