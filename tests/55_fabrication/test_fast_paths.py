@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from chacra.fabrication import plan_fabrication
@@ -29,7 +31,7 @@ def test_step_motions_are_step_motion_body_by_body():
     assert found.shape == (len(point_sets),)
     assert np.array_equal(found, expected)  # the same floats, not nearly
     assert found[-2] == 0.0 and found[-1] == 0.0
-    assert np.array_equal(step_motions(point_sets[:10], row_sets[:10]), expected[:10])  # few bodies: one at a time
+    assert np.array_equal(step_motions(point_sets[:10], row_sets[:10]), expected[:10])  # a few bodies
     assert step_motions([], []).shape == (0,)
 
 
@@ -215,3 +217,94 @@ def test_places_among_many_layers_are_those_scored_in_turn(plans, monkeypatch):
             with monkeypatch.context() as patched:
                 patched.setattr(layer_module, "_MANY_LAYERS", 0)
                 assert [search.run(order, compact=compact) for order in orders] == plain, (name, compact)
+
+
+def _plain_step_motion(points, rows):
+    """step_motion's largest move over every point and every step (no step left out), the same sums."""
+    points, rows = np.asarray(points, dtype=float).reshape(-1, 2), np.asarray(rows, dtype=float)
+    if len(rows) < 2 or not len(points):
+        return 0.0
+    angle = np.radians(rows[:, 0])
+    cos, sin = np.cos(angle), np.sin(angle)
+    following = np.r_[np.arange(1, len(rows)), 0]
+    d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
+    d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
+    x, y = points[None, :, 0], points[None, :, 1]
+    move_x = d_cos * x - d_sin * y + d_x
+    move_y = d_sin * x + d_cos * y + d_y
+    return float(np.sqrt(np.max(move_x * move_x + move_y * move_y)))
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 10_000), count=st.integers(1, 120), steps=st.integers(2, 200),
+       turn=st.floats(0.0, 30.0), shift=st.floats(0.0, 20.0), far=st.floats(0.0, 500.0),
+       uniform=st.booleans())
+def test_step_motion_over_the_steps_that_may_lead_is_over_all(seed, count, steps, turn, shift, far, uniform):
+    # smooth and jerky motions, a crank turning evenly (every step alike: all kept), outlines near and far
+    # from their frame's origin: the largest move is the very float of every point at every step
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(count, 2)) * rng.uniform(0.1, 60.0) + rng.normal(size=2) * far
+    if uniform:
+        angles = np.linspace(0.0, 360.0, steps, endpoint=False)
+        rows = np.column_stack([angles, 30 * np.cos(np.radians(angles)), 30 * np.sin(np.radians(angles))])
+    else:
+        rows = np.column_stack([np.sin(np.linspace(0, 2 * np.pi, steps)) * turn + rng.normal(size=steps) * turn / 10,
+                                rng.normal(size=steps).cumsum() * shift, rng.normal(size=steps).cumsum() * shift])
+    expected = _plain_step_motion(points, rows)
+    assert step_motion(points, rows) == expected
+    many = [points + rng.normal(size=2) * k for k in range(70)]  # above step_motions' few bodies: batched
+    found = step_motions(many, [rows] * len(many))
+    assert found.tolist() == [_plain_step_motion(p, rows) for p in many]
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10_000), spread=st.floats(5.0, 200.0))
+def test_surely_apart_never_says_apart_of_outlines_that_meet(seed, spread):
+    from chacra.fabrication.collisions import _surely_apart, outline_supports
+
+    # star-shaped outlines of many sizes and turns, some touching, some far: where the half-planes call a
+    # pair apart, the exact predicate finds them apart; and pairs far apart are mostly found so
+    rng = np.random.default_rng(seed)
+    first = [_star(rng, rng.uniform(2, 40)) for _ in range(20)]
+    second = [_star(rng, rng.uniform(2, 40)) + rng.normal(size=2) * spread for _ in range(20)]
+    x, y = np.concatenate(second)[:, 0], np.concatenate(second)[:, 1]
+    sizes = np.array([len(outline) for outline in second])
+    apart = _surely_apart(x, y, np.cumsum(sizes) - sizes, outline_supports(first))
+    meet = shapely.intersects(np.array([Polygon(o) for o in first]), np.array([Polygon(o) for o in second]))
+    assert not np.any(apart & meet)
+    touching = second[0] - second[0][np.argmin(second[0][:, 0])] + first[0][np.argmax(first[0][:, 0])]
+    single = _surely_apart(touching[:, 0], touching[:, 1], np.array([0]), outline_supports(first[:1]))
+    assert not single[0]  # sharing a vertex: they meet
+
+
+def _star(rng, radius):
+    count = int(rng.integers(3, 40))
+    angles = np.sort(rng.uniform(0, 2 * np.pi, count))
+    lengths = radius * rng.uniform(0.3, 1.0, count)
+    return np.column_stack([lengths * np.cos(angles), lengths * np.sin(angles)])
+
+
+def test_close_pairs_test_only_what_the_half_planes_leave_open_the_same_pairs(monkeypatch):
+    # the close pairs (and their steps) of mechanisms are those found when every entry goes to shapely
+    from chacra.examples import chain_character, example
+    from chacra.fabrication import collisions
+    from chacra.fabrication.collisions import MotionShapes, collision_outline
+    from chacra.kinematics.solve import simulate
+
+    for mechanism in (chacra_design(example("dragon-neck")), chacra_design(example("ballerina")),
+                      chacra_design(chain_character(6, link_length=80.0, link_width=30.0, turn_deg=20.0))):
+        plan = plan_fabrication(mechanism)
+        rows = pose_rows(plan.mechanism, simulate(plan.mechanism, steps=plan.settings.check_steps))
+        outlines = {part.body: collision_outline(part.outline, part.role) for part in plan.parts}
+        found = MotionShapes.build(outlines, rows, clearance=plan.settings.motion_clearance).close_pairs()
+        with monkeypatch.context() as patch:
+            patch.setattr(collisions, "_surely_apart", lambda x, y, starts, supports: np.zeros(len(starts), bool))
+            expected = MotionShapes.build(outlines, rows, clearance=plan.settings.motion_clearance).close_pairs()
+        assert found == expected and found
+
+
+def chacra_design(character):
+    from chacra.app.design import design_checked
+
+    mechanism, _, _ = design_checked(character, fabricate=False, allow_unbuildable=True)
+    return mechanism

@@ -87,7 +87,6 @@ def grown_outline(outline: np.ndarray, grow: float) -> np.ndarray:
 _CHUNK = 4096  # points moved at a time by step_motion: memory bounded by steps times this, not by the vertices
 _HULL_ABOVE = 256  # vertices: step_motion moves only the convex hull of larger outlines
 _STEP_ENTRIES = 1 << 15  # points times steps moved at a time by step_motions
-_FEW_BODIES = 60  # bodies: step_motions moves so few one at a time
 
 
 def grown_outlines(outlines: list[np.ndarray], grows: list[float]) -> list[np.ndarray]:
@@ -154,11 +153,93 @@ def surely_farther(x: np.ndarray, y: np.ndarray, supports: np.ndarray, distance)
     return np.any((projections - supports[..., 1] > margin) | (supports[..., 0] - projections > margin), axis=1)
 
 
+def _surely_apart(x: np.ndarray, y: np.ndarray, starts: np.ndarray, supports: np.ndarray) -> np.ndarray:
+    """Whether each polygon (its vertices ``x``, ``y``, shape (N,), polygon ``k``'s from ``starts[k]``) lies
+    beyond one of the half-planes of an outline's ``supports`` (shape (K, D, 2), :func:`outline_supports`)
+    by more than a slack: then the two share no point (their projections on that direction do not meet).
+    True only where an intersection test would surely say no; False says nothing.
+    """
+    projections = x[:, None] * _DIRECTIONS[:, 0] + y[:, None] * _DIRECTIONS[:, 1]  # (N, D)
+    low = np.minimum.reduceat(projections, starts, axis=0)
+    high = np.maximum.reduceat(projections, starts, axis=0)
+    return np.any((low - supports[..., 1] > _FARTHER_SLACK) | (supports[..., 0] - high > _FARTHER_SLACK), axis=1)
+
+
 def _polygons(outlines: list[np.ndarray]) -> np.ndarray:
     """Polygons of outlines of any sizes (shape (n, 2) each, open or closed), made at once: shape (N,)."""
     sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
     rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(outlines)), sizes))
     return np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)
+
+
+_BOUND_SLACK = 1e-9  # relative: far more than the rounding of a step's bound
+_ROUNDING = 1e-12  # of a move's squared length, relative to its terms' squared size: far more than its rounding
+
+
+def _move_bounds(centre: np.ndarray, radius, size, d_cos: np.ndarray, d_sin: np.ndarray, d_x: np.ndarray,
+                 d_y: np.ndarray) -> np.ndarray:
+    """Above the squared move, as :func:`step_motion` works it out, of every point of a set at each step.
+
+    A step moves a point ``p`` by ``D p + d`` with ``D`` a turn times a length ``|D|``, so by at most
+    ``|D c + d| + |D| r`` for points within ``r`` of ``c``; the bound is raised by far more than the
+    rounding of that and of the move's own sums (whose terms stay below ``size``, the points' largest
+    coordinate, times the coefficients).
+
+    Parameters
+    ----------
+    centre : ndarray, shape (2,) or (K, 2)
+        A point near the set (the centre of its box); one per set for sets of shape (K, S) coefficients.
+    radius, size : float or ndarray of shape (K,)
+        The points' farthest distance from ``centre`` and their largest absolute coordinate.
+    d_cos, d_sin, d_x, d_y : ndarray, shape (S,) or (K, S)
+        The steps' coefficients (:func:`step_motion`'s).
+
+    Returns
+    -------
+    ndarray, the coefficients' shape
+    """
+    centre = np.asarray(centre, dtype=float)
+    centre_x, centre_y = centre[..., 0:1], centre[..., 1:2]
+    radius, size = np.asarray(radius, dtype=float)[..., None], np.asarray(size, dtype=float)[..., None]
+    if d_cos.ndim == 1:
+        centre_x, centre_y, radius, size = centre_x[0], centre_y[0], radius.reshape(()), size.reshape(())
+    move_x = d_cos * centre_x - d_sin * centre_y + d_x
+    move_y = d_sin * centre_x + d_cos * centre_y + d_y
+    bound = (np.hypot(move_x, move_y) + np.hypot(d_cos, d_sin) * radius * (1 + _BOUND_SLACK)) ** 2
+    terms = (np.abs(d_cos) + np.abs(d_sin)) * size + np.maximum(np.abs(d_x), np.abs(d_y))
+    return bound * (1 + _BOUND_SLACK) + _ROUNDING * terms * terms
+
+
+def _squared_moves(x: np.ndarray, y: np.ndarray, d_cos: np.ndarray, d_sin: np.ndarray, d_x: np.ndarray,
+                   d_y: np.ndarray) -> np.ndarray:
+    """Squared moves ``(d_cos x - d_sin y + d_x)^2 + (d_sin x + d_cos y + d_y)^2``, element by element (broadcast),
+    in :func:`step_motion`'s order of sums: the same floats however the entries are gathered."""
+    move_x, move_y, other = d_cos * x, d_sin * x, d_sin * y
+    np.subtract(move_x, other, out=move_x)
+    np.add(move_x, d_x, out=move_x)
+    np.multiply(d_cos, y, out=other)
+    np.add(move_y, other, out=move_y)
+    np.add(move_y, d_y, out=move_y)
+    np.multiply(move_x, move_x, out=move_x)
+    np.multiply(move_y, move_y, out=move_y)
+    return np.add(move_x, move_y, out=move_x)
+
+
+def _steps_that_may_lead(points: np.ndarray, d_cos: np.ndarray, d_sin: np.ndarray, d_x: np.ndarray,
+                         d_y: np.ndarray) -> np.ndarray:
+    """The steps (indices into the coefficients, shape (S,)) where some point may move the farthest of all.
+
+    The step of the highest bound (:func:`_move_bounds`) is worked out for every point; a step whose bound
+    is below the largest move found there moves no point as far (every move there is below it), so the
+    largest move over the steps kept is the largest over all, the same float.
+    """
+    centres, radii, _ = _boxes_and_radii([points])
+    bounds = _move_bounds(centres[0], radii[0], np.max(np.abs(points)), d_cos, d_sin, d_x, d_y)
+    if not np.all(np.isfinite(bounds)):
+        return np.arange(len(bounds))  # nothing to bound by: every step
+    top = int(np.argmax(bounds))
+    found = float(np.max(_squared_moves(points[:, 0], points[:, 1], d_cos[top], d_sin[top], d_x[top], d_y[top])))
+    return np.flatnonzero(bounds >= found)
 
 
 def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
@@ -189,39 +270,32 @@ def step_motion(points: np.ndarray, rows: np.ndarray | None = None) -> float:
     cos, sin = np.cos(angle), np.sin(angle)
     following = np.arange(1, len(rows) + 1)  # the next step of each, the first after the last
     following[-1] = 0
-    d_cos, d_sin = (cos[following] - cos)[:, None], (sin[following] - sin)[:, None]
-    d_x, d_y = (rows[following, 1] - rows[:, 1])[:, None], (rows[following, 2] - rows[:, 2])[:, None]
+    d_cos, d_sin = cos[following] - cos, sin[following] - sin
+    d_x, d_y = rows[following, 1] - rows[:, 1], rows[following, 2] - rows[:, 2]
+    # only the steps where some point may move the farthest (the same largest move, far fewer sums)
+    kept = _steps_that_may_lead(points, d_cos, d_sin, d_x, d_y)
+    d_cos, d_sin, d_x, d_y = (values[kept][:, None] for values in (d_cos, d_sin, d_x, d_y))
     largest = 0.0
     for begin in range(0, len(points), _CHUNK):
         x, y = points[None, begin:begin + _CHUNK, 0], points[None, begin:begin + _CHUNK, 1]
         # d_cos x - d_sin y + d_x and d_sin x + d_cos y + d_y, squared and summed: the same sums in place
-        move_x, move_y, other = d_cos * x, d_sin * x, d_sin * y
-        np.subtract(move_x, other, out=move_x)
-        np.add(move_x, d_x, out=move_x)
-        np.multiply(d_cos, y, out=other)
-        np.add(move_y, other, out=move_y)
-        np.add(move_y, d_y, out=move_y)
-        np.multiply(move_x, move_x, out=move_x)
-        np.multiply(move_y, move_y, out=move_y)
-        largest = max(largest, float(np.max(np.add(move_x, move_y, out=move_x))))
+        largest = max(largest, float(np.max(_squared_moves(x, y, d_cos, d_sin, d_x, d_y))))
     return float(np.sqrt(largest))
 
 
 def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np.ndarray:
     """:func:`step_motion` of many bodies at once, each its body-frame points (n, 2) at its pose rows (S, 3).
 
-    The same values: every point's move is the same sums, the largest kept per body (the per-body Python
-    work, not the arithmetic, is what many small bodies cost one at a time).
+    The same values: every point's move is the same sums, the largest kept per body, over the steps where
+    a point of the body may move the farthest (as :func:`step_motion` keeps them; the per-body Python work,
+    not the arithmetic, is what many small bodies cost one at a time).
 
     Returns
     -------
     ndarray, shape (B,)
     """
-    count = len(point_sets)
-    if count <= _FEW_BODIES:  # the gathers cost more than the calls they spare: one body at a time
-        return np.array([step_motion(points, rows) for points, rows in zip(point_sets, row_sets)], dtype=float)
-    result = np.zeros(count)
-    kept, owners, index = [], [], []
+    result = np.zeros(len(point_sets))
+    kept, index = [], []
     for body, (points, rows) in enumerate(zip(point_sets, row_sets)):
         points, rows = np.asarray(points, dtype=float).reshape(-1, 2), np.asarray(rows, dtype=float)
         if len(rows) < 2 or not len(points):
@@ -230,7 +304,6 @@ def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np
             result[body] = step_motion(points, rows)  # as step_motion does it (its hull, or steps of their own)
             continue
         kept.append(points)
-        owners.append(np.full(len(points), len(index), dtype=np.int64))
         index.append(body)
     if not index:
         return result
@@ -243,25 +316,44 @@ def step_motions(point_sets: list[np.ndarray], row_sets: list[np.ndarray]) -> np
     # (K, S) each: a body's row is step_motion's (S, 1) column
     d_cos, d_sin = cos[:, following] - cos, sin[:, following] - sin
     d_x, d_y = rows[:, following, 1] - rows[..., 1], rows[:, following, 2] - rows[..., 2]
-    points, owner = np.concatenate(kept), np.concatenate(owners)
-    largest = np.zeros(len(points))
-    at_once = max(1, _STEP_ENTRIES // steps)  # points a time: their moves stay small enough for the cache
-    for begin in range(0, len(points), at_once):
-        which = owner[begin:begin + at_once]
-        x, y = points[begin:begin + at_once, 0:1], points[begin:begin + at_once, 1:2]
-        body_cos, body_sin = d_cos[which], d_sin[which]  # (k, S): the point's body's, step by step
-        # step_motion's sums in its order, element by element
-        move_x, move_y, other = body_cos * x, body_sin * x, body_sin * y
-        np.subtract(move_x, other, out=move_x)
-        np.add(move_x, d_x[which], out=move_x)
-        np.multiply(body_cos, y, out=other)
-        np.add(move_y, other, out=move_y)
-        np.add(move_y, d_y[which], out=move_y)
-        np.multiply(move_x, move_x, out=move_x)
-        np.multiply(move_y, move_y, out=move_y)
-        largest[begin:begin + at_once] = np.max(np.add(move_x, move_y, out=move_x), axis=1)  # each point's largest
-    starts = np.r_[0, np.cumsum([len(points) for points in kept])[:-1]]
-    largest = np.maximum.reduceat(largest, starts)  # each body's (every body kept has a point)
+    sizes = np.array([len(points) for points in kept], dtype=np.int64)
+    points, owner = np.concatenate(kept), np.repeat(np.arange(len(kept)), sizes)
+    starts = np.r_[0, np.cumsum(sizes)[:-1]]
+    # only the steps where some point of a body may move the farthest (as step_motion keeps them): each body's
+    # step of the highest bound for all its points, then its steps whose bound reaches the largest move there
+    point_x, point_y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+    low_x, low_y = np.minimum.reduceat(point_x, starts), np.minimum.reduceat(point_y, starts)
+    high_x, high_y = np.maximum.reduceat(point_x, starts), np.maximum.reduceat(point_y, starts)
+    centres = np.column_stack([(low_x + high_x) / 2, (low_y + high_y) / 2])
+    radii = np.maximum.reduceat(np.hypot(point_x - centres[owner, 0], point_y - centres[owner, 1]), starts)
+    largest_coordinate = np.maximum(np.maximum(np.abs(low_x), np.abs(high_x)), np.maximum(np.abs(low_y), np.abs(high_y)))
+    bounds = _move_bounds(centres, radii, largest_coordinate, d_cos, d_sin, d_x, d_y)  # (K, S)
+    # the coefficients flat, a body's step at ``body * steps + step`` (one index array: numpy's quick way)
+    flat_cos, flat_sin, flat_x, flat_y = (np.ascontiguousarray(values).reshape(-1)
+                                          for values in (d_cos, d_sin, d_x, d_y))
+    at = (np.argmax(bounds, axis=1) + np.arange(len(index)) * steps)[owner]
+    at_top = _squared_moves(point_x, point_y, flat_cos[at], flat_sin[at], flat_x[at], flat_y[at])
+    leading = np.maximum.reduceat(at_top, starts)  # (K,)
+    keep = (bounds >= leading[:, None]) | ~np.isfinite(bounds).all(axis=1)[:, None]
+    pair_body, pair_step = np.nonzero(keep)  # by body, then step
+    counts = sizes[pair_body]  # each kept (body, step)'s entries: its body's points
+    ends = np.cumsum(counts)
+    largest = np.zeros(len(pair_body))  # each kept pair's largest
+    begin = 0
+    while begin < len(pair_body):
+        # pairs whose entries stay below _STEP_ENTRIES at a time (at least one)
+        stop = max(begin + 1, int(np.searchsorted(ends, (ends[begin - 1] if begin else 0) + _STEP_ENTRIES,
+                                                  side="right")))
+        bodies, steps_here, here = pair_body[begin:stop], pair_step[begin:stop], counts[begin:stop]
+        entry = np.repeat(np.arange(len(bodies)), here)
+        first = np.cumsum(here) - here
+        point = starts[bodies][entry] + np.arange(len(entry)) - first[entry]
+        at = (bodies * steps + steps_here)[entry]
+        moves = _squared_moves(point_x[point], point_y[point], flat_cos[at], flat_sin[at], flat_x[at], flat_y[at])
+        largest[begin:stop] = np.maximum.reduceat(moves, first)
+        begin = stop
+    pair_starts = np.flatnonzero(np.r_[True, pair_body[1:] != pair_body[:-1]])  # every body keeps a step
+    largest = np.maximum.reduceat(largest, pair_starts)
     result[index] = np.sqrt(largest)
     return result
 
@@ -621,6 +713,7 @@ class MotionShapes:
         flat_x, flat_y = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
         sizes = np.array([len(outline) for outline in self.outlines], dtype=np.int64)
         offsets = np.r_[0, np.cumsum(sizes)[:-1]]
+        supports = self.supports
 
         def test(a: np.ndarray, b: np.ndarray, s: np.ndarray) -> np.ndarray:
             # the second body in the first's frame (all entries at once, outlines of any size), then the
@@ -642,9 +735,20 @@ class MotionShapes:
                 # the vertices placed as _placed places them (with the turns worked out once), x and y apart
                 cos, sin = np.cos(turn)[entry], np.sin(turn)[entry]
                 vertex_x, vertex_y = flat_x[vertex], flat_y[vertex]
-                rings = shapely.linearrings(cos * vertex_x - sin * vertex_y + relative[entry, 1],
-                                            sin * vertex_x + cos * vertex_y + relative[entry, 2], indices=entry)
-                result[begin:begin + at_once] = shapely.intersects(self.polygons[first_body], shapely.polygons(rings))
+                placed_x = cos * vertex_x - sin * vertex_y + relative[entry, 1]
+                placed_y = sin * vertex_x + cos * vertex_y + relative[entry, 2]
+                # outlines that one of the first's half-planes keeps apart (the second's vertices all beyond it,
+                # by more than a slack) surely do not meet: only the others are built and tested
+                open_ = np.flatnonzero(~_surely_apart(placed_x, placed_y, np.cumsum(sizes[body]) - sizes[body],
+                                                      supports[first_body]))
+                if not len(open_):
+                    continue
+                taken = np.zeros(len(body), dtype=bool)
+                taken[open_] = True
+                kept = taken[entry]
+                rings = shapely.linearrings(placed_x[kept], placed_y[kept],
+                                            indices=np.repeat(np.arange(len(open_)), sizes[body[open_]]))
+                result[begin + open_] = shapely.intersects(self.polygons[first_body[open_]], shapely.polygons(rings))
             return result
 
         first, second, step = _meeting(self.paths, self.radii, self.paths, self.radii, first[keep], second[keep],
