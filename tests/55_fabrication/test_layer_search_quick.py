@@ -3,6 +3,8 @@ them one by one gives."""
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from chacra.fabrication.layers import _LARGE_REPAIR_PLACES, _REPAIR_MOVES, Constraints, _Search, assign_layers
 
@@ -76,3 +78,32 @@ def test_a_large_mechanisms_repair_runs_until_no_move_unblocks_a_pin(seed):
     layer_of = {node: found.layers[node] for node in search.nodes}
     moves = _REPAIR_MOVES + 2 * len(search.nodes)
     assert search.repair(layer_of, moves, _LARGE_REPAIR_PLACES) == layer_of
+
+
+@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("compact", [False, True])
+def test_places_among_many_layers_are_the_places_scored_one_by_one(seed, compact, monkeypatch):
+    # with every layer count taken as many (the running sums of the spans, ties found among the least
+    # blocked), large mechanisms' layers on small ones: the places the general way scores one by one
+    from chacra.fabrication import layers
+
+    monkeypatch.setattr(layers, "_MANY_LAYERS", 0)
+    rng = np.random.default_rng(500 + seed)
+    constraints = _random_constraints(rng, int(rng.integers(5, 40)))
+    quick, general = _Search(constraints), _OneByOne(constraints)
+    orders = general.orders(np.random.default_rng(seed))
+    for _ in range(3):
+        order = next(orders)
+        assert quick.run(order, compact=compact) == general.run(order, compact=compact)
+
+
+@settings(max_examples=200, deadline=None)
+@given(count=st.integers(1, 60), ends=st.lists(st.tuples(st.integers(0, 59), st.integers(0, 59)), max_size=8))
+def test_spans_at_every_place_are_the_sums_place_by_place(count, ends):
+    from chacra.fabrication.layers import _spans
+
+    ranges = [(min(a, b) % count, max(a, b) % count) for a, b in ends]
+    ranges = [(min(low, high), max(low, high)) for low, high in ranges]
+    in_layer, before = _spans(ranges, count)
+    assert in_layer == [sum(max(low - v, 0) + max(v - high, 0) for low, high in ranges) for v in range(count + 1)]
+    assert before[1:] == [sum(max(low - v + 1, v - high, 1) for low, high in ranges) for v in range(1, count + 1)]

@@ -292,6 +292,30 @@ def _span_floor(context: list[tuple]) -> tuple[int, list[tuple[int, int]]]:
     return base, ranges
 
 
+def _spans(ranges: list[tuple[int, int]], count: int) -> tuple[list[int], list[int]]:
+    """How much a node lengthens the pins of its placed seats' ``ranges`` (``(low, high)``, values 0 .. count - 1)
+    at every place: in layer ``v`` (``v`` = 0 .. count), ``sum(max(low - v, 0) + max(v - high, 0))``, and in a
+    new layer before ``v`` (``v`` = 1 .. count; 0 there), ``sum(max(low - v + 1, v - high, 1))``.
+
+    Both are piecewise linear in ``v``: their slopes change by one at every range's ends, so running sums
+    give every place at once (the same integers as summing the ranges place by place).
+    """
+    size = len(ranges)
+    steps_in, steps_before = [0] * (count + 2), [0] * (count + 2)
+    steps_in[0], steps_before[1] = -size, -size
+    start_in = start_before = 0
+    for low, high in ranges:
+        start_in += low  # in layer 0: below every range
+        start_before += low if low > 1 else 1
+        steps_in[low] += 1  # from v = low the range stops shortening as v grows ...
+        steps_in[high] += 1  # ... and from v = high it lengthens
+        steps_before[low if low > 1 else 1] += 1
+        steps_before[high + 1] += 1
+    in_layer = list(accumulate(accumulate(steps_in[:count]), initial=start_in))  # v = 0 .. count
+    before = [0] + list(accumulate(accumulate(steps_before[1:count]), initial=start_before))  # v = 0 .. count
+    return in_layer, before
+
+
 class _Search:
     """Greedy placement of super-nodes (bodies that share a layer) into ordered layers."""
 
@@ -614,14 +638,14 @@ class _Search:
         free = [layer for layer in range(1, count) if layer not in taken]  # the existing layers it may go to
         least = min([kept[layer] + kept_at[layer] for layer in free]) if free else None
         fewest = None if compact and free else min(new[1:count + 1])  # a new layer before 1 .. count
+        in_layer, before = _spans(ranges, count)
         if free and (compact or least <= fewest):
-            span, layer = min((base + sum(low - layer if layer < low else layer - high if layer > high else 0
-                                          for low, high in ranges), layer)
-                              for layer in free if kept[layer] + kept_at[layer] == least)
+            span, layer = min((in_layer[layer], layer) for layer in free if kept[layer] + kept_at[layer] == least)
+            span += base
             return ((False, least, span, layer) if compact else (least, False, span, layer)), layer, False
-        span, layer = min((base + inside[layer] + sum(low - layer + 1 if layer <= low else layer - high if layer > high
-                                                      else 1 for low, high in ranges), layer)
-                          for layer in range(1, count + 1) if new[layer] == fewest)
+        span, layer = min((inside[layer] + before[layer], layer) for layer in range(1, count + 1)
+                          if new[layer] == fewest)
+        span += base
         return ((True, fewest, span, layer) if compact else (fewest, True, span, layer)), layer, True
 
     def run(self, order: list[str], compact: bool = False, start: tuple | None = None,
@@ -745,6 +769,10 @@ class _Search:
         quick = self._quick()
         # the violations by pin, in the pins' order; a move changes only those of the moved node's pins
         by_pin = {pin: self._pin_violations(pin, position) for pin in self.pin_obstacles}
+        # the pins with violations and their weights, kept as moves change them (the same list and sum as
+        # going through every pin at every move)
+        rank_of_pin = self._pin_ranks
+        weight_of = {pin: self._weight(found) for pin, found in by_pin.items() if found}
         # nodes found where no place they may go to blocks fewer pins: they stay so until they move or a part
         # they share a pin with or meet moves (which places block how much depends only on where they lie among
         # those parts' values, and every such lie stays free however the other parts move), so they are not
@@ -753,10 +781,10 @@ class _Search:
         for _ in range(moves):
             if tried_places >= budget:
                 break
-            violations = [pair for found in by_pin.values() for pair in found]
-            if not violations:
+            if not weight_of:
                 break
-            total = self._weight(violations)
+            violations = [pair for pin in sorted(weight_of, key=rank_of_pin.__getitem__) for pair in by_pin[pin]]
+            total = sum(weight_of.values())
             levels = sorted(occupants)
             slots = [(a + b) / 2 for a, b in zip(levels, levels[1:])] + [levels[-1] + 1.0]
             # with no reach, every place is scored at once: a level's rank, each place's index among all places
@@ -820,10 +848,19 @@ class _Search:
             position[node] = value
             occupants.setdefault(value, set()).add(node)
             for pin in self.pins_of[node]:
-                by_pin[pin] = self._pin_violations(pin, position)
+                found = by_pin[pin] = self._pin_violations(pin, position)
+                if found:
+                    weight_of[pin] = self._weight(found)
+                else:
+                    weight_of.pop(pin, None)
             quiet -= self._related[node]
         levels = {value: index for index, value in enumerate(sorted(occupants))}
         return {node: levels[value] for node, value in position.items()}
+
+    @cached_property
+    def _pin_ranks(self) -> dict[str, int]:
+        """Every pin's place in the pins' order (that of :attr:`pin_obstacles`)."""
+        return {pin: rank for rank, pin in enumerate(self.pin_obstacles)}
 
     @cached_property
     def _related(self) -> dict[str, set[str]]:
