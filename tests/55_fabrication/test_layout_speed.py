@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
 from chacra.fabrication import FabricationSettings
@@ -88,3 +90,26 @@ def test_pins_inside_finds_the_parts_a_pin_passes_under_and_only_those():
     assert found["inside"] == {"still"} and found["edge"] == {"still"} and found["none"] == set()
     assert "turning" in found["orbit"]
     assert pins_inside(outlines, rows, paths, {"inside": set()}, radii) == {"inside": set()}
+
+
+@settings(max_examples=120, deadline=None)
+@given(seed=st.integers(0, 100_000), gap=st.floats(-1.0, 3.0), steps=st.sampled_from([12, 36, 180]),
+       pin=st.sampled_from([2.0, 3.0]))
+def test_a_hole_surely_in_the_way_is_never_one_a_slot_clears(seed, gap, steps, pin):
+    # paths that end, turn or pass near a hole, with few or many steps (the path's points far apart or close),
+    # walls around the limit: when the quick test says no slot fits, fit_slot (which cuts it) finds none either
+    rng = np.random.default_rng(seed)
+    radius = slot_radius(pin, _SETTINGS)
+    start = np.array([20.0, 0.0])
+    end = start + rng.uniform(5.0, 15.0) * np.array([-1.0, rng.uniform(-0.3, 0.3)])
+    path = _there_and_back(start, end, steps) + rng.normal(size=(steps, 2)) * rng.uniform(0.0, 0.3)
+    # a hole this far beyond the slot's edge from the path's nearest point (the wall the check wants is 2 mm)
+    towards = rng.normal(size=2)
+    towards /= np.hypot(*towards)
+    nearest = path[np.argmin(path @ towards)]
+    centre = nearest - towards * (radius + _SETTINGS.hole / 2 + gap + 0.1)
+    part = Part("bar", "trimmer", generated_outline(np.array([centre, [40.0, 0.0]]), _SETTINGS),
+                (Hole(centre, _SETTINGS.hole, "pin 1"),))
+    if hole_in_the_way(part, path, radius, _SETTINGS):
+        slotted, why = fit_slot(part, path, radius, "pin 9", _SETTINGS)
+        assert slotted is None and why

@@ -159,10 +159,12 @@ def _surely_apart(x: np.ndarray, y: np.ndarray, starts: np.ndarray, supports: np
     by more than a slack: then the two share no point (their projections on that direction do not meet).
     True only where an intersection test would surely say no; False says nothing.
     """
-    projections = x[:, None] * _DIRECTIONS[:, 0] + y[:, None] * _DIRECTIONS[:, 1]  # (N, D)
-    low = np.minimum.reduceat(projections, starts, axis=0)
-    high = np.maximum.reduceat(projections, starts, axis=0)
-    return np.any((low - supports[..., 1] > _FARTHER_SLACK) | (supports[..., 0] - high > _FARTHER_SLACK), axis=1)
+    apart = np.zeros(len(starts), dtype=bool)
+    for direction, (cos, sin) in enumerate(_DIRECTIONS.tolist()):  # one direction at a time: flat arrays, quicker
+        projections = x if direction == 0 else x * cos + y * sin
+        low, high = np.minimum.reduceat(projections, starts), np.maximum.reduceat(projections, starts)
+        apart |= (low - supports[:, direction, 1] > _FARTHER_SLACK) | (supports[:, direction, 0] - high > _FARTHER_SLACK)
+    return apart
 
 
 def _polygons(outlines: list[np.ndarray]) -> np.ndarray:

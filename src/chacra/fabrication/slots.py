@@ -100,10 +100,13 @@ _SURE = 1e-3  # mm: :func:`hole_in_the_way` leaves this much to the rounding of 
 def hole_in_the_way(part: Part, path: np.ndarray, radius: float, settings: FabricationSettings) -> bool:
     """Whether a slot along ``path`` surely leaves too little wall to one of the part's holes.
 
-    A quick test from the path alone, before the slot is cut: every path point lies within ``_STEP`` of
-    the simplified path, whose strokes the cut holds with their width (less the arcs' rounding) about
-    them, so the cut comes at least that near every hole the path passes. When this is True,
-    :func:`fit_slot` finds no slot (for this or an earlier reason); when False it may still find none.
+    A quick test from the path alone, before the slot is cut. The cut is a stroke of its width about
+    every piece of the simplified path (:func:`_swept`), whose round ends are polygons inside their
+    circles: it holds every point within its width times the cosine of half an arc's angle (less
+    ``_SURE`` for rounding) of that path, so it comes at least that near every hole. First the path's own
+    points (each within ``_STEP`` of the simplified path), then, where those leave it open, the simplified
+    path itself. When this is True, :func:`fit_slot` finds no slot (for this or an earlier reason); when
+    False it may still find none.
 
     Parameters
     ----------
@@ -119,12 +122,22 @@ def hole_in_the_way(part: Part, path: np.ndarray, radius: float, settings: Fabri
     points = np.asarray(path, dtype=float).reshape(-1, 2)
     quarter = settings.arc_segments(radius)
     width = radius / np.cos(np.pi / (4 * quarter)) + _MARGIN
-    held = width * np.cos(np.pi / (4 * quarter)) - _STEP - _SURE  # the cut holds this disc about every point
+    held = width * np.cos(np.pi / (4 * quarter)) - _SURE  # the cut holds this band about the simplified path
     centres = np.array([hole.centre for hole in part.holes], dtype=float).reshape(-1, 2)
     halves = np.array([hole.diameter / 2 for hole in part.holes])
+    need = settings.min_wall - _EPSILON - _SURE
     nearest = np.min(np.hypot(points[None, :, 0] - centres[:, None, 0], points[None, :, 1] - centres[:, None, 1]),
                      axis=1)
-    return bool(np.any(np.maximum(nearest - held, 0.0) - halves < settings.min_wall - _EPSILON - _SURE))
+    if np.any(np.maximum(nearest - (held - _STEP), 0.0) - halves < need):
+        return True  # the disc about a path point (its distance to the simplified path is at most _STEP)
+    closed = np.vstack([points, points[:1]])  # the cycle closes, as in slot_cut
+    if np.max(np.hypot(*(closed - closed[0]).T)) < _SAME:
+        return False  # a path that stays put: its disc, above
+    simplified = shapely.LineString(closed).simplify(_STEP, preserve_topology=False)  # as _swept simplifies it
+    if not simplified.length > 0:
+        return False  # strokes of no length: the discs above
+    nearest = shapely.distance(simplified, shapely.points(centres))
+    return bool(np.any(np.maximum(nearest - held, 0.0) - halves < need))
 
 
 def fit_slot(part: Part, path: np.ndarray, radius: float, pin: str,
