@@ -102,3 +102,20 @@ def test_flat_poses_hold_every_body_at_every_step():
     assert degrees.tolist() == [0.0, 90.0, 30.0, 45.0]
     assert shift_x.tolist() == [1.0, 3.0, -1.0, 0.0] and shift_y.tolist() == [2.0, 4.0, 0.5, 0.0]
     assert np.allclose(cos, np.cos(np.radians(degrees))) and np.allclose(sin, np.sin(np.radians(degrees)))
+
+
+def test_near_paths_twice_are_two_calls_the_second_among_the_first():
+    # one pass for both distances: the answers of near_paths at the far one, then at the close one among those
+    for seed in range(6):
+        outlines, rows = _motion(seed, 9)
+        shapes = MotionShapes.build(outlines, rows, clearance=1.0, reach=5.0)
+        rng = np.random.default_rng(300 + seed)
+        phase = np.linspace(0.0, 2 * np.pi, _STEPS, endpoint=False)
+        paths = {f"p{k}": np.column_stack([rng.uniform(-40, 40) + 20 * np.cos(phase + k),
+                                           rng.uniform(-40, 40) + 20 * np.sin(2 * phase)]) for k in range(10)}
+        for far, close in ((3.6, 2.0), (8.0, 0.5), (2.0, 2.0)):
+            expected_far = shapes.near_paths(paths, far)
+            expected_close = shapes.near_paths(paths, close, among=expected_far)
+            assert shapes.near_paths_twice(paths, far, close) == (expected_far, expected_close), (seed, far, close)
+        assert any(expected_far.values())
+    assert MotionShapes.build(outlines, rows).near_paths_twice({}, 3.0, 1.0) == ({}, {})

@@ -472,6 +472,13 @@ def _box_pairs(first: np.ndarray, second: np.ndarray) -> tuple[np.ndarray, np.nd
     return i[order].astype(np.int64), j[order].astype(np.int64)
 
 
+def _boxes_apart(first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """Whether each box ``[x0, y0, x1, y1]`` of ``first`` (shape (K, 4)) misses its box of ``second`` (touching
+    meets): the complement of :func:`_box_pairs`' test, pair by pair."""
+    return ~((first[:, 0] <= second[:, 2]) & (second[:, 0] <= first[:, 2])
+             & (first[:, 1] <= second[:, 3]) & (second[:, 1] <= first[:, 3]))
+
+
 def _meeting(paths_a: np.ndarray, radii_a: np.ndarray, paths_b: np.ndarray, radii_b: np.ndarray,
              first: np.ndarray, second: np.ndarray, refine, test) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The pairs ``(first[k], second[k])`` that meet at some step by ``test``, with a step where they do.
@@ -777,13 +784,25 @@ class MotionShapes:
         -------
         dict of str to set of str
         """
+        return self._near(paths, distance, among)[0]
+
+    def near_paths_twice(self, paths: dict[str, np.ndarray], far: float,
+                         close: float) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
+        """:meth:`near_paths` at ``far``, and at ``close`` (no more than ``far``) among those found at ``far``:
+        the same two answers as two calls, from one pass (the second reads the first's distances by step)."""
+        return self._near(paths, far, None, close)
+
+    def _near(self, paths: dict[str, np.ndarray], distance: float, among: dict[str, set[str]] | None = None,
+              closer: float | None = None) -> tuple[dict[str, set[str]], dict[str, set[str]] | None]:
+        """:meth:`near_paths`, and with ``closer`` also ``near_paths(paths, closer, among=<the first answer>)``."""
         names = list(paths)
         if not names or not self.bodies:
-            return {name: set() for name in names}
+            return {name: set() for name in names}, ({name: set() for name in names} if closer is not None else None)
         coordinates = np.stack([np.asarray(paths[name], dtype=float) for name in names])  # (G, S, 2)
         moves = np.roll(coordinates, -1, axis=1) - coordinates  # the last step leads back to the first
         steps = np.hypot(moves[..., 0], moves[..., 1])
-        reach = distance + (steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))) / 2
+        largest_move = steps.max(axis=1) if coordinates.shape[1] > 1 else np.zeros(len(names))
+        reach = distance + largest_move / 2
         boxes, body_boxes = _swept_boxes(coordinates, reach), _swept_boxes(self.paths, self.radii)
         if among is None:
             point, body = _box_pairs(boxes, body_boxes)
@@ -793,10 +812,12 @@ class MotionShapes:
             for g, name in enumerate(names):
                 allowed[g, [index[other] for other in among.get(name, ()) if other in index]] = True
             point, body = np.nonzero(allowed)
-            first, second = boxes[point], body_boxes[body]
-            meet = ((first[:, 0] <= second[:, 2]) & (second[:, 0] <= first[:, 2])
-                    & (first[:, 1] <= second[:, 3]) & (second[:, 1] <= first[:, 3]))
-            point, body = point[meet].astype(np.int64), body[meet].astype(np.int64)
+            point, body = point.astype(np.int64), body.astype(np.int64)
+            apart = _boxes_apart(boxes[point], body_boxes[body])
+            point, body = point[~apart], body[~apart]
+        if closer is not None:
+            closer_reach = closer + largest_move / 2
+            closer_boxes = _swept_boxes(coordinates, closer_reach)
 
         _, shift_x, shift_y, cos_flat, sin_flat = self.flat_poses
         point_x, point_y = np.ascontiguousarray(coordinates[..., 0]), np.ascontiguousarray(coordinates[..., 1])
@@ -812,33 +833,29 @@ class MotionShapes:
 
         supports = self.supports
 
-        def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        def test(g: np.ndarray, b: np.ndarray, x: np.ndarray, y: np.ndarray, reach: np.ndarray) -> np.ndarray:
             # the points surely beyond the reach of the outline's half-planes need no exact test (they are not near)
             result = np.zeros(len(g), dtype=bool)
             open_ = np.flatnonzero(~surely_farther(x, y, supports[b], reach[g]))
             result[open_] = shapely.dwithin(self.polygons[b[open_]], shapely.points(x[open_], y[open_]), reach[g[open_]])
             return result
 
-        # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
-        # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
-        # leaves open, the entries where the point is within the body's box grown by the reach: the one
-        # nearest the box first, then the others at once
-        # (the discs are compared by squared distances: an entry that rounding alone keeps or leaves is farther
-        # than the reach from the body's disc, so never within it of the outline; only whether matters here)
-        met = np.zeros(len(point), dtype=bool)
-        at_once = max(1, _ENTRIES_AT_ONCE // max(steps, 1))
-        centre_x, centre_y = self.path_coordinates
-        for begin in range(0, len(point), at_once):
-            i, j = point[begin:begin + at_once], body[begin:begin + at_once]
-            gap_x, gap_y = point_x[i] - centre_x[j], point_y[i] - centre_y[j]  # (k, S) each
+        def settle(i: np.ndarray, j: np.ndarray, squared: np.ndarray, reach: np.ndarray) -> np.ndarray:
+            # as _meeting would find them (only whether, not where): an entry (a pair at a step) is looked at where
+            # the point's disc meets the body's; the pair's first such entry is tested, then, for the pairs it
+            # leaves open, the entries where the point is within the body's box grown by the reach: the one
+            # nearest the box first, then the others at once
+            # (the discs are compared by squared distances, ``squared`` (k, S): an entry that rounding alone keeps
+            # or leaves is farther than the reach from the body's disc, so never within it of the outline; only
+            # whether matters here)
             limit = reach[i] + self.radii[j] + 1e-9
-            pair, step = np.nonzero(gap_x * gap_x + gap_y * gap_y <= (limit * limit)[:, None])
+            pair, step = np.nonzero(squared <= (limit * limit)[:, None])
+            settled = np.zeros(len(i), dtype=bool)
             if not len(pair):
-                continue
+                return settled
             starts = np.r_[True, pair[1:] != pair[:-1]]  # each pair's first entry (entries in step order)
             g, b = i[pair[starts]], j[pair[starts]]
-            hits = test(g, b, *local(g, b, step[starts]))
-            settled = np.zeros(len(i), dtype=bool)
+            hits = test(g, b, *local(g, b, step[starts]), reach)
             settled[pair[starts][hits]] = True
             later = np.flatnonzero(~settled[pair] & ~starts)
             pair, step = pair[later], step[later]
@@ -853,14 +870,38 @@ class MotionShapes:
                 order = np.lexsort((outside, pair))  # by pair, the nearest the box first
                 pair, x, y = pair[order], x[order], y[order]
                 first = np.r_[True, pair[1:] != pair[:-1]]
-                found = test(i[pair[first]], j[pair[first]], x[first], y[first])
+                found = test(i[pair[first]], j[pair[first]], x[first], y[first], reach)
                 settled[pair[first][found]] = True
                 rest = np.flatnonzero(~first & ~settled[pair])
                 if len(rest):
-                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest])
+                    found = test(i[pair[rest]], j[pair[rest]], x[rest], y[rest], reach)
                     settled[pair[rest][found]] = True
+            return settled
+
+        met = np.zeros(len(point), dtype=bool)
+        closer_met = [np.zeros(0, dtype=np.int64)]  # the pairs (their index) found at ``closer`` too
+        at_once = max(1, _ENTRIES_AT_ONCE // max(steps, 1))
+        centre_x, centre_y = self.path_coordinates
+        for begin in range(0, len(point), at_once):
+            i, j = point[begin:begin + at_once], body[begin:begin + at_once]
+            gap_x, gap_y = point_x[i] - centre_x[j], point_y[i] - centre_y[j]  # (k, S) each
+            squared = gap_x * gap_x + gap_y * gap_y
+            settled = settle(i, j, squared, reach)
             met[begin:begin + at_once] = settled
+            if closer is not None:
+                # the second call's pairs: those found here whose boxes at the closer reach meet (its order:
+                # by point, then body, as here); its squared distances are these, element by element
+                found = np.flatnonzero(settled)
+                found = found[~_boxes_apart(closer_boxes[i[found]], body_boxes[j[found]])]
+                if len(found):
+                    closer_met.append(begin + found[settle(i[found], j[found], squared[found], closer_reach)])
         near: dict[str, set[str]] = {name: set() for name in names}
         for g, b in zip(point[met].tolist(), body[met].tolist()):
             near[names[g]].add(self.bodies[b])
-        return near
+        if closer is None:
+            return near, None
+        nearer: dict[str, set[str]] = {name: set() for name in names}
+        found = np.concatenate(closer_met)
+        for g, b in zip(point[found].tolist(), body[found].tolist()):
+            nearer[names[g]].add(self.bodies[b])
+        return near, nearer

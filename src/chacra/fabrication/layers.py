@@ -262,8 +262,7 @@ def layer_constraints(mechanism: Mechanism, groups: tuple[PinGroup, ...], shapes
     shank = max(settings.pin, settings.motor_shaft) / 2 + settings.motion_clearance / 2
     ring = max(settings.spacer_diameter, settings.pin) / 2 + settings.motion_clearance / 2
     # what comes within the smaller distance of a pin is among what comes within the larger: looked for there only
-    far = shapes.near_paths(paths, max(shank, ring))
-    close = shapes.near_paths(paths, min(shank, ring), among=far)
+    far, close = shapes.near_paths_twice(paths, max(shank, ring), min(shank, ring))
     near, around = (close, far) if shank <= ring else (far, close)
     obstacles = {pin: bodies - set(seats[pin]) for pin, bodies in near.items()}
     if outlines is not None:
@@ -378,20 +377,27 @@ class _Search:
         of ``node`` as an obstacle (None if not one).
         """
         context = []
-        for others, own_seat, obstacles_of, own_weight in self._around(node):
+        get = position.get  # looked up once (this runs for every node placed or moved)
+        around = self._around_cache.get(node)
+        if around is None:
+            around = self._around(node)
+        for others, own_seat, obstacles_of, own_weight in around:
             seats = set()
             for seat in others:
-                value = position.get(seat)
+                value = get(seat)
                 if value is not None:
                     seats.add(value)
-            if not seats and not own_seat:
+            if seats:
+                low, high = min(seats), max(seats)
+            elif own_seat:
+                low = high = None
+            else:
                 continue  # a pin none of whose parts is placed yet, that the node only passes over: it counts nowhere
             obstacles = []
             for obstacle, weight in obstacles_of:
-                value = position.get(obstacle)
+                value = get(obstacle)
                 if value is not None and value not in seats:
                     obstacles.append((value, weight))
-            low, high = (min(seats), max(seats)) if seats else (None, None)
             context.append((low, high, seats, own_seat, obstacles, own_weight))
         return context
 
