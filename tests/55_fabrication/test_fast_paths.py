@@ -308,3 +308,21 @@ def chacra_design(character):
 
     mechanism, _, _ = design_checked(character, fabricate=False, allow_unbuildable=True)
     return mechanism
+
+
+def test_the_checks_material_and_reaches_made_at_once_are_those_made_one_by_one():
+    from chacra.examples import chain_character
+    from chacra.fabrication.check import _material, _reaches
+
+    # a chain of 6 whose layers leave two parts with clearance slots (made one by one) among plain ones
+    plan = plan_fabrication(chacra_design(chain_character(6, link_length=80.0, link_width=30.0, turn_deg=20.0)))
+    assert 0 < sum(bool(part.slots) for part in plan.parts) < len(plan.parts)
+    material, reaches = _material(plan.parts), _reaches(plan.parts)
+    assert list(material) == [part.body for part in plan.parts] == list(reaches)
+    for part in plan.parts:
+        expected = Polygon(np.asarray(part.outline, dtype=float),
+                           holes=[np.asarray(slot.outline, dtype=float) for slot in part.slots])
+        assert np.array_equal(shapely.get_coordinates(material[part.body]), shapely.get_coordinates(expected))
+        assert shapely.equals_exact(material[part.body], expected, tolerance=0.0)
+        assert reaches[part.body] == float(np.max(np.hypot(part.outline[:, 0], part.outline[:, 1])))
+    assert _material(()) == {} and _reaches(()) == {}

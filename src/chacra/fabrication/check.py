@@ -528,6 +528,35 @@ def _over_pins(bodies: list[str], items: list[_Occupant], rows: dict[str, np.nda
                 yield b, chunk[k], local, int(tested[step])
 
 
+def _material(parts: tuple[Part, ...]) -> dict[str, Polygon]:
+    """Every part's outline less its clearance slots, by body: the parts without slots made at once (the same
+    polygons as ``Polygon(outline)`` one by one), the others one by one."""
+    polygons: dict[str, Polygon] = {}
+    plain = [part for part in parts if not part.slots]
+    if plain:
+        outlines = [np.asarray(part.outline, dtype=float).reshape(-1, 2) for part in plain]
+        sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+        rings = shapely.linearrings(np.concatenate(outlines), indices=np.repeat(np.arange(len(plain)), sizes))
+        made = dict(zip((part.body for part in plain), np.asarray(shapely.polygons(rings), dtype=object).reshape(-1)))
+    else:
+        made = {}
+    for part in parts:
+        polygons[part.body] = made[part.body] if not part.slots else Polygon(
+            np.asarray(part.outline, dtype=float), holes=[np.asarray(slot.outline, dtype=float) for slot in part.slots])
+    return polygons
+
+
+def _reaches(parts: tuple[Part, ...]) -> dict[str, float]:
+    """Every part's farthest outline point from its origin, by body (all at once: the same values)."""
+    if not parts:
+        return {}
+    outlines = [np.asarray(part.outline, dtype=float).reshape(-1, 2) for part in parts]
+    sizes = np.array([len(outline) for outline in outlines], dtype=np.int64)
+    flat = np.concatenate(outlines)
+    largest = np.maximum.reduceat(np.hypot(flat[:, 0], flat[:, 1]), np.r_[0, np.cumsum(sizes)[:-1]])
+    return {part.body: value for part, value in zip(parts, largest.tolist())}
+
+
 def motion_problems(plan: FabricationPlan) -> list[Problem]:
     """Parts over pins and spacers, spacer rings that meet, and parts of one layer that collide, over the motion."""
     settings, motion = plan.settings, plan.motion
@@ -539,11 +568,9 @@ def motion_problems(plan: FabricationPlan) -> list[Problem]:
     occupants = _occupants(plan, paths, tracks)
     layers = plan.layers
     # the material a pin meets: the outline less the part's clearance slots (its own holes hold its own pins)
-    polygons = {part.body: Polygon(np.asarray(part.outline, dtype=float),
-                                   holes=[np.asarray(slot.outline, dtype=float) for slot in part.slots])
-                for part in plan.parts}
+    polygons = _material(plan.parts)
     shapely.prepare(list(polygons.values()))
-    reach = {part.body: float(np.max(np.hypot(part.outline[:, 0], part.outline[:, 1]))) for part in plan.parts}
+    reach = _reaches(plan.parts)
     in_layer: dict[int, list[str]] = {}
     for part in plan.parts:
         in_layer.setdefault(layers[part.body], []).append(part.body)
