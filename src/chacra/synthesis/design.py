@@ -835,7 +835,7 @@ class _Designer:
             ways.append(f"at least {math.ceil(fix.turn_deg):.0f} degrees")
         ways.append(f"a part about {math.ceil(fix.scale * 10.0) / 10.0:.1f} times longer")
         if fix.pin is not None and fix.pin < hardware.pin:
-            ways.append(f"{{pin}} {fix.pin:g}")
+            ways.append(f"{{pin={fix.pin:g}}}")
         if not self.options.levers:
             ways.append("{levers}")
         best = math.floor(shortfall.longest * 10.0) / 10.0  # never "5.2 at best" for 5.19
