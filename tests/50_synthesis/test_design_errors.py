@@ -259,3 +259,18 @@ def test_the_python_api_takes_the_hardware():
     assert shortest_gap(mechanism).distance >= thin.min_hole_distance
     _, report = chacra.synthesis.design_with_report(example("nodding-bird"), DesignOptions(hardware=thin))
     assert "(2 mm pins in 2.2 mm holes need 4.2 mm)" in report.describe()
+
+
+def test_a_part_drawn_far_from_its_parent_is_blamed_not_the_shoulder_above_it():
+    """A new user's waving robot, its hand's outline moved 70 mm off the forearm (poses kept): every joint's
+    check passes (a two-bar connector reaches across), the search fails at the hand, and the message names the
+    forearm -> hand joint, not torso -> upper_arm (whose rockers ran out because the hand's did)."""
+    from pathlib import Path
+
+    character = chacra.load(Path(__file__).resolve().parent.parent / "data" / "repro" / "hand-apart.chacra.json")
+    with pytest.raises(DesignError) as error:
+        chacra.design(character)
+    assert (error.value.parent, error.value.child) == ("forearm", "hand")
+    assert str(error.value) == ("connection forearm -> hand: no trimmer driven by the parent's rocker keeps the "
+                                "motion monotonic with enough margin; turn the child less between the poses, or "
+                                "lower --alpha")

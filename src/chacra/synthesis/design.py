@@ -1464,7 +1464,9 @@ class _Designer:
                 structure.placements.update(chosen)
                 structure.rockers[component] = rocker
                 return pivoted
-        if not any(c.child in self.failures for c in children):
+        # a part further down that failed says why better than this part's propagator would: its options ran out
+        # because of it (a hand drawn far from its forearm fails the forearm's rockers, not the shoulder's)
+        if not any(part in self.failures for part in self.character.descendants(component)[1:]):
             connection = self.character.parent_connection(component) or children[0]
             thin = self.thin_rockers.get(component)
             short = self.short_propagators.get(component)
