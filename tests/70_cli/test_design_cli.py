@@ -340,3 +340,21 @@ def test_the_python_api_names_a_region_off_its_part():
         chacra.design(region_off_the_arm())
     assert str(error.value) == ("connection base -> arm: the child region lies 30.0 mm outside 'arm'; draw it over "
                                 "the part (in its sketch frame), where the connector may attach")
+
+
+def test_a_part_too_small_for_its_pins_is_noted_with_the_size_it_is_cut(tmp_path, capsys, monkeypatch):
+    """A new user's robot with a 4 x 4 mm hand: it designs (its holes get bosses), and the report says the hand is
+    cut far larger than drawn, and why."""
+    import shutil
+    from pathlib import Path
+
+    monkeypatch.chdir(tmp_path)
+    repro = Path(__file__).resolve().parent.parent / "data" / "repro"
+    shutil.copyfile(repro / "tiny-hand.chacra.json", "robot.chacra.json")
+    code, out, err = cli(["design", "robot.chacra.json", "-o", "robot.mechanism.json"], capsys)
+    assert code == 0, err
+    notes = [line for line in out.splitlines() if line.startswith("    note: ")]
+    assert len(notes) == 1
+    assert notes[0].startswith("    note: hand is drawn 4 x 4 mm, too small around its pins (a 3.2 mm hole needs "
+                               "6.2 mm of plywood across): it is cut ")
+    assert notes[0].endswith(" mm; draw it larger to choose its shape")

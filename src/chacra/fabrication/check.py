@@ -86,17 +86,38 @@ class FabricationCheck:
         return {"layers": plan.layering.count, "lower_bound": plan.layering.lower_bound, "parts": len(plan.parts),
                 "pins": len(plan.pins), "spacer_rings": rings}
 
+    def small_parts(self) -> list[str]:
+        """A sentence for each of the character's parts drawn narrower than one hole's boss (the hole and its rim
+        on both sides): too small for its pins, it is cut larger than drawn, which the person should know."""
+        hardware = self.plan.settings.hardware
+        boss = 2 * hardware.boss_radius
+        drawn = {body.id: body.outline for body in self.plan.mechanism.bodies
+                 if body.role == "component" and body.outline is not None and len(body.outline)}
+        notes = []
+        for part in self.plan.parts:
+            if part.body not in drawn or not part.holes:
+                continue
+            width, height = np.ptp(drawn[part.body], axis=0)
+            if min(width, height) < boss:
+                cut_width, cut_height = np.ptp(part.outline, axis=0)
+                notes.append(f"{part.body} is drawn {width:.0f} x {height:.0f} mm, too small around its pins (a "
+                             f"{hardware.hole:g} mm hole needs {boss:g} mm of plywood across): it is cut "
+                             f"{cut_width:.0f} x {cut_height:.0f} mm; draw it larger to choose its shape")
+        return notes
+
     def describe(self, audience: str = "cli") -> str:
-        """``"fabrication: buildable (...)"`` or the count and one line per problem."""
+        """``"fabrication: buildable (...)"`` or the count and one line per problem; a note for each part too
+        small for its pins (:meth:`small_parts`)."""
         figures = self.figures()
         summary = (f"{figures['parts']} parts in {figures['layers']} layers (at least {figures['lower_bound']} "
                    f"needed), {figures['pins']} pins, {figures['spacer_rings']} spacer rings")
+        notes = [f"    note: {note}" for note in self.small_parts()]
         if self.ok:
-            return f"  fabrication: buildable: {summary}"
+            return "\n".join([f"  fabrication: buildable: {summary}", *notes])
         counts = ", ".join(f"{count} {kind}" for kind, count in self.counts().items())
         lines = [f"  fabrication: {len(self.problems)} problem(s) ({counts}): {summary}"]
         lines += [f"    {problem.describe(audience)}" for problem in self.problems]
-        return "\n".join(lines)
+        return "\n".join(lines + notes)
 
 
 def _loss(settings: FabricationSettings) -> float:
