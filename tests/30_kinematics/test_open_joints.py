@@ -50,5 +50,6 @@ def test_every_command_says_it_in_one_line(command, tmp_path, capsys, monkeypatc
     monkeypatch.chdir(tmp_path)
     far_pin().save(tmp_path / "far.mechanism.json")
     code, out, err = cli([command[0], "far.mechanism.json", *command[1:]], capsys)
-    assert code == 1
-    assert err == f"error: {MESSAGE}\n"
+    assert code == 1  # the file named, and what tells the rest
+    assert err == (f"error: far.mechanism.json: {MESSAGE}; chacra verify far.mechanism.json lists what is wrong "
+                   f"with it\n")
