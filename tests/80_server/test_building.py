@@ -280,3 +280,17 @@ def test_the_build_gives_the_torque_curve_play_and_load_the_page_shows(client):
     assert thick["report"]["motor"]["requirement"] != motor["requirement"]
     # bounded: the figures add a few kilobytes to the build, whatever the mechanism
     assert len(json_module.dumps(motor)) < 16_000
+
+
+def test_a_part_too_small_for_its_pins_is_a_note_of_the_report_with_its_cut_size(client):
+    """The page says what chacra design notes: the 4 x 4 mm hand is cut far larger than drawn."""
+    from pathlib import Path
+
+    document = json.loads((Path(__file__).resolve().parent.parent / "data" / "repro" / "tiny-hand.chacra.json")
+                          .read_text())
+    response = client.post("/api/build", json={"document": document})
+    assert response.status_code == 200, response.text
+    notes = [item for item in response.json()["report"]["items"] if item["kind"] == "part"]
+    assert len(notes) == 1 and notes[0]["parts"] == ["hand"] and notes[0]["severity"] == "note"
+    assert notes[0]["text"].startswith("hand is drawn 4 x 4 mm, too small around its pins (a 3.2 mm hole needs "
+                                       "6.2 mm of plywood across): it is cut ")

@@ -86,9 +86,9 @@ class FabricationCheck:
         return {"layers": plan.layering.count, "lower_bound": plan.layering.lower_bound, "parts": len(plan.parts),
                 "pins": len(plan.pins), "spacer_rings": rings}
 
-    def small_parts(self) -> list[str]:
-        """A sentence for each of the character's parts drawn narrower than one hole's boss (the hole and its rim
-        on both sides): too small for its pins, it is cut larger than drawn, which the person should know."""
+    def small_parts(self) -> list[tuple[str, str]]:
+        """(part, sentence) for each of the character's parts drawn narrower than one hole's boss (the hole and
+        its rim on both sides): too small for its pins, it is cut larger than drawn, which the person should know."""
         hardware = self.plan.settings.hardware
         boss = 2 * hardware.boss_radius
         drawn = {body.id: body.outline for body in self.plan.mechanism.bodies
@@ -100,9 +100,9 @@ class FabricationCheck:
             width, height = np.ptp(drawn[part.body], axis=0)
             if min(width, height) < boss:
                 cut_width, cut_height = np.ptp(part.outline, axis=0)
-                notes.append(f"{part.body} is drawn {width:.0f} x {height:.0f} mm, too small around its pins (a "
+                notes.append((part.body, f"{part.body} is drawn {width:.0f} x {height:.0f} mm, too small around its pins (a "
                              f"{hardware.hole:g} mm hole needs {boss:g} mm of plywood across): it is cut "
-                             f"{cut_width:.0f} x {cut_height:.0f} mm; draw it larger to choose its shape")
+                             f"{cut_width:.0f} x {cut_height:.0f} mm; draw it larger to choose its shape"))
         return notes
 
     def describe(self, audience: str = "cli") -> str:
@@ -111,7 +111,7 @@ class FabricationCheck:
         figures = self.figures()
         summary = (f"{figures['parts']} parts in {figures['layers']} layers (at least {figures['lower_bound']} "
                    f"needed), {figures['pins']} pins, {figures['spacer_rings']} spacer rings")
-        notes = [f"    note: {note}" for note in self.small_parts()]
+        notes = [f"    note: {note}" for _, note in self.small_parts()]
         if self.ok:
             return "\n".join([f"  fabrication: buildable: {summary}", *notes])
         counts = ", ".join(f"{count} {kind}" for kind, count in self.counts().items())

@@ -110,8 +110,9 @@ def _problem_item(problem: Any, mechanism: Mechanism, pins_of: dict[str, tuple[s
     return _item("fabrication", text, dict.fromkeys(parts), dict.fromkeys(pins), severity)
 
 
-def fabrication_problems(mechanism: Mechanism, planned=None) -> list[Any]:
-    """What the one fabrication check (:func:`chacra.fabrication.check.check_fabrication`) finds in the mechanism.
+def fabrication_checked(mechanism: Mechanism, planned=None):
+    """The one fabrication check (:func:`chacra.fabrication.check.check_fabrication`) of the mechanism: its
+    :class:`chacra.fabrication.check.FabricationCheck`, or None for a mechanism without layers.
 
     With ``planned`` (a :class:`chacra.fabrication.plan.FabricationPlan` already laid out) the plan is checked
     as it is, without laying it out again.
@@ -119,8 +120,14 @@ def fabrication_problems(mechanism: Mechanism, planned=None) -> list[Any]:
     from chacra.fabrication.check import check_fabrication, check_plan
 
     if planned is not None and hasattr(planned, "parts"):
-        return list(check_plan(planned).problems)
-    return list(check_fabrication(mechanism).problems)
+        return check_plan(planned)
+    return check_fabrication(mechanism)
+
+
+def fabrication_problems(mechanism: Mechanism, planned=None) -> list[Any]:
+    """What the one fabrication check (:func:`fabrication_checked`) finds in the mechanism."""
+    check = fabrication_checked(mechanism, planned)
+    return [] if check is None else list(check.problems)
 
 
 def outside_outline(mechanism: Mechanism, motion: Motion, samples: int = 12,
@@ -295,8 +302,12 @@ def report_view(report: DesignReport, mechanism: Mechanism | None = None,
     found: list[Any] = []
     if mechanism is not None:
         pins_of = _pin_joints(mechanism)
-        found = fabrication_problems(mechanism, problems)
+        check = fabrication_checked(mechanism, problems)
+        found = [] if check is None else list(check.problems)
         items += [_problem_item(problem, mechanism, pins_of) for problem in found]
+        # a part too small for its pins is cut larger than drawn: the command line notes it, so does the page
+        items += [_item("part", note, (part,), severity="note") for part, note in
+                  (check.small_parts() if check is not None else ())]
     # problems first, then warnings, then notes; the bars outside the outline folded into one last line
     order = {"problem": 0, "warning": 1, "note": 2}
     items.sort(key=lambda item: order.get(item["severity"], 1))
