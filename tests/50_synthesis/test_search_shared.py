@@ -14,6 +14,7 @@ from chacra.synthesis.connectors import (_best_couplings, _branch, _ranked_coupl
                                          _two_bar_ranks, relative_frames)
 from chacra.synthesis.design import (_ArmGrid, _geared_pivots, _meeting_of, _pose_screen, _ranked_pairs,
                                      _unit_steps)
+from support.rotors import random_rotors
 from chacra.synthesis.dyads import circle_meet, drive_rotor, meet_rotor
 from chacra.synthesis.regions import connection_regions
 from chacra.synthesis.trimmers import offset_bounds, offset_bounds_toward
@@ -110,19 +111,7 @@ def test_the_pose_screen_on_the_two_pose_ends_is_the_screen_on_every_sample(seed
 
 
 def _rotors(seed: int, count: int, samples: int = 121):
-    """``count`` random rotors driven by arms turning on a rocker (as in test_search_work), some never closing."""
-    rng = np.random.default_rng(seed)
-    pivot = rng.normal(size=count) * 20 + 1j * rng.normal(size=count) * 20
-    x_a = pivot + rng.uniform(3, 30, count) * np.exp(1j * rng.uniform(0, 6.3, count))
-    x_b = pivot + (x_a - pivot) * np.exp(1j * rng.uniform(-1, 1, count))
-    o = rng.normal(size=count) * 10 + 1j * rng.normal(size=count) * 10
-    arm = rng.uniform(3, 20, count) * np.exp(1j * rng.uniform(0, 6.3, count))
-    half = samples // 2
-    swing = np.exp(1j * rng.uniform(0.2, 1.2) * np.concatenate([np.linspace(0, 1, half + 1),
-                                                                 np.linspace(1, 0, samples - half)[1:]]))
-    arm_end = o[:, None] + arm[:, None] * swing[None, :]
-    coupler = np.abs(arm_end[:, 0] - x_a) * np.where(rng.uniform(size=count) < 0.2, 0.3, 1.0)
-    return pivot, x_a, x_b, arm_end, coupler, half
+    return random_rotors(seed, count, samples, short_couplers=0.2)
 
 
 def _couplings(seed: int, count: int):

@@ -12,22 +12,12 @@ from chacra.errors import DesignError
 from chacra.hardware import Hardware
 from chacra.examples import chain_character, example
 from chacra.synthesis.design import DesignOptions, _crank_ends, _Designer, _half_turn_samples, _HalfTurns
+from support.rotors import random_rotors
 from chacra.synthesis.dyads import CHUNK_ROWS, elided, meet_rotor
 
 
 def _rotors(seed: int, count: int, samples: int = 121):
-    """``count`` random rotors driven by arms turning on a rocker, as evaluate_arms builds them."""
-    rng = np.random.default_rng(seed)
-    pivot = rng.normal(size=count) * 20 + 1j * rng.normal(size=count) * 20
-    x_a = pivot + rng.uniform(3, 30, count) * np.exp(1j * rng.uniform(0, 6.3, count))
-    x_b = pivot + (x_a - pivot) * np.exp(1j * rng.uniform(-1, 1, count))
-    o = rng.normal(size=count) * 10 + 1j * rng.normal(size=count) * 10
-    arm = rng.uniform(3, 20, count) * np.exp(1j * rng.uniform(0, 6.3, count))
-    half = samples // 2
-    swing = np.exp(1j * rng.uniform(0.2, 1.2) * np.concatenate([np.linspace(0, 1, half + 1),
-                                                                 np.linspace(1, 0, samples - half)[1:]]))
-    arm_end = o[:, None] + arm[:, None] * swing[None, :]
-    return pivot, x_a, x_b, arm_end, np.abs(arm_end[:, 0] - x_a), half
+    return random_rotors(seed, count, samples)
 
 
 @settings(max_examples=25, deadline=None)

@@ -30,7 +30,7 @@ from chacra.options import DESIGN_DEFAULTS
 from chacra.synthesis.batches import ranked_batches
 from chacra.synthesis.buildable import cheapest_fix
 from chacra.synthesis.connectors import Connector, connector_frames, find_connectors, relative_frames
-from chacra.synthesis.dyads import CHUNK_ROWS, elided, meet_rotor, side_of
+from chacra.synthesis.dyads import CHUNK_ROWS, circle_meet_raw, elided, meet_rotor, side_of
 from chacra.synthesis.frames import Frame, apply, compose, invert, to_complex
 from chacra.synthesis.gears import GearSpec, GearTrain, plan_gear_train
 from chacra.synthesis.propagators import Propagator, propagator
@@ -609,14 +609,7 @@ def _meeting_of(first_centre: np.ndarray, first_radius: float, second_centre: co
     sample (``height_squared.min() > 0``) and the smallest sine (``finite(sine, nan=0).min()``; NaN where they
     never meet counts 0), without making the arrays finite first: the same verdicts (a NaN squared height fails
     both tests; the sines are >= 0 or NaN, and infinities clip to 1 either way)."""
-    span = second_centre - first_centre
-    span_squared = np.abs(span) ** 2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        along = 0.5 + 0.5 * (first_radius ** 2 - second_radius ** 2) / span_squared
-        height_squared = first_radius ** 2 / span_squared - along ** 2
-        height = np.sqrt(np.maximum(height_squared, 0.0))
-        meeting = first_centre + span * (along + 1j * branch * height)
-        sine = span_squared * height / (first_radius * second_radius)
+    meeting, height_squared, sine = circle_meet_raw(first_centre, first_radius, second_centre, second_radius, branch)
     least = float(sine.min())
     return meeting, bool((height_squared > 0).all()), (0.0 if least != least else least)
 

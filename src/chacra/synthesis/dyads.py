@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "finite", "elided", "times",
+__all__ = ["RotorMotion", "RotorMeeting", "drive_rotor", "meet_rotor", "circle_meet", "circle_meet_raw", "finite", "elided", "times",
            "CHUNK_ROWS"]
 
 _LARGEST = np.finfo(float).max
@@ -31,6 +31,13 @@ def circle_meet(first_centre, first_radius, second_centre, second_radius, branch
 
     ``branch`` (+1 / -1) picks the side of the line from the first centre to the second.
     """
+    meeting, height_squared, sine = circle_meet_raw(first_centre, first_radius, second_centre, second_radius, branch)
+    return meeting, finite(height_squared, nan=-1.0), finite(sine, nan=0.0)
+
+
+def circle_meet_raw(first_centre, first_radius, second_centre, second_radius, branch):
+    """:func:`circle_meet` before its squared height and sine are made finite (NaN or infinite where the circles
+    never meet or the centres coincide): for a caller whose tests give the same verdicts on those values."""
     span = second_centre - first_centre
     span_squared = np.abs(span) ** 2
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -39,7 +46,7 @@ def circle_meet(first_centre, first_radius, second_centre, second_radius, branch
         height = np.sqrt(np.maximum(height_squared, 0.0))
         meeting = first_centre + span * (along + 1j * branch * height)
         sine = span_squared * height / (first_radius * second_radius)
-    return meeting, finite(height_squared, nan=-1.0), finite(sine, nan=0.0)
+    return meeting, height_squared, sine
 
 
 def side_of(first_centre, second_centre, point):
